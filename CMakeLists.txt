@@ -1,0 +1,43 @@
+# phong: an exact Phong ray caster, a JSON scene compiler and a POV-Ray validation harness.
+# The folders below are the architecture (see README.md): scene description and its loader,
+# the renderer, image I/O, the POV-Ray exporter, the validation harness and the command line.
+cmake_minimum_required(VERSION 3.25)
+project(phong VERSION 0.1.0 LANGUAGES CXX)
+
+option(PHONG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PHONG_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+find_package(PkgConfig REQUIRED)
+# OpenImageIO's own CMake package does not generate on Debian 12; pkg-config does.
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(tinyobjloader CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings and language level shared by every target of the project.
+add_library(phong_warnings INTERFACE)
+target_compile_features(phong_warnings INTERFACE cxx_std_20)
+target_compile_options(phong_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror=switch)
+if(PHONG_SANITIZE)
+  target_compile_options(phong_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
+  target_link_options(phong_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(scene)
+add_subdirectory(renderer)
+add_subdirectory(image)
+add_subdirectory(app)
+
+if(PHONG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

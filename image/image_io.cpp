@@ -1,0 +1,149 @@
+// OpenImageIO stays behind this file: nothing else in phong includes its headers.
+#include "image/image_io.h"
+
+#include <cmath>
+#include <random>
+#include <system_error>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+namespace phong {
+
+namespace fs = std::filesystem;
+namespace OIIO = OIIO_NAMESPACE;
+
+namespace {
+
+struct Channel {
+  std::string name;
+  const std::vector<float>* buffer;
+  int stride;  // channels in that buffer
+  int offset;
+};
+
+std::vector<Channel> channels_of(const ImageLayers& image, bool layers) {
+  std::vector<Channel> c = {{"R", &image.color, 3, 0}, {"G", &image.color, 3, 1}, {"B", &image.color, 3, 2}};
+  if (!layers) return c;
+  const char* rgb[] = {"R", "G", "B"};
+  const char* xyz[] = {"X", "Y", "Z"};
+  for (int k = 0; k < 3; ++k) c.push_back({std::string("ambient.") + rgb[k], &image.ambient, 3, k});
+  for (int k = 0; k < 3; ++k) c.push_back({std::string("diffuse.") + rgb[k], &image.diffuse, 3, k});
+  for (int k = 0; k < 3; ++k) c.push_back({std::string("specular.") + rgb[k], &image.specular, 3, k});
+  for (int k = 0; k < 3; ++k) c.push_back({std::string("normal.") + xyz[k], &image.normal, 3, k});
+  c.push_back({"depth.Z", &image.depth, 1, 0});
+  c.push_back({"id", &image.id, 1, 0});
+  return c;
+}
+
+std::string lower_extension(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return e;
+}
+
+fs::path temporary_path_for(const fs::path& target) {
+  std::random_device rd;
+  const auto tag = std::to_string(rd() % 1000000000u);
+  // Keep the extension last: some plugins check it when opening.
+  std::string name = ".";
+  name += target.stem().string();
+  name += ".tmp";
+  name += tag;
+  name += target.extension().string();
+  return target.parent_path() / name;
+}
+
+}  // namespace
+
+Diagnostics write_image(const ImageLayers& image, const fs::path& path, const WriteOptions& options) {
+  const std::string where = path.string();
+  const std::string ext = lower_extension(path);
+  const bool exr = ext == ".exr";
+  if (options.layers && !exr) return {{where, "--layers needs an OpenEXR output (.exr), got \"" + ext + "\""}};
+  if (options.layers && !image.has_layers()) return {{where, "the render holds no layers"}};
+
+  auto out = OIIO::ImageOutput::create(where);
+  if (!out) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
+  const bool float_format = exr || ext == ".hdr" || ext == ".pfm";
+  int bits = options.bits;
+  if (bits == 0) bits = float_format ? 32 : 8;
+  if (bits != 8 && bits != 16 && bits != 32) return {{where, "--bits must be 8, 16 or 32, got " + std::to_string(bits)}};
+  OIIO::TypeDesc format = bits == 8 ? OIIO::TypeDesc::UINT8 : bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
+  if (exr && bits == 16) format = OIIO::TypeDesc::HALF;
+  if (float_format && bits == 8) return {{where, ext + " stores floating point: use --bits 16 (half, EXR only) or 32"}};
+  const bool srgb = format == OIIO::TypeDesc::UINT8;  // 8-bit files are display-encoded
+
+  const std::vector<Channel> channels = channels_of(image, options.layers);
+  const int nc = static_cast<int>(channels.size());
+  const auto pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  std::vector<float> data(pixels * static_cast<std::size_t>(nc));
+  for (std::size_t p = 0; p < pixels; ++p) {
+    for (int c = 0; c < nc; ++c) {
+      const Channel& ch = channels[static_cast<std::size_t>(c)];
+      const float v = (*ch.buffer)[p * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
+      if (!std::isfinite(v)) {
+        return {{where, "refusing to write a non-finite value (" + std::to_string(v) + ") in channel " + ch.name +
+                            " at pixel (" + std::to_string(p % static_cast<std::size_t>(image.width)) + ", " +
+                            std::to_string(p / static_cast<std::size_t>(image.width)) + ")"}};
+      }
+      data[p * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] = v;
+    }
+  }
+
+  OIIO::ImageSpec spec(image.width, image.height, nc, format);
+  spec.channelnames.clear();
+  for (const Channel& c : channels) spec.channelnames.push_back(c.name);
+  if (options.layers) spec.channelformats.assign(static_cast<std::size_t>(nc), format);
+  spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "linear");
+  spec.attribute("Software", "phong");
+  if (exr) spec.attribute("compression", "zip");
+  if (ext == ".png") spec.attribute("png:compressionLevel", 3);
+
+  OIIO::ImageBuf buf(OIIO::ImageSpec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT), data.data());
+  OIIO::ImageBuf encoded;
+  const OIIO::ImageBuf* to_write = &buf;
+  if (srgb) {
+    if (!OIIO::ImageBufAlgo::colorconvert(encoded, buf, "linear", "sRGB"))
+      return {{where, "sRGB conversion failed: " + encoded.geterror()}};
+    to_write = &encoded;
+  }
+
+  const fs::path temporary = temporary_path_for(path);
+  auto fail = [&](const std::string& why) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    return Diagnostics{{where, why}};
+  };
+  if (!out->open(temporary.string(), spec)) return fail("cannot write: " + out->geterror());
+  const bool written = to_write->write(out.get());
+  const std::string write_error = written ? std::string() : to_write->geterror() + out->geterror();
+  if (!out->close() || !written) return fail("cannot write: " + write_error + out->geterror());
+  std::error_code ec;
+  fs::rename(temporary, path, ec);
+  if (ec) return fail("cannot replace the file: " + ec.message());
+  return {};
+}
+
+bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) {
+    errors.push_back({path.string(), "cannot read image: " + OIIO::geterror()});
+    return false;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  out.width = spec.width;
+  out.height = spec.height;
+  out.channels = spec.nchannels;
+  out.channel_names = spec.channelnames;
+  out.pixels.resize(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
+                    static_cast<std::size_t>(spec.nchannels));
+  // Raw samples, converted to float by OIIO's integer scaling (x / 65535): no gamma handling.
+  const bool ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.pixels.data());
+  if (!ok) errors.push_back({path.string(), "cannot decode image: " + in->geterror()});
+  in->close();
+  return ok;
+}
+
+}  // namespace phong

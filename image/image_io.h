@@ -1,0 +1,36 @@
+// Writing and reading images through OpenImageIO. The output file's extension picks the
+// format; integer formats hold [0,1] clipped and rounded to nearest (8-bit: sRGB-encoded,
+// 16-bit: linear), float formats hold linear unclipped values. Every write goes to a
+// temporary file in the same folder and is renamed over the target only when complete, so a
+// failed write never leaves a partial file or harms an existing one.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "renderer/render.h"
+#include "scene/diagnostics.h"
+
+namespace phong {
+
+struct WriteOptions {
+  int bits = 0;         // 0: the format's default (PNG/TIFF/…: 8, EXR: 32 float); 8, 16 or 32
+  bool layers = false;  // write every layer (EXR only)
+};
+
+// Refuses images holding NaN or Inf, naming the first such pixel.
+Diagnostics write_image(const ImageLayers& image, const std::filesystem::path& path, const WriteOptions& options);
+
+// A decoded image: float values per channel, as stored (16-bit PNG 32768 → 32768/65535; the
+// file's gamma metadata is ignored, as POV-Ray's linear PNGs need). Channel names as in file.
+struct ImageData {
+  int width = 0, height = 0, channels = 0;
+  std::vector<std::string> channel_names;
+  std::vector<float> pixels;  // interleaved
+};
+
+// Reads the whole image, or returns false with a diagnostic.
+bool read_image(const std::filesystem::path& path, ImageData& out, Diagnostics& errors);
+
+}  // namespace phong

@@ -1,0 +1,11 @@
+# The ray caster: compiles a Scene into a render plan and renders it into float image layers.
+# No file formats here: scene/ loads, image/ writes.
+add_library(phong_renderer
+  primitives.cpp
+  bvh.cpp
+  render_plan.cpp
+  trace.cpp
+  shading.cpp
+  render.cpp
+)
+target_link_libraries(phong_renderer PUBLIC phong_scene phong_warnings PRIVATE Threads::Threads)

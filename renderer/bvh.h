@@ -1,0 +1,76 @@
+// A bounding volume hierarchy over bounded primitives: binned SAH build, nodes in one flat
+// array in depth-first order (left child follows its parent). It stores only bounds and an
+// item permutation; callers intersect their own items through a callback, so one BVH serves
+// every primitive kind. Unbounded planes are not in it (render_plan.h keeps them apart).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "renderer/primitives.h"
+
+namespace phong {
+
+struct BvhNode {
+  Aabb bounds;
+  std::int32_t offset = 0;  // leaf: first index into Bvh::items; inner: index of the right child
+  std::int32_t count = 0;   // leaf: number of items (> 0); inner: 0
+  std::int32_t axis = 0;    // inner: split axis, to visit the nearer child first
+};
+
+struct Bvh {
+  std::vector<BvhNode> nodes;
+  std::vector<std::int32_t> items;  // item indices, leaf ranges point into this
+
+  bool empty() const { return nodes.empty(); }
+};
+
+Bvh build_bvh(std::span<const Aabb> item_bounds);
+
+// The ray's slab-test constants, computed once per ray.
+struct RayBoxTest {
+  Vec3 origin, inv_dir;
+  int dir_neg[3];
+  explicit RayBoxTest(const Ray& ray);
+  // True if the ray meets the box at some t in [t_min, t_max].
+  bool hits(const Aabb& b, double t_min, double t_max) const;
+};
+
+// Visits leaves in near-to-far order. hit_item(item, t_max&) tests one item and returns true
+// if it found a hit (lowering t_max to its distance); with any_hit the first hit ends the walk.
+template <bool any_hit, typename HitItem>
+bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitItem&& hit_item) {
+  if (bvh.empty()) return false;
+  const RayBoxTest test(ray);
+  std::int32_t stack[64];
+  int top = 0;
+  std::int32_t node = 0;
+  bool found = false;
+  for (;;) {
+    const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
+    if (test.hits(n.bounds, t_min, t_max)) {
+      if (n.count > 0) {
+        for (std::int32_t i = 0; i < n.count; ++i) {
+          if (hit_item(bvh.items[static_cast<std::size_t>(n.offset + i)], t_max)) {
+            found = true;
+            if constexpr (any_hit) return true;
+          }
+        }
+      } else if (test.dir_neg[n.axis]) {
+        stack[top++] = node + 1;
+        node = n.offset;
+        continue;
+      } else {
+        stack[top++] = n.offset;
+        node = node + 1;
+        continue;
+      }
+    }
+    if (top == 0) break;
+    node = stack[--top];
+  }
+  return found;
+}
+
+}  // namespace phong

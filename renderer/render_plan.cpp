@@ -1,0 +1,196 @@
+// Compiles a Scene into a RenderPlan: transforms are applied here, once, so the hot loop
+// sees world-space primitives; spheres and boxes keep their cheap form wherever the
+// transform allows it.
+#include "renderer/render_plan.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+namespace phong {
+
+namespace {
+
+glm::dmat3 linear_part(const Mat4& m) { return glm::dmat3(m); }
+
+Vec3 transform_point(const Mat4& m, const Vec3& p) { return Vec3(m * glm::dvec4(p, 1.0)); }
+
+bool is_identity(const Mat4& m) { return m == Mat4(1.0); }
+
+// True if the linear part is s·Q with Q orthogonal (rotation/reflection and uniform scale),
+// which maps a sphere to a sphere of radius s·r.
+bool is_similarity(const glm::dmat3& a, double& s) {
+  const glm::dmat3 g = glm::transpose(a) * a;
+  const double s2 = g[0][0];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(g[i][j] - (i == j ? s2 : 0.0)) > 1e-14 * s2) return false;
+  s = std::sqrt(s2);
+  return true;
+}
+
+bool is_diagonal(const glm::dmat3& a) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (i != j && a[i][j] != 0) return false;
+  return true;
+}
+
+void add_triangle(RenderPlan& plan, const Vec3& p0, const Vec3& p1, const Vec3& p2,
+                  const Vec3* normals, int material, int object) {
+  TrianglePrim t;
+  t.material = material;
+  t.object = object;
+  t.p0 = p0;
+  t.e1 = p1 - p0;
+  t.e2 = p2 - p0;
+  if (glm::dot(glm::cross(t.e1, t.e2), glm::cross(t.e1, t.e2)) == 0) return;  // zero area
+  if (normals) {
+    t.n0 = normals[0];
+    t.n1 = normals[1];
+    t.n2 = normals[2];
+    // Flat unless the three normals differ (as POV-Ray's mesh2 decides).
+    t.smooth = !(t.n0 == t.n1 && t.n1 == t.n2);
+  }
+  plan.triangles.push_back(t);
+}
+
+void compile_objects(const Scene& scene, RenderPlan& plan) {
+  for (const Sphere& s : scene.spheres) {
+    const glm::dmat3 a = linear_part(s.transform);
+    double k;
+    if (is_similarity(a, k)) {
+      SpherePrim p;
+      p.material = s.material;
+      p.object = s.object;
+      p.center = transform_point(s.transform, s.center);
+      p.radius = s.radius * k;
+      plan.spheres.push_back(p);
+    } else {
+      EllipsoidPrim e;
+      e.material = s.material;
+      e.object = s.object;
+      e.world_to_object = glm::inverse(s.transform);
+      e.normal_to_world = glm::transpose(glm::inverse(a));
+      e.center = s.center;
+      e.radius = s.radius;
+      e.bounds = transformed_bounds(s.transform, s.center - Vec3(s.radius), s.center + Vec3(s.radius));
+      plan.ellipsoids.push_back(e);
+    }
+  }
+  for (const Box& b : scene.boxes) {
+    const glm::dmat3 a = linear_part(b.transform);
+    if (is_diagonal(a)) {
+      BoxPrim p;
+      p.material = b.material;
+      p.object = b.object;
+      const Vec3 c0 = transform_point(b.transform, b.min), c1 = transform_point(b.transform, b.max);
+      p.lo = glm::min(c0, c1);
+      p.hi = glm::max(c0, c1);
+      plan.boxes.push_back(p);
+    } else {
+      OrientedBoxPrim o;
+      o.material = b.material;
+      o.object = b.object;
+      o.world_to_object = glm::inverse(b.transform);
+      o.normal_to_world = glm::transpose(glm::inverse(a));
+      o.lo = b.min;
+      o.hi = b.max;
+      o.bounds = transformed_bounds(b.transform, b.min, b.max);
+      plan.oriented_boxes.push_back(o);
+    }
+  }
+  for (const Plane& pl : scene.planes) {
+    PlanePrim p;
+    p.material = pl.material;
+    p.object = pl.object;
+    p.point = transform_point(pl.transform, pl.point);
+    p.normal = glm::normalize(glm::transpose(glm::inverse(linear_part(pl.transform))) * pl.normal);
+    plan.planes.push_back(p);
+  }
+  for (const Triangle& t : scene.triangles) {
+    add_triangle(plan, transform_point(t.transform, t.vertices[0]), transform_point(t.transform, t.vertices[1]),
+                 transform_point(t.transform, t.vertices[2]), nullptr, t.material, t.object);
+  }
+  for (const Mesh& m : scene.meshes) {
+    std::vector<Vec3> positions, normals;
+    positions.reserve(m.positions.size());
+    for (const Vec3& p : m.positions) positions.push_back(transform_point(m.transform, p));
+    if (!m.normals.empty()) {
+      const glm::dmat3 n_to_world = glm::transpose(glm::inverse(linear_part(m.transform)));
+      const bool identity = is_identity(m.transform);
+      normals.reserve(m.normals.size());
+      for (const Vec3& n : m.normals) normals.push_back(identity ? n : glm::normalize(n_to_world * n));
+    }
+    for (const glm::ivec3& f : m.indices) {
+      const auto i0 = static_cast<std::size_t>(f.x), i1 = static_cast<std::size_t>(f.y),
+                 i2 = static_cast<std::size_t>(f.z);
+      Vec3 n3[3];
+      if (!normals.empty()) {
+        n3[0] = normals[i0];
+        n3[1] = normals[i1];
+        n3[2] = normals[i2];
+      }
+      add_triangle(plan, positions[i0], positions[i1], positions[i2], normals.empty() ? nullptr : n3,
+                   m.material, m.object);
+    }
+  }
+}
+
+void build_acceleration(RenderPlan& plan) {
+  std::vector<Aabb> bounds;
+  auto add = [&](PrimKind kind, int index, const Aabb& b) {
+    plan.bvh_prims.push_back({kind, index});
+    bounds.push_back(b);
+  };
+  for (std::size_t i = 0; i < plan.spheres.size(); ++i)
+    add(PrimKind::sphere, static_cast<int>(i), bounds_of(plan.spheres[i]));
+  for (std::size_t i = 0; i < plan.ellipsoids.size(); ++i)
+    add(PrimKind::ellipsoid, static_cast<int>(i), plan.ellipsoids[i].bounds);
+  for (std::size_t i = 0; i < plan.boxes.size(); ++i)
+    add(PrimKind::box, static_cast<int>(i), bounds_of(plan.boxes[i]));
+  for (std::size_t i = 0; i < plan.oriented_boxes.size(); ++i)
+    add(PrimKind::oriented_box, static_cast<int>(i), plan.oriented_boxes[i].bounds);
+  for (std::size_t i = 0; i < plan.triangles.size(); ++i)
+    add(PrimKind::triangle, static_cast<int>(i), bounds_of(plan.triangles[i]));
+  plan.bvh = build_bvh(bounds);
+
+  Aabb extent;
+  for (const Aabb& b : bounds) extent.grow(b);
+  extent.grow(plan.camera.origin);
+  for (const LightPlan& l : plan.lights)
+    if (l.type == LightType::point) extent.grow(l.position);
+  for (const PlanePrim& p : plan.planes) extent.grow(p.point);
+  const double size = glm::length(extent.hi - extent.lo);
+  plan.scene_size = size > 0 && std::isfinite(size) ? size : 1.0;
+  plan.epsilon = kEpsilonRelative * plan.scene_size;
+}
+
+}  // namespace
+
+RenderPlan compile(const Scene& scene, const Output& output) {
+  RenderPlan plan;
+  plan.width = output.width;
+  plan.height = output.height;
+  plan.samples = output.samples;
+  plan.camera = make_camera_frame(scene.camera, output.width, output.height);
+  plan.ambient = scene.ambient;
+  plan.background = scene.background;
+  plan.materials = scene.materials;
+  for (const Light& l : scene.lights) {
+    LightPlan p;
+    p.type = l.type;
+    p.position = l.position;
+    p.to_light = -glm::normalize(l.direction);
+    p.intensity = l.intensity;
+    p.attenuation = l.attenuation;
+    p.shadows = l.shadows;
+    plan.lights.push_back(p);
+  }
+  compile_objects(scene, plan);
+  build_acceleration(plan);
+  return plan;
+}
+
+}  // namespace phong

@@ -1,0 +1,24 @@
+// The Phong reflection model of docs/phong-model.md, one sample at a time:
+//   I = Ia·Ka·O + Σ_i Ip_i · f_att,i(d_i) · S_i · ( Kd·O·max(L_i·N, 0) + Ks·max(V·R_i, 0)^n )
+// with the specular term of a light only where L_i·N > 0. Terms are returned separately so
+// the renderer can write each as its own layer.
+#pragma once
+
+#include "renderer/trace.h"
+
+namespace phong {
+
+struct Terms {
+  Color ambient{0, 0, 0};
+  Color diffuse{0, 0, 0};
+  Color specular{0, 0, 0};
+};
+
+// f_att(d) of one light (1 for directional lights, whose d is infinite). inverse_square
+// clamps d to at least min_distance, so it never diverges; windowed is exactly 0 for d ≥ r0.
+double attenuation(const Attenuation& a, double d);
+
+// Shades the surface seen by `ray` (V = −ray.direction), with shadow rays as lights require.
+Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface);
+
+}  // namespace phong

@@ -1,0 +1,26 @@
+// Loads a scene written in the phong JSON format (scenes/README.md, scenes/phong-scene.schema.json)
+// into a Scene. All format knowledge lives behind this header: the renderer never sees JSON.
+// Returns every error it finds (up to a cap), in document order; it never prints or exits.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "scene/diagnostics.h"
+#include "scene/scene.h"
+
+namespace phong {
+
+struct LoadResult {
+  Scene scene;          // meaningful only when errors is empty
+  Diagnostics errors;
+  bool ok() const { return errors.empty(); }
+};
+
+// Reads and parses the file. Mesh files are resolved relative to its folder.
+LoadResult load_scene_file(const std::filesystem::path& path);
+
+// Parses text as if it were the file `path` (which names it in messages and anchors mesh paths).
+LoadResult load_scene_text(std::string_view text, const std::filesystem::path& path);
+
+}  // namespace phong

@@ -1,0 +1,5 @@
+# GoogleTest suites, one folder per module, all run through ctest.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+add_subdirectory(renderer)
+add_subdirectory(image)

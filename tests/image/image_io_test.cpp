@@ -1,0 +1,148 @@
+// Image files: quantisation and encoding match POV-Ray's (povray-semantics §5, E4), layers
+// land in EXR channels, and a failed write leaves nothing behind and harms no existing file.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "image/image_io.h"
+
+namespace phong {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("phong_image_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // One row of grey pixels with the given values.
+  static ImageLayers row(const std::vector<float>& values) {
+    ImageLayers im;
+    im.width = static_cast<int>(values.size());
+    im.height = 1;
+    for (float v : values) im.color.insert(im.color.end(), {v, v, v});
+    return im;
+  }
+
+  std::vector<int> read_ints(const fs::path& p, int levels) {
+    ImageData data;
+    Diagnostics errors;
+    EXPECT_TRUE(read_image(p, data, errors)) << format(errors);
+    std::vector<int> out;
+    for (int i = 0; i < data.width; ++i)
+      out.push_back(static_cast<int>(std::lround(data.pixels[static_cast<std::size_t>(i * data.channels)] * levels)));
+    return out;
+  }
+
+  std::size_t files_in_dir() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ImageIo, Png16IsLinearRoundedToNearestAndClipped) {
+  // E4: floor(clip(x,0,1)·65535 + 0.5): 16384.49 → 16384, 16384.51 → 16385, 1/3 → 21845,
+  // 0.5 → 32768, 0.001 → 66, 1.5 → 65535, −0.2 → 0.
+  const fs::path p = dir_ / "q.png";
+  ASSERT_TRUE(write_image(row({16384.49f / 65535, 16384.51f / 65535, 1.0f / 3, 0.5f, 0.001f, 1.5f, -0.2f}), p,
+                          {.bits = 16}).empty());
+  EXPECT_EQ(read_ints(p, 65535), (std::vector<int>{16384, 16385, 21845, 32768, 66, 65535, 0}));
+}
+
+TEST_F(ImageIo, Png8IsSrgbEncoded) {
+  // E4, 8-bit sRGB column: 1/3 → 156, 0.5 → 188, 0.001 → 3 (sRGB: 12.92·0.001·255 = 3.29).
+  const fs::path p = dir_ / "s.png";
+  ASSERT_TRUE(write_image(row({1.0f / 3, 0.5f, 0.001f, 0.0f, 1.0f}), p, {}).empty());
+  EXPECT_EQ(read_ints(p, 255), (std::vector<int>{156, 188, 3, 0, 255}));
+}
+
+TEST_F(ImageIo, ExrKeepsFloatValuesUnclipped) {
+  const fs::path p = dir_ / "f.exr";
+  const std::vector<float> values = {0.1f, 3.75f, -0.2f, 1e-7f};
+  ASSERT_TRUE(write_image(row(values), p, {}).empty());
+  ImageData data;
+  Diagnostics errors;
+  ASSERT_TRUE(read_image(p, data, errors));
+  for (std::size_t i = 0; i < values.size(); ++i) EXPECT_EQ(data.pixels[i * 3], values[i]);
+}
+
+TEST_F(ImageIo, ExrLayersAreNamedChannels) {
+  ImageLayers im = row({0.5f});
+  im.ambient = {0.1f, 0.1f, 0.1f};
+  im.diffuse = {0.3f, 0.3f, 0.3f};
+  im.specular = {0.1f, 0.1f, 0.1f};
+  im.normal = {0, 0, 1};
+  im.depth = {4};
+  im.id = {7};
+  const fs::path p = dir_ / "l.exr";
+  ASSERT_TRUE(write_image(im, p, {.layers = true}).empty());
+  ImageData data;
+  Diagnostics errors;
+  ASSERT_TRUE(read_image(p, data, errors));
+  ASSERT_EQ(data.channels, 17);
+  auto value = [&](const std::string& name) {
+    for (int c = 0; c < data.channels; ++c)
+      if (data.channel_names[static_cast<std::size_t>(c)] == name) return data.pixels[static_cast<std::size_t>(c)];
+    ADD_FAILURE() << "no channel " << name;
+    return 0.0f;
+  };
+  EXPECT_EQ(value("diffuse.G"), 0.3f);
+  EXPECT_EQ(value("normal.Z"), 1.0f);
+  EXPECT_EQ(value("depth.Z"), 4.0f);
+  EXPECT_EQ(value("id"), 7.0f);
+}
+
+TEST_F(ImageIo, LayersNeedExr) {
+  ImageLayers im = row({0.5f});
+  const Diagnostics errors = write_image(im, dir_ / "l.png", {.layers = true});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("needs an OpenEXR output"), std::string::npos);
+}
+
+TEST_F(ImageIo, NonFiniteValueIsRefusedAndExistingFileIsUntouched) {
+  const fs::path p = dir_ / "keep.png";
+  { std::ofstream(p) << "precious"; }
+  const Diagnostics errors = write_image(row({0.5f, std::numeric_limits<float>::quiet_NaN()}), p, {});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].message, "refusing to write a non-finite value (nan) in channel R at pixel (1, 0)");
+  std::ifstream in(p);
+  std::string content;
+  in >> content;
+  EXPECT_EQ(content, "precious");
+  EXPECT_EQ(files_in_dir(), 1u);
+}
+
+TEST_F(ImageIo, UnwritableDirectoryGivesAnErrorAndNoFile) {
+  const fs::path p = dir_ / "no" / "such" / "dir" / "x.png";
+  const Diagnostics errors = write_image(row({0.5f}), p, {});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].location, p.string());
+  EXPECT_EQ(files_in_dir(), 0u);
+}
+
+TEST_F(ImageIo, SuccessfulWriteReplacesTheOldFileAndLeavesNoTemporary) {
+  const fs::path p = dir_ / "r.png";
+  { std::ofstream(p) << "old"; }
+  ASSERT_TRUE(write_image(row({0.5f}), p, {.bits = 16}).empty());
+  EXPECT_EQ(read_ints(p, 65535), (std::vector<int>{32768}));
+  EXPECT_EQ(files_in_dir(), 1u);
+}
+
+TEST_F(ImageIo, UnknownExtensionIsAnError) {
+  const Diagnostics errors = write_image(row({0.5f}), dir_ / "x.nosuchformat", {});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(files_in_dir(), 0u);
+}
+
+}  // namespace
+}  // namespace phong

@@ -1,0 +1,8 @@
+add_executable(renderer_tests
+  intersection_test.cpp
+  shading_test.cpp
+  render_test.cpp
+  bvh_test.cpp
+)
+target_link_libraries(renderer_tests PRIVATE phong_renderer GTest::gtest_main phong_warnings)
+gtest_discover_tests(renderer_tests PROPERTIES LABELS unit)

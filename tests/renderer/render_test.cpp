@@ -1,0 +1,97 @@
+// Whole-image properties of the renderer: pixel-centre mapping, row 0 at the top, sample
+// grid averaging, determinism across thread counts, and the auxiliary layers.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "renderer/render.h"
+#include "scene_builder.h"
+
+namespace phong {
+namespace {
+
+TEST(Camera, PixelCentreRayMatchesPovRayMapping) {
+  // povray-semantics §1.2: pixel (i, j) of W×H goes through D + x0·R + y0·U with
+  // x0 = (i+0.5)/W − 0.5, y0 = 0.5 − (j+0.5)/H. For a 4×2 image, pixel (0,0) has x0 = −0.375,
+  // y0 = 0.25: a ray up and to the left.
+  Camera cam;
+  cam.position = {0, 0, 0};
+  cam.look_at = {0, 0, -1};
+  cam.fov = 90;  // |D| = 1/(2·tan 45°) = 0.5, |U| = 1, |R| = W/H = 2
+  const CameraFrame f = make_camera_frame(cam, 4, 2);
+  EXPECT_NEAR(glm::length(f.D), 0.5, 1e-15);
+  EXPECT_NEAR(glm::length(f.R), 2.0, 1e-15);
+  const Ray r = camera_ray(f, 0.5 / 4, 0.5 / 2);
+  const Vec3 expected = glm::normalize(Vec3(-0.375 * 2, 0.25, -0.5));
+  EXPECT_NEAR(r.direction.x, expected.x, 1e-15);
+  EXPECT_NEAR(r.direction.y, expected.y, 1e-15);
+  EXPECT_NEAR(r.direction.z, expected.z, 1e-15);
+}
+
+// A scene whose upper half-space is a bright plane seen from below... simpler: an
+// orthographic view of a plane whose top half is covered by a box in front.
+Scene two_band_scene(int w, int h, int samples) {
+  Scene s;
+  s.camera.type = CameraType::orthographic;
+  s.camera.position = {0, 0, 5};
+  s.camera.look_at = {0, 0, 0};
+  s.camera.height = 2;
+  s.output = {w, h, samples};
+  s.ambient = Color(1);
+  const int dark = test::add_material(s, Color(0.25), 1, 0, 0, 1);
+  const int bright = test::add_material(s, Color(1), 1, 0, 0, 1);
+  test::add_plane(s, {0, 0, 0}, {0, 0, 1}, dark);
+  // Covers y ∈ [0.3, 10]: the top 0.35 of the view's height 2 (y ∈ [−1, 1]).
+  test::add_box(s, {-10, 0.3, 0.5}, {10, 10, 1}, bright);
+  return s;
+}
+
+TEST(Render, RowZeroIsTheTopOfTheImage) {
+  const ImageLayers im = test::render_layers(two_band_scene(4, 4, 1));
+  // Row 0 has centre y = 1 − 0.25 = 0.75 (inside the box): bright. Row 3: y = −0.75: dark.
+  EXPECT_FLOAT_EQ(im.color[0], 1.0f);
+  EXPECT_FLOAT_EQ(im.color[3 * 4 * 3], 0.25f);
+}
+
+TEST(Render, SamplesAverageAnNByNGrid) {
+  // 1 pixel covering y ∈ [−1, 1]; with N = 4 the sample rows sit at y = 1 − (l+0.5)/2:
+  // 0.75, 0.25, −0.25, −0.75. One of four rows (0.75) is inside the box (y ≥ 0.3):
+  // mean = (1 + 3·0.25)/4 = 0.4375.
+  const ImageLayers im = test::render_layers(two_band_scene(1, 1, 4));
+  EXPECT_FLOAT_EQ(im.color[0], 0.4375f);
+}
+
+TEST(Render, BitIdenticalForAnyThreadCount) {
+  Scene s = two_band_scene(61, 37, 3);
+  test::add_point_light(s, {1, 2, 3});
+  s.materials[0].kd = 0.5;
+  s.materials[0].ks = 0.3;
+  test::add_sphere(s, {0.2, -0.3, 1}, 0.4, 1);
+  const ImageLayers one = test::render_layers(s, 1);
+  for (int threads : {2, 3, 8}) {
+    const ImageLayers many = test::render_layers(s, threads);
+    EXPECT_EQ(one.color, many.color) << threads << " threads";
+    EXPECT_EQ(one.specular, many.specular) << threads << " threads";
+  }
+}
+
+TEST(Render, IdNormalAndDepthLayersDescribeTheCentreRay) {
+  Scene s = two_band_scene(1, 2, 1);
+  s.background = {0.5, 0.5, 0.5};
+  s.planes.clear();
+  s.objects.erase(s.objects.begin());
+  s.boxes[0].object = 0;
+  s.objects[0].index = 0;
+  const ImageLayers im = test::render_layers(s);
+  // Top pixel (centre y = 0.5): the box face z = 1, 4 units from the camera at z = 5.
+  EXPECT_EQ(im.id[0], 0.0f);
+  EXPECT_FLOAT_EQ(im.depth[0], 4.0f);
+  EXPECT_FLOAT_EQ(im.normal[2], 1.0f);
+  // Bottom pixel (y = −0.5): nothing there: background colour, id −1, depth 0.
+  EXPECT_EQ(im.id[1], -1.0f);
+  EXPECT_EQ(im.depth[1], 0.0f);
+  EXPECT_FLOAT_EQ(im.color[3], 0.5f);
+}
+
+}  // namespace
+}  // namespace phong
