@@ -35,6 +35,8 @@ endif()
 add_subdirectory(scene)
 add_subdirectory(renderer)
 add_subdirectory(image)
+add_subdirectory(povexport)
+add_subdirectory(validation)
 add_subdirectory(app)
 
 if(PHONG_BUILD_TESTS)

@@ -1,6 +1,8 @@
 // The phong command line. The only place that prints diagnostics and decides exit codes:
 //   phong render SCENE.json -o OUT [--width W] [--height H] [--samples N] [--threads T]
 //                                  [--bits B] [--layers] [--stats]
+//   phong export-pov SCENE.json -o OUT.pov [--per-light] [--width W] [--height H] [--samples N]
+//   phong validate SCENE.json... [--report DIR] [--threads T]
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -9,8 +11,10 @@
 #include <CLI/CLI.hpp>
 
 #include "image/image_io.h"
+#include "povexport/exporter.h"
 #include "renderer/render.h"
 #include "scene/loader.h"
+#include "validation/harness.h"
 
 namespace {
 
@@ -25,9 +29,25 @@ int report(const phong::Diagnostics& errors) {
   return errors.empty() ? 0 : 1;
 }
 
+// Command-line overrides of the scene's "output".
+struct OutputOverrides {
+  std::optional<int> width, height, samples;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--width", width, "override output.width")->check(CLI::Range(1, 16384));
+    cmd->add_option("--height", height, "override output.height")->check(CLI::Range(1, 16384));
+    cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, 64));
+  }
+  void apply(phong::Scene& scene) const {
+    if (width) scene.output.width = *width;
+    if (height) scene.output.height = *height;
+    if (samples) scene.output.samples = *samples;
+  }
+};
+
 struct RenderArgs {
   std::string scene, output;
-  std::optional<int> width, height, samples;
+  OutputOverrides overrides;
   int threads = 0, bits = 0;
   bool layers = false, stats = false;
 };
@@ -37,9 +57,7 @@ int run_render(const RenderArgs& args) {
   phong::LoadResult loaded = phong::load_scene_file(args.scene);
   if (!loaded.ok()) return report(loaded.errors);
   phong::Scene& scene = loaded.scene;
-  if (args.width) scene.output.width = *args.width;
-  if (args.height) scene.output.height = *args.height;
-  if (args.samples) scene.output.samples = *args.samples;
+  args.overrides.apply(scene);
   const double load_s = seconds_since(t0);
 
   const auto t1 = Clock::now();
@@ -65,6 +83,52 @@ int run_render(const RenderArgs& args) {
   return 0;
 }
 
+struct ExportArgs {
+  std::string scene, output;
+  OutputOverrides overrides;
+  bool per_light = false;
+};
+
+int run_export(const ExportArgs& args) {
+  phong::LoadResult loaded = phong::load_scene_file(args.scene);
+  if (!loaded.ok()) return report(loaded.errors);
+  args.overrides.apply(loaded.scene);
+  phong::pov::ExportOptions options;
+  options.per_light = args.per_light;
+  const phong::pov::Export e = phong::pov::export_scene(loaded.scene, options);
+  if (!e.errors.empty()) return report(e.errors);
+  return report(phong::pov::write_export(e, args.output));
+}
+
+struct ValidateArgs {
+  std::vector<std::string> scenes;
+  phong::ValidateOptions options;
+};
+
+int run_validate(const ValidateArgs& args) {
+  std::vector<phong::SceneReport> reports;
+  int passed = 0, failed = 0;
+  for (const std::string& scene : args.scenes) {
+    phong::SceneReport r = phong::validate_scene(scene, args.options);
+    double image_max = 0;
+    for (const phong::Comparison& c : r.comparisons) {
+      if (c.name == "image") image_max = c.stats.max;
+      if (!c.passed)
+        std::fprintf(stderr, "  %s: %s max %.3f LSB at (%d, %d) > tolerance %.2f\n", r.name.c_str(), c.name.c_str(),
+                     c.stats.max, c.stats.max_x, c.stats.max_y, c.tolerance);
+    }
+    if (!r.error.empty()) std::fprintf(stderr, "%s", r.error.c_str());
+    std::printf("%s %s: image max %.3f LSB, silhouette %.3f%% of %lld pixels\n", r.passed ? "PASS" : "FAIL",
+                r.name.c_str(), image_max, 100 * r.silhouette_fraction, static_cast<long long>(r.pixels));
+    (r.passed ? passed : failed)++;
+    reports.push_back(std::move(r));
+  }
+  const phong::Diagnostics errors = phong::write_reports(reports, args.options);
+  report(errors);
+  std::printf("report: %s\n%d passed, %d failed\n", (args.options.report_dir / "index.md").c_str(), passed, failed);
+  return failed == 0 && errors.empty() ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,16 +139,29 @@ int main(int argc, char** argv) {
   CLI::App* cmd = app.add_subcommand("render", "render a scene to an image (format from OUT's extension)");
   cmd->add_option("scene", render.scene, "scene file (JSON)")->required();
   cmd->add_option("-o,--output", render.output, "output image: .exr (float), .png (8-bit sRGB), ...")->required();
-  cmd->add_option("--width", render.width, "override output.width")->check(CLI::Range(1, 16384));
-  cmd->add_option("--height", render.height, "override output.height")->check(CLI::Range(1, 16384));
-  cmd->add_option("--samples", render.samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, 64));
+  render.overrides.add_to(cmd);
   cmd->add_option("--threads", render.threads, "render threads (0: all hardware threads)")->check(CLI::Range(0, 1024));
   cmd->add_option("--bits", render.bits, "bits per channel: 8 (sRGB), 16 (linear; half in EXR), 32 (float)")
       ->check(CLI::IsMember({8, 16, 32}));
   cmd->add_flag("--layers", render.layers, "EXR: also write ambient, diffuse, specular, normal, depth and id layers");
   cmd->add_flag("--stats", render.stats, "print load, build, trace and write times");
 
+  ExportArgs exp;
+  CLI::App* export_cmd = app.add_subcommand("export-pov", "write POV-Ray 3.7 SDL that renders the same image");
+  export_cmd->add_option("scene", exp.scene, "scene file (JSON)")->required();
+  export_cmd->add_option("-o,--output", exp.output, "output .pov (passes get OUT.<pass>.pov)")->required();
+  export_cmd->add_flag("--per-light", exp.per_light, "one pass per light plus an ambient pass");
+  exp.overrides.add_to(export_cmd);
+
+  ValidateArgs val;
+  CLI::App* validate_cmd = app.add_subcommand("validate", "render with phong and POV-Ray and compare, pixel by pixel");
+  validate_cmd->add_option("scenes", val.scenes, "scene files (JSON)")->required();
+  validate_cmd->add_option("--report", val.options.report_dir, "report folder")->capture_default_str();
+  validate_cmd->add_option("--threads", val.options.threads, "phong render threads (0: all)");
+
   CLI11_PARSE(app, argc, argv);
   if (cmd->parsed()) return run_render(render);
+  if (export_cmd->parsed()) return run_export(exp);
+  if (validate_cmd->parsed()) return run_validate(val);
   return 2;
 }

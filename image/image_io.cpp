@@ -74,6 +74,7 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   if (exr && bits == 16) format = OIIO::TypeDesc::HALF;
   if (float_format && bits == 8) return {{where, ext + " stores floating point: use --bits 16 (half, EXR only) or 32"}};
   const bool srgb = format == OIIO::TypeDesc::UINT8;  // 8-bit files are display-encoded
+  const bool convert_to_srgb = srgb && !options.display_encoded;
 
   const std::vector<Channel> channels = channels_of(image, options.layers);
   const int nc = static_cast<int>(channels.size());
@@ -96,7 +97,7 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   spec.channelnames.clear();
   for (const Channel& c : channels) spec.channelnames.push_back(c.name);
   if (options.layers) spec.channelformats.assign(static_cast<std::size_t>(nc), format);
-  spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "linear");
+  spec.attribute("oiio:ColorSpace", srgb || options.display_encoded ? "sRGB" : "linear");
   spec.attribute("Software", "phong");
   if (exr) spec.attribute("compression", "zip");
   if (ext == ".png") spec.attribute("png:compressionLevel", 3);
@@ -104,7 +105,7 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   OIIO::ImageBuf buf(OIIO::ImageSpec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT), data.data());
   OIIO::ImageBuf encoded;
   const OIIO::ImageBuf* to_write = &buf;
-  if (srgb) {
+  if (convert_to_srgb) {
     if (!OIIO::ImageBufAlgo::colorconvert(encoded, buf, "linear", "sRGB"))
       return {{where, "sRGB conversion failed: " + encoded.geterror()}};
     to_write = &encoded;

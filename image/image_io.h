@@ -17,6 +17,7 @@ namespace phong {
 struct WriteOptions {
   int bits = 0;         // 0: the format's default (PNG/TIFF/…: 8, EXR: 32 float); 8, 16 or 32
   bool layers = false;  // write every layer (EXR only)
+  bool display_encoded = false;  // values are sRGB-encoded already (e.g. a colour map): write as is
 };
 
 // Refuses images holding NaN or Inf, naming the first such pixel.

@@ -1,0 +1,43 @@
+// Image comparison for the validation harness, through OpenImageIO's ImageBufAlgo: error
+// statistics over the pixels a mask keeps, counts of pixels over several thresholds, box
+// downsampling of supersampled renders, and a false-colour difference heatmap.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include "image/image_io.h"
+
+namespace phong {
+
+struct ThresholdCount {
+  double threshold = 0;   // in the units of the comparison (e.g. LSB of 16-bit)
+  std::int64_t pixels = 0;  // pixels with some channel's error above it
+};
+
+struct ErrorStats {
+  std::int64_t pixels = 0;     // pixels compared (mask kept)
+  double mean = 0, rms = 0;    // over every channel of the compared pixels
+  double max = 0;              // largest channel error
+  int max_x = -1, max_y = -1, max_channel = -1;
+  double psnr = 0;             // as OIIO computes it (peak 1)
+  std::vector<ThresholdCount> over;
+};
+
+// Compares the first 3 channels of a and b (same size) over pixels whose mask entry is 1
+// (an empty mask keeps every pixel); errors are reported divided by `unit` (e.g. 1/65535),
+// and `thresholds` are in that unit.
+ErrorStats compare_images(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> mask, double unit,
+                          std::span<const double> thresholds);
+
+// Averages each factor×factor block (the N×N box filter of the sample grid).
+ImageData box_downsample(const ImageData& image, int factor);
+
+// |a − b| (largest channel) divided by `full_scale`, through a perceptual colour map, with
+// masked-out pixels grey. Written atomically as PNG.
+Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> mask, double full_scale,
+                          const std::filesystem::path& path);
+
+}  // namespace phong

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what phong needs on Debian 12 (as root, or with sudo) and builds it in build/.
+# Usage: ./setup.sh            (Release build; PHONG_BUILD_DIR and extra cmake args may be set)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+packages=(
+  build-essential cmake pkg-config git
+  libopenimageio-dev openimageio-tools   # image I/O and comparison
+  nlohmann-json3-dev                     # scene loader
+  libtinyobjloader-dev                   # OBJ meshes
+  libglm-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  povray                                 # the reference renderer for validation
+  assimp-testmodels                      # real OBJ models for the mesh tests
+  python3-jsonschema                     # the JSON Schema check of the bundled scenes
+)
+if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${packages[@]}"
+fi
+
+build_dir="${PHONG_BUILD_DIR:-build}"
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$build_dir" -j "$(nproc)"

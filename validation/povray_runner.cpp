@@ -1,0 +1,78 @@
+// POV-Ray process handling with fork/execvp and waitpid.
+#include "validation/povray_runner.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace phong {
+
+namespace fs = std::filesystem;
+
+fs::path find_povray() {
+  if (const char* env = std::getenv("PHONG_POVRAY"); env && *env) return fs::path(env);
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const fs::path candidate = fs::path(dir) / "povray";
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return {};
+}
+
+namespace {
+
+std::string log_tail(const fs::path& log, std::size_t lines) {
+  std::ifstream in(log);
+  std::vector<std::string> all;
+  for (std::string line; std::getline(in, line);) all.push_back(line);
+  std::string out;
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += "\n  | " + all[i];
+  return out;
+}
+
+}  // namespace
+
+Diagnostics run_povray(const fs::path& povray, std::vector<std::string> args, const fs::path& input,
+                       const fs::path& output, const fs::path& log) {
+  std::vector<char*> argv;
+  std::string program = povray.string();
+  argv.push_back(program.data());
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) return {{log.string(), "cannot create the POV-Ray log file"}};
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fd);
+    return {{povray.string(), "cannot start POV-Ray (fork failed)"}};
+  }
+  if (pid == 0) {
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    const int null_in = open("/dev/null", O_RDONLY);
+    if (null_in >= 0) dup2(null_in, STDIN_FILENO);
+    execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  close(fd);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    return {{povray.string(), "cannot run POV-Ray (is the Debian package povray installed?); log " + log.string()}};
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string how = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                                                : "exited with status " + std::to_string(WEXITSTATUS(status));
+    return {{input.string(), "POV-Ray " + how + "; log " + log.string() + ":" + log_tail(log, 12)}};
+  }
+  if (!fs::exists(output)) return {{input.string(), "POV-Ray wrote no image; log " + log.string() + ":" + log_tail(log, 12)}};
+  return {};
+}
+
+}  // namespace phong
