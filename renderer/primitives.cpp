@@ -45,6 +45,8 @@ bool sphere_roots(const Vec3& o, const Vec3& d, const Vec3& c, double r, double&
 
 bool accept(double t, double t_min, Hit& hit) { return t > t_min && t < hit.t; }
 
+constexpr double kEdgeTolerance = 1e-9;  // relative, in t
+
 // Slab test against [lo, hi]; on a hit returns entry and exit distances and their faces
 // (face = axis·2 + (1 if the max side)).
 bool slab(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& t_near,
@@ -64,8 +66,18 @@ bool slab(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& 
       std::swap(ta, tb);
       std::swap(fa, fb);
     }
-    if (ta > t_near) { t_near = ta; face_near = fa; }
-    if (tb < t_far) { t_far = tb; face_far = fb; }
+    // A ray through an edge meets two faces at (nearly) the same t: like POV-Ray's box
+    // (CLOSE_TOLERANCE), take the face the ray meets more squarely, the larger |d|.
+    const double tol = kEdgeTolerance * std::abs(ta);
+    if (ta > t_near + tol || (ta >= t_near - tol && std::abs(d[a]) > std::abs(d[face_near / 2]))) {
+      t_near = std::max(t_near, ta);
+      face_near = fa;
+    }
+    const double tol_far = kEdgeTolerance * std::abs(tb);
+    if (tb < t_far - tol_far || (tb <= t_far + tol_far && std::abs(d[a]) > std::abs(d[face_far / 2]))) {
+      t_far = std::min(t_far, tb);
+      face_far = fb;
+    }
     if (t_near > t_far) return false;
   }
   return true;

@@ -27,7 +27,7 @@ struct PrimInfo {
 };
 
 struct SpherePrim : PrimInfo {
-  Vec3 center;
+  Vec3 center{0, 0, 0};
   double radius = 1;
 };
 
@@ -35,32 +35,32 @@ struct SpherePrim : PrimInfo {
 struct EllipsoidPrim : PrimInfo {
   Mat4 world_to_object{1.0};
   glm::dmat3 normal_to_world{1.0};  // inverse transpose of the linear part
-  Vec3 center;
+  Vec3 center{0, 0, 0};
   double radius = 1;
   Aabb bounds;
 };
 
 struct BoxPrim : PrimInfo {
-  Vec3 lo, hi;
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
 };
 
 // A box under a general affine transform: intersected in object space.
 struct OrientedBoxPrim : PrimInfo {
   Mat4 world_to_object{1.0};
   glm::dmat3 normal_to_world{1.0};
-  Vec3 lo, hi;
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
   Aabb bounds;
 };
 
 struct TrianglePrim : PrimInfo {
-  Vec3 p0, e1, e2;         // vertex 0 and the edges p1 − p0, p2 − p0
-  Vec3 n0, n1, n2;         // unit vertex normals (smooth only)
+  Vec3 p0{0, 0, 0}, e1{0, 0, 0}, e2{0, 0, 0};         // vertex 0 and the edges p1 − p0, p2 − p0
+  Vec3 n0{0, 0, 0}, n1{0, 0, 0}, n2{0, 0, 0};         // unit vertex normals (smooth only)
   bool smooth = false;
 };
 
 struct PlanePrim : PrimInfo {
-  Vec3 point;
-  Vec3 normal;  // unit
+  Vec3 point{0, 0, 0};
+  Vec3 normal{0, 0, 0};  // unit
 };
 
 bool intersect(const SpherePrim& s, const Ray& ray, double t_min, Hit& hit);

@@ -22,9 +22,9 @@ struct ShadowOrigin {
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin);
 
 struct Surface {
-  Vec3 point;
-  Vec3 normal;     // unit, turned to face the ray origin (N·D ≤ 0)
-  Vec3 outward;    // unit, before face-forwarding (geometric for triangles)
+  Vec3 point{0, 0, 0};
+  Vec3 normal{0, 0, 1};  // unit, turned to face the ray origin (N·D ≤ 0)
+  Vec3 outward{0, 0, 1};  // unit, before face-forwarding (geometric for triangles)
   int material = 0;
   int object = 0;
 };

@@ -39,7 +39,7 @@ class ImageIo : public ::testing::Test {
     EXPECT_TRUE(read_image(p, data, errors)) << format(errors);
     std::vector<int> out;
     for (int i = 0; i < data.width; ++i)
-      out.push_back(static_cast<int>(std::lround(data.pixels[static_cast<std::size_t>(i * data.channels)] * levels)));
+      out.push_back(static_cast<int>(std::lround(data.pixels[static_cast<std::size_t>(i * data.channels)] * static_cast<float>(levels))));
     return out;
   }
 

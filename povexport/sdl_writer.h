@@ -1,0 +1,29 @@
+// Formats a POV model (pov_model.h) as POV-Ray 3.7 SDL text. Pure: the model decides every
+// value, this file only spells it. Numbers are written with 17 significant digits (they
+// round-trip through POV-Ray's strtod exactly) after a finiteness check; text from the scene
+// (material and object names) appears only in comments, sanitised to [A-Za-z0-9_ -].
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "povexport/pov_model.h"
+#include "scene/diagnostics.h"
+
+namespace phong::pov {
+
+// 17 significant digits, shortest exponent form ("0.10000000000000001", "1e+30", "-2.5").
+// Requires a finite value; −0 is written as 0.
+std::string format_number(double value);
+
+// Keeps [A-Za-z0-9_ -], replaces every other byte by '_', and truncates to 80 characters.
+std::string sanitize_comment(std::string_view text);
+
+struct SdlText {
+  std::string text;
+  Diagnostics errors;  // non-finite numbers, colours beyond float32; the text is unusable then
+};
+
+SdlText write_sdl(const PovScene& scene);
+
+}  // namespace phong::pov

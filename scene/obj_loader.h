@@ -1,0 +1,45 @@
+// Wavefront OBJ → Mesh, through tinyobjloader: polygons are triangulated, positions and normals
+// are unified into one vertex list keyed by the (v, vn) pair, and normals are kept only when every
+// face corner has one. Geometry only: materials, texture coordinates, lines and points are ignored.
+// Like the scene loader it returns diagnostics and never prints; locations are "file" or
+// "file:line".
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "scene/diagnostics.h"
+#include "scene/scene.h"
+
+namespace phong {
+
+struct ObjLoadResult {
+  // positions, normals (empty or one unit normal per position), indices and file; the
+  // ObjectCommon fields are left at their defaults. Meaningful only when errors is empty.
+  Mesh mesh;
+  Diagnostics errors;
+  bool ok() const { return errors.empty(); }
+};
+
+// At most this many errors are reported for one file, then one "too many errors; stopping".
+inline constexpr int max_obj_errors = 20;
+
+// Reads and parses the file; Mesh::file is set to `path`.
+ObjLoadResult load_obj_file(const std::filesystem::path& path);
+
+// Parses text as if it were the file `path` (which names it in messages and in Mesh::file).
+//
+// Triangulation: a polygon of n corners becomes n − 2 triangles with the polygon's winding, by
+// ear clipping in the plane of its Newell normal; a convex polygon becomes the fan from its first
+// corner. A zero-length "vn" is replaced, at each vertex that uses it, by the normalised
+// area-weighted sum of the normals of the triangles around that vertex (real files, e.g. the
+// assimp test models, contain "vn 0 0 0"). Coordinates are read with std::from_chars (correctly
+// rounded); a coordinate that is not a finite number is an error with its line.
+ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& path);
+
+// Reads a whole file as bytes. On failure returns false and sets `reason` to the system's
+// text ("No such file or directory", "Is a directory", …). Shared with the scene loader.
+bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason);
+
+}  // namespace phong

@@ -1,0 +1,12 @@
+# Exporter tests: unit tests of the POV model, the SDL writer and the API, and end-to-end tests
+# that render exported scenes with the real POV-Ray (found at run time; skipped if absent).
+add_executable(povexport_tests
+  pov_model_test.cpp
+  sdl_writer_test.cpp
+  exporter_test.cpp
+  povray_render_test.cpp
+  povray_runner.cpp
+)
+target_link_libraries(povexport_tests PRIVATE
+  phong_povexport phong_warnings PkgConfig::OpenImageIO GTest::gtest_main Threads::Threads)
+gtest_discover_tests(povexport_tests TEST_PREFIX "povexport." PROPERTIES LABELS povexport)

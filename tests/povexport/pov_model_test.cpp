@@ -1,0 +1,266 @@
+// Unit tests of the POV model conversion: camera vectors, finishes, attenuation compensation,
+// rescaling, id encoding. No POV-Ray needed.
+#include <cfloat>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "povexport/pov_model.h"
+#include "scene/camera.h"
+#include "test_scenes.h"
+
+namespace phong::pov {
+namespace {
+
+using test::add_material;
+
+TEST(PovModel, PerspectiveCameraIsMakeCameraFrameVerbatim) {
+  Camera cam;
+  cam.position = {1, 2, 3};
+  cam.look_at = {-1, 0.5, 2};
+  cam.up = {0, 1, 0.2};
+  cam.fov = 50;
+  const Output out{8, 6, 1};
+  const CameraFrame f = make_camera_frame(cam, 8, 6);
+  const PovCamera c = convert_camera(cam, out, 1);
+  EXPECT_FALSE(c.orthographic);
+  EXPECT_EQ(c.location, f.origin);
+  EXPECT_EQ(c.direction, f.D);
+  EXPECT_EQ(c.right, f.R);
+  EXPECT_EQ(c.up, f.U);
+}
+
+TEST(PovModel, PerspectiveCameraKeepsItsAnglesUnderRescale) {
+  Camera cam;
+  cam.position = {0, 0, 5};
+  const CameraFrame f = make_camera_frame(cam, 4, 3);
+  const PovCamera c = convert_camera(cam, Output{4, 3, 1}, 8);
+  // Only the location is a length; D, R, U fix the field of view.
+  EXPECT_EQ(c.location, f.origin * 8.0);
+  EXPECT_EQ(c.direction, f.D);
+  EXPECT_EQ(c.right, f.R);
+  EXPECT_EQ(c.up, f.U);
+}
+
+TEST(PovModel, OrthographicCameraScalesLocationRightAndUp) {
+  const Camera cam = test::orthographic_camera({0, 1, -5}, {0, 1, 0}, 2);
+  const CameraFrame f = make_camera_frame(cam, 4, 2);
+  const PovCamera c = convert_camera(cam, Output{4, 2, 1}, 4);
+  EXPECT_TRUE(c.orthographic);
+  EXPECT_EQ(c.location, f.origin * 4.0);
+  EXPECT_EQ(c.direction, f.D);
+  // |R| × |U| is the view in POV units: (height·W/H) × height, times the scale.
+  EXPECT_EQ(c.right, f.R * 4.0);
+  EXPECT_EQ(c.up, f.U * 4.0);
+  EXPECT_DOUBLE_EQ(glm::length(c.up), 8.0);
+  EXPECT_DOUBLE_EQ(glm::length(c.right), 16.0);
+}
+
+TEST(PovModel, FinishCarriesEveryCoefficientOfTheMaterial) {
+  Material m;
+  m.ka = 0.1;
+  m.kd = 0.6;
+  m.ks = 0.5;
+  m.n = 10;
+  const PovFinish f = convert_finish(m, true, true, TermSelection::all);
+  EXPECT_EQ(f.ambient, 0.1);
+  EXPECT_EQ(f.diffuse, 0.6);
+  EXPECT_EQ(f.phong, 0.5);
+  EXPECT_EQ(f.phong_size, 10);
+  EXPECT_EQ(f.specular, 0);
+}
+
+TEST(PovModel, FinishKeepsOnlyTheSelectedTermsOfAPass) {
+  Material m;
+  m.ka = 0.1;
+  m.kd = 0.6;
+  m.ks = 0.5;
+  m.n = 10;
+  const PovFinish ambient_only = convert_finish(m, true, false, TermSelection::all);
+  EXPECT_EQ(ambient_only.ambient, 0.1);
+  EXPECT_EQ(ambient_only.diffuse, 0);
+  EXPECT_EQ(ambient_only.phong, 0);
+  const PovFinish diffuse = convert_finish(m, false, true, TermSelection::diffuse);
+  EXPECT_EQ(diffuse.ambient, 0);
+  EXPECT_EQ(diffuse.diffuse, 0.6);
+  EXPECT_EQ(diffuse.phong, 0);
+  const PovFinish specular = convert_finish(m, false, true, TermSelection::specular);
+  EXPECT_EQ(specular.diffuse, 0);
+  EXPECT_EQ(specular.phong, 0.5);
+}
+
+TEST(PovModel, ZeroExponentSpecularIsBlinnWithExponentThatPowMakesOne) {
+  Material m;
+  m.ks = 0.25;
+  m.n = 0;
+  const PovFinish f = convert_finish(m, false, true, TermSelection::all);
+  EXPECT_EQ(f.phong, 0);
+  EXPECT_EQ(f.specular, 0.25);
+  EXPECT_EQ(f.roughness, zero_exponent_roughness);
+  // POV-Ray stores roughness in float32 and keeps 1/roughness (float32 again) as the exponent.
+  const auto exponent = static_cast<float>(1.0 / static_cast<double>(static_cast<float>(f.roughness)));
+  EXPECT_GT(exponent, 0.0f);
+  // pow(c, 1e-30) = exp(1e-30·ln c) with |ln c| <= 745 for every positive double: exactly 1.
+  for (double c : {4.9e-324, 1e-300, 1e-10, 0.5, 1.0})
+    EXPECT_EQ(std::pow(c, static_cast<double>(exponent)), 1.0) << c;
+}
+
+TEST(PovModel, InverseSquareFadeCompensationGivesInverseSquareWithinEpsilonBound) {
+  Scene s = test::e0_scene();
+  s.lights[0].attenuation.model = AttenuationModel::inverse_square;
+  s.lights[0].intensity = {3, 3, 3};
+  const ScenePlan plan = plan_scene(s);
+  const PovLight l = convert_light(s, plan, 0, 1.0);
+  const double eps = l.fade_distance;
+  EXPECT_EQ(l.fade_power, 2);
+  int e = 0;
+  EXPECT_EQ(std::frexp(eps, &e), 0.5) << "epsilon is a power of two";
+  for (double d : {1.0, 5.0, 40.0}) {
+    // POV-Ray: colour·2/(1 + (d_pov/ε)²) with d_pov = scale·d; ours: Ip/d².
+    const double d_pov = plan.scale * d;
+    const double pov = l.color.x * 2 / (1 + std::pow(d_pov / eps, 2));
+    const double ours = 3 / (d * d);
+    EXPECT_LE(std::abs(pov - ours) / ours, (eps / d_pov) * (eps / d_pov) + 1e-15) << d;
+  }
+}
+
+TEST(PovModel, InverseSquareEpsilonIsPowerOfTwoAtMostAHundredThousandthOfTheClearance) {
+  for (double clearance : {1e-3, 0.7, 5.0, 300.0}) {
+    const double eps = inverse_square_epsilon(clearance, 100);
+    int e = 0;
+    EXPECT_EQ(std::frexp(eps, &e), 0.5);
+    EXPECT_LE(eps, 1e-5 * clearance);
+    EXPECT_GT(eps, 0.5e-5 * clearance);
+  }
+  // No clearance known (no objects): the extent decides.
+  EXPECT_LE(inverse_square_epsilon(std::numeric_limits<double>::infinity(), 100), 1e-3);
+}
+
+TEST(PovModel, ScaleIsOneInsideTheComfortableRange) {
+  for (double extent : {64.0, 100.0, 4096.0}) EXPECT_EQ(choose_scale(extent), 1.0) << extent;
+  EXPECT_EQ(choose_scale(0), 1.0);
+}
+
+TEST(PovModel, ScaleIsThePowerOfTwoThatBringsTheExtentIntoRange) {
+  for (double extent : {1e-9, 1e-3, 0.5, 63.9, 4097.0, 1e6, 1e12}) {
+    const double s = choose_scale(extent);
+    int e = 0;
+    EXPECT_EQ(std::frexp(s, &e), 0.5) << extent;
+    EXPECT_GE(extent * s, comfortable_extent_min) << extent;
+    EXPECT_LE(extent * s, comfortable_extent_max) << extent;
+  }
+}
+
+TEST(PovModel, RescaleMapsLengthsAndInverseSquareIntensityAsDerived) {
+  // A scene 1e-3 units across: every length is multiplied by s, inverse-square intensity by s².
+  Scene s;
+  s.output = {4, 4, 1};
+  s.camera = test::orthographic_camera({0, 0, -2e-3}, {0, 0, 0}, 1e-3);
+  add_material(s, {1, 1, 1}, 0.1, 0.6, 0, 10);
+  Sphere& sph = test::add_sphere(s, {1e-4, 0, 0}, 2e-4, 0);
+  sph.transform[3] = glm::dvec4(1e-4, 2e-4, 0, 1);  // a translation
+  sph.transform[0][1] = 0.5;                         // and a shear
+  test::add_point_light(s, {0, 1e-3, -1e-3}, {2, 2, 2}).attenuation.model = AttenuationModel::inverse_square;
+  test::add_point_light(s, {0, 0, -1e-3}, {1, 1, 1});
+  test::add_point_light(s, {0, 0, -1e-3}, {1, 1, 1});
+  Light& win = s.lights[1];  // references taken after the last push_back
+  win.attenuation.model = AttenuationModel::windowed;
+  win.attenuation.radius = 3e-3;
+  Light& fade = s.lights[2];
+  fade.attenuation.model = AttenuationModel::pov_fade;
+  fade.attenuation.distance = 1e-3;
+
+  const ScenePlan plan = plan_scene(s);
+  ASSERT_TRUE(plan.errors.empty());
+  const double k = plan.scale;
+  ASSERT_GT(k, 1);
+  EXPECT_GE(plan.bounds.extent() * k, comfortable_extent_min);
+
+  const PovScene pov = build_pass(s, plan, {PassContent::Kind::scene, -1, TermSelection::all, 1.0});
+  const auto& ps = std::get<PovSphere>(pov.objects.at(0).shape);
+  EXPECT_EQ(ps.center, sph.center * k);
+  EXPECT_EQ(ps.radius, sph.radius * k);
+  // S·M·S⁻¹: linear part unchanged, translation × k.
+  const Mat4& m = *pov.objects[0].matrix;
+  EXPECT_EQ(m[0][1], 0.5);
+  EXPECT_EQ(m[3][0], 1e-4 * k);
+  EXPECT_EQ(m[3][1], 2e-4 * k);
+  EXPECT_EQ(pov.camera.location, s.camera.position * k);
+
+  const PovLight& sq = pov.lights.at(0);
+  EXPECT_EQ(sq.location, s.lights[0].position * k);
+  EXPECT_EQ(sq.color.x, 2 * k * k / (2 * sq.fade_distance * sq.fade_distance));
+  EXPECT_EQ(pov.lights.at(2).fade_distance, 1e-3 * k);
+  EXPECT_EQ(convert_window(win, k).radius, 3e-3 * k);
+  EXPECT_EQ(convert_window(win, k).center, win.position * k);
+}
+
+TEST(PovModel, DirectionalLightPointsAlongDirectionFromBeyondTheScene) {
+  Scene s = test::e0_scene();
+  s.lights.clear();
+  test::add_sphere(s, {10, 20, 30}, 5, 0);
+  const Vec3 dir = glm::normalize(Vec3(-0.6, 0.3, 0.8));
+  test::add_directional_light(s, dir, {1, 1, 1});
+  const ScenePlan plan = plan_scene(s);
+  const PovLight l = convert_light(s, plan, 0, 1.0);
+  EXPECT_TRUE(l.parallel);
+  // POV-Ray's L = normalize(location − point_at) must be −direction.
+  const Vec3 L = glm::normalize(l.location - l.point_at);
+  EXPECT_NEAR(glm::length(L + dir), 0, 1e-15);
+  // Every bounded point is in front of the light plane by more than POV-Ray's 1e7 limit.
+  const Bounds& b = plan.bounds;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 corner((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z);
+    EXPECT_GT(glm::dot(l.location - corner * plan.scale, L), 1e7);
+  }
+}
+
+TEST(PovModel, ObjectIdRoundTripsThroughFloat32And16BitRounding) {
+  for (int k : {0, 1, 2, 1000, 65533, 65534, 65535, 65536, 123456, 4000000}) {
+    const Color c = encode_object_id(k);
+    // POV-Ray: float32 pigment × ambient 1 × ambient_light 1, then floor(x·65535 + 0.5) in float32.
+    const auto q = [](double v) {
+      const float x = static_cast<float>(v);
+      return static_cast<std::uint16_t>(std::floor(x * 65535.0f + 0.5f));
+    };
+    EXPECT_EQ(decode_object_id(q(c.x), q(c.y)), k);
+    EXPECT_EQ(c.z, 0);
+  }
+  EXPECT_EQ(decode_object_id(0, 0), -1) << "black background";
+}
+
+TEST(PovModel, DistanceLowerBoundIsExactForPlainShapesAndConservativeUnderTransforms) {
+  Scene s;
+  add_material(s, {1, 1, 1}, 0, 1, 0, 1);
+  test::add_sphere(s, {0, 0, 0}, 1, 0);
+  test::add_box(s, {-1, -1, -1}, {1, 1, 1}, 0);
+  test::add_triangle(s, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0);
+  Sphere& t = test::add_sphere(s, {0, 0, 0}, 1, 0);
+  t.transform[0][0] = 2;  // ellipsoid with semi-axes 2, 1, 1
+  const Vec3 p(0, 0, 3);
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[0], p), 2);
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[1], p), 2);
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[1], Vec3(0.5, 0, 0)), 0.5) << "inside the box";
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[2], p), 3);
+  const double d = distance_lower_bound(s, s.objects[3], p);
+  EXPECT_GT(d, 0);
+  EXPECT_LE(d, 2) << "true distance from (0,0,3) to the ellipsoid is 2";
+}
+
+TEST(PovModel, PlanReportsInvalidIndicesAndTransforms) {
+  Scene s = test::e0_scene();
+  s.planes[0].material = 7;
+  Sphere& sph = test::add_sphere(s, {0, 0, 1}, 1, 0);
+  sph.transform[0][0] = 0;  // singular
+  sph.transform[1][1] = 0;
+  Sphere& proj = test::add_sphere(s, {0, 0, 1}, 1, 0);
+  proj.transform[0][3] = 0.5;  // projective row
+  const ScenePlan plan = plan_scene(s);
+  ASSERT_EQ(plan.errors.size(), 3u);
+  EXPECT_EQ(plan.errors[0].location, "e0.json#/objects/0/material");
+  EXPECT_NE(plan.errors[1].message.find("singular"), std::string::npos);
+  EXPECT_NE(plan.errors[2].message.find("affine"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace phong::pov

@@ -1,0 +1,30 @@
+# Scene loader tests: the invalid-scene catalogue (one file per error, exact expected text), the
+# example scene, the OBJ loader, and the JSON Schema check of every bundled scene.
+if(NOT TARGET GTest::gtest_main)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+include(GoogleTest)
+
+add_executable(scene_tests
+  loader_test.cpp
+  invalid_scenes_test.cpp
+  obj_loader_test.cpp
+)
+target_link_libraries(scene_tests PRIVATE phong_scene GTest::gtest_main phong_warnings)
+target_compile_definitions(scene_tests PRIVATE
+  PHONG_SCENE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  PHONG_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# Discovered when ctest runs, so that a new invalid/*.json needs no rebuild. Messages name files
+# relative to this folder, so the tests run in it. The prefix lets `ctest -R scene` select them.
+gtest_discover_tests(scene_tests
+  TEST_PREFIX "scene."
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit)
+
+add_test(NAME scene_schema_validates_bundled_scenes
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_schema.py
+          --schema ${PROJECT_SOURCE_DIR}/scenes/phong-scene.schema.json
+          --valid ${PROJECT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_SOURCE_DIR}/data
+          --invalid ${CMAKE_CURRENT_SOURCE_DIR}/invalid)
+set_tests_properties(scene_schema_validates_bundled_scenes PROPERTIES LABELS unit)

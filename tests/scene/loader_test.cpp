@@ -1,0 +1,448 @@
+// The scene loader on valid documents: the example of the format reference lands in Scene as
+// written, defaults are scene.h's, directions are normalised, transforms compose in document
+// order; and the forms of the diagnostics that the invalid-scene catalogue cannot show (syntax
+// error positions, the error cap, sorting, pointer escaping).
+#include "scene/loader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <glm/geometric.hpp>
+#include <string>
+
+namespace phong {
+namespace {
+
+// Exact geometry in double: values that are computed with at most a few roundings.
+constexpr double tight = 1e-12;
+
+const std::filesystem::path test_dir = PHONG_SCENE_TEST_DIR;
+
+Vec3 apply(const Mat4& m, const Vec3& p) {
+  const glm::dvec4 q = m * glm::dvec4(p, 1.0);
+  return Vec3(q);
+}
+
+void expect_near(const Vec3& actual, const Vec3& expected, double tolerance = tight) {
+  EXPECT_NEAR(actual.x, expected.x, tolerance) << "x";
+  EXPECT_NEAR(actual.y, expected.y, tolerance) << "y";
+  EXPECT_NEAR(actual.z, expected.z, tolerance) << "z";
+}
+
+LoadResult load(const std::string& body, const std::filesystem::path& path = "test.json") {
+  return load_scene_text("{\"format\": \"phong-scene\", \"version\": 1" + body + "}", path);
+}
+
+std::string errors_of(const std::string& body) {
+  return format(load(body).errors);
+}
+
+const Mat4 identity{1.0};
+
+class ExampleScene : public testing::Test {
+ protected:
+  void SetUp() override {
+    result = load_scene_file(test_dir / "data" / "example.json");
+    ASSERT_TRUE(result.ok()) << format(result.errors);
+  }
+  LoadResult result;
+  const Scene& scene() const { return result.scene; }
+};
+
+TEST_F(ExampleScene, SourceIsThePathGiven) {
+  EXPECT_EQ(scene().source, test_dir / "data" / "example.json");
+}
+
+TEST_F(ExampleScene, OutputCameraAndAmbientAreAsWritten) {
+  EXPECT_EQ(scene().output.width, 640);
+  EXPECT_EQ(scene().output.height, 480);
+  EXPECT_EQ(scene().output.samples, 1);
+  EXPECT_EQ(scene().camera.type, CameraType::perspective);
+  EXPECT_EQ(scene().camera.position, Vec3(0, 1, 6));
+  EXPECT_EQ(scene().camera.look_at, Vec3(0, 0, 0));
+  EXPECT_EQ(scene().camera.up, Vec3(0, 1, 0));
+  EXPECT_EQ(scene().camera.fov, 45.0);
+  EXPECT_EQ(scene().ambient, Color(1, 1, 1));
+  EXPECT_EQ(scene().background, Color(0, 0, 0));  // not given: scene.h's default
+}
+
+TEST_F(ExampleScene, EveryObjectUsesTheOneNamedMaterial) {
+  ASSERT_EQ(scene().materials.size(), 1u);
+  const Material& red = scene().materials[0];
+  EXPECT_EQ(red.name, "red");
+  EXPECT_EQ(red.color, Color(1, 0.2, 0.2));
+  EXPECT_EQ(red.ka, 0.1);
+  EXPECT_EQ(red.kd, 0.7);
+  EXPECT_EQ(red.ks, 0.5);
+  EXPECT_EQ(red.n, 40.0);
+  for (const Sphere& s : scene().spheres) EXPECT_EQ(s.material, 0);
+  for (const Mesh& m : scene().meshes) EXPECT_EQ(m.material, 0);
+}
+
+TEST_F(ExampleScene, LightsAreAsWrittenWithTheDirectionNormalised) {
+  ASSERT_EQ(scene().lights.size(), 2u);
+  const Light& point = scene().lights[0];
+  EXPECT_EQ(point.type, LightType::point);
+  EXPECT_EQ(point.position, Vec3(5, 5, 5));
+  EXPECT_EQ(point.intensity, Color(1, 1, 1));
+  EXPECT_EQ(point.attenuation.model, AttenuationModel::windowed);
+  EXPECT_EQ(point.attenuation.radius, 20.0);
+  EXPECT_EQ(point.attenuation.exponent, 2.0);
+  EXPECT_TRUE(point.shadows);
+
+  const Light& sun = scene().lights[1];
+  EXPECT_EQ(sun.type, LightType::directional);
+  // [-1, -1, -1] / |[-1, -1, -1]| = -[1, 1, 1] / sqrt(3)
+  const double c = 1 / std::sqrt(3.0);
+  expect_near(sun.direction, Vec3(-c, -c, -c));
+  EXPECT_EQ(sun.intensity, Color(0.3, 0.3, 0.3));
+  EXPECT_TRUE(sun.shadows);  // default
+  EXPECT_EQ(sun.attenuation.model, AttenuationModel::none);
+}
+
+TEST_F(ExampleScene, ObjectRefsFollowDocumentOrderAndPointBack) {
+  const ObjectKind kinds[] = {ObjectKind::sphere,   ObjectKind::plane, ObjectKind::box,
+                              ObjectKind::triangle, ObjectKind::mesh,  ObjectKind::mesh};
+  const int indices[] = {0, 0, 0, 0, 0, 1};
+  ASSERT_EQ(scene().objects.size(), 6u);
+  for (int i = 0; i < 6; ++i) {
+    const ObjectRef& ref = scene().objects[static_cast<std::size_t>(i)];
+    EXPECT_EQ(ref.kind, kinds[i]) << "object " << i;
+    EXPECT_EQ(ref.index, indices[i]) << "object " << i;
+    EXPECT_EQ(ref.name, "");
+  }
+  EXPECT_EQ(scene().spheres[0].object, 0);
+  EXPECT_EQ(scene().planes[0].object, 1);
+  EXPECT_EQ(scene().boxes[0].object, 2);
+  EXPECT_EQ(scene().triangles[0].object, 3);
+  EXPECT_EQ(scene().meshes[0].object, 4);
+  EXPECT_EQ(scene().meshes[1].object, 5);
+}
+
+TEST_F(ExampleScene, PrimitivesHaveTheirValues) {
+  EXPECT_EQ(scene().spheres[0].center, Vec3(0, 0, 0));
+  EXPECT_EQ(scene().spheres[0].radius, 1.0);
+  EXPECT_EQ(scene().spheres[0].transform, identity);
+  EXPECT_EQ(scene().planes[0].point, Vec3(0, -1, 0));
+  EXPECT_EQ(scene().planes[0].normal, Vec3(0, 1, 0));
+  EXPECT_EQ(scene().boxes[0].min, Vec3(-1, -1, -1));
+  EXPECT_EQ(scene().boxes[0].max, Vec3(1, 1, 1));
+  EXPECT_EQ(scene().triangles[0].vertices[0], Vec3(0, 0, 0));
+  EXPECT_EQ(scene().triangles[0].vertices[1], Vec3(1, 0, 0));
+  EXPECT_EQ(scene().triangles[0].vertices[2], Vec3(0, 1, 0));
+}
+
+TEST_F(ExampleScene, BoxTransformAppliesTranslateThenRotateThenScale) {
+  const Mat4& m = scene().boxes[0].transform;
+  // Origin: translate [2,0,0] → (2,0,0); rotate 30° about +y, (x,y,z) → (x·c + z·s, y,
+  // −x·s + z·c) with c = cos 30° = √3/2, s = 1/2 → (√3, 0, −1); scale [1,2,1] → (√3, 0, −1).
+  const double r3 = std::sqrt(3.0);
+  expect_near(apply(m, Vec3(0, 0, 0)), Vec3(r3, 0, -1));
+  // (0,1,0) → (2,1,0) → (√3, 1, −1) → (√3, 2, −1): only the scale touches y.
+  expect_near(apply(m, Vec3(0, 1, 0)), Vec3(r3, 2, -1));
+  // (0,0,1) → (2,0,1) → (√3 + 1/2, 0, −1 + √3/2) → unchanged by the scale.
+  expect_near(apply(m, Vec3(0, 0, 1)), Vec3(r3 + 0.5, 0, -1 + r3 / 2));
+}
+
+TEST_F(ExampleScene, MeshFileIsTriangulatedWithUnitNormals) {
+  const Mesh& bunny = scene().meshes[0];
+  // data/models/bunny.obj: a square pyramid; the base quad → 2 triangles, plus 4 sides.
+  EXPECT_EQ(bunny.indices.size(), 6u);
+  // Unified (v, vn) pairs: the 4 base corners with vn 1, and 5 corners with vn 2.
+  EXPECT_EQ(bunny.positions.size(), 9u);
+  ASSERT_EQ(bunny.normals.size(), bunny.positions.size());
+  for (const Vec3& n : bunny.normals) EXPECT_NEAR(glm::length(n), 1.0, tight);
+  EXPECT_TRUE(bunny.file.is_absolute());
+  EXPECT_EQ(bunny.file.filename(), "bunny.obj");
+  EXPECT_TRUE(std::filesystem::equivalent(bunny.file, test_dir / "data" / "models" / "bunny.obj"));
+}
+
+TEST_F(ExampleScene, InlineMeshKeepsItsArrays) {
+  const Mesh& m = scene().meshes[1];
+  ASSERT_EQ(m.positions.size(), 3u);
+  EXPECT_EQ(m.positions[1], Vec3(1, 0, 0));
+  ASSERT_EQ(m.indices.size(), 1u);
+  EXPECT_EQ(m.indices[0], glm::ivec3(0, 1, 2));
+  ASSERT_EQ(m.normals.size(), 3u);
+  EXPECT_EQ(m.normals[2], Vec3(0, 0, 1));
+  EXPECT_TRUE(m.file.empty());
+}
+
+TEST(Loader, MinimalDocumentGetsEverySceneDefault) {
+  const LoadResult result = load("");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  const Scene defaults;
+  const Scene& s = result.scene;
+  EXPECT_EQ(s.output.width, defaults.output.width);
+  EXPECT_EQ(s.output.height, defaults.output.height);
+  EXPECT_EQ(s.output.samples, defaults.output.samples);
+  EXPECT_EQ(s.camera.type, defaults.camera.type);
+  EXPECT_EQ(s.camera.position, defaults.camera.position);
+  EXPECT_EQ(s.camera.look_at, defaults.camera.look_at);
+  EXPECT_EQ(s.camera.up, defaults.camera.up);
+  EXPECT_EQ(s.camera.fov, defaults.camera.fov);
+  EXPECT_EQ(s.ambient, defaults.ambient);
+  EXPECT_EQ(s.background, defaults.background);
+  EXPECT_TRUE(s.materials.empty());
+  EXPECT_TRUE(s.lights.empty());
+  EXPECT_TRUE(s.objects.empty());
+}
+
+TEST(Loader, OmittedKeysTakeSceneDefaults) {
+  const LoadResult result = load(R"(, "materials": {"m": {}},
+      "lights": [{"type": "point", "position": [1, 2, 3]}],
+      "objects": [{"type": "sphere", "radius": 2, "material": "m"}])");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  const Material m_default;
+  const Material& m = result.scene.materials[0];
+  EXPECT_EQ(m.color, m_default.color);
+  EXPECT_EQ(m.ka, m_default.ka);
+  EXPECT_EQ(m.kd, m_default.kd);
+  EXPECT_EQ(m.ks, m_default.ks);
+  EXPECT_EQ(m.n, m_default.n);
+  const Light& l = result.scene.lights[0];
+  EXPECT_EQ(l.intensity, Color(1, 1, 1));
+  EXPECT_TRUE(l.shadows);
+  EXPECT_EQ(l.attenuation.model, AttenuationModel::none);
+  EXPECT_EQ(result.scene.spheres[0].center, Vec3(0, 0, 0));
+}
+
+TEST(Loader, NamedMaterialsComeFirstThenInlineOnesInObjectOrder) {
+  const LoadResult result = load(R"(,
+      "objects": [
+        {"type": "sphere", "radius": 1, "material": {"kd": 0.25}},
+        {"type": "sphere", "radius": 1, "material": "b"},
+        {"type": "sphere", "radius": 1, "material": {"kd": 0.75}},
+        {"type": "sphere", "radius": 1, "material": "a"}],
+      "materials": {"b": {"kd": 0.1}, "a": {"kd": 0.2}})");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  const auto& mats = result.scene.materials;
+  ASSERT_EQ(mats.size(), 4u);
+  // Document order of "materials", not alphabetical: b, a; then the inline ones.
+  EXPECT_EQ(mats[0].name, "b");
+  EXPECT_EQ(mats[1].name, "a");
+  EXPECT_EQ(mats[2].name, "");
+  EXPECT_EQ(mats[2].kd, 0.25);
+  EXPECT_EQ(mats[3].name, "");
+  EXPECT_EQ(mats[3].kd, 0.75);
+  const auto& spheres = result.scene.spheres;
+  EXPECT_EQ(spheres[0].material, 2);
+  EXPECT_EQ(spheres[1].material, 0);
+  EXPECT_EQ(spheres[2].material, 3);
+  EXPECT_EQ(spheres[3].material, 1);
+}
+
+TEST(Loader, NamesAndOrthographicHeightAreRead) {
+  const LoadResult result = load(R"(, "materials": {"m": {}},
+      "camera": {"type": "orthographic", "height": 7},
+      "objects": [{"type": "plane", "normal": [0, 0, 3], "material": "m", "name": "floor"}])");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  EXPECT_EQ(result.scene.camera.type, CameraType::orthographic);
+  EXPECT_EQ(result.scene.camera.height, 7.0);
+  EXPECT_EQ(result.scene.objects[0].name, "floor");
+  EXPECT_EQ(result.scene.planes[0].normal, Vec3(0, 0, 1));  // [0,0,3] / 3
+}
+
+TEST(Loader, InlineMeshNormalsAreNormalised) {
+  const LoadResult result = load(R"(, "materials": {"m": {}}, "objects": [{"type": "mesh",
+      "positions": [[0,0,0], [1,0,0], [0,1,0]], "indices": [[0,1,2]],
+      "normals": [[0,0,2], [3,0,4], [0,-0.5,0]], "material": "m"}])");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  const auto& n = result.scene.meshes[0].normals;
+  expect_near(n[0], Vec3(0, 0, 1));
+  expect_near(n[1], Vec3(0.6, 0, 0.8));  // [3,0,4] / 5
+  expect_near(n[2], Vec3(0, -1, 0));
+}
+
+TEST(Loader, AttenuationModelsReadTheirParameters) {
+  const LoadResult result = load(R"(, "lights": [
+      {"type": "point", "position": [0,0,0], "attenuation": {"model": "inverse_square", "min_distance": 0.5}},
+      {"type": "point", "position": [0,0,0], "attenuation": {"model": "pov_fade", "distance": 3, "power": 0}},
+      {"type": "point", "position": [0,0,0], "attenuation": {"model": "windowed", "radius": 4}},
+      {"type": "point", "position": [0,0,0], "attenuation": {}, "shadows": false}])");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  const auto& l = result.scene.lights;
+  EXPECT_EQ(l[0].attenuation.model, AttenuationModel::inverse_square);
+  EXPECT_EQ(l[0].attenuation.min_distance, 0.5);
+  EXPECT_EQ(l[1].attenuation.model, AttenuationModel::pov_fade);
+  EXPECT_EQ(l[1].attenuation.distance, 3.0);
+  EXPECT_EQ(l[1].attenuation.power, 0.0);
+  EXPECT_EQ(l[2].attenuation.model, AttenuationModel::windowed);
+  EXPECT_EQ(l[2].attenuation.radius, 4.0);
+  EXPECT_EQ(l[2].attenuation.exponent, 2.0);  // default
+  EXPECT_EQ(l[3].attenuation.model, AttenuationModel::none);
+  EXPECT_FALSE(l[3].shadows);
+}
+
+TEST(Loader, SchemaDescriptionAndIntegralFloatsAreAccepted) {
+  const LoadResult result = load(R"(, "$schema": "../../scenes/phong-scene.schema.json",
+      "description": "anything", "output": {"width": 320.0, "height": 2e2})");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  EXPECT_EQ(result.scene.output.width, 320);
+  EXPECT_EQ(result.scene.output.height, 200);
+}
+
+// Transforms: the first step is applied first, M = step_k · … · step_1.
+
+Mat4 transform_of(const std::string& steps) {
+  const LoadResult result = load(R"(, "materials": {"m": {}}, "objects": [{"type": "sphere",
+      "radius": 1, "material": "m", "transform": )" +
+                                 steps + "}]");
+  EXPECT_TRUE(result.ok()) << format(result.errors);
+  return result.ok() ? result.scene.spheres[0].transform : Mat4{0.0};
+}
+
+TEST(Transform, TranslateThenRotateMovesTheTranslatedPoint) {
+  // Origin → translate [1,0,0] → (1,0,0) → rotate +90° about +z (x axis to y axis) → (0,1,0).
+  // Multiples of 90° are exact, so the comparison is exact.
+  const Mat4 m =
+      transform_of(R"([{"translate": [1,0,0]}, {"rotate": {"axis": [0,0,1], "degrees": 90}}])");
+  EXPECT_EQ(apply(m, Vec3(0, 0, 0)), Vec3(0, 1, 0));
+  // (0,1,0) → (1,1,0) → (−1,1,0).
+  EXPECT_EQ(apply(m, Vec3(0, 1, 0)), Vec3(-1, 1, 0));
+}
+
+TEST(Transform, RotateThenTranslateDiffersFromTheOtherOrder) {
+  // Origin → rotate (stays at the origin) → translate → (1,0,0).
+  const Mat4 m =
+      transform_of(R"([{"rotate": {"axis": [0,0,1], "degrees": 90}}, {"translate": [1,0,0]}])");
+  EXPECT_EQ(apply(m, Vec3(0, 0, 0)), Vec3(1, 0, 0));
+  // (1,0,0) → (0,1,0) → (1,1,0).
+  EXPECT_EQ(apply(m, Vec3(1, 0, 0)), Vec3(1, 1, 0));
+}
+
+TEST(Transform, RotationIsRightHandedAboutAnyAxis) {
+  // Counter-clockwise seen from the tip of +y: +z goes to +x, +x to −z.
+  const Mat4 y90 = transform_of(R"([{"rotate": {"axis": [0,5,0], "degrees": 90}}])");
+  EXPECT_EQ(apply(y90, Vec3(0, 0, 1)), Vec3(1, 0, 0));
+  EXPECT_EQ(apply(y90, Vec3(1, 0, 0)), Vec3(0, 0, -1));
+  // 120° about [1,1,1] cycles the axes x → y → z → x (a rotation by a third of a turn about the
+  // diagonal permutes the coordinate axes).
+  const Mat4 diag = transform_of(R"([{"rotate": {"axis": [1,1,1], "degrees": 120}}])");
+  expect_near(apply(diag, Vec3(1, 0, 0)), Vec3(0, 1, 0));
+  expect_near(apply(diag, Vec3(0, 1, 0)), Vec3(0, 0, 1));
+  // −90° about +x: +y goes to −z.
+  const Mat4 xm90 = transform_of(R"([{"rotate": {"axis": [1,0,0], "degrees": -90}}])");
+  EXPECT_EQ(apply(xm90, Vec3(0, 1, 0)), Vec3(0, 0, -1));
+}
+
+TEST(Transform, UniformAndPerAxisScale) {
+  const Mat4 m = transform_of(R"([{"scale": 2}, {"scale": [1, -3, 0.5]}])");
+  // (1,1,1) → (2,2,2) → (2,−6,1).
+  EXPECT_EQ(apply(m, Vec3(1, 1, 1)), Vec3(2, -6, 1));
+}
+
+TEST(Transform, MatrixRowsAreOutputCoordinates) {
+  // Row i gives output coordinate i: x' = y + 5, y' = x + 6, z' = 2z + 7.
+  const Mat4 m = transform_of(R"([{"matrix": [[0,1,0,5], [1,0,0,6], [0,0,2,7], [0,0,0,1]]}])");
+  EXPECT_EQ(apply(m, Vec3(0, 0, 0)), Vec3(5, 6, 7));
+  EXPECT_EQ(apply(m, Vec3(1, 2, 3)), Vec3(7, 7, 13));
+}
+
+TEST(Transform, EmptyListIsTheIdentity) {
+  EXPECT_EQ(transform_of("[]"), identity);
+}
+
+// Diagnostics.
+
+TEST(Loader, SyntaxErrorNamesLineAndColumn) {
+  // Line 3 is `  "output": }`: the '}' is its 13th character.
+  const std::string text = "{\n  \"format\": \"phong-scene\",\n  \"output\": }\n";
+  EXPECT_EQ(format(load_scene_text(text, "s.json").errors),
+            "s.json:3:13: error: syntax error: unexpected '}'; expected a value\n");
+}
+
+TEST(Loader, ColumnsCountCharactersNotBytes) {
+  // "é" is two bytes in UTF-8 but one column: the second "}" is the 10th character of line 1.
+  EXPECT_EQ(format(load_scene_text("{\"é\": 1 }}", "s.json").errors),
+            "s.json:1:10: error: syntax error: unexpected '}'; expected the end of the document\n");
+}
+
+TEST(Loader, NumberOverflowIsASyntaxErrorAtTheNumber) {
+  const std::string text = "{\n  \"ambient\": [1, 1e999, 1]\n}";
+  EXPECT_EQ(format(load_scene_text(text, "s.json").errors),
+            "s.json:2:18: error: number 1e999 is out of range (its magnitude exceeds the largest "
+            "double, about 1.8e308)\n");
+}
+
+TEST(Loader, DuplicateKeyIsReported) {
+  EXPECT_EQ(errors_of(R"(, "materials": {"red": {"kd": 0.5, "kd": 0.6}})"),
+            "test.json#/materials/red: error: duplicate key \"kd\"\n");
+}
+
+TEST(Loader, UnknownKeyGetsAHintOnlyWhenOneIsClose) {
+  EXPECT_EQ(errors_of(R"(, "materials": {"m": {"shinyness": 5, "kdd": 1}})"),
+            "test.json#/materials/m: error: unknown key \"shinyness\"\n"
+            "test.json#/materials/m: error: unknown key \"kdd\" (did you mean \"kd\"?)\n");
+}
+
+TEST(Loader, PointerTokensAreEscaped) {
+  // RFC 6901: "~" → "~0", "/" → "~1"; then RFC 3986 percent-encoding for the URI fragment.
+  EXPECT_EQ(errors_of(R"(, "materials": {"a/b~c d": {"ka": -1}})"),
+            "test.json#/materials/a~1b~0c%20d/ka: error: expected a number >= 0, got -1\n");
+}
+
+TEST(Loader, ErrorsAreInDocumentOrderNotCheckOrder) {
+  // The sphere's radius (checked late) comes before its material in the document.
+  EXPECT_EQ(errors_of(R"(, "objects": [{"type": "sphere", "radius": -2, "center": "c",
+      "material": "nope"}], "ambient": [-1, 0, 0])"),
+            "test.json#/objects/0/radius: error: expected a number > 0, got -2\n"
+            "test.json#/objects/0/center: error: expected an array of 3 numbers, got a string\n"
+            "test.json#/objects/0/material: error: unknown material \"nope\" (\"materials\" "
+            "defines none)\n"
+            "test.json#/ambient/0: error: expected a number >= 0, got -1\n");
+}
+
+TEST(Loader, ErrorsStopAfterTwentyWithOneLine) {
+  std::string objects;
+  for (int i = 0; i < 25; ++i)
+    objects += std::string(i ? "," : "") + R"({"type": "sphere", "radius": 0, "material": {}})";
+  const LoadResult result = load(", \"objects\": [" + objects + "]");
+  ASSERT_EQ(result.errors.size(), 21u);
+  EXPECT_EQ(result.errors[0].format(),
+            "test.json#/objects/0/radius: error: expected a number > 0, got 0");
+  EXPECT_EQ(result.errors[19].format(),
+            "test.json#/objects/19/radius: error: expected a number > 0, got 0");
+  EXPECT_EQ(result.errors[20].format(), "test.json: error: too many errors; stopping");
+}
+
+TEST(Loader, MissingFileSaysWhy) {
+  EXPECT_EQ(format(load_scene_file("no/such/scene.json").errors),
+            "no/such/scene.json: error: cannot read file: No such file or directory\n");
+}
+
+TEST(Loader, DirectoryIsNotAScene) {
+  EXPECT_EQ(format(load_scene_file(test_dir).errors),
+            test_dir.string() + ": error: cannot read file: Is a directory\n");
+}
+
+TEST(Loader, MeshPathsAreRelativeToTheSceneFile) {
+  // The text claims to be data/inner/s.json, so "../models/bunny.obj" is data/models/bunny.obj.
+  const LoadResult result = load(R"(, "materials": {"m": {}},
+      "objects": [{"type": "mesh", "file": "../models/bunny.obj", "material": "m"},
+                  {"type": "mesh", "file": "../models/bunny.obj", "material": "m"}])",
+                                 test_dir / "data" / "inner" / "s.json");
+  ASSERT_TRUE(result.ok()) << format(result.errors);
+  ASSERT_EQ(result.scene.meshes.size(), 2u);
+  EXPECT_EQ(result.scene.meshes[0].indices.size(), 6u);
+  EXPECT_EQ(result.scene.meshes[1].positions, result.scene.meshes[0].positions);  // loaded once
+}
+
+TEST(BundledScenes, EveryOneLoadsWithoutErrors) {
+  const std::filesystem::path scenes = PHONG_SCENES_DIR;
+  int count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(scenes)) {
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file() || entry.path().extension() != ".json" ||
+        name.ends_with(".schema.json"))
+      continue;
+    const LoadResult result = load_scene_file(entry.path());
+    EXPECT_TRUE(result.ok()) << format(result.errors);
+    ++count;
+  }
+  if (count == 0) GTEST_SKIP() << "no scenes in " << scenes;
+}
+
+}  // namespace
+}  // namespace phong
