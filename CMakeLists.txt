@@ -6,6 +6,7 @@ project(phong VERSION 0.1.0 LANGUAGES CXX)
 
 option(PHONG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PHONG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PHONG_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -42,4 +43,8 @@ add_subdirectory(app)
 if(PHONG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(PHONG_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

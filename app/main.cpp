@@ -102,6 +102,7 @@ int run_export(const ExportArgs& args) {
 
 struct ValidateArgs {
   std::vector<std::string> scenes;
+  OutputOverrides overrides;
   phong::ValidateOptions options;
 };
 
@@ -109,7 +110,7 @@ int run_validate(const ValidateArgs& args) {
   std::vector<phong::SceneReport> reports;
   int passed = 0, failed = 0;
   for (const std::string& scene : args.scenes) {
-    phong::SceneReport r = phong::validate_scene(scene, args.options);
+    phong::SceneReport r = phong::validate_scene(scene, args.options, [&](phong::Scene& s) { args.overrides.apply(s); });
     double image_max = 0;
     for (const phong::Comparison& c : r.comparisons) {
       if (c.name == "image") image_max = c.stats.max;
@@ -158,6 +159,7 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("scenes", val.scenes, "scene files (JSON)")->required();
   validate_cmd->add_option("--report", val.options.report_dir, "report folder")->capture_default_str();
   validate_cmd->add_option("--threads", val.options.threads, "phong render threads (0: all)");
+  val.overrides.add_to(validate_cmd);
 
   CLI11_PARSE(app, argc, argv);
   if (cmd->parsed()) return run_render(render);

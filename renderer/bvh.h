@@ -73,4 +73,29 @@ bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitIte
   return found;
 }
 
+// Calls visit(item) for every item whose (closed) box holds the point p, in tree order.
+template <typename Visit>
+void visit_containing(const Bvh& bvh, const Vec3& p, Visit&& visit) {
+  if (bvh.empty()) return;
+  std::int32_t stack[64];
+  int top = 0;
+  std::int32_t node = 0;
+  for (;;) {
+    const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
+    const bool inside = p.x >= n.bounds.lo.x && p.x <= n.bounds.hi.x && p.y >= n.bounds.lo.y &&
+                        p.y <= n.bounds.hi.y && p.z >= n.bounds.lo.z && p.z <= n.bounds.hi.z;
+    if (inside) {
+      if (n.count > 0) {
+        for (std::int32_t i = 0; i < n.count; ++i) visit(bvh.items[static_cast<std::size_t>(n.offset + i)]);
+      } else {
+        stack[top++] = n.offset;
+        node = node + 1;
+        continue;
+      }
+    }
+    if (top == 0) break;
+    node = stack[--top];
+  }
+}
+
 }  // namespace phong

@@ -28,7 +28,7 @@ void store(std::vector<float>& buffer, std::size_t pixel, const Vec3& v) {
 class Renderer {
  public:
   Renderer(const RenderPlan& plan, const RenderSettings& settings, ImageLayers& out)
-      : plan_(plan), settings_(settings), out_(out) {}
+      : plan_(plan), settings_(settings), out_(out), shade_(shade_function(plan)) {}
 
   void render_tile(int tile) {
     const int tiles_x = (plan_.width + kTileSize - 1) / kTileSize;
@@ -54,7 +54,7 @@ class Renderer {
           sum.color += plan_.background;
           continue;
         }
-        const Terms t = shade(plan_, ray, hit, surface_at(plan_, ray, hit));
+        const Terms t = shade_(plan_, ray, hit, surface_at(plan_, ray, hit));
         sum.color += t.ambient + t.diffuse + t.specular;
         sum.ambient += t.ambient;
         sum.diffuse += t.diffuse;
@@ -83,6 +83,7 @@ class Renderer {
   const RenderPlan& plan_;
   const RenderSettings& settings_;
   ImageLayers& out_;
+  const ShadeFunction shade_;  // chosen once per render for the scene's features
 };
 
 }  // namespace

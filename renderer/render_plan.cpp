@@ -3,7 +3,9 @@
 // transform allows it.
 #include "renderer/render_plan.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -167,9 +169,47 @@ void build_acceleration(RenderPlan& plan) {
   plan.epsilon = kEpsilonRelative * plan.scene_size;
 }
 
+SceneFeatures features_of(const RenderPlan& plan) {
+  SceneFeatures f;
+  f.specular = false;
+  f.attenuation = false;
+  f.shadows = false;
+  for (const Material& m : plan.materials) f.specular = f.specular || m.ks > 0;
+  for (const LightPlan& l : plan.lights) {
+    f.attenuation = f.attenuation || (l.type == LightType::point && l.attenuation.model != AttenuationModel::none);
+    f.shadows = f.shadows || l.shadows;
+  }
+  return f;
+}
+
+// A windowed light contributes exactly 0 where its computed distance d ≥ r0 (shading.cpp).
+// The box is padded well beyond the rounding of |P − c| (a few ULP of the coordinates'
+// magnitude), so a point outside it always computes d ≥ r0: culling drops no contribution.
+void build_light_culling(RenderPlan& plan) {
+  std::vector<Aabb> bounds;
+  for (std::size_t i = 0; i < plan.lights.size(); ++i) {
+    const LightPlan& l = plan.lights[i];
+    if (l.type != LightType::point || l.attenuation.model != AttenuationModel::windowed) {
+      plan.always_lit.push_back(static_cast<int>(i));
+      continue;
+    }
+    const Vec3& c = l.position;
+    const double r = l.attenuation.radius;
+    const double magnitude = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z), r});
+    const double pad = 1e-9 * magnitude + std::numeric_limits<double>::min();
+    Aabb b;
+    b.grow(c - Vec3(r + pad));
+    b.grow(c + Vec3(r + pad));
+    bounds.push_back(b);
+    plan.culled_lights.push_back(static_cast<int>(i));
+  }
+  plan.cull_lights = !bounds.empty();
+  if (plan.cull_lights) plan.light_bvh = build_bvh(bounds);
+}
+
 }  // namespace
 
-RenderPlan compile(const Scene& scene, const Output& output) {
+RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options) {
   RenderPlan plan;
   plan.width = output.width;
   plan.height = output.height;
@@ -188,6 +228,9 @@ RenderPlan compile(const Scene& scene, const Output& output) {
     p.shadows = l.shadows;
     plan.lights.push_back(p);
   }
+  plan.options = options;
+  plan.features = options.specialise ? features_of(plan) : SceneFeatures{};
+  if (options.cull_lights) build_light_culling(plan);
   compile_objects(scene, plan);
   build_acceleration(plan);
   return plan;

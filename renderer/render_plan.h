@@ -22,6 +22,23 @@ struct LightPlan {
   bool shadows = true;
 };
 
+// What the scene uses, decided once at compile time so the shading loop can be specialised
+// (shade_function in shading.h): a false flag means the term can never be non-zero or the
+// branch never taken, so dropping its code cannot change a single bit of the image.
+struct SceneFeatures {
+  bool specular = true;     // some material has ks > 0
+  bool attenuation = true;  // some point light has an attenuation model other than none
+  bool shadows = true;      // some light casts shadows
+};
+
+// Switches for the compile-time skips, all on by default. Turning one off gives the generic
+// path, which the identity tests (tests/renderer/specialisation_test.cpp) and the benchmarks
+// compare against.
+struct CompileOptions {
+  bool specialise = true;   // choose the shading path for the scene's features
+  bool cull_lights = true;  // find windowed point lights in range through a light BVH
+};
+
 // One entry of the BVH: which array and which element.
 struct PrimRef {
   PrimKind kind = PrimKind::sphere;
@@ -46,6 +63,16 @@ struct RenderPlan {
   std::vector<PrimRef> bvh_prims;
   Bvh bvh;
 
+  CompileOptions options;
+  SceneFeatures features;
+  // Light culling (options.cull_lights and at least one windowed point light): the lights a
+  // point may receive are always_lit ∪ {windowed lights whose padded bounding box holds it},
+  // visited in ascending index order so the sum is formed exactly as over every light.
+  bool cull_lights = false;
+  std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
+  std::vector<int> culled_lights;  // light index per item of light_bvh
+  Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence
+
   // Length of the diagonal of the box holding the bounded objects, the camera and the point
   // lights; and the tolerance below which a hit distance counts as the ray's own origin.
   double scene_size = 1;
@@ -56,6 +83,6 @@ struct RenderPlan {
 // renderer behaves the same at any scene scale.
 inline constexpr double kEpsilonRelative = 1e-9;
 
-RenderPlan compile(const Scene& scene, const Output& output);
+RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options = {});
 
 }  // namespace phong

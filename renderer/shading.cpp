@@ -41,47 +41,111 @@ ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L
   return o;
 }
 
-}  // namespace
-
-Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
-  const Material& m = plan.materials[static_cast<std::size_t>(surface.material)];
+// One light's contribution, added to `terms`. The k* flags drop code a scene cannot use;
+// with every flag true this is the generic path. Each dropped branch is one whose result is
+// fixed for the scene: ks = 0 skips the specular term anyway, f_att = 1 multiplies exactly,
+// and a light without shadows never traces one.
+template <bool kSpecular, bool kAttenuation, bool kShadows>
+inline void add_light(const RenderPlan& plan, const LightPlan& light, const Material& m, const Vec3& P,
+                      const Vec3& N, const Vec3& V, const Hit& hit, const Surface& surface, Terms& terms) {
   const Color& O = m.color;
+  Vec3 L;
+  double d;
+  if (light.type == LightType::point) {
+    const Vec3 to_light = light.position - P;
+    d = glm::length(to_light);
+    if (d == 0) return;  // the light sits on the surface: no direction to it
+    L = to_light / d;
+  } else {
+    L = light.to_light;
+    d = std::numeric_limits<double>::infinity();
+  }
+  const double NdotL = std::min(glm::dot(N, L), 1.0);
+  if (NdotL <= 0) return;  // light behind the surface: no diffuse, no specular, no shadow ray
+  double f_att = 1.0;
+  if constexpr (kAttenuation) {
+    f_att = light.type == LightType::point ? attenuation(light.attenuation, d) : 1.0;
+    if (f_att == 0) return;  // beyond a windowed light's radius: no shadow ray either
+  }
+  if constexpr (kShadows) {
+    if (light.shadows) {
+      const double t_max = light.type == LightType::point ? d - plan.epsilon : d;
+      if (occluded(plan, {P, L}, plan.epsilon, t_max, shadow_origin(hit, surface, L))) return;  // S_i = 0
+    }
+  }
+  const Color Ip = kAttenuation ? light.intensity * f_att : light.intensity;
+  terms.diffuse += Ip * (m.kd * NdotL) * O;  // Ip·f_att·Kd·O·(L·N)
+  if constexpr (kSpecular) {
+    if (m.ks > 0) {
+      const Vec3 R = 2.0 * NdotL * N - L;                          // L mirrored about N
+      const double VdotR = std::clamp(glm::dot(V, R), 0.0, 1.0);  // clamped before pow
+      terms.specular += Ip * (m.ks * std::pow(VdotR, m.n));       // Ip·f_att·Ks·max(V·R,0)^n
+    }
+  }
+}
+
+// The lights that may reach P, in ascending index order: every light that is not windowed,
+// and the windowed ones whose padded box holds P. Per thread, so no state is shared.
+const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P) {
+  thread_local std::vector<int> lights;
+  lights.clear();
+  const std::size_t always = plan.always_lit.size();
+  lights.insert(lights.end(), plan.always_lit.begin(), plan.always_lit.end());
+  visit_containing(plan.light_bvh, P, [&](std::int32_t item) {
+    lights.push_back(plan.culled_lights[static_cast<std::size_t>(item)]);
+  });
+  if (lights.size() > always + 1) std::sort(lights.begin() + static_cast<std::ptrdiff_t>(always), lights.end());
+  if (always > 0 && lights.size() > always)
+    std::inplace_merge(lights.begin(), lights.begin() + static_cast<std::ptrdiff_t>(always), lights.end());
+  return lights;
+}
+
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull>
+Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
+  const Material& m = plan.materials[static_cast<std::size_t>(surface.material)];
   const Vec3& N = surface.normal;
   const Vec3 V = -ray.direction;
   const Vec3& P = surface.point;
 
   Terms terms;
-  terms.ambient = plan.ambient * m.ka * O;  // Ia·Ka·O
-
-  for (const LightPlan& light : plan.lights) {
-    Vec3 L;
-    double d;
-    if (light.type == LightType::point) {
-      const Vec3 to_light = light.position - P;
-      d = glm::length(to_light);
-      if (d == 0) continue;  // the light sits on the surface: no direction to it
-      L = to_light / d;
-    } else {
-      L = light.to_light;
-      d = std::numeric_limits<double>::infinity();
-    }
-    const double NdotL = std::min(glm::dot(N, L), 1.0);
-    if (NdotL <= 0) continue;  // light behind the surface: no diffuse, no specular, no shadow ray
-    const double f_att = light.type == LightType::point ? attenuation(light.attenuation, d) : 1.0;
-    if (f_att == 0) continue;  // beyond a windowed light's radius
-    if (light.shadows) {
-      const double t_max = light.type == LightType::point ? d - plan.epsilon : d;
-      if (occluded(plan, {P, L}, plan.epsilon, t_max, shadow_origin(hit, surface, L))) continue;  // S_i = 0
-    }
-    const Color Ip = light.intensity * f_att;
-    terms.diffuse += Ip * (m.kd * NdotL) * O;  // Ip·f_att·Kd·O·(L·N)
-    if (m.ks > 0) {
-      const Vec3 R = 2.0 * NdotL * N - L;    // L mirrored about N
-      const double VdotR = std::clamp(glm::dot(V, R), 0.0, 1.0);  // clamped before pow
-      terms.specular += Ip * (m.ks * std::pow(VdotR, m.n));  // Ip·f_att·Ks·max(V·R,0)^n
-    }
+  terms.ambient = plan.ambient * m.ka * m.color;  // Ia·Ka·O
+  if constexpr (kCull) {
+    for (int i : lights_in_range(plan, P))
+      add_light<kSpecular, kAttenuation, kShadows>(plan, plan.lights[static_cast<std::size_t>(i)], m, P, N, V, hit,
+                                                   surface, terms);
+  } else {
+    for (const LightPlan& light : plan.lights)
+      add_light<kSpecular, kAttenuation, kShadows>(plan, light, m, P, N, V, hit, surface, terms);
   }
   return terms;
+}
+
+template <bool kSpecular, bool kAttenuation, bool kShadows>
+ShadeFunction pick(bool cull) {
+  return cull ? &shade_with<kSpecular, kAttenuation, kShadows, true>
+              : &shade_with<kSpecular, kAttenuation, kShadows, false>;
+}
+
+template <bool kSpecular, bool kAttenuation>
+ShadeFunction pick(bool shadows, bool cull) {
+  return shadows ? pick<kSpecular, kAttenuation, true>(cull) : pick<kSpecular, kAttenuation, false>(cull);
+}
+
+template <bool kSpecular>
+ShadeFunction pick(bool attenuation, bool shadows, bool cull) {
+  return attenuation ? pick<kSpecular, true>(shadows, cull) : pick<kSpecular, false>(shadows, cull);
+}
+
+}  // namespace
+
+Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
+  return shade_with<true, true, true, false>(plan, ray, hit, surface);
+}
+
+ShadeFunction shade_function(const RenderPlan& plan) {
+  const SceneFeatures& f = plan.features;
+  return f.specular ? pick<true>(f.attenuation, f.shadows, plan.cull_lights)
+                    : pick<false>(f.attenuation, f.shadows, plan.cull_lights);
 }
 
 }  // namespace phong

@@ -19,6 +19,13 @@ struct Terms {
 double attenuation(const Attenuation& a, double d);
 
 // Shades the surface seen by `ray` (V = −ray.direction), with shadow rays as lights require.
+// The generic path: every light, every term (the reference the specialised paths must equal).
 Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface);
+
+// The shading path for this plan, chosen once per render: specialised to plan.features
+// (no specular, attenuation or shadow code where the scene has none) and visiting only the
+// lights in range when plan.cull_lights. Bit-identical to shade() for every sample.
+using ShadeFunction = Terms (*)(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface);
+ShadeFunction shade_function(const RenderPlan& plan);
 
 }  // namespace phong

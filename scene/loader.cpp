@@ -514,7 +514,7 @@ class Loader {
     if (!header(root, at)) return;
     check_keys(root, at,
                {"$schema", "description", "format", "version", "output", "camera", "ambient",
-                "background", "materials", "lights", "objects"});
+                "background", "materials", "lights", "objects", "validation"});
     if (auto f = field(root, at, "$schema")) string_value(*f->value, f->at);
     if (auto f = field(root, at, "description")) string_value(*f->value, f->at);
     if (auto f = field(root, at, "output")) output(*f->value, f->at);
@@ -524,6 +524,7 @@ class Loader {
     if (auto f = field(root, at, "materials")) materials(*f->value, f->at);
     if (auto f = field(root, at, "lights")) lights(*f->value, f->at);
     if (auto f = field(root, at, "objects")) objects(*f->value, f->at);
+    if (auto f = field(root, at, "validation")) validation(*f->value, f->at);
   }
 
  private:
@@ -744,9 +745,25 @@ class Loader {
     const long long w = scene_.output.width;
     const long long h = scene_.output.height;
     if ((width || height) && w * h > max_image_pixels) {
+      // Said before anything is allocated: the colour layer alone is 3 floats per pixel.
+      const long long mib = (w * h * 3 * static_cast<long long>(sizeof(float)) + (1 << 20) - 1) >> 20;
       out_.error(at, "image of " + std::to_string(w) + "×" + std::to_string(h) +
                          " pixels is too large (limit " + std::to_string(max_image_pixels) +
-                         " pixels)");
+                         " pixels; its colour layer alone would need " + std::to_string(mib) + " MiB)");
+    }
+  }
+
+  void validation(const Json& v, const At& at) {
+    if (!is_object(v, at)) return;
+    check_keys(v, at, {"tolerance_lsb", "reason"});
+    const auto tolerance = required(v, at, "tolerance_lsb");
+    const auto reason = required(v, at, "reason");
+    if (tolerance) assign(scene_.validation.tolerance_lsb, number(*tolerance->value, tolerance->at, Bound::positive));
+    if (reason) {
+      if (auto text = string_value(*reason->value, reason->at)) {
+        if (text->empty()) out_.error(reason->at, "expected a non-empty reason for the tolerance");
+        scene_.validation.reason = *text;
+      }
     }
   }
 

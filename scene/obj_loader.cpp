@@ -482,9 +482,24 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
 
 bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason) {
   std::error_code status;
-  if (std::filesystem::is_directory(path, status)) {
+  const std::filesystem::file_status st = std::filesystem::status(path, status);
+  if (std::filesystem::is_directory(st)) {
     reason = std::generic_category().message(EISDIR);
     return false;
+  }
+  // A device, FIFO or socket ("/dev/zero", a named pipe) could block or never end: only
+  // regular files are read, and only up to max_text_file_bytes, checked before reading.
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    reason = "not a regular file";
+    return false;
+  }
+  if (std::filesystem::exists(st)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, status);
+    if (!status && size > max_text_file_bytes) {
+      reason = "file of " + std::to_string(size) + " bytes is too large (limit " +
+               std::to_string(max_text_file_bytes) + " bytes)";
+      return false;
+    }
   }
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (!file) {

@@ -5,6 +5,7 @@
 // "file:line".
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -38,7 +39,11 @@ ObjLoadResult load_obj_file(const std::filesystem::path& path);
 // rounded); a coordinate that is not a finite number is an error with its line.
 ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& path);
 
-// Reads a whole file as bytes. On failure returns false and sets `reason` to the system's
+// The largest scene or mesh file read_text_file reads (1 GiB): a larger one is refused before
+// any allocation.
+inline constexpr std::uintmax_t max_text_file_bytes = std::uintmax_t{1} << 30;
+
+// Reads a whole regular file as bytes (devices, FIFOs and sockets are refused). On failure returns false and sets `reason` to the system's
 // text ("No such file or directory", "Is a directory", …). Shared with the scene loader.
 bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason);
 

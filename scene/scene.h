@@ -117,6 +117,13 @@ struct ObjectRef {
   std::string name;   // optional "name" key, for reports; may be empty
 };
 
+// How `phong validate` judges this scene against POV-Ray: by default the tolerance derives
+// from the output format's error floor; a scene may declare a larger one, with its reason.
+struct ValidationSettings {
+  double tolerance_lsb = 0;  // 0: derived; else the largest allowed error, in LSB of 16-bit
+  std::string reason;        // required with tolerance_lsb
+};
+
 struct Scene {
   std::filesystem::path source;  // the scene file; mesh files are relative to its folder
   Output output;
@@ -132,6 +139,8 @@ struct Scene {
   std::vector<Box> boxes;
   std::vector<Triangle> triangles;
   std::vector<Mesh> meshes;
+
+  ValidationSettings validation;
 };
 
 const char* to_string(ObjectKind kind);

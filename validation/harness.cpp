@@ -97,8 +97,9 @@ double max_value(const std::vector<float>& v) {
 
 class SceneValidation {
  public:
-  SceneValidation(const fs::path& file, const ValidateOptions& options, SceneReport& report)
-      : options_(options), report_(report) {
+  SceneValidation(const fs::path& file, const ValidateOptions& options, const std::function<void(Scene&)>& adjust,
+                  SceneReport& report)
+      : options_(options), adjust_(adjust), report_(report) {
     report_.scene = file;
     report_.name = file.stem().string();
     dir_ = options.report_dir / report_.name;
@@ -108,6 +109,7 @@ class SceneValidation {
     LoadResult loaded = load_scene_file(report_.scene);
     if (!loaded.ok()) throw Failure(format(loaded.errors));
     scene_ = std::move(loaded.scene);
+    if (adjust_) adjust_(scene_);
     povray_ = find_povray();
     if (povray_.empty()) throw Failure("POV-Ray not found on PATH (install the Debian package povray, or set PHONG_POVRAY)");
     fs::create_directories(dir_);
@@ -258,9 +260,14 @@ class SceneValidation {
     const ImageData phong_q = quantised(phong_float, report_.range, dir_ / file);
     Comparison c;
     c.name = name;
-    c.tolerance = (1.0 + passes) / 2.0 + kFloatSlack;
-    c.tolerance_reason = "½ LSB of 16-bit rounding in phong's image and in each of POV-Ray's " + std::to_string(passes) +
-                         " pass(es), plus POV-Ray's float32 colour arithmetic";
+    if (scene_.validation.tolerance_lsb > 0) {
+      c.tolerance = scene_.validation.tolerance_lsb;
+      c.tolerance_reason = "declared by the scene: " + scene_.validation.reason;
+    } else {
+      c.tolerance = (1.0 + passes) / 2.0 + kFloatSlack;
+      c.tolerance_reason = "½ LSB of 16-bit rounding in phong's image and in each of POV-Ray's " +
+                           std::to_string(passes) + " pass(es), plus POV-Ray's float32 colour arithmetic";
+    }
     c.stats = compare_images(phong_q, pov, mask, report_.range * kLsb, kThresholds);
     c.passed = c.stats.max <= c.tolerance;
     report_.comparisons.push_back(c);
@@ -268,6 +275,7 @@ class SceneValidation {
   }
 
   const ValidateOptions& options_;
+  const std::function<void(Scene&)>& adjust_;
   SceneReport& report_;
   fs::path dir_, povray_;
   Scene scene_;
@@ -275,10 +283,11 @@ class SceneValidation {
 
 }  // namespace
 
-SceneReport validate_scene(const fs::path& scene_file, const ValidateOptions& options) {
+SceneReport validate_scene(const fs::path& scene_file, const ValidateOptions& options,
+                           const std::function<void(Scene&)>& adjust) {
   SceneReport report;
   try {
-    SceneValidation(scene_file, options, report).run();
+    SceneValidation(scene_file, options, adjust, report).run();
   } catch (const std::exception& e) {
     report.passed = false;
     report.error = e.what();

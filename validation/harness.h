@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "image/compare.h"
+#include "scene/scene.h"
 
 namespace phong {
 
@@ -46,7 +48,9 @@ struct SceneReport {
 // The largest share of the image where the renderers may see different objects.
 inline constexpr double kMaxSilhouetteFraction = 0.001;
 
-SceneReport validate_scene(const std::filesystem::path& scene_file, const ValidateOptions& options);
+// `adjust` may change the loaded scene before anything is rendered (e.g. the output size).
+SceneReport validate_scene(const std::filesystem::path& scene_file, const ValidateOptions& options,
+                           const std::function<void(Scene&)>& adjust = {});
 
 // Writes report.json and report.md (with the images) for every scene, plus index.md.
 Diagnostics write_reports(const std::vector<SceneReport>& reports, const ValidateOptions& options);

@@ -1,5 +1,6 @@
 // Reports of a validation run: report.json (for machines) and report.md (with the images,
 // for people) per scene, and index.md over all scenes.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -71,6 +72,11 @@ std::string markdown(const SceneReport& r) {
     for (std::size_t k = 0; k < 3 && k < c.stats.over.size(); ++k) md << " | " << c.stats.over[k].pixels;
     md << " | " << fixed(c.tolerance, 2) << " |\n";
   }
+  md << "\nTolerances: ";
+  for (std::size_t i = 0; i < r.comparisons.size(); ++i)
+    if (i == 0 || r.comparisons[i].tolerance_reason != r.comparisons[i - 1].tolerance_reason)
+      md << (i ? "; " : "") << r.comparisons[i].name << ": " << r.comparisons[i].tolerance_reason;
+  md << ".\n";
   if (!r.approximations.empty()) {
     md << "\nApproximations in the export:\n\n";
     for (const std::string& a : r.approximations) md << "* " << a << "\n";
@@ -91,25 +97,51 @@ Diagnostics write_text(const fs::path& path, const std::string& text) {
   return {};
 }
 
+// index.md lists every scene report in the folder (read back from its report.json), so
+// separate runs into one folder, such as ctest's one test per scene, share one index.
+Diagnostics write_index(const fs::path& report_dir) {
+  std::vector<fs::path> reports;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(report_dir, ec))
+    if (fs::exists(entry.path() / "report.json")) reports.push_back(entry.path() / "report.json");
+  std::sort(reports.begin(), reports.end());
+  std::ostringstream index;
+  index << "# phong vs POV-Ray 3.7 validation\n\n"
+        << "| scene | result | image max (LSB) | worst layer max (LSB) | silhouette % |\n|---|---|---|---|---|\n";
+  int passed = 0, failed = 0;
+  for (const fs::path& p : reports) {
+    std::ifstream in(p);
+    const nlohmann::json r = nlohmann::json::parse(in, nullptr, false);
+    if (r.is_discarded()) continue;
+    const std::string name = p.parent_path().filename().string();
+    double image_max = 0, worst = 0;
+    for (const auto& c : r.value("comparisons", nlohmann::json::array())) {
+      const double m = c["interior"].value("max_lsb", 0.0);
+      if (c.value("name", "") == "image") image_max = m;
+      worst = std::max(worst, m);
+    }
+    const bool ok = r.value("passed", false);
+    (ok ? passed : failed)++;
+    index << "| [" << name << "](" << name << "/report.md) | " << (ok ? "pass" : "**FAIL**") << " | "
+          << fixed(image_max, 3) << " | " << fixed(worst, 3) << " | "
+          << fixed(100 * r.value("silhouette_fraction", 0.0), 3) << " |\n";
+  }
+  index << "\n" << passed << " passed, " << failed << " failed\n";
+  return write_text(report_dir / "index.md", index.str());
+}
+
 }  // namespace
 
 Diagnostics write_reports(const std::vector<SceneReport>& reports, const ValidateOptions& options) {
   Diagnostics errors;
-  std::ostringstream index;
-  index << "# phong vs POV-Ray 3.7 validation\n\n| scene | result | image max (LSB) | silhouette % |\n|---|---|---|---|\n";
   for (const SceneReport& r : reports) {
     const fs::path dir = options.report_dir / r.name;
     std::error_code ec;
     fs::create_directories(dir, ec);
     for (const Diagnostic& d : write_text(dir / "report.json", to_json(r).dump(2) + "\n")) errors.push_back(d);
     for (const Diagnostic& d : write_text(dir / "report.md", markdown(r))) errors.push_back(d);
-    double image_max = 0;
-    for (const Comparison& c : r.comparisons)
-      if (c.name == "image") image_max = c.stats.max;
-    index << "| [" << r.name << "](" << r.name << "/report.md) | " << (r.passed ? "pass" : "**FAIL**") << " | "
-          << fixed(image_max, 3) << " | " << fixed(100 * r.silhouette_fraction, 3) << " |\n";
   }
-  for (const Diagnostic& d : write_text(options.report_dir / "index.md", index.str())) errors.push_back(d);
+  for (const Diagnostic& d : write_index(options.report_dir)) errors.push_back(d);
   return errors;
 }
 

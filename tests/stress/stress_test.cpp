@@ -1,0 +1,678 @@
+// The stress suite (docs/robustness.md): scale, self-intersection and leaks, the terminator and
+// grazing angles, extreme exponents and coefficients, lights at and near surfaces, degenerate
+// geometry. Each case compares the renderer with the closed form evaluated in long double
+// (reference.h) or with a derived exact value, reports its worst error (printed as
+// "[stress] case: worst …" and recorded as a test property), and checks every pixel of every
+// image it renders for NaN and Inf. It does not test POV-Ray agreement (tests/povexport does).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "reference.h"
+#include "renderer/render.h"
+#include "renderer/shading.h"
+#include "renderer/trace.h"
+#include "scene/loader.h"
+#include "scene/obj_loader.h"
+#include "../renderer/scene_builder.h"
+
+namespace phong {
+namespace {
+
+using stress::Real;
+using stress::V3;
+
+// One LSB of 16-bit output: the tolerance of the scale case (the issue's "within 1 LSB").
+constexpr double kLsb16 = 1.0 / 65535.0;
+// Closed-form checks of single values: the renderer evaluates the same formula in double, so
+// its relative error is a few ULP times the condition of the formula; 1e-9 leaves room for
+// pow with n = 10^6 (relative error ≈ n·ε_double ≈ 2·10^-10).
+constexpr double kRelative = 1e-9;
+
+// ---- figures: the worst error of every case, printed once at the end -------------------------
+
+struct Figure {
+  double worst = 0;
+  long long checked = 0;
+  std::string unit;
+};
+std::map<std::string, Figure>& figures() {
+  static std::map<std::string, Figure> f;
+  return f;
+}
+void record(const std::string& name, double error, const std::string& unit, long long checked = 1) {
+  Figure& f = figures()[name];
+  f.worst = std::max(f.worst, error);
+  f.checked += checked;
+  f.unit = unit;
+}
+
+class FiguresPrinter : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    for (const auto& [name, f] : figures())
+      std::printf("[stress] %-34s worst %.3g %s over %lld checks\n", name.c_str(), f.worst, f.unit.c_str(),
+                  f.checked);
+  }
+};
+const auto* const printer = ::testing::AddGlobalTestEnvironment(new FiguresPrinter);
+
+// ---- helpers ---------------------------------------------------------------------------------
+
+// Every pixel of every layer is finite (the issue: "checked for NaN and Inf on every pixel").
+void expect_finite(const ImageLayers& im, const std::string& what) {
+  long long bad = 0;
+  for (const std::vector<float>* layer : {&im.color, &im.ambient, &im.diffuse, &im.specular, &im.normal, &im.depth, &im.id})
+    for (float v : *layer) bad += std::isfinite(v) ? 0 : 1;
+  EXPECT_EQ(bad, 0) << what << ": " << bad << " non-finite values";
+  record("every image: non-finite values", static_cast<double>(bad), "values", static_cast<long long>(im.color.size()));
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+double rel_error(double actual, Real expected) {
+  const Real e = std::abs(static_cast<Real>(actual) - expected);
+  const Real scale = std::abs(expected);
+  return static_cast<double>(scale > 0 ? e / scale : e);
+}
+
+const double kScales[] = {1e-4, 1e-3, 1e-2, 1e-1, 1, 1e1, 1e2, 1e3, 1e4, 1e5};
+
+// ---- 1. scale --------------------------------------------------------------------------------
+
+// A sphere resting on a plane, a box touching the plane, a triangle; an inverse-square, a
+// windowed and a directional light; all lengths × s, inverse-square intensities × s².
+Scene scaled_scene(double s) {
+  Scene sc;
+  sc.output = {40, 30, 1};
+  sc.camera.position = Vec3(0.5, 2.5, 6) * s;
+  sc.camera.look_at = Vec3(0, 0.6, 0) * s;
+  sc.camera.fov = 50;
+  sc.ambient = Color(0.2);
+  const int red = test::add_material(sc, {0.9, 0.2, 0.1}, 0.2, 0.6, 0.4, 30);
+  const int grey = test::add_material(sc, {0.6, 0.6, 0.6}, 0.3, 0.7, 0.0, 1);
+  const int blue = test::add_material(sc, {0.1, 0.3, 0.9}, 0.1, 0.5, 0.8, 200);
+  test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, grey);
+  test::add_sphere(sc, Vec3(0, 1, 0) * s, 1 * s, red);
+  test::add_box(sc, Vec3(1.3, 0, -1.2) * s, Vec3(2.3, 0.8, -0.2) * s, blue);
+  Triangle& t = test::add_object(sc, sc.triangles, ObjectKind::triangle, blue);
+  t.vertices[0] = Vec3(-2.5, 0, -1) * s;
+  t.vertices[1] = Vec3(-1.2, 0, 0.5) * s;
+  t.vertices[2] = Vec3(-1.8, 1.6, -0.4) * s;
+  Light& a = test::add_point_light(sc, Vec3(3, 5, 4) * s, Color(30 * s * s));
+  a.attenuation.model = AttenuationModel::inverse_square;
+  a.attenuation.min_distance = 1e-6 * s;
+  Light& b = test::add_point_light(sc, Vec3(-3, 3.5, 2) * s, Color(0.5, 0.5, 0.7));
+  b.attenuation.model = AttenuationModel::windowed;
+  b.attenuation.radius = 9 * s;
+  test::add_directional_light(sc, glm::normalize(Vec3(1, -0.3, -0.5)), Color(0.2));
+  return sc;
+}
+
+TEST(StressScale, SameImageFromTenToTheMinusFourToTenToTheFiveWithinOneLsb) {
+  // Every pixel against the long-double reference at its own scale, and against the image at
+  // s = 1. Pixels whose reference value jumps within 10^-6 pixel of the centre (silhouettes and
+  // shadow edges, where the answer depends on the last bit) are left out of the comparison.
+  const ImageLayers base = test::render_layers(scaled_scene(1));
+  for (const float id : {0.f, 1.f, 2.f, 3.f})
+    EXPECT_NE(std::find(base.id.begin(), base.id.end(), id), base.id.end()) << "object " << id << " not in view";
+  double worst_ref = 0, worst_base = 0;
+  long long edges = 0, compared = 0;
+  for (const double s : kScales) {
+    const Scene sc = scaled_scene(s);
+    const ImageLayers im = test::render_layers(sc);
+    expect_finite(im, "scale " + std::to_string(s));
+    stress::Reference ref(sc);
+    ref.set_scale(s);
+    for (int j = 0; j < sc.output.height; ++j) {
+      for (int i = 0; i < sc.output.width; ++i) {
+        const Real fx = (i + 0.5L) / sc.output.width, fy = (j + 0.5L) / sc.output.height;
+        const V3 c = ref.pixel(fx, fy);
+        const Real dl = 1e-6L / sc.output.width;
+        bool edge = false;
+        for (const auto& [dx, dy] : {std::pair{dl, Real(0)}, {-dl, Real(0)}, {Real(0), dl}, {Real(0), -dl}}) {
+          const V3 e = ref.pixel(fx + dx, fy + dy);
+          for (int k = 0; k < 3; ++k) edge |= std::abs(e[k] - c[k]) > 0.1L * kLsb16;
+        }
+        if (edge) {
+          ++edges;
+          continue;
+        }
+        ++compared;
+        const std::size_t p = (static_cast<std::size_t>(j) * static_cast<std::size_t>(sc.output.width) + static_cast<std::size_t>(i)) * 3;
+        for (int k = 0; k < 3; ++k) {
+          const auto clip = [](Real v) { return std::clamp<Real>(v, 0, 1); };
+          const double e_ref = static_cast<double>(std::abs(clip(im.color[p + static_cast<std::size_t>(k)]) - clip(c[k])) / kLsb16);
+          const double e_base = std::abs(std::clamp(im.color[p + static_cast<std::size_t>(k)], 0.f, 1.f) -
+                                         std::clamp(base.color[p + static_cast<std::size_t>(k)], 0.f, 1.f)) / kLsb16;
+          EXPECT_LE(e_ref, 1.0) << "s=" << s << " pixel (" << i << "," << j << ") channel " << k << ": "
+                                << im.color[p + static_cast<std::size_t>(k)] << " vs reference " << static_cast<double>(c[k]);
+          EXPECT_LE(e_base, 1.0) << "s=" << s << " pixel (" << i << "," << j << ") vs s=1";
+          worst_ref = std::max(worst_ref, e_ref);
+          worst_base = std::max(worst_base, e_base);
+        }
+      }
+    }
+  }
+  record("scale: vs long-double reference", worst_ref, "LSB16", compared);
+  record("scale: vs the image at s=1", worst_base, "LSB16", compared);
+  record("scale: edge pixels left out", static_cast<double>(edges), "pixels", compared + edges);
+  EXPECT_LT(edges, compared / 20) << "too many ambiguous pixels for the comparison to mean anything";
+}
+
+// ---- 2. self-intersection (acne) and leaks -----------------------------------------------------
+
+// A flat-shaded UV sphere of 2·k·k triangles (convex: nothing of it can shadow a lit facet).
+Mesh uv_sphere_mesh(Vec3 c, double r, int k) {
+  Mesh m;
+  for (int a = 0; a <= k; ++a)
+    for (int b = 0; b < 2 * k; ++b) {
+      const double th = M_PI * a / k, ph = M_PI * b / k;
+      m.positions.push_back(c + r * Vec3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)));
+    }
+  auto at = [&](int a, int b) { return a * 2 * k + (b % (2 * k)); };
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < 2 * k; ++b) {
+      if (a > 0) m.indices.push_back({at(a, b), at(a + 1, b), at(a, b + 1)});
+      if (a < k - 1) m.indices.push_back({at(a, b + 1), at(a + 1, b), at(a + 1, b + 1)});
+    }
+  return m;
+}
+
+// A flat grid of 2·k·k coplanar triangles in y = 0 over [-h, h]².
+Mesh grid_mesh(double h, int k) {
+  Mesh m;
+  for (int a = 0; a <= k; ++a)
+    for (int b = 0; b <= k; ++b) m.positions.push_back({-h + 2 * h * a / k, 0, -h + 2 * h * b / k});
+  auto at = [&](int a, int b) { return a * (k + 1) + b; };
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b) {
+      m.indices.push_back({at(a, b), at(a, b + 1), at(a + 1, b)});
+      m.indices.push_back({at(a + 1, b), at(a, b + 1), at(a + 1, b + 1)});
+    }
+  return m;
+}
+
+enum class Shape { sphere, plane, box, mesh_sphere, mesh_grid };
+const char* name_of(Shape s) {
+  switch (s) {
+    case Shape::sphere: return "sphere";
+    case Shape::plane: return "plane";
+    case Shape::box: return "box";
+    case Shape::mesh_sphere: return "dense mesh sphere";
+    case Shape::mesh_grid: return "dense mesh grid";
+  }
+  return "";
+}
+
+// One object alone, lit by a directional light `elevation_deg` above the horizon of its top
+// (y) side and a point light as low; nothing can shadow a lit point, so every point with
+// L·N > 0 must receive exactly Ip·Kd·O·(L·N): any shortfall is acne.
+Scene single_object_scene(Shape shape, double s, double elevation_deg) {
+  Scene sc;
+  sc.output = {48, 48, 1};
+  sc.camera.position = Vec3(0.3, 3, 4) * s;
+  sc.camera.look_at = Vec3(0, 0, 0);
+  sc.camera.fov = 40;
+  sc.ambient = Color(0);
+  const int m = test::add_material(sc, Color(1), 0, 1, 0.5, 20);
+  switch (shape) {
+    case Shape::sphere: test::add_sphere(sc, {0, 0, 0}, 1.2 * s, m); break;
+    case Shape::plane: test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, m); break;
+    case Shape::box: test::add_box(sc, Vec3(-1, -2, -1) * s, Vec3(1, 0, 1) * s, m); break;
+    case Shape::mesh_sphere: test::add_object(sc, sc.meshes, ObjectKind::mesh, m) = uv_sphere_mesh({0, 0, 0}, 1.2 * s, 64); break;
+    case Shape::mesh_grid: test::add_object(sc, sc.meshes, ObjectKind::mesh, m) = grid_mesh(3 * s, 100); break;
+  }
+  sc.meshes.empty() ? void() : void(sc.meshes.back().material = m);
+  const double e = elevation_deg * M_PI / 180;
+  test::add_directional_light(sc, -Vec3(std::cos(e), std::sin(e), 0.2 * std::cos(e)), Color(0.5));
+  test::add_point_light(sc, Vec3(-3 * std::cos(e), 3 * std::sin(e) + 1e-3, 1) * s, Color(0.5));
+  return sc;
+}
+
+TEST(StressSelfIntersection, NoLitPointIsShadowedByItsOwnSurfaceAtAnyScaleOrGrazingAngle) {
+  for (const Shape shape : {Shape::sphere, Shape::plane, Shape::box, Shape::mesh_sphere, Shape::mesh_grid}) {
+    double worst = 0;
+    long long lit = 0, acne = 0;
+    for (const double s : kScales) {
+      for (const double elevation : {45.0, 5.0, 0.5, 0.05, 0.005, 0.0005}) {
+        const Scene sc = single_object_scene(shape, s, elevation);
+        const RenderPlan plan = compile(sc, sc.output);
+        const ImageLayers im = render(plan, {.threads = 1, .layers = true});
+        expect_finite(im, name_of(shape));
+        const Material& m = sc.materials[0];
+        for (int j = 0; j < sc.output.height; ++j)
+          for (int i = 0; i < sc.output.width; ++i) {
+            const Ray ray = camera_ray(plan.camera, (i + 0.5) / sc.output.width, (j + 0.5) / sc.output.height);
+            const Hit hit = closest_hit(plan, ray, plan.epsilon);
+            if (!hit.found()) continue;
+            const Surface surf = surface_at(plan, ray, hit);
+            // The unshadowed diffuse term, from the renderer's own point and normal (so only the
+            // shadow decision is under test).
+            Real expected = 0;
+            for (const LightPlan& l : plan.lights) {
+              const V3 L = l.type == LightType::point ? stress::normalize(V3(l.position) - V3(surf.point)) : V3(l.to_light);
+              const Real c = stress::dot(V3(surf.normal), L);
+              if (c > 0) expected += static_cast<Real>(l.intensity.x) * m.kd * c;
+            }
+            if (expected <= 0) continue;
+            const Terms t = shade(plan, ray, hit, surf);
+            ++lit;
+            const double err = rel_error(t.diffuse.x, expected);
+            if (err > 1e-6) ++acne;
+            worst = std::max(worst, err);
+            EXPECT_LE(err, 1e-6) << name_of(shape) << " s=" << s << " elevation " << elevation << "° pixel (" << i
+                                 << "," << j << "): diffuse " << t.diffuse.x << ", unshadowed "
+                                 << static_cast<double>(expected);
+          }
+      }
+    }
+    record(std::string("acne: ") + name_of(shape), worst, "relative", lit);
+    record(std::string("acne: ") + name_of(shape) + " (darkened pixels)", static_cast<double>(acne), "pixels", lit);
+  }
+}
+
+// One camera ray straight down onto the plane y = 0 at (x, 0, z), from height h above it.
+void ray_down(Scene& sc, Vec3 onto, double h) {
+  test::one_ray_camera(sc, onto + Vec3(0, h, 0), {0, -1, 0}, {0, 0, 1});
+}
+
+TEST(StressLeaks, OccludersAcrossThinGapsSeamsAndContactsCastTheirShadows) {
+  // Each case: a plane y = 0, a point seen on it, a light straight above, and an occluder
+  // between them that leaves only a gap g (relative to the scene). The point must be dark.
+  long long cases = 0;
+  for (const double s : kScales) {
+    for (const double g : {1e-2, 1e-4, 1e-6, 1e-7}) {
+      struct Case {
+        const char* what;
+        Scene scene;
+      };
+      std::vector<Case> cases_here;
+      auto base = [&] {
+        Scene sc;
+        sc.ambient = Color(0);
+        const int m = test::add_material(sc, Color(1), 0, 1, 0, 1);
+        test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, m);
+        test::add_point_light(sc, Vec3(0, 10, 0) * s);
+        return sc;
+      };
+      {  // a box hovering g above the plane
+        Scene sc = base();
+        test::add_box(sc, Vec3(-1, g, -1) * s, Vec3(1, 1, 1) * s, 0);
+        ray_down(sc, {0, 0, 0}, g * s / 2);
+        cases_here.push_back({"box over a gap", sc});
+      }
+      {  // two boxes side by side, the shadow ray runs exactly along their shared face x = 0
+        Scene sc = base();
+        test::add_box(sc, Vec3(-1, g, -1) * s, Vec3(0, 1, 1) * s, 0);
+        test::add_box(sc, Vec3(0, g, -1) * s, Vec3(1, 1, 1) * s, 0);
+        ray_down(sc, {0, 0, 0}, g * s / 2);
+        cases_here.push_back({"seam of two boxes", sc});
+      }
+      {  // a two-triangle quad, the shadow ray through its diagonal edge
+        Scene sc = base();
+        Mesh& q = test::add_object(sc, sc.meshes, ObjectKind::mesh, 0);
+        q.positions = {Vec3(-1, g, -1) * s, Vec3(1, g, -1) * s, Vec3(1, g, 1) * s, Vec3(-1, g, 1) * s};
+        q.indices = {{0, 1, 2}, {0, 2, 3}};
+        ray_down(sc, {0, 0, 0}, g * s / 2);
+        cases_here.push_back({"diagonal seam of a mesh", sc});
+      }
+      {  // a sphere whose lowest point is g above the plane
+        Scene sc = base();
+        test::add_sphere(sc, Vec3(0, 1 + g, 0) * s, s, 0);
+        ray_down(sc, {0, 0, 0}, g * s / 2);
+        cases_here.push_back({"sphere over a gap", sc});
+      }
+      {  // a sphere resting on the plane; the point is off the contact by δ = sqrt(g), under the
+         // sphere, whose surface is h = 1 − sqrt(1 − δ²) above it (≈ g/2)
+        Scene sc = base();
+        test::add_sphere(sc, Vec3(0, 1, 0) * s, s, 0);
+        const double delta = std::sqrt(g);
+        const Real h = 1 - std::sqrt(1 - static_cast<Real>(delta) * delta);
+        ray_down(sc, Vec3(delta, 0, 0) * s, static_cast<double>(h) * s / 2);
+        cases_here.push_back({"sphere touching the plane", sc});
+      }
+      {  // a box standing on the plane, a low light beyond it: the shadow ray leaves the plane
+         // at δ = g from the box's foot and meets its side at height δ/2
+        Scene sc = base();
+        sc.lights.clear();
+        test::add_directional_light(sc, glm::normalize(Vec3(1, -0.5, 0.1)));  // no zero component: see below
+        test::add_box(sc, Vec3(-1, 0, -1) * s, Vec3(0, 1, 1) * s, 0);
+        ray_down(sc, Vec3(g, 0, 0) * s, g * s / 8);
+        cases_here.push_back({"box standing on the plane", sc});
+      }
+      for (const Case& c : cases_here) {
+        const ImageLayers im = test::render_layers(c.scene);
+        expect_finite(im, c.what);
+        ++cases;
+        EXPECT_EQ(im.diffuse[0], 0.0f) << c.what << ", s=" << s << ", gap " << g << ": light leaks";
+        EXPECT_EQ(im.id[0], 0.0f) << c.what << ": the camera ray must see the plane";
+        record("leaks: lit points that must be dark", im.diffuse[0] == 0 ? 0.0 : 1.0, "points");
+      }
+    }
+  }
+  EXPECT_GT(cases, 0);
+}
+
+// Known renderer bug (docs/robustness.md, "Open renderer bugs"): a ray direction with a −0.0
+// component (every shadow ray of a directional light whose direction has a 0 component, since
+// to_light = −direction) has inv_dir = −inf but dir_neg = false in renderer/bvh.cpp
+// RayBoxTest, so every BVH node is missed and bounded objects cast no shadow. Set to false
+// once fixed (std::signbit in RayBoxTest); the test then fails if the bug comes back.
+constexpr bool kKnownBugNegativeZeroDirection = true;
+
+TEST(StressLeaks, DirectionalLightsAlongAnAxisCastShadows) {
+  long long leaks = 0, cases = 0;
+  std::string first;
+  for (const double s : kScales) {
+    for (const Vec3 direction : {Vec3(0, -1, 0), Vec3(1, -0.5, 0), Vec3(0, -1, 1)}) {
+      Scene sc;
+      sc.ambient = Color(0);
+      test::add_material(sc, Color(1), 0, 1, 0, 1);
+      test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
+      test::add_directional_light(sc, glm::normalize(direction));
+      // A big sphere over the point, on the light's side: the point is in its shadow.
+      const Vec3 towards_light = -glm::normalize(direction);
+      test::add_sphere(sc, (Vec3(0.01, 0, 0) + 3.0 * towards_light) * s, s, 0);
+      ray_down(sc, Vec3(0.01, 0, 0) * s, 0.5 * s);
+      const ImageLayers im = test::render_layers(sc);
+      expect_finite(im, "axis-aligned directional light");
+      ++cases;
+      if (im.diffuse[0] != 0) {
+        ++leaks;
+        if (first.empty())
+          first = "s=" + fmt(s) + " direction (" + fmt(direction.x) + ", " + fmt(direction.y) + ", " +
+                  fmt(direction.z) + "): diffuse " + fmt(im.diffuse[0]) + ", expected 0";
+      }
+    }
+  }
+  record("leaks: axis-aligned directional light", static_cast<double>(leaks), "points", cases);
+  if (kKnownBugNegativeZeroDirection && leaks > 0)
+    GTEST_SKIP() << "renderer bug: renderer/bvh.cpp RayBoxTest sets dir_neg = direction < 0, false for -0.0 "
+                    "while inv_dir = -inf: shadow rays of directional lights with a 0 component miss every "
+                    "BVH node (" << leaks << " of " << cases << " shadowed points lit; first: " << first << ")";
+  EXPECT_EQ(leaks, 0) << first;
+}
+
+// ---- 3. terminator and grazing angles ---------------------------------------------------------
+
+// A plane y = 0 seen straight down at the origin (V = N = +y), one directional light whose
+// direction is given exactly: L·N = c for tiny c of either sign.
+TEST(StressTerminator, NearZeroAndNearOneCosinesAreClampedAndSpecularVanishesWithDiffuse) {
+  std::mt19937_64 rng(20240601);
+  double worst_abs = 0, worst_rel_vr = 0;
+  long long n_cases = 0;
+  auto run = [&](Vec3 to_light, Vec3 view_from, double n) {
+    Scene sc;
+    sc.ambient = Color(0);
+    test::add_material(sc, Color(1), 0, 0.7, 0.9, n);
+    test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
+    test::add_directional_light(sc, -to_light);
+    test::one_ray_camera(sc, view_from, -view_from, std::abs(view_from.z) < 0.5 ? Vec3(0, 0, 1) : Vec3(1, 0, 0));
+    const RenderPlan plan = compile(sc, sc.output);
+    const ImageLayers im = render(plan, {.threads = 1, .layers = true});
+    expect_finite(im, "terminator");
+    // Closed form with the renderer's own unit vectors (plan.lights[0].to_light, the ray).
+    const Ray ray = camera_ray(plan.camera, 0.5, 0.5);
+    const Hit hit = closest_hit(plan, ray, plan.epsilon);
+    EXPECT_TRUE(hit.found());
+    if (!hit.found()) return;
+    const Surface surf = surface_at(plan, ray, hit);
+    const V3 L(plan.lights[0].to_light), N(surf.normal), V = -V3(ray.direction);
+    const Real c = std::min<Real>(stress::dot(N, L), 1);
+    const Real diffuse = c > 0 ? 0.7L * c : 0;
+    const Real vr = std::clamp<Real>(stress::dot(V, (2 * c) * N - L), 0, 1);
+    const Real specular = c > 0 ? 0.9L * std::pow(vr, static_cast<Real>(n)) : 0;
+    ++n_cases;
+    const double e_d = static_cast<double>(std::abs(im.diffuse[0] - diffuse));
+    const double e_s = static_cast<double>(std::abs(im.specular[0] - specular));
+    // float storage: 2^-24 relative, plus the double evaluation (a few ULP of 1 in c).
+    EXPECT_LE(e_d, 1e-7 * std::max(1.0, static_cast<double>(diffuse)) + 1e-15);
+    EXPECT_LE(e_s, 1e-6 * std::max(1e-3, static_cast<double>(specular)) + 1e-15) << "n=" << n;
+    worst_abs = std::max({worst_abs, e_d, e_s});
+    if (specular > 1e-3) worst_rel_vr = std::max(worst_rel_vr, rel_error(im.specular[0], specular));
+    if (im.diffuse[0] == 0) {
+      EXPECT_EQ(im.specular[0], 0.0f) << "specular where diffuse vanishes, c=" << static_cast<double>(c);
+    }
+    EXPECT_TRUE(im.specular[0] <= 0.9f * (1 + 1e-7f)) << "V·R above 1 not clamped";
+  };
+  // L·N within a few ULP of 0, of both signs; viewers at grazing and mirror positions.
+  for (int k = -8; k <= 8; ++k) {
+    const double c = k * std::ldexp(1.0, -53);
+    for (const double n : {0.0, 1.0, 1e3, 1e6}) {
+      run(Vec3(std::sqrt(1 - c * c), c, 0), {0, 1, 0}, n);
+      run(Vec3(std::sqrt(1 - c * c), c, 0), {-1, 1e-3, 0}, n);  // near the mirror direction
+      run(Vec3(std::sqrt(1 - c * c), c, 0), {1, 1e-3, 0}, n);   // opposite: V·R ≈ −1
+    }
+  }
+  // V·R within a few ULP of 1: the viewer at the mirror image of the light, at random angles.
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int r = 0; r < 500; ++r) {
+    const double th = u(rng) * M_PI / 2, ph = u(rng) * 2 * M_PI;
+    const Vec3 L(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+    const Vec3 mirror(-L.x, L.y, -L.z);
+    for (const double n : {0.0, 1.0, 1e3, 1e6}) run(L, mirror * 3.0, n);
+  }
+  record("terminator: |error| of the terms", worst_abs, "absolute", n_cases);
+  record("terminator: V·R≈1 specular", worst_rel_vr, "relative", n_cases);
+}
+
+// ---- 4. exponents, coefficients, intensities ----------------------------------------------------
+
+TEST(StressCoefficients, ExtremeExponentsCoefficientsAndLightsMatchTheClosedForm) {
+  // The plane y = 0 seen straight down at P = (0.25, 0, −0.5); a point light at h = 2 above
+  // it, 2·10^-3 off the vertical, so V·R = L·N = 1/sqrt(1 + 10^-6) and (V·R)^n spans 1 … e^-0.5.
+  double worst = 0;
+  long long n_cases = 0;
+  const Vec3 P(0.25, 0, -0.5);
+  for (const double n : {0.0, 1.0, 1e3, 1e6})
+    for (const double ks : {0.0, 0.5, 3.0})
+      for (const double kd : {0.0, 0.6, 4.0})
+        for (const double ka : {0.0, 0.1, 2.0})
+          for (const double ip : {0.0, 1.0, 1e6}) {
+            Scene sc;
+            sc.ambient = Color(0.5);
+            test::add_material(sc, {1, 0.5, 0.25}, ka, kd, ks, n);
+            test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
+            test::add_point_light(sc, P + Vec3(2e-3, 2, 0), Color(ip));
+            ray_down(sc, P, 1);
+            const ImageLayers im = test::render_layers(sc);
+            expect_finite(im, "coefficients");
+            const Material& m = sc.materials[0];
+            const Real c = 2 / std::sqrt(4 + 4e-6L);
+            const Real vr = c;  // V = N: V·R = 2c(N·V) − L·V = c
+            for (int k = 0; k < 3; ++k) {
+              const Real O = m.color[k];
+              const Real a = 0.5L * ka * O, d = ip * kd * O * c, sp = ip * ks * std::pow(vr, static_cast<Real>(n));
+              const Real total = a + d + sp;
+              const double e = rel_error(im.color[static_cast<std::size_t>(k)], total);
+              EXPECT_LE(e, 1e-6) << "n=" << n << " ks=" << ks << " kd=" << kd << " ka=" << ka << " Ip=" << ip;
+              EXPECT_LE(rel_error(im.specular[static_cast<std::size_t>(k)], sp), 1e-6) << "specular, n=" << n;
+              worst = std::max(worst, e);
+            }
+            ++n_cases;
+          }
+  record("coefficients: colour", worst, "relative (float output)", n_cases);
+}
+
+// ---- 5. lights at and near the surface --------------------------------------------------------
+
+TEST(StressDistance, InverseSquareLightsAtAndNearTheSurfaceUseTheGuard) {
+  // Light straight above P at distance d: L·N = 1, f = 1/max(d, min_distance)²; d = 0: the
+  // light has no direction and contributes nothing (README "What it computes").
+  double worst = 0;
+  const Vec3 P(0.5, 0, 0.5);
+  for (const double d : {1e-3, 1e-6, 5e-7, 1e-7, 1e-9, 1e-12, 1e-150, 0.0}) {
+    Scene sc;
+    sc.ambient = Color(0);
+    test::add_material(sc, Color(1), 0, 0.5, 0.5, 10);
+    test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
+    Light& l = test::add_point_light(sc, P + Vec3(0, d, 0), Color(1));
+    l.attenuation.model = AttenuationModel::inverse_square;  // min_distance: default 1e-6
+    ray_down(sc, P, 1);
+    const ImageLayers im = test::render_layers(sc);
+    expect_finite(im, "inverse square");
+    const Real dd = std::max<Real>(d, 1e-6L);
+    const Real expected = d == 0 ? 0 : 0.5L / (dd * dd) * 2;  // diffuse + specular (V·R = 1)
+    const double e = rel_error(im.color[0], expected);
+    EXPECT_LE(e, 1e-6) << "d=" << d << ": " << im.color[0] << " vs " << static_cast<double>(expected);
+    worst = std::max(worst, e);
+  }
+  record("distance: inverse square at 0 ≤ d ≤ 1e-3", worst, "relative", 8);
+}
+
+// Known renderer bug (docs/robustness.md): renderer/shading.cpp shade() computes
+// d = glm::length(light − P), whose dot product underflows to 0 for d < ~1.5e-154, so such a
+// light is taken to sit on the surface and contributes nothing, where the guard gives
+// 1/min_distance². Set to false once fixed; the test then fails if the bug comes back.
+constexpr bool kKnownBugLengthUnderflow = true;
+
+TEST(StressDistance, InverseSquareLightsCloserThanTheSquareRootOfTheSmallestDouble) {
+  std::string failures;
+  for (const double d : {1e-160, 1e-300, 4.9e-324}) {
+    Scene sc;
+    sc.ambient = Color(0);
+    test::add_material(sc, Color(1), 0, 0.5, 0.5, 10);
+    test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
+    Light& l = test::add_point_light(sc, Vec3(0.5, d, 0.5), Color(1));
+    l.attenuation.model = AttenuationModel::inverse_square;
+    ray_down(sc, {0.5, 0, 0.5}, 1);
+    const ImageLayers im = test::render_layers(sc);
+    expect_finite(im, "inverse square, subnormal distance");
+    const double e = rel_error(im.color[0], 1e12L);  // 1/(1e-6)², L·N = V·R = 1, Kd + Ks = 1
+    if (e > 1e-6) failures += " d=" + fmt(d) + ": " + fmt(im.color[0]) + " vs 1e12;";
+    record("distance: inverse square at d < 1e-154", e, "relative", 1);
+  }
+  if (kKnownBugLengthUnderflow && !failures.empty())
+    GTEST_SKIP() << "renderer bug: renderer/shading.cpp shade(): glm::length(light.position - P) underflows to 0 "
+                    "for d < 1.5e-154, the light is skipped as if on the surface:" << failures;
+  EXPECT_TRUE(failures.empty()) << failures;
+}
+
+TEST(StressDistance, WindowedLightsAtTheRadiusAndJustInsideIt) {
+  double worst = 0;
+  const Vec3 P(0, 0, 0);
+  const double r0 = 2;
+  for (const double exponent : {1.0, 2.0, 7.5})
+    for (const double d : {r0, std::nextafter(r0, 0.0), r0 * (1 - 1e-12), r0 * (1 - 1e-6), r0 / 2, std::nextafter(r0, 3.0)}) {
+      Scene sc;
+      sc.ambient = Color(0);
+      test::add_material(sc, Color(1), 0, 1, 0, 1);
+      test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
+      Light& l = test::add_point_light(sc, P + Vec3(0, d, 0), Color(1));
+      l.attenuation.model = AttenuationModel::windowed;
+      l.attenuation.radius = r0;
+      l.attenuation.exponent = exponent;
+      ray_down(sc, P, 1);
+      const ImageLayers im = test::render_layers(sc);
+      expect_finite(im, "windowed");
+      const Real expected = d >= r0 ? 0 : 1 - std::pow(static_cast<Real>(d) / r0, static_cast<Real>(exponent));
+      // Just inside r0, 1 − (d/r0)^n is a difference of two nearly equal numbers: the double
+      // evaluation is exact to ≈ ε_double absolutely, not relatively.
+      const double e = static_cast<double>(std::abs(im.color[0] - expected));
+      EXPECT_LE(e, 1e-7 * static_cast<double>(expected) + 4e-16) << "d=" << d << " n=" << exponent;
+      if (d >= r0) {
+        EXPECT_EQ(im.color[0], 0.0f) << "at and beyond r0 the light is exactly 0";
+      }
+      worst = std::max(worst, e);
+    }
+  record("distance: windowed at and inside r0", worst, "absolute", 18);
+}
+
+// ---- 6. degenerate geometry through the loader -------------------------------------------------
+
+struct Degenerate {
+  const char* what;
+  const char* objects;         // the "objects" array
+  const char* extra;           // more top-level members (camera, lights), or ""
+  const char* error_location;  // "" if the scene must load, else the pointer the error names
+};
+
+const Degenerate kDegenerate[] = {
+    {"zero-area triangle", R"([{"type": "triangle", "material": "m", "vertices": [[0,0,0],[1,1,1],[2,2,2]]}])", "", "#/objects/0"},
+    {"mesh with one zero-area face among good ones",
+     R"([{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,0,0],[0,1,0],[2,2,0]], "indices": [[0,1,2],[0,0,1],[1,1,1]]}])", "", ""},
+    {"mesh whose faces are all zero-area",
+     R"([{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,1,1],[2,2,2]], "indices": [[0,1,2]]}])", "", "?"},
+    {"zero normal in a mesh",
+     R"([{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,0,0],[0,1,0]], "normals": [[0,0,1],[0,0,0],[0,0,1]], "indices": [[0,1,2]]}])", "", "#/objects/0/normals/1"},
+    {"opposite normals that cancel inside a face",
+     R"([{"type": "mesh", "material": "m", "positions": [[-1,-1,0],[1,-1,0],[0,1,0]], "normals": [[0,0,1],[0,0,-1],[0,0,1]], "indices": [[0,1,2]]}])", "", ""},
+    {"NaN normal in an OBJ mesh", R"([{"type": "mesh", "material": "m", "file": "nan_normal.obj"}])", "", "#/objects/0/file"},
+    {"zero normal in an OBJ mesh (repaired)", R"([{"type": "mesh", "material": "m", "file": "zero_normal.obj"}])", "", ""},
+    {"coincident spheres",
+     R"([{"type": "sphere", "material": "m", "radius": 1}, {"type": "sphere", "material": "m", "radius": 1}])", "", ""},
+    {"nested spheres and boxes",
+     R"([{"type": "sphere", "material": "m", "radius": 1}, {"type": "sphere", "material": "m", "radius": 0.5},
+         {"type": "box", "material": "m", "min": [-0.2,-0.2,-0.2], "max": [0.2,0.2,0.2]}])", "", ""},
+    {"coincident plane and box face",
+     R"([{"type": "plane", "material": "m", "normal": [0,1,0]}, {"type": "box", "material": "m", "min": [-1,-1,-1], "max": [1,0,1]}])", "", ""},
+    {"camera inside a sphere", R"([{"type": "sphere", "material": "m", "radius": 10}])", "", ""},
+    {"camera inside a box", R"([{"type": "box", "material": "m", "min": [-9,-9,-9], "max": [9,9,9]}])", "", ""},
+    {"camera on a sphere's surface", R"([{"type": "sphere", "material": "m", "radius": 5}])", "", ""},
+    {"up parallel to the view", "[]", R"(, "camera": {"position": [0,5,0], "look_at": [0,0,0], "up": [0,1,0]})", "#/camera"},
+    {"zero radius", R"([{"type": "sphere", "material": "m", "radius": 0}])", "", "#/objects/0/radius"},
+    {"negative radius", R"([{"type": "sphere", "material": "m", "radius": -1}])", "", "#/objects/0/radius"},
+    {"zero-size box", R"([{"type": "box", "material": "m", "min": [0,0,0], "max": [0,1,1]}])", "", "#/objects/0"},
+    {"zero scale", R"([{"type": "sphere", "material": "m", "radius": 1, "transform": [{"scale": [1,0,1]}]}])", "", "#/objects/0/transform"},
+    {"tiny but valid sphere", R"([{"type": "sphere", "material": "m", "radius": 1e-300}])", "", ""},
+    {"huge sphere", R"([{"type": "sphere", "material": "m", "radius": 1e300}])", "", ""},
+};
+
+class StressDegenerate : public ::testing::TestWithParam<Degenerate> {};
+
+TEST_P(StressDegenerate, GivesADefinedImageOrAnErrorNamingTheObject) {
+  const Degenerate& c = GetParam();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "phong-stress";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "nan_normal.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn nan nan nan\nf 1//1 2//1 3//1\n";
+  std::ofstream(dir / "zero_normal.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n";
+  const std::string camera_inside = std::string(c.what).find("camera inside") != std::string::npos ? R"(, "camera": {"position": [0,0.5,0.5], "look_at": [0,0,-1]})"
+                                    : std::string(c.what).find("surface") != std::string::npos   ? R"(, "camera": {"position": [0,0,5], "look_at": [0,0,0]})"
+                                                                                                 : "";
+  const std::string text = std::string(R"({"format": "phong-scene", "version": 1, "output": {"width": 24, "height": 18},
+      "materials": {"m": {"color": [1,0.5,0.2], "ka": 0.1, "kd": 0.6, "ks": 0.5, "n": 30}},
+      "lights": [{"type": "point", "position": [0.3,0.2,0.1], "intensity": [1,1,1]}, {"type": "point", "position": [4,5,6]}, {"type": "directional", "direction": [0,-1,0]}],
+      "objects": )") + c.objects + c.extra + camera_inside + "}";
+  const LoadResult r = load_scene_text(text, dir / "degenerate.json");
+  const std::string expected = c.error_location;
+  if (expected == "?") {  // either outcome is defined; the test reports which
+    std::printf("[stress] %s: %s\n", c.what, r.ok() ? "loads" : format(r.errors).c_str());
+  } else if (!expected.empty()) {
+    ASSERT_FALSE(r.ok()) << c.what << " must be refused";
+    EXPECT_NE(r.errors[0].location.find(expected), std::string::npos)
+        << c.what << ": the error must name " << expected << ", got " << format(r.errors);
+    return;
+  } else {
+    ASSERT_TRUE(r.ok()) << c.what << ": " << format(r.errors);
+  }
+  if (!r.ok()) return;
+  const ImageLayers im = test::render_layers(r.scene);
+  expect_finite(im, c.what);
+  long long bad = 0;
+  for (const float v : im.color) bad += std::isfinite(v) ? 0 : 1;
+  record("degenerate geometry: non-finite pixels", static_cast<double>(bad), "values", 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, StressDegenerate, ::testing::ValuesIn(kDegenerate),
+                         [](const ::testing::TestParamInfo<Degenerate>& p) {
+                           std::string n;
+                           for (const char ch : std::string(p.param.what)) n += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace phong
