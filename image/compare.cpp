@@ -1,5 +1,6 @@
 // Comparison through OpenImageIO (ImageBufAlgo::compare, resize, color_map).
 #include "image/compare.h"
+#include "image/oiio_image_data.h"
 
 #include <algorithm>
 #include <cmath>
@@ -25,19 +26,6 @@ OIIO::ImageBuf rgb_buffer(const ImageData& im, std::span<const std::uint8_t> mas
     }
   buf.set_pixels(OIIO::ROI(0, im.width, 0, im.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, rgb.data());
   return buf;
-}
-
-ImageData to_image_data(const OIIO::ImageBuf& buf) {
-  ImageData out;
-  const OIIO::ImageSpec& spec = buf.spec();
-  out.width = spec.width;
-  out.height = spec.height;
-  out.channels = spec.nchannels;
-  out.channel_names = spec.channelnames;
-  out.pixels.resize(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
-                    static_cast<std::size_t>(spec.nchannels));
-  buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, out.pixels.data());
-  return out;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // OpenImageIO stays behind this file: nothing else in phong includes its headers.
 #include "image/image_io.h"
+#include "image/oiio_image_data.h"
 
 #include <cmath>
 #include <random>
@@ -99,8 +100,11 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   if (options.layers) spec.channelformats.assign(static_cast<std::size_t>(nc), format);
   spec.attribute("oiio:ColorSpace", srgb || options.display_encoded ? "sRGB" : "linear");
   spec.attribute("Software", "phong");
-  if (exr) spec.attribute("compression", "zip");
-  if (ext == ".png") spec.attribute("png:compressionLevel", 3);
+  // Encoder settings chosen for speed (docs/benchmarks.md): at 1080p, float EXR took
+  // 0.2–0.5 s with zip and 0.03–0.05 s uncompressed (24 MB); zlib level 1 is the fastest
+  // PNG level. Both are lossless, so only the file size changes.
+  if (exr) spec.attribute("compression", "none");
+  if (ext == ".png") spec.attribute("png:compressionLevel", 1);
 
   OIIO::ImageBuf buf(OIIO::ImageSpec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT), data.data());
   OIIO::ImageBuf encoded;
@@ -128,23 +132,14 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
 }
 
 bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) {
-    errors.push_back({path.string(), "cannot read image: " + OIIO::geterror()});
+  // Raw samples, converted to float by OIIO's integer scaling (x / 65535): no gamma handling.
+  OIIO::ImageBuf buf(path.string());
+  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    errors.push_back({path.string(), "cannot read image: " + buf.geterror()});
     return false;
   }
-  const OIIO::ImageSpec& spec = in->spec();
-  out.width = spec.width;
-  out.height = spec.height;
-  out.channels = spec.nchannels;
-  out.channel_names = spec.channelnames;
-  out.pixels.resize(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
-                    static_cast<std::size_t>(spec.nchannels));
-  // Raw samples, converted to float by OIIO's integer scaling (x / 65535): no gamma handling.
-  const bool ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.pixels.data());
-  if (!ok) errors.push_back({path.string(), "cannot decode image: " + in->geterror()});
-  in->close();
-  return ok;
+  out = to_image_data(buf);
+  return true;
 }
 
 }  // namespace phong
