@@ -8,5 +8,5 @@ add_executable(povexport_tests
   povray_runner.cpp
 )
 target_link_libraries(povexport_tests PRIVATE
-  phong_povexport phong_warnings PkgConfig::OpenImageIO GTest::gtest_main Threads::Threads)
+  phong_povexport phong_validation phong_image phong_warnings GTest::gtest_main Threads::Threads)
 gtest_discover_tests(povexport_tests TEST_PREFIX "povexport." PROPERTIES LABELS povexport)
