@@ -1,0 +1,143 @@
+// Meshes: a generated sphere mesh with analytic vertex normals, and a real model nobody here
+// wrote (Debian's assimp-testmodels spider.obj) with its own smooth normals: hits agree with a
+// brute-force search, and the shading normal is the normalised barycentric blend of the file's
+// unit normals, computed here independently from the loaded Mesh.
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "renderer/trace.h"
+#include "scene/loader.h"
+#include "scene_builder.h"
+
+namespace phong {
+namespace {
+
+// A UV sphere of radius 1: `rings` × `segments` quads split into triangles, each vertex
+// normal the exact sphere normal (= the position).
+Mesh& add_uv_sphere(Scene& s, int rings, int segments, int material) {
+  std::vector<Vec3> p;
+  std::vector<glm::ivec3> f;
+  for (int i = 0; i <= rings; ++i) {
+    const double theta = M_PI * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * M_PI * j / segments;
+      p.push_back({std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)});
+    }
+  }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const int a = i * segments + j, b = i * segments + (j + 1) % segments;
+      const int c = a + segments, d = b + segments;
+      if (i > 0) f.push_back({a, b, c});
+      if (i < rings - 1) f.push_back({b, d, c});
+    }
+  return test::add_mesh(s, p, p, f, material);
+}
+
+TEST(Mesh, SmoothSphereMeshShadesLikeTheSphereAtItsVertices) {
+  Scene s;
+  const int m = test::add_material(s, Color(1), 0, 1, 0, 1);
+  add_uv_sphere(s, 24, 48, m);
+  const RenderPlan plan = compile(s, s.output);
+  // A ray straight down the y axis hits the pole vertex (0,1,0): normal exactly (0,1,0).
+  const Ray down{{0, 5, 0}, {0, -1, 0}};
+  const Hit h = closest_hit(plan, down, 0);
+  ASSERT_TRUE(h.found());
+  EXPECT_NEAR(h.t, 4.0, 1e-12);
+  const Surface pole = surface_at(plan, down, h);
+  EXPECT_NEAR(pole.normal.y, 1.0, 1e-12);
+  // Everywhere else the interpolated normal is within the tessellation's angle of the true
+  // normal at the hit point: chord angle π/24 between rings, so well under 0.2 rad.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  for (int k = 0; k < 500; ++k) {
+    const Ray r{{u(rng), u(rng), 5}, {0, 0, -1}};
+    const Hit hit = closest_hit(plan, r, 0);
+    if (!hit.found()) continue;
+    const Surface surf = surface_at(plan, r, hit);
+    EXPECT_NEAR(glm::length(surf.normal), 1.0, 1e-12);
+    EXPECT_GT(glm::dot(surf.normal, glm::normalize(surf.point)), std::cos(0.2));
+    // The flat facets lie inside the unit sphere; the deepest point of a facet is the middle of
+    // a quad's diagonal, which spans at most √2·(π/24) of arc: radius ≥ cos(√2·π/48).
+    EXPECT_LE(glm::length(surf.point), 1.0 + 1e-12);
+    EXPECT_GE(glm::length(surf.point), std::cos(std::sqrt(2.0) * M_PI / 48) - 1e-12);
+  }
+}
+
+class RealModel : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::filesystem::path file = "/usr/share/assimp/models/OBJ/spider.obj";
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << "needs Debian's assimp-testmodels (setup.sh installs it)";
+    // A scene file beside the model is not needed: the loader resolves "file" against the
+    // scene's folder, so hand it an absolute path.
+    const std::string text = R"({ "format": "phong-scene", "version": 1,
+      "materials": { "m": { "kd": 1 } },
+      "objects": [ { "type": "mesh", "file": ")" + file.string() + R"(", "material": "m" } ] })";
+    LoadResult loaded = load_scene_text(text, "spider-test.json");
+    ASSERT_TRUE(loaded.ok()) << format(loaded.errors);
+    scene_ = std::move(loaded.scene);
+    ASSERT_EQ(scene_.meshes.size(), 1u);
+    plan_ = compile(scene_, scene_.output);
+  }
+  Scene scene_;
+  RenderPlan plan_;
+};
+
+TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
+  const Mesh& mesh = scene_.meshes[0];
+  ASSERT_FALSE(mesh.normals.empty());
+  Aabb box;
+  for (const Vec3& p : mesh.positions) box.grow(p);
+  const Vec3 centre = box.centroid();
+  const double size = glm::length(box.hi - box.lo);
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int hits = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 dir = glm::normalize(Vec3(u(rng), u(rng), u(rng)));
+    const Vec3 target = centre + 0.3 * size * Vec3(u(rng), u(rng), u(rng));
+    const Ray r{target - dir * size * 2.0, dir};
+    const Hit h = closest_hit(plan_, r, 0);
+    // Brute force over every triangle of the compiled mesh.
+    Hit best;
+    for (std::size_t i = 0; i < plan_.triangles.size(); ++i) {
+      Hit t = best;
+      if (intersect(plan_.triangles[i], r, 0, t)) {
+        best = t;
+        best.prim = static_cast<int>(i);
+      }
+    }
+    ASSERT_EQ(h.found(), best.found());
+    if (!h.found()) continue;
+    ++hits;
+    ASSERT_EQ(h.t, best.t);
+    // The mesh's face for this triangle: compiled triangles keep the mesh's face order when
+    // no face is degenerate, so find the face by its vertices instead of by index.
+    const TrianglePrim& tri = plan_.triangles[static_cast<std::size_t>(h.prim)];
+    const Surface surf = surface_at(plan_, r, h);
+    for (const glm::ivec3& f : mesh.indices) {
+      if (mesh.positions[static_cast<std::size_t>(f.x)] != tri.p0) continue;
+      const Vec3 p1 = mesh.positions[static_cast<std::size_t>(f.y)], p2 = mesh.positions[static_cast<std::size_t>(f.z)];
+      if (p1 - tri.p0 != tri.e1 || p2 - tri.p0 != tri.e2) continue;
+      const Vec3 n0 = mesh.normals[static_cast<std::size_t>(f.x)], n1 = mesh.normals[static_cast<std::size_t>(f.y)],
+                 n2 = mesh.normals[static_cast<std::size_t>(f.z)];
+      // Three identical normals: flat, with the face normal (POV-Ray's mesh2 rule).
+      Vec3 n = n0 == n1 && n1 == n2 ? glm::normalize(glm::cross(tri.e1, tri.e2))
+                                    : glm::normalize((1 - h.u - h.v) * n0 + h.u * n1 + h.v * n2);
+      if (glm::dot(n, r.direction) > 0) n = -n;  // face-forwarded
+      EXPECT_NEAR(glm::distance(n, surf.normal), 0.0, 1e-12);
+      break;
+    }
+    EXPECT_NEAR(glm::length(surf.normal), 1.0, 1e-12);
+    EXPECT_LE(glm::dot(surf.normal, r.direction), 0.0);
+  }
+  EXPECT_GT(hits, 500);  // the rays aim at the model: most of them must hit it
+}
+
+}  // namespace
+}  // namespace phong
