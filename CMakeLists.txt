@@ -6,6 +6,8 @@ project(phong VERSION 0.1.0 LANGUAGES CXX)
 
 option(PHONG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PHONG_BUILD_TESTS "Build the GoogleTest suite" ON)
+find_package(benchmark CONFIG QUIET)
+option(PHONG_BUILD_BENCH "Build the benchmarks in bench/ (never part of ctest)" ${benchmark_FOUND})
 option(PHONG_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -39,6 +41,10 @@ add_subdirectory(image)
 add_subdirectory(povexport)
 add_subdirectory(validation)
 add_subdirectory(app)
+
+if(PHONG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(PHONG_BUILD_TESTS)
   enable_testing()

@@ -75,10 +75,15 @@ int run_render(const RenderArgs& args) {
 
   if (args.stats) {
     std::fprintf(stderr,
-                 "phong: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes\n"
+                 "phong: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the light BVH), "
+                 "shading: specular %s, attenuation %s, shadows %s\n"
                  "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s\n",
                  plan.width, plan.height, plan.samples, plan.samples, plan.triangles.size(), plan.bvh.nodes.size(),
-                 load_s, build_s, trace_s, write_s, seconds_since(t0));
+                 static_cast<double>(plan.bvh.nodes.size() * sizeof(phong::BvhNode) +
+                                     plan.bvh.items.size() * sizeof(std::int32_t)) / (1 << 20),
+                 plan.lights.size(), plan.culled_lights.size(), plan.features.specular ? "on" : "off",
+                 plan.features.attenuation ? "on" : "off", plan.features.shadows ? "on" : "off", load_s, build_s,
+                 trace_s, write_s, seconds_since(t0));
   }
   return 0;
 }

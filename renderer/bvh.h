@@ -4,7 +4,9 @@
 // every primitive kind. Unbounded planes are not in it (render_plan.h keeps them apart).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -33,8 +35,23 @@ struct RayBoxTest {
   Vec3 origin, inv_dir;
   int dir_neg[3];
   explicit RayBoxTest(const Ray& ray);
-  // True if the ray meets the box at some t in [t_min, t_max].
-  bool hits(const Aabb& b, double t_min, double t_max) const;
+  // True if the ray meets the box at some t in [t_min, t_max]. Inline and branch-free: the
+  // three slabs are intersected without early exit (t_min only grows and t_max only shrinks,
+  // so the answer is the same), and a NaN from 0·inf (a zero direction component on a slab
+  // plane) fails its comparison and leaves the bound as it was, i.e. counts as inside.
+  bool hits(const Aabb& b, double t_min, double t_max) const {
+    for (int a = 0; a < 3; ++a) {
+      const double lo = dir_neg[a] ? b.hi[a] : b.lo[a];
+      const double hi = dir_neg[a] ? b.lo[a] : b.hi[a];
+      const double t0 = (lo - origin[a]) * inv_dir[a];
+      double t1 = (hi - origin[a]) * inv_dir[a];
+      // Widen the far side by a few ULP so rounding cannot lose a grazing hit (pbrt-v4 §6.8).
+      t1 += std::abs(t1) * (4 * std::numeric_limits<double>::epsilon());
+      t_min = t0 > t_min ? t0 : t_min;
+      t_max = t1 < t_max ? t1 : t_max;
+    }
+    return t_min <= t_max;
+  }
 };
 
 // Visits leaves in near-to-far order. hit_item(item, t_max&) tests one item and returns true

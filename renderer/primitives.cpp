@@ -11,37 +11,7 @@
 
 namespace phong {
 
-void Aabb::grow(const Vec3& p) {
-  lo = glm::min(lo, p);
-  hi = glm::max(hi, p);
-}
-
-void Aabb::grow(const Aabb& b) {
-  lo = glm::min(lo, b.lo);
-  hi = glm::max(hi, b.hi);
-}
-
-double Aabb::half_area() const {
-  const Vec3 e = glm::max(hi - lo, Vec3(0.0));
-  return e.x * e.y + e.y * e.z + e.z * e.x;
-}
-
 namespace {
-
-// Roots of |o + t·d − c| = r for unit d, both of them, in ascending order.
-bool sphere_roots(const Vec3& o, const Vec3& d, const Vec3& c, double r, double& t0, double& t1) {
-  const Vec3 f = o - c;
-  const double b = -glm::dot(f, d);
-  const Vec3 closest = f + b * d;  // from the centre to the ray's closest point
-  const double disc = r * r - glm::dot(closest, closest);
-  if (disc < 0) return false;
-  const double q = b + std::copysign(std::sqrt(disc), b);
-  const double cc = glm::dot(f, f) - r * r;
-  t0 = q == 0 ? 0 : cc / q;
-  t1 = q;
-  if (t0 > t1) std::swap(t0, t1);
-  return true;
-}
 
 bool accept(double t, double t_min, Hit& hit) { return t > t_min && t < hit.t; }
 
@@ -135,20 +105,6 @@ Ray to_object(const Mat4& world_to_object, const Ray& ray, double& scale) {
 
 }  // namespace
 
-bool intersect(const SpherePrim& s, const Ray& ray, double t_min, Hit& hit) {
-  double t0, t1;
-  if (!sphere_roots(ray.origin, ray.direction, s.center, s.radius, t0, t1)) return false;
-  if (accept(t0, t_min, hit)) {
-    hit.t = t0;
-    return true;
-  }
-  if (accept(t1, t_min, hit)) {
-    hit.t = t1;
-    return true;
-  }
-  return false;
-}
-
 bool intersect(const EllipsoidPrim& e, const Ray& ray, double t_min, Hit& hit) {
   double scale;
   const Ray r = to_object(e.world_to_object, ray, scale);
@@ -176,33 +132,7 @@ bool intersect(const OrientedBoxPrim& b, const Ray& ray, double t_min, Hit& hit)
 }
 
 bool intersect(const TrianglePrim& tri, const Ray& ray, double t_min, Hit& hit) {
-  // Möller–Trumbore with inclusive edge tests, so a ray through a shared edge hits both
-  // neighbours rather than neither.
-  const Vec3 pvec = glm::cross(ray.direction, tri.e2);
-  const double det = glm::dot(tri.e1, pvec);
-  if (det == 0) return false;  // parallel to the triangle's plane
-  const double inv_det = 1.0 / det;
-  const Vec3 tvec = ray.origin - tri.p0;
-  const double u = glm::dot(tvec, pvec) * inv_det;
-  if (u < 0 || u > 1) return false;
-  const Vec3 qvec = glm::cross(tvec, tri.e1);
-  const double v = glm::dot(ray.direction, qvec) * inv_det;
-  if (v < 0 || u + v > 1) return false;
-  const double t = glm::dot(tri.e2, qvec) * inv_det;
-  if (!accept(t, t_min, hit)) return false;
-  hit.t = t;
-  hit.u = u;
-  hit.v = v;
-  return true;
-}
-
-bool intersect(const PlanePrim& p, const Ray& ray, double t_min, Hit& hit) {
-  const double denom = glm::dot(ray.direction, p.normal);
-  if (denom == 0) return false;  // parallel: no hit, also for a ray lying in the plane
-  const double t = glm::dot(p.point - ray.origin, p.normal) / denom;
-  if (!accept(t, t_min, hit)) return false;
-  hit.t = t;
-  return true;
+  return intersect(TriangleGeom{tri.p0, tri.e1, tri.e2}, ray, t_min, hit);
 }
 
 Vec3 normal_at(const SpherePrim& s, const Vec3& p) { return (p - s.center) / s.radius; }

@@ -5,6 +5,11 @@
 // Each intersect_* returns true and lowers hit.t only for a hit with t_min < t < hit.t.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
 #include "renderer/ray.h"
@@ -15,10 +20,20 @@ struct Aabb {
   Vec3 lo{std::numeric_limits<double>::infinity()};
   Vec3 hi{-std::numeric_limits<double>::infinity()};
 
-  void grow(const Vec3& p);
-  void grow(const Aabb& b);
+  // Inline: the BVH build calls these once per item per level.
+  void grow(const Vec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void grow(const Aabb& b) {
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+  }
   Vec3 centroid() const { return (lo + hi) * 0.5; }
-  double half_area() const;  // surface area / 2, the SAH cost measure
+  double half_area() const {  // surface area / 2, the SAH cost measure
+    const Vec3 e = glm::max(hi - lo, Vec3(0.0));
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+  }
 };
 
 struct PrimInfo {
@@ -58,17 +73,82 @@ struct TrianglePrim : PrimInfo {
   bool smooth = false;
 };
 
+// The part of a triangle the intersection test reads (72 bytes, against TrianglePrim's 160):
+// RenderPlan keeps these in their own array in BVH leaf order for the traversal.
+struct TriangleGeom {
+  Vec3 p0{0, 0, 0}, e1{0, 0, 0}, e2{0, 0, 0};
+};
+
 struct PlanePrim : PrimInfo {
   Vec3 point{0, 0, 0};
   Vec3 normal{0, 0, 0};  // unit
 };
 
-bool intersect(const SpherePrim& s, const Ray& ray, double t_min, Hit& hit);
+
 bool intersect(const EllipsoidPrim& e, const Ray& ray, double t_min, Hit& hit);
 bool intersect(const BoxPrim& b, const Ray& ray, double t_min, Hit& hit);
 bool intersect(const OrientedBoxPrim& b, const Ray& ray, double t_min, Hit& hit);
 bool intersect(const TrianglePrim& tri, const Ray& ray, double t_min, Hit& hit);
-bool intersect(const PlanePrim& p, const Ray& ray, double t_min, Hit& hit);
+// The same test and the same arithmetic as for a TrianglePrim (inline, for the traversal).
+inline bool intersect(const TriangleGeom& tri, const Ray& ray, double t_min, Hit& hit) {
+  // Möller–Trumbore with inclusive edge tests, so a ray through a shared edge hits both
+  // neighbours rather than neither.
+  const Vec3 pvec = glm::cross(ray.direction, tri.e2);
+  const double det = glm::dot(tri.e1, pvec);
+  if (det == 0) return false;  // parallel to the triangle's plane
+  const double inv_det = 1.0 / det;
+  const Vec3 tvec = ray.origin - tri.p0;
+  const double u = glm::dot(tvec, pvec) * inv_det;
+  if (u < 0 || u > 1) return false;
+  const Vec3 qvec = glm::cross(tvec, tri.e1);
+  const double v = glm::dot(ray.direction, qvec) * inv_det;
+  if (v < 0 || u + v > 1) return false;
+  const double t = glm::dot(tri.e2, qvec) * inv_det;
+  if (!(t > t_min && t < hit.t)) return false;
+  hit.t = t;
+  hit.u = u;
+  hit.v = v;
+  return true;
+}
+
+// Inline, so the traversal loop does not call out for its commonest primitives.
+// Roots of |o + t·d − c| = r for unit d, both of them, in ascending order.
+inline bool sphere_roots(const Vec3& o, const Vec3& d, const Vec3& c, double r, double& t0, double& t1) {
+  const Vec3 f = o - c;
+  const double b = -glm::dot(f, d);
+  const Vec3 closest = f + b * d;  // from the centre to the ray's closest point
+  const double disc = r * r - glm::dot(closest, closest);
+  if (disc < 0) return false;
+  const double q = b + std::copysign(std::sqrt(disc), b);
+  const double cc = glm::dot(f, f) - r * r;
+  t0 = q == 0 ? 0 : cc / q;
+  t1 = q;
+  if (t0 > t1) std::swap(t0, t1);
+  return true;
+}
+
+inline bool intersect(const SpherePrim& s, const Ray& ray, double t_min, Hit& hit) {
+  double t0, t1;
+  if (!sphere_roots(ray.origin, ray.direction, s.center, s.radius, t0, t1)) return false;
+  if (t0 > t_min && t0 < hit.t) {
+    hit.t = t0;
+    return true;
+  }
+  if (t1 > t_min && t1 < hit.t) {
+    hit.t = t1;
+    return true;
+  }
+  return false;
+}
+
+inline bool intersect(const PlanePrim& p, const Ray& ray, double t_min, Hit& hit) {
+  const double denom = glm::dot(ray.direction, p.normal);
+  if (denom == 0) return false;  // parallel: no hit, also for a ray lying in the plane
+  const double t = glm::dot(p.point - ray.origin, p.normal) / denom;
+  if (!(t > t_min && t < hit.t)) return false;
+  hit.t = t;
+  return true;
+}
 
 // Outward unit normals at a world point on the surface (before face-forwarding).
 Vec3 normal_at(const SpherePrim& s, const Vec3& p);

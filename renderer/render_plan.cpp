@@ -111,6 +111,9 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
     p.normal = glm::normalize(glm::transpose(glm::inverse(linear_part(pl.transform))) * pl.normal);
     plan.planes.push_back(p);
   }
+  std::size_t triangle_count = scene.triangles.size();
+  for (const Mesh& m : scene.meshes) triangle_count += m.indices.size();
+  plan.triangles.reserve(triangle_count);
   for (const Triangle& t : scene.triangles) {
     add_triangle(plan, transform_point(t.transform, t.vertices[0]), transform_point(t.transform, t.vertices[1]),
                  transform_point(t.transform, t.vertices[2]), nullptr, t.material, t.object);
@@ -140,6 +143,26 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
   }
 }
 
+// Lists bvh_prims in the order the BVH's leaves list them (so items[k] == k), and copies the
+// triangles' intersection data into triangle_geometry in that same order, so a leaf's
+// triangles sit side by side in memory. The traversal visits the same primitives in the same
+// order, so every hit (and every image) is unchanged; the primitive arrays keep their order.
+void store_in_leaf_order(RenderPlan& plan) {
+  std::vector<PrimRef> refs;
+  refs.reserve(plan.bvh_prims.size());
+  if (!plan.triangles.empty()) plan.triangle_geometry.resize(plan.bvh_prims.size());
+  for (std::int32_t& item : plan.bvh.items) {
+    const PrimRef ref = plan.bvh_prims[static_cast<std::size_t>(item)];
+    if (ref.kind == PrimKind::triangle) {
+      const TrianglePrim& t = plan.triangles[static_cast<std::size_t>(ref.index)];
+      plan.triangle_geometry[refs.size()] = {t.p0, t.e1, t.e2};
+    }
+    item = static_cast<std::int32_t>(refs.size());
+    refs.push_back(ref);
+  }
+  plan.bvh_prims = std::move(refs);
+}
+
 void build_acceleration(RenderPlan& plan) {
   std::vector<Aabb> bounds;
   auto add = [&](PrimKind kind, int index, const Aabb& b) {
@@ -157,6 +180,7 @@ void build_acceleration(RenderPlan& plan) {
   for (std::size_t i = 0; i < plan.triangles.size(); ++i)
     add(PrimKind::triangle, static_cast<int>(i), bounds_of(plan.triangles[i]));
   plan.bvh = build_bvh(bounds);
+  store_in_leaf_order(plan);
 
   Aabb extent;
   for (const Aabb& b : bounds) extent.grow(b);

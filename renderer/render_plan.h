@@ -58,6 +58,9 @@ struct RenderPlan {
   std::vector<BoxPrim> boxes;
   std::vector<OrientedBoxPrim> oriented_boxes;
   std::vector<TrianglePrim> triangles;
+  // p0, e1, e2 of the triangle at BVH item k (bvh_prims[k], which is in leaf order): what
+  // the traversal reads, contiguous per leaf. Empty when there are no triangles.
+  std::vector<TriangleGeom> triangle_geometry;
   std::vector<PlanePrim> planes;  // unbounded: tested by every ray, outside the BVH
 
   std::vector<PrimRef> bvh_prims;

@@ -7,7 +7,9 @@ namespace phong {
 
 namespace {
 
-bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, const Ray& ray, double t_min, Hit& hit) {
+// `item` is the BVH item (the position in bvh_prims), or -1 for a primitive outside the BVH.
+bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, std::int32_t item, const Ray& ray, double t_min,
+                   Hit& hit) {
   const auto i = static_cast<std::size_t>(ref.index);
   bool found = false;
   switch (ref.kind) {
@@ -15,7 +17,9 @@ bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, const Ray& ray, d
     case PrimKind::ellipsoid: found = intersect(plan.ellipsoids[i], ray, t_min, hit); break;
     case PrimKind::box: found = intersect(plan.boxes[i], ray, t_min, hit); break;
     case PrimKind::oriented_box: found = intersect(plan.oriented_boxes[i], ray, t_min, hit); break;
-    case PrimKind::triangle: found = intersect(plan.triangles[i], ray, t_min, hit); break;
+    case PrimKind::triangle:
+      found = intersect(plan.triangle_geometry[static_cast<std::size_t>(item)], ray, t_min, hit);
+      break;
     case PrimKind::plane: found = intersect(plan.planes[i], ray, t_min, hit); break;
   }
   if (found) {
@@ -30,26 +34,26 @@ bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, const Ray& ray, d
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min) {
   Hit hit;
   traverse<false>(plan.bvh, ray, t_min, hit.t, [&](std::int32_t item, double& t_max) {
-    if (!intersect_ref(plan, plan.bvh_prims[static_cast<std::size_t>(item)], ray, t_min, hit)) return false;
+    if (!intersect_ref(plan, plan.bvh_prims[static_cast<std::size_t>(item)], item, ray, t_min, hit)) return false;
     t_max = hit.t;
     return true;
   });
   for (std::size_t i = 0; i < plan.planes.size(); ++i)
-    intersect_ref(plan, {PrimKind::plane, static_cast<int>(i)}, ray, t_min, hit);
+    intersect_ref(plan, {PrimKind::plane, static_cast<int>(i)}, -1, ray, t_min, hit);
   return hit;
 }
 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin) {
-  auto blocks = [&](const PrimRef& ref) {
+  auto blocks = [&](const PrimRef& ref, std::int32_t item) {
     if (origin.skip && ref.kind == origin.kind && ref.index == origin.prim) return false;
     Hit hit;
     hit.t = t_max;
-    return intersect_ref(plan, ref, ray, t_min, hit);
+    return intersect_ref(plan, ref, item, ray, t_min, hit);
   };
   for (std::size_t i = 0; i < plan.planes.size(); ++i)
-    if (blocks({PrimKind::plane, static_cast<int>(i)})) return true;
+    if (blocks({PrimKind::plane, static_cast<int>(i)}, -1)) return true;
   return traverse<true>(plan.bvh, ray, t_min, t_max, [&](std::int32_t item, double&) {
-    return blocks(plan.bvh_prims[static_cast<std::size_t>(item)]);
+    return blocks(plan.bvh_prims[static_cast<std::size_t>(item)], item);
   });
 }
 

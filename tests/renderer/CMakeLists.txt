@@ -3,6 +3,8 @@ add_executable(renderer_tests
   shading_test.cpp
   render_test.cpp
   bvh_test.cpp
+  mesh_test.cpp
+  specialisation_test.cpp
 )
-target_link_libraries(renderer_tests PRIVATE phong_renderer GTest::gtest_main phong_warnings)
+target_link_libraries(renderer_tests PRIVATE phong_renderer phong_scene GTest::gtest_main phong_warnings)
 gtest_discover_tests(renderer_tests PROPERTIES LABELS unit)

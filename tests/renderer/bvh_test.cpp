@@ -68,5 +68,24 @@ TEST(Bvh, ClosestHitEqualsBruteForceOnRandomScenes) {
   }
 }
 
+TEST(Bvh, LeafOrderGeometryIsTheTrianglesOwn) {
+  // compile() lists bvh_prims in leaf order (items[k] == k) and copies each triangle's p0,
+  // e1, e2 to triangle_geometry[k]: the copy must be the triangle's, bit for bit.
+  std::mt19937_64 rng(777);
+  const Scene s = random_scene(rng, 600);
+  const RenderPlan plan = compile(s, s.output);
+  ASSERT_EQ(plan.bvh.items.size(), plan.bvh_prims.size());
+  ASSERT_EQ(plan.triangle_geometry.size(), plan.bvh_prims.size());
+  for (std::size_t k = 0; k < plan.bvh.items.size(); ++k) {
+    ASSERT_EQ(plan.bvh.items[k], static_cast<std::int32_t>(k));
+    const PrimRef& ref = plan.bvh_prims[k];
+    if (ref.kind != PrimKind::triangle) continue;
+    const TrianglePrim& t = plan.triangles[static_cast<std::size_t>(ref.index)];
+    EXPECT_EQ(plan.triangle_geometry[k].p0, t.p0);
+    EXPECT_EQ(plan.triangle_geometry[k].e1, t.e1);
+    EXPECT_EQ(plan.triangle_geometry[k].e2, t.e2);
+  }
+}
+
 }  // namespace
 }  // namespace phong
