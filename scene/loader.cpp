@@ -1219,7 +1219,22 @@ class Loader {
       else
         ok = false;
     }
-    return ok ? std::optional<Mat4>(m) : std::nullopt;
+    if (!ok) return std::nullopt;
+    // Steps that are each fine can overflow or underflow together ({"scale": 1e200} twice):
+    // the renderer and the exporter need a finite composite whose axes stay non-zero.
+    for (int col = 0; col < 4; ++col)
+      for (int row = 0; row < 4; ++row)
+        if (!std::isfinite(m[col][row])) {
+          out_.error(at, "the composite transform overflows (an entry exceeds the largest double)");
+          return std::nullopt;
+        }
+    for (int col = 0; col < 3; ++col)
+      if (m[col][0] == 0 && m[col][1] == 0 && m[col][2] == 0) {
+        out_.error(at, std::string("the composite transform maps the ") + "xyz"[col] +
+                           " axis to a point (its scale factors underflow to 0)");
+        return std::nullopt;
+      }
+    return m;
   }
 
   std::optional<Mat4> transform_step(const Json& v, const At& at) {

@@ -111,8 +111,18 @@ std::optional<Vec3> unit(Vec3 v) {
 // normal. Always emits exactly n − 2 triangles; where no ear exists (a self-intersecting or
 // degenerate polygon) it clips the next corner anyway. A convex polygon becomes the fan from
 // corner 0, because the search for an ear starts at corner 1.
+//
+// Ear clipping costs O(n²) per clip where no ear exists, O(n³) in all: one degenerate face of
+// 10^4 corners ("f 1 2 3 1 2 3 …", a hand-made fuzz input) took hours. So polygons of more
+// than kSmallPolygon corners draw their work from `budget`, shared by the whole file and far
+// beyond what real files need; once it is spent, such polygons become the fan from their
+// first remaining corner. Smaller polygons cost at most kSmallPolygon³ steps each and are
+// always ear-clipped, so real meshes triangulate the same however large they are.
+constexpr std::size_t kSmallPolygon = 16;
+constexpr std::size_t kTriangulationBudget = std::size_t{1} << 25;
+
 void triangulate(const std::vector<int>& corners, const std::vector<Vec3>& positions,
-                 std::vector<glm::ivec3>& out) {
+                 std::vector<glm::ivec3>& out, std::size_t& budget) {
   const std::size_t n = corners.size();
   if (n == 3) {
     out.emplace_back(corners[0], corners[1], corners[2]);
@@ -138,16 +148,29 @@ void triangulate(const std::vector<int>& corners, const std::vector<Vec3>& posit
 
   std::vector<std::size_t> rest(n);
   for (std::size_t k = 0; k < n; ++k) rest[k] = k;
+  const bool metered = n > kSmallPolygon;
+  std::size_t unmetered = 0;
+  std::size_t& work_left = metered ? budget : unmetered;
+  std::size_t work = 0;  // spent on this polygon
+  const auto spent = [&] { return metered && work > work_left; };
   while (rest.size() > 3) {
     const std::size_t m = rest.size();
+    if (spent()) {
+      for (std::size_t k = 1; k + 1 < m; ++k)
+        out.emplace_back(corners[rest[0]], corners[rest[k]], corners[rest[k + 1]]);
+      work_left = 0;
+      return;
+    }
+    work += m;  // the erase below
     std::size_t clip = 1;
-    for (std::size_t t = 0; t < m; ++t) {
+    for (std::size_t t = 0; t < m && !spent(); ++t) {
       const std::size_t i = (1 + t) % m;
       const Vec3 a = p(rest[(i + m - 1) % m]);
       const Vec3 b = p(rest[i]);
       const Vec3 c = p(rest[(i + 1) % m]);
       if (!(cross2(a, b, c) > 0)) continue;
       bool blocked = false;
+      work += m;
       for (std::size_t k = 0; k < m && !blocked; ++k) {
         const Vec3 q = p(rest[k]);
         if (q == a || q == b || q == c) continue;
@@ -163,6 +186,7 @@ void triangulate(const std::vector<int>& corners, const std::vector<Vec3>& posit
     rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(clip));
   }
   out.emplace_back(corners[rest[0]], corners[rest[1]], corners[rest[2]]);
+  work_left -= std::min(work, work_left);
 }
 
 // An istream over a string_view, without copying the text.
@@ -430,6 +454,7 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
   Mesh& mesh = result.mesh;
   std::unordered_map<std::uint64_t, int> vertex_of;
   std::vector<int> corners;
+  std::size_t triangulation_budget = kTriangulationBudget;
   for (const Face& face : faces) {
     corners.clear();
     for (std::size_t k = 0; k < face.count; ++k) {
@@ -445,7 +470,7 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
       }
       corners.push_back(it->second);
     }
-    triangulate(corners, mesh.positions, mesh.indices);
+    triangulate(corners, mesh.positions, mesh.indices, triangulation_budget);
   }
 
   // Normalise; a zero "vn" becomes the area-weighted normal of the triangles around the vertex

@@ -33,7 +33,8 @@ ObjLoadResult load_obj_file(const std::filesystem::path& path);
 //
 // Triangulation: a polygon of n corners becomes n − 2 triangles with the polygon's winding, by
 // ear clipping in the plane of its Newell normal; a convex polygon becomes the fan from its first
-// corner. A zero-length "vn" is replaced, at each vertex that uses it, by the normalised
+// corner. Ear clipping of polygons over 16 corners draws on a per-file work budget; past it they
+// become fans, so no file can make the loader run for long. A zero-length "vn" is replaced, at each vertex that uses it, by the normalised
 // area-weighted sum of the normals of the triangles around that vertex (real files, e.g. the
 // assimp test models, contain "vn 0 0 0"). Coordinates are read with std::from_chars (correctly
 // rounded); a coordinate that is not a finite number is an error with its line.

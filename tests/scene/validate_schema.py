@@ -36,6 +36,10 @@ LOADER_ONLY = {
     "mesh_normals_count_mismatch",     # len(normals) == len(positions)
     "singular_matrix",
     "mesh_missing_file",               # the OBJ file itself
+    "mesh_file_is_directory",
+    "mesh_file_not_regular",
+    "transform_overflows",              # composite of valid steps
+    "transform_underflows",
     "mesh_obj_index_out_of_range",
     "mesh_obj_no_faces",
     "mesh_obj_not_finite",

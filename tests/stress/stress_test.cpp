@@ -367,13 +367,9 @@ TEST(StressLeaks, OccludersAcrossThinGapsSeamsAndContactsCastTheirShadows) {
   EXPECT_GT(cases, 0);
 }
 
-// Known renderer bug (docs/robustness.md, "Open renderer bugs"): a ray direction with a −0.0
-// component (every shadow ray of a directional light whose direction has a 0 component, since
-// to_light = −direction) has inv_dir = −inf but dir_neg = false in renderer/bvh.cpp
-// RayBoxTest, so every BVH node is missed and bounded objects cast no shadow. Set to false
-// once fixed (std::signbit in RayBoxTest); the test then fails if the bug comes back.
-constexpr bool kKnownBugNegativeZeroDirection = true;
-
+// A directional light whose direction has a 0 component gives shadow rays with −0.0
+// components (to_light = −direction): the BVH's slab test must take the sign bit, not `< 0`
+// (a regression test of renderer/bvh.cpp RayBoxTest).
 TEST(StressLeaks, DirectionalLightsAlongAnAxisCastShadows) {
   long long leaks = 0, cases = 0;
   std::string first;
@@ -400,10 +396,6 @@ TEST(StressLeaks, DirectionalLightsAlongAnAxisCastShadows) {
     }
   }
   record("leaks: axis-aligned directional light", static_cast<double>(leaks), "points", cases);
-  if (kKnownBugNegativeZeroDirection && leaks > 0)
-    GTEST_SKIP() << "renderer bug: renderer/bvh.cpp RayBoxTest sets dir_neg = direction < 0, false for -0.0 "
-                    "while inv_dir = -inf: shadow rays of directional lights with a 0 component miss every "
-                    "BVH node (" << leaks << " of " << cases << " shadowed points lit; first: " << first << ")";
   EXPECT_EQ(leaks, 0) << first;
 }
 
@@ -534,12 +526,9 @@ TEST(StressDistance, InverseSquareLightsAtAndNearTheSurfaceUseTheGuard) {
   record("distance: inverse square at 0 ≤ d ≤ 1e-3", worst, "relative", 8);
 }
 
-// Known renderer bug (docs/robustness.md): renderer/shading.cpp shade() computes
-// d = glm::length(light − P), whose dot product underflows to 0 for d < ~1.5e-154, so such a
-// light is taken to sit on the surface and contributes nothing, where the guard gives
-// 1/min_distance². Set to false once fixed; the test then fails if the bug comes back.
-constexpr bool kKnownBugLengthUnderflow = true;
-
+// Below ~1.5e-154 the squares of a distance's components underflow: the light distance must be
+// computed without that (a regression test of renderer/shading.cpp), or such a light would seem
+// to sit on the surface and contribute nothing where the guard gives 1/min_distance².
 TEST(StressDistance, InverseSquareLightsCloserThanTheSquareRootOfTheSmallestDouble) {
   std::string failures;
   for (const double d : {1e-160, 1e-300, 4.9e-324}) {
@@ -556,9 +545,6 @@ TEST(StressDistance, InverseSquareLightsCloserThanTheSquareRootOfTheSmallestDoub
     if (e > 1e-6) failures += " d=" + fmt(d) + ": " + fmt(im.color[0]) + " vs 1e12;";
     record("distance: inverse square at d < 1e-154", e, "relative", 1);
   }
-  if (kKnownBugLengthUnderflow && !failures.empty())
-    GTEST_SKIP() << "renderer bug: renderer/shading.cpp shade(): glm::length(light.position - P) underflows to 0 "
-                    "for d < 1.5e-154, the light is skipped as if on the surface:" << failures;
   EXPECT_TRUE(failures.empty()) << failures;
 }
 
@@ -630,7 +616,19 @@ const Degenerate kDegenerate[] = {
     {"zero scale", R"([{"type": "sphere", "material": "m", "radius": 1, "transform": [{"scale": [1,0,1]}]}])", "", "#/objects/0/transform"},
     {"tiny but valid sphere", R"([{"type": "sphere", "material": "m", "radius": 1e-300}])", "", ""},
     {"huge sphere", R"([{"type": "sphere", "material": "m", "radius": 1e300}])", "", ""},
+    {"scales that overflow together",
+     R"([{"type": "sphere", "material": "m", "radius": 1, "transform": [{"scale": [1e200,1,1]}, {"scale": [1e200,1,1]}]}])", "", "#/objects/0/transform"},
+    {"translations that overflow together",
+     R"([{"type": "box", "material": "m", "min": [0,0,0], "max": [1,1,1], "transform": [{"translate": [1e308,0,0]}, {"translate": [1e308,0,0]}]}])", "", "#/objects/0/transform"},
+    {"scales that underflow together",
+     R"([{"type": "sphere", "material": "m", "radius": 1, "transform": [{"scale": [1e-200,1e-200,1e-200]}, {"scale": [1e-200,1e-200,1e-200]}]}])", "", "#/objects/0/transform"},
+    {"camera coordinates whose difference overflows", "[]", R"(, "camera": {"position": [1e308,0,0], "look_at": [-1e308,0,0]})", "#/camera/look_at"},
+    {"mesh with huge coordinates",
+     R"([{"type": "mesh", "material": "m", "positions": [[-1e308,0,0],[1e308,0,0],[0,1e308,0]], "indices": [[0,1,2]]}])", "", "?"},
 };
+
+// Names the case in test listings (ctest shows the parameter).
+void PrintTo(const Degenerate& d, std::ostream* os) { *os << d.what; }
 
 class StressDegenerate : public ::testing::TestWithParam<Degenerate> {};
 

@@ -1,0 +1,67 @@
+// Regression inputs for the loaders: every file in regression/ once crashed, hung or exhausted
+// memory in a loader (found by fuzzing or by hand, see docs/robustness.md). Each must now load
+// or give diagnostics that name a location, quickly; none may crash (the sanitizer build of
+// .ci/run runs this too). scene_*.json go through the scene loader, obj_*.obj through the OBJ
+// loader. A new fuzz artifact needs no code: copy it here with a telling name.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/loader.h"
+#include "scene/obj_loader.h"
+
+namespace phong {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> regression_files() {
+  std::vector<std::string> names;
+  std::error_code status;
+  for (const fs::directory_entry& e : fs::directory_iterator(fs::path(PHONG_SCENE_TEST_DIR) / "regression", status))
+    if (e.is_regular_file()) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class LoaderRegression : public testing::TestWithParam<std::string> {};
+
+TEST_P(LoaderRegression, LoadsOrReportsLocatedDiagnosticsQuickly) {
+  const fs::path path = fs::path(PHONG_SCENE_TEST_DIR) / "regression" / GetParam();
+  const auto start = std::chrono::steady_clock::now();
+  Diagnostics errors;
+  if (path.extension() == ".obj") {
+    const ObjLoadResult r = load_obj_file(path);
+    errors = r.errors;
+    if (r.ok()) {
+      for (const glm::ivec3& t : r.mesh.indices)
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_GE(t[k], 0);
+          ASSERT_LT(t[k], static_cast<int>(r.mesh.positions.size()));
+        }
+    }
+  } else {
+    errors = load_scene_file(path).errors;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const Diagnostic& d : errors) {
+    EXPECT_FALSE(d.location.empty()) << d.format();
+    EXPECT_FALSE(d.message.empty()) << d.format();
+  }
+  // Generous for the sanitizer build; the release build takes well under a second.
+  EXPECT_LT(seconds, 20.0) << GetParam() << " took " << seconds << " s";
+}
+
+INSTANTIATE_TEST_SUITE_P(Inputs, LoaderRegression, testing::ValuesIn(regression_files()),
+                         [](const testing::TestParamInfo<std::string>& p) {
+                           std::string n;
+                           for (const char c : p.param) n += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace phong
