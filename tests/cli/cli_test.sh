@@ -37,6 +37,17 @@ case $case in
     "$phong" render "$src/scenes/01-ambient.json" -o "$work/no/such/dir/o.png" --width 8 --height 8 2> "$work/err" && fail "exit 0"
     grep -q "error: cannot write" "$work/err" || fail "message: $(cat "$work/err")"
     ;;
+  full_disk_keeps_existing_output)
+    # A 64 KiB tmpfs holds the old image; the new one (256×256 float EXR, 768 KiB) cannot fit.
+    mkdir "$work/disk"
+    mount -t tmpfs -o size=64k tmpfs "$work/disk" 2>/dev/null || { echo "SKIP: cannot mount a tmpfs (needs root)"; exit 77; }
+    trap 'umount "$work/disk"; rm -rf "$work"' EXIT
+    echo precious > "$work/disk/out.exr"
+    "$phong" render "$src/scenes/01-ambient.json" -o "$work/disk/out.exr" --width 256 --height 256 2> "$work/err" && fail "exit 0 on a full disk"
+    grep -q "out.exr: error: cannot write" "$work/err" || fail "message: $(cat "$work/err")"
+    [ "$(cat "$work/disk/out.exr")" = precious ] || fail "existing output was touched"
+    [ "$(ls -A "$work/disk" | wc -l)" -eq 1 ] || fail "stray files: $(ls -A "$work/disk")"
+    ;;
   export_pov_writes_sdl_command_and_report)
     "$phong" export-pov "$src/scenes/validation/04-attenuation.json" -o "$work/scene.pov" || fail "exit $?"
     ls "$work" | grep -q "scene.ambient.pov" || fail "no ambient pass: $(ls "$work")"
