@@ -1427,15 +1427,7 @@ LoadResult load_scene_text(std::string_view text, const std::filesystem::path& p
 }
 
 LoadResult load_scene_file(const std::filesystem::path& path) {
-  std::string text;
-  std::string reason;
-  if (!read_text_file(path, text, reason)) {
-    LoadResult result;
-    result.scene.source = path;
-    result.errors.push_back({path.string(), "cannot read file: " + reason});
-    return result;
-  }
-  return load_scene_text(text, path);
+  return load_text_file<LoadResult>(path, load_scene_text, [&](LoadResult& r) { r.scene.source = path; });
 }
 
 }  // namespace phong

@@ -546,15 +546,7 @@ bool read_text_file(const std::filesystem::path& path, std::string& text, std::s
 }
 
 ObjLoadResult load_obj_file(const std::filesystem::path& path) {
-  std::string text;
-  std::string reason;
-  if (!read_text_file(path, text, reason)) {
-    ObjLoadResult result;
-    result.mesh.file = path;
-    result.errors.push_back({path.string(), "cannot read file: " + reason});
-    return result;
-  }
-  return load_obj_text(text, path);
+  return load_text_file<ObjLoadResult>(path, load_obj_text, [&](ObjLoadResult& r) { r.mesh.file = path; });
 }
 
 }  // namespace phong

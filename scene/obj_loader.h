@@ -34,7 +34,8 @@ ObjLoadResult load_obj_file(const std::filesystem::path& path);
 // Triangulation: a polygon of n corners becomes n − 2 triangles with the polygon's winding, by
 // ear clipping in the plane of its Newell normal; a convex polygon becomes the fan from its first
 // corner. Ear clipping of polygons over 16 corners draws on a per-file work budget; past it they
-// become fans, so no file can make the loader run for long. A zero-length "vn" is replaced, at each vertex that uses it, by the normalised
+// become fans, so no file can make the loader run for long. A zero-length "vn" is replaced, at
+// each vertex that uses it, by the normalised
 // area-weighted sum of the normals of the triangles around that vertex (real files, e.g. the
 // assimp test models, contain "vn 0 0 0"). Coordinates are read with std::from_chars (correctly
 // rounded); a coordinate that is not a finite number is an error with its line.
@@ -44,8 +45,21 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
 // any allocation.
 inline constexpr std::uintmax_t max_text_file_bytes = std::uintmax_t{1} << 30;
 
-// Reads a whole regular file as bytes (devices, FIFOs and sockets are refused). On failure returns false and sets `reason` to the system's
-// text ("No such file or directory", "Is a directory", …). Shared with the scene loader.
+// Reads a whole regular file as bytes (devices, FIFOs and sockets are refused). On failure
+// returns false and sets `reason` to the system's text ("No such file or directory", "Is a
+// directory", …). Shared with the scene loader.
 bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason);
+
+// Reads `path` and returns parse(text, path); a file that cannot be read gives a Result whose
+// one error is "PATH: error: cannot read file: <reason>", after name(result) recorded the path.
+template <class Result, class Parse, class Name>
+Result load_text_file(const std::filesystem::path& path, Parse&& parse, Name&& name) {
+  std::string text, reason;
+  if (read_text_file(path, text, reason)) return parse(text, path);
+  Result result;
+  name(result);
+  result.errors.push_back({path.string(), "cannot read file: " + reason});
+  return result;
+}
 
 }  // namespace phong
