@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "scene/vector_math.h"
+
 namespace phong {
 
 double attenuation(const Attenuation& a, double d) {
@@ -24,14 +26,6 @@ double attenuation(const Attenuation& a, double d) {
 }
 
 namespace {
-
-// |v| without squaring tiny components to zero: below ~1e-154 the squares underflow, and a
-// light that close to a surface would seem to sit on it (and its L would be inexact).
-double length_without_underflow(const Vec3& v) {
-  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-  if (m == 0 || !(m < 1e-150)) return glm::length(v);
-  return m * glm::length(v / m);
-}
 
 // A shadow ray leaving a planar primitive, or a convex one outwards, cannot meet it again.
 ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L) {
@@ -61,7 +55,7 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
   double d;
   if (light.type == LightType::point) {
     const Vec3 to_light = light.position - P;
-    d = length_without_underflow(to_light);
+    d = safe_length(to_light);
     if (d == 0) return;  // the light sits on the surface: no direction to it
     L = to_light / d;
   } else {

@@ -3,6 +3,7 @@
 // overflow with their places; then the DOM is checked and converted, collecting every error
 // with its JSON pointer, and the errors are sorted into document order. Nothing here prints.
 #include "scene/loader.h"
+#include "scene/vector_math.h"
 
 #include <algorithm>
 #include <cctype>
@@ -478,13 +479,6 @@ std::optional<Field> field(const Json& object, const At& at, std::string_view ke
     if (it.key() == key) return Field{&it.value(), at.member(it.key(), position)};
   }
   return std::nullopt;
-}
-
-std::optional<Vec3> unit(Vec3 v) {
-  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-  if (!(m > 0) || !std::isfinite(m)) return std::nullopt;
-  v /= m;
-  return v / glm::length(v);
 }
 
 enum class Bound { any, positive, non_negative };

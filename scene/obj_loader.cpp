@@ -4,6 +4,7 @@
 // smaller faces with a warning), and counts each face's corners (tinyobjloader keeps the count in
 // a byte, so a face of more than 255 corners would be garbled). See obj_loader.h.
 #include "scene/obj_loader.h"
+#include "scene/vector_math.h"
 
 #include <tiny_obj_loader.h>
 
@@ -96,15 +97,6 @@ std::optional<std::string> parse_coordinate(std::string_view token, double& out)
   }
   if (!std::isfinite(out)) return quoted(token) + " is not a finite number";
   return std::nullopt;
-}
-
-// Unit vector in the direction of v, or nothing for a zero or non-finite v. Scaling by the
-// largest component first keeps tiny and huge vectors from underflowing or overflowing.
-std::optional<Vec3> unit(Vec3 v) {
-  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-  if (!(m > 0) || !std::isfinite(m)) return std::nullopt;
-  v /= m;
-  return v / glm::length(v);
 }
 
 // Ear clipping of one polygon (corners are indices into positions) in the plane of its Newell

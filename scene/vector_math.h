@@ -1,0 +1,32 @@
+// Vector lengths and directions that neither underflow nor overflow: the components are scaled
+// by the largest one before squaring, so vectors of 1e-200 or 1e200 keep their exact direction.
+// Shared by the loaders (normalising input vectors) and the renderer (light distances).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <glm/geometric.hpp>
+
+#include "scene/scene.h"
+
+namespace phong {
+
+// |v|, exact to rounding for any finite v (0 for the zero vector).
+inline double safe_length(const Vec3& v) {
+  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(m > 0)) return 0;
+  if (m > 1e-150 && m < 1e150) return glm::length(v);  // the squares can neither underflow nor overflow
+  return m * glm::length(v / m);
+}
+
+// The unit vector along v, or nothing for a zero or non-finite v.
+inline std::optional<Vec3> unit(Vec3 v) {
+  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(m > 0) || !std::isfinite(m)) return std::nullopt;
+  v /= m;
+  return v / glm::length(v);
+}
+
+}  // namespace phong
