@@ -196,6 +196,7 @@ class SceneValidation {
   std::vector<float> phong_id_layer() const {
     Scene fine = scene_;
     fine.output = {scene_.output.width * scene_.output.samples, scene_.output.height * scene_.output.samples, 1};
+    fine.lights.clear();  // ids do not depend on lighting: skip every shadow ray and light term
     return phong_render(fine, true).id;
   }
 
