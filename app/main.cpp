@@ -1,15 +1,19 @@
 // The phong command line. The only place that prints diagnostics and decides exit codes:
-//   phong render SCENE.json -o OUT [--width W] [--height H] [--samples N] [--threads T]
-//                                  [--bits B] [--layers] [--stats]
+//   phong render SCENE.json... -o OUT [--size WxH]... [--width W] [--height H] [--samples N]
+//                                     [--threads T] [--bits B] [--layers] [--stats]
 //   phong export-pov SCENE.json -o OUT.pov [--per-light] [--width W] [--height H] [--samples N]
 //   phong validate SCENE.json... [--report DIR] [--threads T]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "app/render_jobs.h"
 #include "image/image_io.h"
 #include "povexport/exporter.h"
 #include "renderer/render.h"
@@ -46,22 +50,18 @@ struct OutputOverrides {
 };
 
 struct RenderArgs {
-  std::string scene, output;
+  std::vector<std::string> scenes, sizes;
+  std::string output;
   OutputOverrides overrides;
   int threads = 0, bits = 0;
   bool layers = false, stats = false;
 };
 
-int run_render(const RenderArgs& args) {
-  const auto t0 = Clock::now();
-  phong::LoadResult loaded = phong::load_scene_file(args.scene);
-  if (!loaded.ok()) return report(loaded.errors);
-  phong::Scene& scene = loaded.scene;
-  args.overrides.apply(scene);
-  const double load_s = seconds_since(t0);
-
+// One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
+bool render_image(const phong::Scene& scene, const phong::Output& output, const std::string& path,
+                  const RenderArgs& args, double load_s) {
   const auto t1 = Clock::now();
-  const phong::RenderPlan plan = phong::compile(scene, scene.output);
+  const phong::RenderPlan plan = phong::compile(scene, output);
   const double build_s = seconds_since(t1);
 
   const auto t2 = Clock::now();
@@ -69,23 +69,78 @@ int run_render(const RenderArgs& args) {
   const double trace_s = seconds_since(t2);
 
   const auto t3 = Clock::now();
-  const phong::Diagnostics errors = phong::write_image(image, args.output, {.bits = args.bits, .layers = args.layers});
-  if (!errors.empty()) return report(errors);
+  const phong::Diagnostics errors = phong::write_image(image, path, {.bits = args.bits, .layers = args.layers});
+  if (!errors.empty()) {
+    report(errors);
+    return false;
+  }
   const double write_s = seconds_since(t3);
 
   if (args.stats) {
     std::fprintf(stderr,
-                 "phong: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the light BVH), "
-                 "shading: specular %s, attenuation %s, shadows %s\n"
+                 "phong: %s: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the "
+                 "light BVH), shading: specular %s, attenuation %s, shadows %s\n"
                  "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s\n",
-                 plan.width, plan.height, plan.samples, plan.samples, plan.triangles.size(), plan.bvh.nodes.size(),
+                 path.c_str(), plan.width, plan.height, plan.samples, plan.samples, plan.triangles.size(),
+                 plan.bvh.nodes.size(),
                  static_cast<double>(plan.bvh.nodes.size() * sizeof(phong::BvhNode) +
                                      plan.bvh.items.size() * sizeof(std::int32_t)) / (1 << 20),
                  plan.lights.size(), plan.culled_lights.size(), plan.features.specular ? "on" : "off",
                  plan.features.attenuation ? "on" : "off", plan.features.shadows ? "on" : "off", load_s, build_s,
-                 trace_s, write_s, seconds_since(t0));
+                 trace_s, write_s, load_s + build_s + trace_s + write_s);
   }
-  return 0;
+  return true;
+}
+
+// Every scene at every --size (or at its own size): one image each. A scene that fails to load
+// or an image that fails to write is reported and the others still render; exit code 1 then.
+int run_render(const RenderArgs& args) {
+  const auto start = Clock::now();
+  phong::Diagnostics errors;
+  std::vector<std::optional<phong::ImageSize>> sizes;
+  for (const std::string& text : args.sizes) {
+    sizes.push_back(phong::parse_image_size(text));
+    if (!sizes.back()) errors.push_back({"--size " + text, "expected WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…16384)"});
+  }
+  if (sizes.empty()) sizes.emplace_back();  // the scene's own (or --width/--height) size
+  const auto pattern = phong::OutputPattern::parse(args.output, args.scenes.size(), sizes.size(), errors);
+  if (!errors.empty()) return report(errors);
+
+  std::map<std::filesystem::path, std::string> written;  // output → the scene it came from
+  int images = 0, failed = 0;
+  for (const std::string& scene_file : args.scenes) {
+    const auto t0 = Clock::now();
+    phong::LoadResult loaded = phong::load_scene_file(scene_file);
+    if (!loaded.ok()) {
+      report(loaded.errors);
+      failed += static_cast<int>(sizes.size());
+      continue;
+    }
+    args.overrides.apply(loaded.scene);
+    double load_s = seconds_since(t0);  // counted in the first image of the scene only
+    for (const auto& size : sizes) {
+      phong::Output output = loaded.scene.output;
+      if (size) {
+        output.width = size->width;
+        output.height = size->height;
+      }
+      const std::string path = pattern->expand(scene_file, output.width, output.height, output.samples);
+      std::error_code ec;
+      const auto [it, fresh] = written.emplace(std::filesystem::weakly_canonical(path, ec), scene_file);
+      if (!fresh) {
+        report({{path, "already written by this run from " + it->second +
+                           ": make the -o pattern tell the images apart ({scene}, {width}, {height}, {samples})"}});
+        ++failed;
+        continue;
+      }
+      (render_image(loaded.scene, output, path, args, load_s) ? images : failed)++;
+      load_s = 0;
+    }
+  }
+  if (args.stats && images + failed > 1)
+    std::fprintf(stderr, "phong: %d images written, %d failed, %.4f s in all (%.4f s per image)\n", images, failed,
+                 seconds_since(start), seconds_since(start) / std::max(images, 1));
+  return failed == 0 ? 0 : 1;
 }
 
 struct ExportArgs {
@@ -143,9 +198,15 @@ int main(int argc, char** argv) {
 
   RenderArgs render;
   CLI::App* cmd = app.add_subcommand("render", "render a scene to an image (format from OUT's extension)");
-  cmd->add_option("scene", render.scene, "scene file (JSON)")->required();
-  cmd->add_option("-o,--output", render.output, "output image: .exr (float), .png (8-bit sRGB), ...")->required();
+  cmd->add_option("scenes", render.scenes, "scene files (JSON)")->required();
+  cmd->add_option("-o,--output", render.output,
+                  "output image: .exr (float), .png (8-bit sRGB), ...; with several scenes or sizes a pattern "
+                  "with {scene}, {width}, {height}, {samples}")
+      ->required();
   render.overrides.add_to(cmd);
+  cmd->add_option("--size", render.sizes, "render at WIDTHxHEIGHT (repeat for several sizes)")
+      ->excludes("--width")
+      ->excludes("--height");
   cmd->add_option("--threads", render.threads, "render threads (0: all hardware threads)")->check(CLI::Range(0, 1024));
   cmd->add_option("--bits", render.bits, "bits per channel: 8 (sRGB), 16 (linear; half in EXR), 32 (float)")
       ->check(CLI::IsMember({8, 16, 32}));

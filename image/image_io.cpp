@@ -19,7 +19,7 @@ namespace {
 
 struct Channel {
   std::string name;
-  const std::vector<float>* buffer;
+  const FloatBuffer* buffer;
   int stride;  // channels in that buffer
   int offset;
 };
@@ -65,6 +65,10 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   if (options.layers && !exr) return {{where, "--layers needs an OpenEXR output (.exr), got \"" + ext + "\""}};
   if (options.layers && !image.has_layers()) return {{where, "the render holds no layers"}};
 
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code folder_error;
+  if (!fs::is_directory(folder, folder_error)) return {{where, "cannot write: no folder " + folder.string()}};
+
   auto out = OIIO::ImageOutput::create(where);
   if (!out) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
   const bool float_format = exr || ext == ".hdr" || ext == ".pfm";
@@ -80,17 +84,14 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   const std::vector<Channel> channels = channels_of(image, options.layers);
   const int nc = static_cast<int>(channels.size());
   const auto pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-  std::vector<float> data(pixels * static_cast<std::size_t>(nc));
   for (std::size_t p = 0; p < pixels; ++p) {
-    for (int c = 0; c < nc; ++c) {
-      const Channel& ch = channels[static_cast<std::size_t>(c)];
+    for (const Channel& ch : channels) {
       const float v = (*ch.buffer)[p * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
       if (!std::isfinite(v)) {
         return {{where, "refusing to write a non-finite value (" + std::to_string(v) + ") in channel " + ch.name +
                             " at pixel (" + std::to_string(p % static_cast<std::size_t>(image.width)) + ", " +
                             std::to_string(p / static_cast<std::size_t>(image.width)) + ")"}};
       }
-      data[p * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] = v;
     }
   }
 
@@ -106,13 +107,27 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   if (exr) spec.attribute("compression", "none");
   if (ext == ".png") spec.attribute("png:compressionLevel", 1);
 
-  OIIO::ImageBuf buf(OIIO::ImageSpec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT), data.data());
-  OIIO::ImageBuf encoded;
-  const OIIO::ImageBuf* to_write = &buf;
+  // The colour layer is written straight from the render's buffer; a copy is made only to
+  // interleave the layers or to sRGB-encode (in place, in the copy).
+  const float* pixels_to_write = image.color.data();
+  FloatBuffer staging;
+  if (options.layers) {
+    staging.resize(pixels * static_cast<std::size_t>(nc));
+    for (int c = 0; c < nc; ++c) {
+      const Channel& ch = channels[static_cast<std::size_t>(c)];
+      for (std::size_t p = 0; p < pixels; ++p)
+        staging[p * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] =
+            (*ch.buffer)[p * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
+    }
+    pixels_to_write = staging.data();
+  } else if (convert_to_srgb) {
+    staging.assign(image.color.begin(), image.color.end());
+    pixels_to_write = staging.data();
+  }
   if (convert_to_srgb) {
-    if (!OIIO::ImageBufAlgo::colorconvert(encoded, buf, "linear", "sRGB"))
-      return {{where, "sRGB conversion failed: " + encoded.geterror()}};
-    to_write = &encoded;
+    OIIO::ImageBuf buf(OIIO::ImageSpec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT), staging.data());
+    if (!OIIO::ImageBufAlgo::colorconvert(buf, buf, "linear", "sRGB"))
+      return {{where, "sRGB conversion failed: " + buf.geterror()}};
   }
 
   const fs::path temporary = temporary_path_for(path);
@@ -122,8 +137,8 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
     return Diagnostics{{where, why}};
   };
   if (!out->open(temporary.string(), spec)) return fail("cannot write: " + out->geterror());
-  const bool written = to_write->write(out.get());
-  const std::string write_error = written ? std::string() : to_write->geterror() + out->geterror();
+  const bool written = out->write_image(OIIO::TypeDesc::FLOAT, pixels_to_write);
+  const std::string write_error = written ? std::string() : out->geterror();
   if (!out->close() || !written) return fail("cannot write: " + write_error + out->geterror());
   std::error_code ec;
   fs::rename(temporary, path, ec);

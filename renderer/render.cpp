@@ -19,7 +19,7 @@ struct PixelResult {
   Color color{0}, ambient{0}, diffuse{0}, specular{0};
 };
 
-void store(std::vector<float>& buffer, std::size_t pixel, const Vec3& v) {
+void store(FloatBuffer& buffer, std::size_t pixel, const Vec3& v) {
   buffer[pixel * 3 + 0] = static_cast<float>(v.x);
   buffer[pixel * 3 + 1] = static_cast<float>(v.y);
   buffer[pixel * 3 + 2] = static_cast<float>(v.z);

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "renderer/large_buffer.h"
 #include "renderer/render_plan.h"
 
 namespace phong {
@@ -21,13 +22,13 @@ struct RenderSettings {
 // along the ray (0 for background), id the index in the scene's "objects" (−1 for background).
 struct ImageLayers {
   int width = 0, height = 0;
-  std::vector<float> color;     // RGB
-  std::vector<float> ambient;   // RGB
-  std::vector<float> diffuse;   // RGB
-  std::vector<float> specular;  // RGB
-  std::vector<float> normal;    // XYZ
-  std::vector<float> depth;     // 1 channel
-  std::vector<float> id;        // 1 channel
+  FloatBuffer color;     // RGB
+  FloatBuffer ambient;   // RGB
+  FloatBuffer diffuse;   // RGB
+  FloatBuffer specular;  // RGB
+  FloatBuffer normal;    // XYZ
+  FloatBuffer depth;     // 1 channel
+  FloatBuffer id;        // 1 channel
 
   bool has_layers() const { return !ambient.empty(); }
 };

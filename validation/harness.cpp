@@ -31,13 +31,13 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-ImageData rgb_of(const ImageLayers& im, const std::vector<float>& buffer) {
+ImageData rgb_of(const ImageLayers& im, const FloatBuffer& buffer) {
   ImageData d;
   d.width = im.width;
   d.height = im.height;
   d.channels = 3;
   d.channel_names = {"R", "G", "B"};
-  d.pixels = buffer;
+  d.pixels.assign(buffer.begin(), buffer.end());
   return d;
 }
 
@@ -89,7 +89,7 @@ ImageData quantised(const ImageData& image, double range, const fs::path& file) 
   return back;
 }
 
-double max_value(const std::vector<float>& v) {
+double max_value(const FloatBuffer& v) {
   double m = 0;
   for (float x : v) m = std::max(m, static_cast<double>(x));
   return m;
@@ -122,7 +122,7 @@ class SceneValidation {
     const ImageLayers full = phong_render(scene_, true);
     report_.range = std::max(1.0, std::exp2(std::ceil(std::log2(std::max(max_value(full.color), 1e-300)))));
     const double range = report_.range;
-    const std::vector<float> phong_ids = phong_id_layer();
+    const FloatBuffer phong_ids = phong_id_layer();
     report_.phong_seconds = seconds_since(t0);
 
     const auto t1 = Clock::now();
@@ -193,7 +193,7 @@ class SceneValidation {
   }
 
   // phong's object ids at the sample grid's resolution (N·W × N·H, one sample per pixel).
-  std::vector<float> phong_id_layer() const {
+  FloatBuffer phong_id_layer() const {
     Scene fine = scene_;
     fine.output = {scene_.output.width * scene_.output.samples, scene_.output.height * scene_.output.samples, 1};
     fine.lights.clear();  // ids do not depend on lighting: skip every shadow ray and light term
@@ -238,7 +238,7 @@ class SceneValidation {
   }
 
   // 1 where every sample of the pixel sees the same object in both renderers.
-  std::vector<std::uint8_t> interior_mask(const std::vector<float>& phong_ids, const ImageData& pov_id) const {
+  std::vector<std::uint8_t> interior_mask(const FloatBuffer& phong_ids, const ImageData& pov_id) const {
     const int n = scene_.output.samples, w = scene_.output.width, h = scene_.output.height;
     std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 1);
     for (int y = 0; y < h * n; ++y)

@@ -54,6 +54,46 @@ case $case in
     [ -f "$work/scene.sh" ] && [ -f "$work/scene.export.md" ] || fail "no command script or report: $(ls "$work")"
     grep -q "povray" "$work/scene.sh" || fail "no povray command"
     ;;
+  batch_renders_every_scene_at_every_size)
+    "$phong" render "$src/scenes/01-ambient.json" "$src/scenes/02-diffuse.json" -o "$work/{scene}-{width}x{height}.png" \
+      --size 32x24 --size 20x10 --stats 2> "$work/err" || fail "exit $?: $(cat "$work/err")"
+    for f in 01-ambient-32x24 01-ambient-20x10 02-diffuse-32x24 02-diffuse-20x10; do
+      size=${f##*-}
+      oiiotool --info "$work/$f.png" | grep -q "${size%x*} x *${size#*x}, 3 channel" || fail "$f.png: $(oiiotool --info "$work/$f.png" 2>&1)"
+    done
+    grep -q "phong: 4 images written, 0 failed" "$work/err" || fail "summary: $(cat "$work/err")"
+    # The images equal single renders of the same scenes.
+    "$phong" render "$src/scenes/02-diffuse.json" -o "$work/single.png" --width 20 --height 10 || fail "single render"
+    idiff -fail 0 "$work/single.png" "$work/02-diffuse-20x10.png" > /dev/null || fail "batch image differs from a single render"
+    ;;
+  batch_output_pattern_errors)
+    "$phong" render "$src/scenes/01-ambient.json" "$src/scenes/02-diffuse.json" -o "$work/x.png" 2> "$work/err" && fail "exit 0"
+    grep -qF "error: 2 scenes would all be written to one file: put {scene} in the output name" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$src/scenes/01-ambient.json" -o "$work/{scene}.png" --size 8x8 --size 4x4 2> "$work/err" && fail "exit 0"
+    grep -qF "error: 2 sizes would be written to one file: put {width} and {height}" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$src/scenes/01-ambient.json" -o "$work/{name}.png" 2> "$work/err" && fail "exit 0"
+    grep -qF "error: unknown placeholder {name}: the placeholders are {scene}, {width}, {height} and {samples}" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$src/scenes/01-ambient.json" -o "$work/{scene}.png" --size 8by8 2> "$work/err" && fail "exit 0"
+    grep -qF -- "--size 8by8: error: expected WIDTHxHEIGHT" "$work/err" || fail "message: $(cat "$work/err")"
+    [ "$(ls -A "$work" | wc -l)" -eq 1 ] || fail "files written: $(ls -A "$work")"
+    ;;
+  batch_reports_bad_scene_and_renders_the_rest)
+    printf '{ "format": "phong-scene", "version": 2 }' > "$work/bad.json"
+    "$phong" render "$work/bad.json" "$src/scenes/01-ambient.json" -o "$work/{scene}.png" --size 8x6 --stats 2> "$work/err"
+    [ $? -eq 1 ] || fail "exit code, expected 1"
+    grep -qF "$work/bad.json#/version: error:" "$work/err" || fail "message: $(cat "$work/err")"
+    grep -q "phong: 1 images written, 1 failed" "$work/err" || fail "summary: $(cat "$work/err")"
+    [ -f "$work/01-ambient.png" ] && [ ! -e "$work/bad.png" ] || fail "files: $(ls -A "$work")"
+    ;;
+  batch_never_overwrites_its_own_image)
+    mkdir "$work/d1" "$work/d2"
+    cp "$src/scenes/01-ambient.json" "$work/d1/a.json"
+    cp "$src/scenes/02-diffuse.json" "$work/d2/a.json"
+    "$phong" render "$work/d1/a.json" "$work/d2/a.json" -o "$work/{scene}.png" --size 8x6 2> "$work/err" && fail "exit 0"
+    grep -qF "$work/a.png: error: already written by this run from $work/d1/a.json" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$work/d1/a.json" -o "$work/first.png" --size 8x6 || fail "single render"
+    idiff -fail 0 "$work/first.png" "$work/a.png" > /dev/null || fail "the first scene's image was replaced"
+    ;;
   *) fail "unknown case $case" ;;
 esac
 echo "PASS $case"

@@ -71,7 +71,7 @@ const auto* const printer = ::testing::AddGlobalTestEnvironment(new FiguresPrint
 // Every pixel of every layer is finite (the issue: "checked for NaN and Inf on every pixel").
 void expect_finite(const ImageLayers& im, const std::string& what) {
   long long bad = 0;
-  for (const std::vector<float>* layer : {&im.color, &im.ambient, &im.diffuse, &im.specular, &im.normal, &im.depth, &im.id})
+  for (const FloatBuffer* layer : {&im.color, &im.ambient, &im.diffuse, &im.specular, &im.normal, &im.depth, &im.id})
     for (float v : *layer) bad += std::isfinite(v) ? 0 : 1;
   EXPECT_EQ(bad, 0) << what << ": " << bad << " non-finite values";
   record("every image: non-finite values", static_cast<double>(bad), "values", static_cast<long long>(im.color.size()));
