@@ -3,6 +3,8 @@
 
 For each benchmark scene (bench/make_scenes.py) and each of --runs repetitions, in turn:
   * phong render --threads 2 --stats  -> load / build / trace / write and whole-process wall time
+  * phong render of --batch copies of the scene in one process -> wall time per image, the
+    process start-up (OpenImageIO's shared libraries) shared, as in reference-image generation
   * povray +WT2 on the exported SDL    -> its own Parse and Trace Time, and its wall time
   * embree_bench (mesh scenes, if built) -> the same camera and shadow rays through Embree
 Prints a markdown table of medians with the spread (min-max) of the per-run ratio
@@ -77,6 +79,7 @@ def main():
     ap.add_argument("--only", nargs="*", help="scene names to run")
     ap.add_argument("--no-pov", action="store_true")
     ap.add_argument("--json", default=None, help="write raw runs here")
+    ap.add_argument("--batch", type=int, default=5, help="images per process for the batch column (0: skip)")
     args = ap.parse_args()
     build = os.path.abspath(args.build)
     phong = os.path.join(build, "app", "phong")
@@ -106,11 +109,25 @@ def main():
                 line = [l for l in f if l.startswith("povray")][0]
             pov_cmd = [a.strip("'") for a in line.split()]
             pov_cmd = [a for a in pov_cmd if not a.startswith("+WT")] + ["+WT2"]
+        batch_dir = os.path.join(work, "batch-" + name)
+        if args.batch > 0:
+            os.makedirs(batch_dir, exist_ok=True)
+            for i in range(args.batch):  # the same scene under other names; models/ beside them
+                link = os.path.join(batch_dir, f"{name}-{i}.json")
+                if not os.path.lexists(link):
+                    os.symlink(scene, link)
+            if os.path.isdir(os.path.join(scenes, "models")) and not os.path.lexists(os.path.join(batch_dir, "models")):
+                os.symlink(os.path.join(scenes, "models"), os.path.join(batch_dir, "models"))
+            batch = [os.path.join(batch_dir, f"{name}-{i}.json") for i in range(args.batch)]
         for k in range(args.runs):
             wall, out = run([phong, "render", scene, "-o", os.path.join(work, name + ".exr"), "--threads", "2", "--stats"])
             m = STATS.search(out)
             r["phong"].append({"wall": wall, "load": float(m[1]), "build": float(m[2]), "trace": float(m[3]),
                                "write": float(m[4]), "total": float(m[5])})
+            if args.batch > 0:
+                wall, out = run([phong, "render"] + batch + ["-o", os.path.join(batch_dir, "{scene}.exr"),
+                                                             "--threads", "2"])
+                r["phong"][-1]["batch_per_image"] = wall / args.batch
             if not args.no_pov:
                 wall, out = run(pov_cmd, cwd=pov_dir)
                 t = dict((a, float(b)) for a, b in POV_TIME.findall(out))
@@ -130,8 +147,9 @@ def main():
 def print_row(name, r, header):
     if header:
         print("| scene | POV-Ray trace s (wall s) | phong total s (wall s) | load / build / trace / write s "
-              "| POV trace ÷ phong wall | POV trace ÷ phong total | Embree 1-ray / 16-wide s |")
-        print("|---|---|---|---|---|---|---|")
+              "| POV trace ÷ phong wall | POV trace ÷ phong total | phong batch wall s/image | POV trace ÷ phong batch "
+              "| Embree 1-ray / 16-wide s |")
+        print("|---|---|---|---|---|---|---|---|---|")
     ph = r["phong"]
     cols = [f"{name}"]
     if r["pov"]:
@@ -146,6 +164,15 @@ def print_row(name, r, header):
         for key in ("wall", "total"):
             ratios = [p["trace"] / q[key] for p, q in zip(r["pov"], ph)]
             cols.append(f"{med(ratios):.2f} ({min(ratios):.2f}–{max(ratios):.2f})")
+    else:
+        cols += ["–", "–"]
+    if "batch_per_image" in ph[0]:
+        cols.append(f"{med([p['batch_per_image'] for p in ph]):.3f}")
+        if r["pov"]:
+            ratios = [p["trace"] / q["batch_per_image"] for p, q in zip(r["pov"], ph)]
+            cols.append(f"{med(ratios):.2f} ({min(ratios):.2f}–{max(ratios):.2f})")
+        else:
+            cols.append("–")
     else:
         cols += ["–", "–"]
     if r["embree"]:

@@ -5,6 +5,7 @@ add_executable(renderer_tests
   bvh_test.cpp
   mesh_test.cpp
   specialisation_test.cpp
+  large_buffer_test.cpp
 )
 target_link_libraries(renderer_tests PRIVATE phong_renderer phong_scene GTest::gtest_main phong_warnings)
 gtest_discover_tests(renderer_tests PROPERTIES LABELS unit)
