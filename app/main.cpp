@@ -15,6 +15,7 @@
 
 #include "app/render_jobs.h"
 #include "image/image_io.h"
+#include "image/image_library.h"
 #include "povexport/exporter.h"
 #include "renderer/render.h"
 #include "scene/loader.h"
@@ -68,6 +69,13 @@ bool render_image(const phong::Scene& scene, const phong::Output& output, const 
   const phong::ImageLayers image = phong::render(plan, {.threads = args.threads, .layers = args.layers});
   const double trace_s = seconds_since(t2);
 
+  const auto waited = Clock::now();
+  if (const phong::Diagnostics missing = phong::image_library_ready(); !missing.empty()) {
+    report(missing);
+    return false;
+  }
+  const double wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)
+
   const auto t3 = Clock::now();
   const phong::Diagnostics errors = phong::write_image(image, path, {.bits = args.bits, .layers = args.layers});
   if (!errors.empty()) {
@@ -80,14 +88,15 @@ bool render_image(const phong::Scene& scene, const phong::Output& output, const 
     std::fprintf(stderr,
                  "phong: %s: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the "
                  "light BVH), shading: specular %s, attenuation %s, shadows %s\n"
-                 "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s\n",
+                 "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s; waited %.4f s for "
+                 "OpenImageIO to load\n",
                  path.c_str(), plan.width, plan.height, plan.samples, plan.samples, plan.triangles.size(),
                  plan.bvh.nodes.size(),
                  static_cast<double>(plan.bvh.nodes.size() * sizeof(phong::BvhNode) +
                                      plan.bvh.items.size() * sizeof(std::int32_t)) / (1 << 20),
                  plan.lights.size(), plan.culled_lights.size(), plan.features.specular ? "on" : "off",
                  plan.features.attenuation ? "on" : "off", plan.features.shadows ? "on" : "off", load_s, build_s,
-                 trace_s, write_s, load_s + build_s + trace_s + write_s);
+                 trace_s, write_s, load_s + build_s + trace_s + write_s, wait_s);
   }
   return true;
 }
@@ -167,6 +176,7 @@ struct ValidateArgs {
 };
 
 int run_validate(const ValidateArgs& args) {
+  if (const phong::Diagnostics missing = phong::image_library_ready(); !missing.empty()) return report(missing);
   std::vector<phong::SceneReport> reports;
   int passed = 0, failed = 0;
   for (const std::string& scene : args.scenes) {
@@ -228,6 +238,8 @@ int main(int argc, char** argv) {
   val.overrides.add_to(validate_cmd);
 
   CLI11_PARSE(app, argc, argv);
+  // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced.
+  if (cmd->parsed() || validate_cmd->parsed()) phong::start_loading_image_library();
   if (cmd->parsed()) return run_render(render);
   if (export_cmd->parsed()) return run_export(exp);
   if (validate_cmd->parsed()) return run_validate(val);

@@ -94,6 +94,15 @@ case $case in
     "$phong" render "$work/d1/a.json" -o "$work/first.png" --size 8x6 || fail "single render"
     idiff -fail 0 "$work/first.png" "$work/a.png" > /dev/null || fail "the first scene's image was replaced"
     ;;
+  missing_image_library_is_a_clear_error)
+    # The executable loads OpenImageIO from libphong-oiio.so beside it (image/image_library.h).
+    cp "$phong" "$work/phong"
+    echo precious > "$work/out.png"
+    "$work/phong" render "$src/scenes/01-ambient.json" -o "$work/out.png" --width 8 --height 8 2> "$work/err" && fail "exit 0"
+    grep -q "libphong-oiio.so: error: cannot load the image library" "$work/err" || fail "message: $(cat "$work/err")"
+    [ "$(cat "$work/out.png")" = precious ] || fail "existing output was touched"
+    "$work/phong" export-pov "$src/scenes/01-ambient.json" -o "$work/s.pov" || fail "export-pov needs no image library"
+    ;;
   *) fail "unknown case $case" ;;
 esac
 echo "PASS $case"

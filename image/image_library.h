@@ -1,0 +1,39 @@
+// phong's executable does not link OpenImageIO: Debian's libOpenImageIO pulls in 262 shared
+// libraries (OpenCV, FFmpeg, GDAL, …) whose loading and symbol resolution took ~0.35 s of
+// every run, more than a simple scene takes to trace. The image functions of image_io.h and
+// compare.h are therefore also built into a module, libphong-oiio.so beside the executable,
+// which the executable starts loading on a thread of its own as main() begins, so that the
+// loading overlaps parsing the scene, building the BVH and tracing. Tests and tools link
+// phong_image directly and never see this.
+#pragma once
+
+#include <filesystem>
+#include <span>
+
+#include "image/compare.h"
+#include "image/image_io.h"
+
+namespace phong {
+
+// The table the module hands out: pointers to its (OIIO-linked) implementations.
+struct ImageFunctions {
+  Diagnostics (*write_image)(const ImageLayers&, const std::filesystem::path&, const WriteOptions&);
+  bool (*read_image)(const std::filesystem::path&, ImageData&, Diagnostics&);
+  ErrorStats (*compare_images)(const ImageData&, const ImageData&, std::span<const std::uint8_t>, double,
+                               std::span<const double>);
+  ImageData (*box_downsample)(const ImageData&, int);
+  Diagnostics (*write_heatmap)(const ImageData&, const ImageData&, std::span<const std::uint8_t>, double,
+                               const std::filesystem::path&);
+};
+
+// The module's one exported symbol.
+extern "C" const ImageFunctions* phong_image_functions();
+inline constexpr const char* kImageModule = "libphong-oiio.so";
+
+// In the executable (phong_image_deferred): begin loading the module on a background thread.
+// Idempotent. The functions of image_io.h and compare.h wait for it; call
+// image_library_ready() before the first of them to turn a failed load into a diagnostic.
+void start_loading_image_library();
+Diagnostics image_library_ready();
+
+}  // namespace phong

@@ -1,0 +1,11 @@
+// The entry point of libphong-oiio.so (image_library.h): the real, OIIO-linked functions.
+#include "image/image_library.h"
+
+namespace phong {
+
+extern "C" __attribute__((visibility("default"))) const ImageFunctions* phong_image_functions() {
+  static const ImageFunctions functions{&write_image, &read_image, &compare_images, &box_downsample, &write_heatmap};
+  return &functions;
+}
+
+}  // namespace phong
