@@ -3,7 +3,7 @@
 for POV-Ray (rendered at N× resolution without AA, box-filtered N×N with oiiotool), on the
 same axes. Writes docs/error-vs-time.png (gnuplot) and the data beside it.
 
-  bench/sweep.py [--build build-perf] [--scenes sphere-plane spheres100] [--width 480 --height 270]
+  bench/sweep.py [--build build-perf] [--scenes sphere-plane spheres100 mesh-327k] [--width 480 --height 270]
 
 Reduced resolution by default (POV-Ray at 8× of 1080p would take minutes per point); error is
 measured on the RGB image clipped to [0, 1], since POV-Ray's PNG16 output clips.
@@ -38,7 +38,7 @@ def error(ref, img):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=os.path.join(HERE, "..", "build-perf"))
-    ap.add_argument("--scenes", nargs="*", default=["sphere-plane", "spheres100"])
+    ap.add_argument("--scenes", nargs="*", default=["sphere-plane", "spheres100", "mesh-327k"])
     ap.add_argument("--width", type=int, default=480)
     ap.add_argument("--height", type=int, default=270)
     ap.add_argument("--max-n", type=int, default=8)

@@ -519,6 +519,7 @@ class Loader {
     if (auto f = field(root, at, "lights")) lights(*f->value, f->at);
     if (auto f = field(root, at, "objects")) objects(*f->value, f->at);
     if (auto f = field(root, at, "validation")) validation(*f->value, f->at);
+    attach_mesh_files();
   }
 
  private:
@@ -1194,10 +1195,28 @@ class Loader {
                          : "in mesh file " + quote(*name) + ": " + d.location + ": " + d.message);
     }
     if (!loaded.ok()) return;
-    m.positions = loaded.mesh.positions;
-    m.normals = loaded.mesh.normals;
-    m.indices = loaded.mesh.indices;
-    m.file = absolute;
+    m.file = absolute;  // its arrays arrive in attach_mesh_files()
+    ++mesh_uses_[key];
+  }
+
+  // Gives each mesh read from a file its geometry once the whole scene is read: the last
+  // mesh using a file takes the loaded arrays, earlier ones (the same file twice) copy them.
+  // A 1.3 M-triangle mesh is 70 MB, and copying it cost 0.12–0.16 s.
+  void attach_mesh_files() {
+    for (Mesh& m : scene_.meshes) {
+      if (m.file.empty()) continue;
+      const std::string key = m.file.string();  // only mesh_file() sets it, counting the use
+      Mesh& loaded = meshes_.at(key).mesh;
+      if (--mesh_uses_.at(key) == 0) {
+        m.positions = std::move(loaded.positions);
+        m.normals = std::move(loaded.normals);
+        m.indices = std::move(loaded.indices);
+      } else {
+        m.positions = loaded.positions;
+        m.normals = loaded.normals;
+        m.indices = loaded.indices;
+      }
+    }
   }
 
   // ----- transforms -----
@@ -1398,6 +1417,7 @@ class Loader {
   std::vector<std::string> material_names_;
   std::unordered_map<std::string, int> material_index_;
   std::unordered_map<std::string, ObjLoadResult> meshes_;  // by absolute path
+  std::unordered_map<std::string, int> mesh_uses_;          // meshes still to take each one
 };
 
 }  // namespace

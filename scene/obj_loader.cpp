@@ -1,8 +1,19 @@
-// OBJ → Mesh. tinyobjloader reads the faces; a first pass of our own reads the "v" and "vn"
-// numbers exactly (tinyobjloader's number parser is not correctly rounded and silently turns
-// "nan" or "1.0abc" into 0), checks every face has at least 3 corners (tinyobjloader drops
-// smaller faces with a warning), and counts each face's corners (tinyobjloader keeps the count in
-// a byte, so a face of more than 255 corners would be garbled). See obj_loader.h.
+// OBJ → Mesh, by two parsers that end in the same mesh construction (see obj_loader.h).
+//
+// The fast parser reads, in one pass, the lines nearly every file is made of: "v"/"vn" with
+// plain numbers, "f" with plain indices, and lines that carry nothing for a mesh (comments,
+// "vt", groups, materials). It gives up at anything else and at anything that would be an
+// error, and the general parser reads the file again: a first pass of our own reads the "v"
+// and "vn" numbers exactly (tinyobjloader's number parser is not correctly rounded and silently
+// turns "nan" or "1.0abc" into 0), checks every face has at least 3 corners (tinyobjloader drops
+// smaller faces with a warning), and counts each face's corners (tinyobjloader keeps the count
+// in a byte, so a face of more than 255 corners would be garbled); then tinyobjloader reads the
+// faces. So every message comes from the general parser, and the fast one only has to read
+// well-formed files exactly as it does.
+//
+// Large arrays are offered to the kernel as huge pages before they are first written: on the
+// VMs this runs on, a 4 KiB page fault costs about 10 µs, which made faulting the file's text
+// and the arrays cost more than parsing them.
 #include "scene/obj_loader.h"
 #include "scene/vector_math.h"
 
@@ -15,6 +26,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <glm/geometric.hpp>
 #include <istream>
 #include <optional>
@@ -23,6 +35,10 @@
 #include <system_error>
 #include <unordered_map>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace phong {
 namespace {
@@ -44,15 +60,30 @@ std::vector<std::string_view> split_blanks(std::string_view s) {
   return out;
 }
 
+// The index of the first `c` at or after `from`, or text.size().
+std::size_t find_char(std::string_view text, char c, std::size_t from) {
+  if (from >= text.size()) return text.size();  // (an empty view's data() may be null)
+  const void* found = std::memchr(text.data() + from, c, text.size() - from);
+  return found ? static_cast<std::size_t>(static_cast<const char*>(found) - text.data())
+               : text.size();
+}
+
 // Calls f(line_number, line) for each line, ending lines at "\n", "\r\n" or "\r" exactly as
-// tinyobjloader's safeGetline does, so that line numbers agree with its messages.
+// tinyobjloader's safeGetline does, so that line numbers agree with its messages. The next
+// '\n' and the next '\r' are found by memchr (many times faster than a loop over the
+// characters) and each is searched for again only once passed, so the text is scanned once
+// for each even where one of them never occurs.
 template <class F>
 void for_each_line(std::string_view text, F&& f) {
   std::size_t line_number = 0;
   std::size_t i = 0;
+  std::size_t next_newline = find_char(text, '\n', 0);
+  std::size_t next_return = find_char(text, '\r', 0);
   while (i < text.size()) {
+    if (next_newline < i) next_newline = find_char(text, '\n', i);
+    if (next_return < i) next_return = find_char(text, '\r', i);
     const std::size_t start = i;
-    while (i < text.size() && text[i] != '\n' && text[i] != '\r') ++i;
+    i = std::min(next_newline, next_return);
     const std::string_view line = text.substr(start, i - start);
     if (i < text.size()) {
       if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
@@ -310,9 +341,382 @@ std::string written_index(std::string_view text, std::size_t line, std::size_t c
   return std::string(token.substr(0, token.find('/')));
 }
 
+// ----- memory -----
+
+// Asks the kernel to back [data, data + bytes) with 2 MiB pages where it can: one fault per
+// 2 MiB instead of 512. Only whole 4 KiB pages inside the range are marked (they belong to
+// this buffer alone), and only in buffers large enough to hold a huge page. A hint: where the
+// kernel has no huge pages free, or on other systems, nothing changes but the speed.
+void advise_huge_pages([[maybe_unused]] const void* data, [[maybe_unused]] std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t page = 4096;
+  constexpr std::size_t huge_page = std::size_t{2} << 20;
+  if (bytes < 2 * huge_page) return;
+  const auto address = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t begin = (address + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (address + bytes) & ~(page - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
+
+// Reserves room for n elements in an empty vector and advises huge pages for it before
+// anything is written there.
+template <class T>
+void reserve_fresh(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+// push_back for arrays that may grow to tens of megabytes: when full, the elements move to a
+// block of twice the size that was advised before the move wrote to it (vector's own growth
+// would write first).
+template <class T>
+void push_back_fresh(std::vector<T>& v, const T& value) {
+  if (v.size() == v.capacity()) {
+    std::vector<T> bigger;
+    reserve_fresh(bigger, std::max<std::size_t>(1024, 2 * v.size()));
+    bigger.insert(bigger.end(), v.begin(), v.end());
+    v.swap(bigger);
+  }
+  v.push_back(value);
+}
+
+// ----- the mesh construction both parsers end in -----
+
+struct ObjCorner {
+  int position = 0;  // 0-based index of a "v" in file order, relative indices resolved
+  int normal = -1;   // 0-based index of a "vn"; < 0: this corner has none
+};
+
+// Builds the mesh face by face: a vertex per distinct (v, vn) pair, or per v alone when not
+// every corner of the file has a normal, numbered in order of first use; each face triangulated
+// as it comes (see triangulate); at the end the normals normalised, zero ones repaired.
+class MeshBuilder {
+ public:
+  // `positions` and `normals` are the file's "v" and "vn" in file order; they may grow between
+  // faces (the fast parser adds lines as it reads them). The counts only size the arrays.
+  MeshBuilder(const std::vector<Vec3>& positions, const std::vector<Vec3>& normals,
+              bool with_normals, Mesh& mesh, std::size_t expected_vertices,
+              std::size_t expected_triangles)
+      : positions_(positions), normals_(normals), with_normals_(with_normals), mesh_(mesh) {
+    reserve_fresh(first_use_, expected_vertices);
+    reserve_fresh(mesh_.positions, expected_vertices);
+    if (with_normals_) reserve_fresh(mesh_.normals, expected_vertices);
+    reserve_fresh(mesh_.indices, expected_triangles);
+  }
+
+  bool with_normals() const { return with_normals_; }
+
+  // Every corner's position (and normal, with normals) must index the arrays as they are now.
+  void add_face(const ObjCorner* corners, std::size_t count) {
+    face_vertices_.clear();
+    for (std::size_t k = 0; k < count; ++k) face_vertices_.push_back(vertex_of(corners[k]));
+    triangulate(face_vertices_, mesh_.positions, mesh_.indices, triangulation_budget_);
+  }
+
+  // Normalises; a zero "vn" becomes the area-weighted normal of the triangles around the vertex
+  // (the cross products of their edges are twice their areas times their unit normals), or
+  // +z if those are all degenerate, where no ray can hit them and the value is never used.
+  void finish() {
+    Mesh& mesh = mesh_;
+    if (mesh.normals.empty()) return;
+    std::vector<bool> replace(mesh.normals.size(), false);
+    bool any = false;
+    for (std::size_t k = 0; k < mesh.normals.size(); ++k) {
+      if (auto u = unit(mesh.normals[k])) {
+        mesh.normals[k] = *u;
+      } else {
+        replace[k] = any = true;
+        mesh.normals[k] = Vec3{0, 0, 0};
+      }
+    }
+    if (!any) return;
+    for (const glm::ivec3& t : mesh.indices) {
+      const Vec3& a = mesh.positions[static_cast<std::size_t>(t.x)];
+      const Vec3 area_normal = glm::cross(mesh.positions[static_cast<std::size_t>(t.y)] - a,
+                                          mesh.positions[static_cast<std::size_t>(t.z)] - a);
+      for (int c = 0; c < 3; ++c) {
+        const auto v = static_cast<std::size_t>(t[c]);
+        if (replace[v]) mesh.normals[v] += area_normal;
+      }
+    }
+    for (std::size_t k = 0; k < mesh.normals.size(); ++k) {
+      if (replace[k]) mesh.normals[k] = unit(mesh.normals[k]).value_or(Vec3{0, 0, 1});
+    }
+  }
+
+ private:
+  // Nearly every position is used with one normal only, so the first pair of each position is
+  // kept in a flat table; only a second normal at the same position needs the hash map.
+  struct FirstUse {
+    int vertex = -1;  // the vertex of the first pair with this position, or -1
+    int normal = -1;  // that pair's normal
+  };
+
+  int vertex_of(const ObjCorner& corner) {
+    const int n = with_normals_ ? corner.normal : -1;
+    const auto position = static_cast<std::size_t>(corner.position);
+    if (position >= first_use_.size()) first_use_.resize(positions_.size());
+    FirstUse& first = first_use_[position];
+    if (first.vertex >= 0 && first.normal == n) return first.vertex;
+    const int next = static_cast<int>(mesh_.positions.size());
+    if (first.vertex < 0) {
+      first = {next, n};
+    } else {
+      const std::uint64_t key = (std::uint64_t{static_cast<std::uint32_t>(corner.position)} << 32) |
+                                static_cast<std::uint32_t>(n);
+      const auto [it, inserted] = other_pairs_.try_emplace(key, next);
+      if (!inserted) return it->second;
+    }
+    push_back_fresh(mesh_.positions, positions_[position]);
+    if (n >= 0) push_back_fresh(mesh_.normals, normals_[static_cast<std::size_t>(n)]);
+    return next;
+  }
+
+  const std::vector<Vec3>& positions_;
+  const std::vector<Vec3>& normals_;
+  const bool with_normals_;
+  Mesh& mesh_;
+  std::vector<FirstUse> first_use_;  // per position
+  std::unordered_map<std::uint64_t, int> other_pairs_;
+  std::vector<int> face_vertices_;
+  std::size_t triangulation_budget_ = kTriangulationBudget;
+};
+
+// ----- the fast parser -----
+//
+// It must accept a file only if the general parser loads it without any message, and then
+// build the same mesh. That holds because it reads a strict subset, line by line as
+// for_each_line splits them (as tinyobjloader does):
+// * "v"/"vn": the first three blank-separated tokens, each as parse_coordinate (the scan's)
+//   reads it (further tokens, w or colours, are ignored by both); any failure gives up.
+// * "f": each corner "i", "i/j", "i//k" or "i/j/k" with every index an optional '-' and 1 to 9
+//   digits (so atoi, which tinyobjloader uses, reads exactly this number), not 0, corners
+//   separated by blanks; at least 3 corners. Anything else in the line, a '+', a NUL byte (which
+//   ends tinyobjloader's C string but not our scan's line) or a dangling '/', gives up.
+//   Indices resolve as tinyobjloader's fixIndex does: i > 0 is i − 1, i < 0 is count so far + i.
+//   Faces go to the MeshBuilder as they are read, so a face naming a "v" (or, with normals, a
+//   "vn") that comes later in the file gives up too: valid, but rare.
+// * "l", "p", "t" and "vw": tinyobjloader parses indices or numbers there and can fail: give up.
+// * everything else (comments, "vt", "g", "o", "s", "usemtl", "mtllib", unknown commands):
+//   neither the scan nor tinyobjloader takes geometry from it or reports anything but the
+//   warnings load_obj_text ignores.
+// The mesh keeps normals only if every corner has one; the parser assumes so when the first
+// corner has one and reads the file again without normals when a later corner has none.
+
+constexpr bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+// Reads a face index at p: an optional '-' and 1–9 digits, not zero; p moves past it.
+bool read_face_index(const char*& p, const char* end, int& value) {
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  const char* const digits = p;
+  std::uint64_t number = 0;  // wraps past 19 digits, which are refused below anyway
+  for (; p != end && is_digit(*p); ++p) number = number * 10 + static_cast<unsigned>(*p - '0');
+  if (p == digits || p - digits > 9 || number == 0) return false;
+  value = negative ? -static_cast<int>(number) : static_cast<int>(number);
+  return true;
+}
+
+// fixIndex of tinyobjloader: 1-based, or relative to the `count` elements read so far.
+int resolve_index(int written, std::size_t count) {
+  return written > 0 ? written - 1 : static_cast<int>(count) + written;
+}
+
+// Clinger's fast path, for the usual coordinate: a token "[-]digits[.digits]" of at most 15
+// digits. The digits as an integer m < 10^15 and 10^f (f fraction digits) are both exact
+// doubles, so m / 10^f is one correctly rounded operation: the double from_chars (correctly
+// rounded) returns; the sign is applied after, so "-0" is -0.0 as there. On success p moves
+// past the token; anything else (exponents, '+', more digits, "5." or ".5") returns false for
+// parse_coordinate to read.
+bool read_plain_decimal(const char*& p, const char* end, double& out) {
+  static constexpr double powers_of_ten[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                             1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  const char* q = p;
+  const bool negative = q != end && *q == '-';
+  if (negative) ++q;
+  std::uint64_t mantissa = 0;  // wraps past 19 digits, which are refused below anyway
+  const char* const integer = q;
+  for (; q != end && is_digit(*q); ++q)
+    mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+  std::ptrdiff_t digits = q - integer;
+  std::ptrdiff_t fraction_digits = 0;
+  if (digits == 0) return false;
+  if (q != end && *q == '.') {
+    const char* const fraction = ++q;
+    for (; q != end && is_digit(*q); ++q)
+      mantissa = mantissa * 10 + static_cast<unsigned>(*q - '0');
+    fraction_digits = q - fraction;
+    if (fraction_digits == 0) return false;
+    digits += fraction_digits;
+  }
+  if (digits > 15 || (q != end && !is_blank(*q))) return false;
+  const double magnitude =
+      static_cast<double>(mantissa) / powers_of_ten[static_cast<std::size_t>(fraction_digits)];
+  out = negative ? -magnitude : magnitude;
+  p = q;
+  return true;
+}
+
+// Reads the three coordinates of a "v" or "vn" line after its keyword; false on any problem.
+bool read_coordinates(const char* p, const char* end, Vec3& out) {
+  for (int k = 0; k < 3; ++k) {
+    while (p != end && is_blank(*p)) ++p;
+    if (read_plain_decimal(p, end, out[k])) continue;
+    const char* const token = p;
+    while (p != end && !is_blank(*p)) ++p;
+    if (p == token) return false;
+    if (parse_coordinate(std::string_view(token, static_cast<std::size_t>(p - token)), out[k]))
+      return false;
+  }
+  return true;
+}
+
+// Reads the corners of an "f" line after its keyword, resolved against the counts of "v" and
+// "vn" read so far; false on any problem but a corner naming a later "v" or "vn".
+bool read_face(const char* p, const char* end, std::size_t position_count,
+               std::size_t normal_count, std::vector<ObjCorner>& corners) {
+  corners.clear();
+  while (true) {
+    while (p != end && is_blank(*p)) ++p;
+    if (p == end) break;
+    int v = 0;
+    int vt = 0;
+    int vn = 0;
+    bool has_normal = false;
+    if (!read_face_index(p, end, v)) return false;
+    if (p != end && *p == '/') {
+      ++p;
+      if (p != end && *p == '/') {
+        ++p;
+        if (!read_face_index(p, end, vn)) return false;
+        has_normal = true;
+      } else {
+        if (!read_face_index(p, end, vt)) return false;  // value unused, but 0 would be an error
+        if (p != end && *p == '/') {
+          ++p;
+          if (!read_face_index(p, end, vn)) return false;
+          has_normal = true;
+        }
+      }
+    }
+    if (p != end && !is_blank(*p)) return false;
+    ObjCorner corner;
+    corner.position = resolve_index(v, position_count);
+    if (corner.position < 0) return false;  // out of range
+    // A relative normal index reaching before the first "vn" resolves below 0, which the
+    // general parser (and tinyobjloader) also takes as "no normal".
+    if (has_normal) corner.normal = resolve_index(vn, normal_count);
+    corners.push_back(corner);
+  }
+  return corners.size() >= 3;
+}
+
+enum class FastParse {
+  mesh,             // read: the mesh is built
+  gave_up,          // the general parser must read the file
+  without_normals,  // a corner without a normal came after corners with: read again without
+};
+
+// The fast parser: builds `mesh` from the file, keeping normals if `normals_allowed` and the
+// first corner has one.
+FastParse parse_simple_obj(std::string_view text, bool normals_allowed, Mesh& mesh) {
+  // Room for what a file of typical lines (about 32 bytes per "v", "vn" or triangle) could
+  // hold, so that large files rarely grow an array; room never written costs address space
+  // only.
+  const std::size_t typical_lines = text.size() / 32;
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  reserve_fresh(positions, typical_lines);
+  reserve_fresh(normals, typical_lines);
+  std::optional<MeshBuilder> builder;  // made at the first face
+  std::vector<ObjCorner> corners;      // of the face being read
+  int largest_normal = -1;             // any normal index must exist, used or not
+  FastParse outcome = FastParse::mesh;
+  for_each_line(text, [&](std::size_t, std::string_view line) {
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    while (p != end && is_blank(*p)) ++p;
+    const auto at = [&](std::size_t k) {
+      return k < static_cast<std::size_t>(end - p) ? p[k] : '\0';
+    };
+    const auto blank_at = [&](std::size_t k) { return is_blank(at(k)); };
+    if (at(0) == 'v' && blank_at(1)) {
+      Vec3 position;
+      if (read_coordinates(p + 1, end, position))
+        push_back_fresh(positions, position);
+      else
+        outcome = FastParse::gave_up;
+    } else if (at(0) == 'v' && at(1) == 'n' && blank_at(2)) {
+      Vec3 normal;
+      if (read_coordinates(p + 2, end, normal))
+        push_back_fresh(normals, normal);
+      else
+        outcome = FastParse::gave_up;
+    } else if (at(0) == 'f' && blank_at(1)) {
+      if (!read_face(p + 1, end, positions.size(), normals.size(), corners)) {
+        outcome = FastParse::gave_up;
+        return false;
+      }
+      if (!builder) {
+        builder.emplace(positions, normals, normals_allowed && corners[0].normal >= 0, mesh,
+                        typical_lines, typical_lines);
+      }
+      // Stops at the first problem: a read without normals checks all corners again.
+      for (std::size_t k = 0; k < corners.size() && outcome == FastParse::mesh; ++k) {
+        const ObjCorner& corner = corners[k];
+        if (static_cast<std::size_t>(corner.position) >= positions.size()) {
+          outcome = FastParse::gave_up;
+        } else if (corner.normal < 0) {
+          if (builder->with_normals()) outcome = FastParse::without_normals;
+        } else {
+          largest_normal = std::max(largest_normal, corner.normal);
+          if (builder->with_normals() && largest_normal >= static_cast<int>(normals.size()))
+            outcome = FastParse::gave_up;
+        }
+      }
+      if (outcome == FastParse::mesh) builder->add_face(corners.data(), corners.size());
+    } else if ((at(0) == 'l' || at(0) == 'p' || at(0) == 't') && blank_at(1)) {
+      outcome = FastParse::gave_up;
+    } else if (at(0) == 'v' && at(1) == 'w' && blank_at(2)) {
+      outcome = FastParse::gave_up;
+    }
+    return outcome == FastParse::mesh;
+  });
+  if (outcome != FastParse::mesh) return outcome;
+  if (!builder || largest_normal >= static_cast<int>(normals.size())) return FastParse::gave_up;
+  builder->finish();
+  return FastParse::mesh;
+}
+
 }  // namespace
 
-ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& path) {
+// ----- the two parsers behind load_obj_text -----
+
+namespace obj_detail {
+
+std::optional<ObjLoadResult> load_obj_text_fast(std::string_view text,
+                                                const std::filesystem::path& path) {
+  for (const bool normals_allowed : {true, false}) {
+    ObjLoadResult result;
+    result.mesh.file = path;
+    switch (parse_simple_obj(text, normals_allowed, result.mesh)) {
+      case FastParse::mesh:
+        return result;
+      case FastParse::gave_up:
+        return std::nullopt;
+      case FastParse::without_normals:
+        break;  // (never twice: without normals allowed, no corner lacks one)
+    }
+  }
+  return std::nullopt;
+}
+
+// Everything up to the mesh construction is the loader as it was before the fast parser: it
+// reports every error the file has.
+ObjLoadResult load_obj_text_general(std::string_view text, const std::filesystem::path& path) {
   ObjLoadResult result;
   result.mesh.file = path;
   ErrorList errors(path.string());
@@ -442,59 +846,27 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
     return result;
   }
 
-  // Unify (v, vn) pairs into one vertex list, then triangulate each face over it.
-  Mesh& mesh = result.mesh;
-  std::unordered_map<std::uint64_t, int> vertex_of;
-  std::vector<int> corners;
-  std::size_t triangulation_budget = kTriangulationBudget;
+  std::size_t triangle_count = 0;
+  for (const Face& face : faces) triangle_count += std::max<std::size_t>(face.count, 2) - 2;
+  MeshBuilder builder(positions, normals, all_corners_have_normals, result.mesh,
+                      positions.size(), triangle_count);
+  std::vector<ObjCorner> corners;
   for (const Face& face : faces) {
     corners.clear();
-    for (std::size_t k = 0; k < face.count; ++k) {
-      const tinyobj::index_t& index = face.corners[k];
-      const int n = all_corners_have_normals ? index.normal_index : -1;
-      const std::uint64_t key =
-          (static_cast<std::uint64_t>(static_cast<std::uint32_t>(index.vertex_index)) << 32) |
-          static_cast<std::uint32_t>(n);
-      auto [it, inserted] = vertex_of.try_emplace(key, static_cast<int>(mesh.positions.size()));
-      if (inserted) {
-        mesh.positions.push_back(positions[static_cast<std::size_t>(index.vertex_index)]);
-        if (n >= 0) mesh.normals.push_back(normals[static_cast<std::size_t>(n)]);
-      }
-      corners.push_back(it->second);
-    }
-    triangulate(corners, mesh.positions, mesh.indices, triangulation_budget);
+    for (std::size_t k = 0; k < face.count; ++k)
+      corners.push_back({face.corners[k].vertex_index, face.corners[k].normal_index});
+    builder.add_face(corners.data(), corners.size());
   }
-
-  // Normalise; a zero "vn" becomes the area-weighted normal of the triangles around the vertex
-  // (the cross products of their edges are twice their areas times their unit normals), or
-  // +z if those are all degenerate, where no ray can hit them and the value is never used.
-  if (!mesh.normals.empty()) {
-    std::vector<bool> replace(mesh.normals.size(), false);
-    bool any = false;
-    for (std::size_t k = 0; k < mesh.normals.size(); ++k) {
-      if (auto u = unit(mesh.normals[k])) {
-        mesh.normals[k] = *u;
-      } else {
-        replace[k] = any = true;
-        mesh.normals[k] = Vec3{0, 0, 0};
-      }
-    }
-    if (any) {
-      for (const glm::ivec3& t : mesh.indices) {
-        const Vec3& a = mesh.positions[static_cast<std::size_t>(t.x)];
-        const Vec3 area_normal = glm::cross(mesh.positions[static_cast<std::size_t>(t.y)] - a,
-                                            mesh.positions[static_cast<std::size_t>(t.z)] - a);
-        for (int c = 0; c < 3; ++c) {
-          const auto v = static_cast<std::size_t>(t[c]);
-          if (replace[v]) mesh.normals[v] += area_normal;
-        }
-      }
-      for (std::size_t k = 0; k < mesh.normals.size(); ++k) {
-        if (replace[k]) mesh.normals[k] = unit(mesh.normals[k]).value_or(Vec3{0, 0, 1});
-      }
-    }
-  }
+  builder.finish();
   return result;
+}
+
+}  // namespace obj_detail
+
+ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& path) {
+  if (std::optional<ObjLoadResult> fast = obj_detail::load_obj_text_fast(text, path))
+    return std::move(*fast);
+  return obj_detail::load_obj_text_general(text, path);
 }
 
 bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason) {
@@ -510,9 +882,11 @@ bool read_text_file(const std::filesystem::path& path, std::string& text, std::s
     reason = "not a regular file";
     return false;
   }
+  std::uintmax_t size = 0;  // as far as known before reading
   if (std::filesystem::exists(st)) {
-    const std::uintmax_t size = std::filesystem::file_size(path, status);
-    if (!status && size > max_text_file_bytes) {
+    size = std::filesystem::file_size(path, status);
+    if (status) size = 0;
+    if (size > max_text_file_bytes) {
       reason = "file of " + std::to_string(size) + " bytes is too large (limit " +
                std::to_string(max_text_file_bytes) + " bytes)";
       return false;
@@ -523,7 +897,14 @@ bool read_text_file(const std::filesystem::path& path, std::string& text, std::s
     reason = std::generic_category().message(errno);
     return false;
   }
+  // Read at once into a buffer of the file's size (advised as huge pages before it is
+  // written), then in chunks whatever a file that grew since, or of unknown size, still has.
   text.clear();
+  text.shrink_to_fit();
+  text.reserve(static_cast<std::size_t>(size));
+  advise_huge_pages(text.data(), text.capacity());
+  text.resize(static_cast<std::size_t>(size));
+  text.resize(std::fread(text.data(), 1, text.size(), file));
   char chunk[1 << 16];
   std::size_t got = 0;
   while ((got = std::fread(chunk, 1, sizeof chunk, file)) > 0) text.append(chunk, got);

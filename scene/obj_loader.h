@@ -1,12 +1,14 @@
-// Wavefront OBJ → Mesh, through tinyobjloader: polygons are triangulated, positions and normals
-// are unified into one vertex list keyed by the (v, vn) pair, and normals are kept only when every
-// face corner has one. Geometry only: materials, texture coordinates, lines and points are ignored.
-// Like the scene loader it returns diagnostics and never prints; locations are "file" or
-// "file:line".
+// Wavefront OBJ → Mesh: polygons are triangulated, positions and normals are unified into one
+// vertex list keyed by the (v, vn) pair, and normals are kept only when every face corner has
+// one. A fast parser of our own reads well-formed files; tinyobjloader, behind our checks, reads
+// the rest and reports their errors. Geometry only: materials, texture coordinates, lines and
+// points are ignored. Like the scene loader it returns diagnostics and never prints; locations
+// are "file" or "file:line".
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -37,9 +39,23 @@ ObjLoadResult load_obj_file(const std::filesystem::path& path);
 // become fans, so no file can make the loader run for long. A zero-length "vn" is replaced, at
 // each vertex that uses it, by the normalised
 // area-weighted sum of the normals of the triangles around that vertex (real files, e.g. the
-// assimp test models, contain "vn 0 0 0"). Coordinates are read with std::from_chars (correctly
-// rounded); a coordinate that is not a finite number is an error with its line.
+// assimp test models, contain "vn 0 0 0"). Coordinates are read correctly rounded (by
+// std::from_chars, or by an exact shortcut for short plain decimals); a coordinate that is not
+// a finite number is an error with its line.
 ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& path);
+
+// The two parsers behind load_obj_text, exposed for the test that checks they agree.
+// load_obj_text tries the fast one first. It reads, in one pass, the lines nearly every real
+// file is made of ("v" and "vn" with plain numbers, "f" with plain indices, comments, "vt",
+// groups, materials) and returns nothing at any other line or at anything that is an error;
+// then the general one reads the file again (a scan of our own, then tinyobjloader) and reports
+// every error. Both end in the same mesh construction, so where the fast one returns a result
+// it is the general one's.
+namespace obj_detail {
+std::optional<ObjLoadResult> load_obj_text_fast(std::string_view text,
+                                                const std::filesystem::path& path);
+ObjLoadResult load_obj_text_general(std::string_view text, const std::filesystem::path& path);
+}  // namespace obj_detail
 
 // The largest scene or mesh file read_text_file reads (1 GiB): a larger one is refused before
 // any allocation.

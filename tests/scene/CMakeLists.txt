@@ -1,6 +1,6 @@
 # Scene loader tests: the invalid-scene catalogue (one file per error, exact expected text), the
-# example scene, the OBJ loader, the fuzzing regression inputs (regression/), and the JSON
-# Schema check of every bundled scene.
+# example scene, the OBJ loader (and its fast parser against its general one), the fuzzing
+# regression inputs (regression/), and the JSON Schema check of every bundled scene.
 if(NOT TARGET GTest::gtest_main)
   find_package(GTest CONFIG REQUIRED)
 endif()
@@ -10,6 +10,7 @@ add_executable(scene_tests
   loader_test.cpp
   invalid_scenes_test.cpp
   obj_loader_test.cpp
+  obj_fast_parser_test.cpp
   regression_test.cpp
 )
 target_link_libraries(scene_tests PRIVATE phong_scene GTest::gtest_main phong_warnings)

@@ -169,6 +169,28 @@ TEST_F(ExampleScene, InlineMeshKeepsItsArrays) {
   EXPECT_TRUE(m.file.empty());
 }
 
+TEST(Loader, OneMeshFileUsedThriceGivesEveryMeshItsGeometry) {
+  // The file is read once; the last mesh takes the arrays, the others copy them, and a mesh
+  // between them with inline geometry keeps its own.
+  const std::string file = "{\"type\": \"mesh\", \"file\": \"models/bunny.obj\", \"material\": {}}";
+  const std::string inline_mesh =
+      "{\"type\": \"mesh\", \"positions\": [[0,0,0],[1,0,0],[0,1,0]], \"indices\": [[0,1,2]], \"material\": {}}";
+  const LoadResult r =
+      load(", \"objects\": [" + file + ", " + inline_mesh + ", " + file + ", " + file + "]", test_dir / "data" / "t.json");
+  ASSERT_TRUE(r.ok()) << format(r.errors);
+  ASSERT_EQ(r.scene.meshes.size(), 4u);
+  const Mesh& first = r.scene.meshes[0];
+  EXPECT_EQ(first.indices.size(), 6u);  // data/models/bunny.obj, as in MeshFileIsTriangulatedWithUnitNormals
+  EXPECT_EQ(first.positions.size(), 9u);
+  for (std::size_t i : {2u, 3u}) {
+    EXPECT_EQ(r.scene.meshes[i].positions, first.positions) << i;
+    EXPECT_EQ(r.scene.meshes[i].normals, first.normals) << i;
+    EXPECT_EQ(r.scene.meshes[i].indices, first.indices) << i;
+  }
+  EXPECT_EQ(r.scene.meshes[1].positions.size(), 3u);
+  EXPECT_TRUE(r.scene.meshes[1].file.empty());
+}
+
 TEST(Loader, MinimalDocumentGetsEverySceneDefault) {
   const LoadResult result = load("");
   ASSERT_TRUE(result.ok()) << format(result.errors);
