@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -18,6 +19,7 @@
 #include "image/image_library.h"
 #include "povexport/exporter.h"
 #include "renderer/render.h"
+#include "renderer/worker_pool.h"
 #include "scene/loader.h"
 #include "validation/harness.h"
 
@@ -60,13 +62,13 @@ struct RenderArgs {
 
 // One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
 bool render_image(const phong::Scene& scene, const phong::Output& output, const std::string& path,
-                  const RenderArgs& args, double load_s) {
+                  const RenderArgs& args, phong::WorkerPool& pool, double load_s) {
   const auto t1 = Clock::now();
   const phong::RenderPlan plan = phong::compile(scene, output);
   const double build_s = seconds_since(t1);
 
   const auto t2 = Clock::now();
-  const phong::ImageLayers image = phong::render(plan, {.threads = args.threads, .layers = args.layers});
+  const phong::ImageLayers image = phong::render(plan, {.layers = args.layers, .pool = &pool});
   const double trace_s = seconds_since(t2);
 
   const auto waited = Clock::now();
@@ -103,7 +105,7 @@ bool render_image(const phong::Scene& scene, const phong::Output& output, const 
 
 // Every scene at every --size (or at its own size): one image each. A scene that fails to load
 // or an image that fails to write is reported and the others still render; exit code 1 then.
-int run_render(const RenderArgs& args) {
+int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   const auto start = Clock::now();
   phong::Diagnostics errors;
   std::vector<std::optional<phong::ImageSize>> sizes;
@@ -142,7 +144,7 @@ int run_render(const RenderArgs& args) {
         ++failed;
         continue;
       }
-      (render_image(loaded.scene, output, path, args, load_s) ? images : failed)++;
+      (render_image(loaded.scene, output, path, args, pool, load_s) ? images : failed)++;
       load_s = 0;
     }
   }
@@ -238,9 +240,13 @@ int main(int argc, char** argv) {
   val.overrides.add_to(validate_cmd);
 
   CLI11_PARSE(app, argc, argv);
-  // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced.
+  // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced; the
+  // render threads are made first, as no thread can start while it loads (worker_pool.h).
+  std::optional<phong::WorkerPool> pool;
+  if (cmd->parsed())
+    pool.emplace(render.threads > 0 ? render.threads : static_cast<int>(std::thread::hardware_concurrency()));
   if (cmd->parsed() || validate_cmd->parsed()) phong::start_loading_image_library();
-  if (cmd->parsed()) return run_render(render);
+  if (cmd->parsed()) return run_render(render, *pool);
   if (export_cmd->parsed()) return run_export(exp);
   if (validate_cmd->parsed()) return run_validate(val);
   return 2;

@@ -37,6 +37,16 @@ void BM_BvhBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_BvhBuild)->Arg(1 << 12)->Arg(1 << 16)->Arg(1 << 18)->Unit(benchmark::kMillisecond);
 
+// build_bvh alone (BM_BvhBuild is all of compile()), over the same triangles' boxes: items/s.
+void BM_BuildBvhFromBoxes(benchmark::State& state) {
+  const RenderPlan plan = compile(random_triangles(static_cast<int>(state.range(0))), {64, 64, 1});
+  std::vector<Aabb> boxes;
+  for (const TrianglePrim& t : plan.triangles) boxes.push_back(bounds_of(t));
+  for (auto _ : state) benchmark::DoNotOptimize(build_bvh(boxes));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_BuildBvhFromBoxes)->Arg(1 << 12)->Arg(1 << 16)->Arg(1 << 18)->Unit(benchmark::kMillisecond);
+
 std::vector<Ray> random_rays(int count) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);

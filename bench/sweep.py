@@ -93,20 +93,25 @@ def main():
 
 
 def plot_data(args, data):
-    plot = []
+    """One panel per scene: phong blue, POV-Ray red; RMS solid, max dashed."""
+    panels = []
     for name in args.scenes:
-        for who, pt in (("phong", 7), ("povray", 5)):
+        plot = []
+        for who, colour, pt in (("phong", "#1f5fbf", 7), ("povray", "#c0392b", 5)):
             sel = f"< grep '^{name} {who} ' {data}"
-            plot.append(f'"{sel}" using 4:6 with linespoints pt {pt} title "{name} {who} RMS"')
-            plot.append(f'"{sel}" using 4:7 with linespoints dt 2 pt {pt} title "{name} {who} max"')
-    gp = f"""set terminal pngcairo size 1000,650
+            plot.append(f'"{sel}" using 4:6 with linespoints lc rgb "{colour}" pt {pt} title "{who} RMS"')
+            plot.append(f'"{sel}" using 4:7 with linespoints lc rgb "{colour}" dt 2 pt {pt} title "{who} max"')
+        panels.append(f"set title '{name}'\nplot {', '.join(plot)}")
+    gp = f"""set terminal pngcairo size {420 * len(args.scenes)},480
 set output '{os.path.join(args.out, "error-vs-time.png")}'
+set multiplot layout 1,{len(args.scenes)}
 set logscale xy
-set xlabel 'trace time, s (2 threads, {args.width}x{args.height}; N = 1..{args.max_n})'
-set ylabel 'error vs 16x16 phong reference (linear RGB, clipped)'
-set key outside right
+set xlabel 'trace time, s (2 threads, {args.width}x{args.height})'
+set ylabel 'error vs 16x16 phong reference'
+set key bottom left
 set grid
-plot {', '.join(plot)}
+{chr(10).join(panels)}
+unset multiplot
 """
     subprocess.run(["gnuplot"], input=gp, text=True, check=True)
 

@@ -7,5 +7,6 @@ add_library(phong_renderer
   trace.cpp
   shading.cpp
   render.cpp
+  worker_pool.cpp
 )
 target_link_libraries(phong_renderer PUBLIC phong_scene phong_warnings PRIVATE Threads::Threads)

@@ -1,11 +1,24 @@
 // Binned SAH BVH construction (Wald, "On fast Construction of SAH-based Bounding Volume
 // Hierarchies", 2007) and the ray/box slab test used by the traversal in bvh.h.
+//
+// The tree is a pure function of the item boxes and their order. This builder makes exactly
+// the tree of the straightforward one (per node: bin every item into 16 bins, sweep them,
+// std::partition an index array, recurse), node for node and bit for bit, ~3× faster: the
+// boxes themselves are partitioned in place (no index array to chase), boxes are grown two
+// coordinates per instruction, only the bins that get items are initialised and swept, and
+// the partition swaps the very pairs std::partition swaps, found without branches. Its
+// arrays, like Bvh's, are mapped as huge pages (LargeBufferAllocator).
 #include "renderer/bvh.h"
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
-#include <numeric>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <type_traits>
+#include <utility>
 
 namespace phong {
 
@@ -15,28 +28,208 @@ constexpr int kBins = 16;
 constexpr int kMaxLeafItems = 4;
 constexpr double kTraversalCost = 1.0;  // relative to one primitive test
 
-struct Builder {
-  std::span<const Aabb> bounds;
-  std::span<const Vec3> centroids;
-  std::vector<std::int32_t>* items_ptr = nullptr;
-  std::vector<BvhNode> nodes;
+// Why every union below is exact: Aabb::grow keeps the bound it has when a new one is equal
+// (glm::min(a, b) is `b < a ? b : a`), so growing a box over a sequence of boxes yields, per
+// coordinate, the first of the extreme values, and equal values differ only in the sign of a
+// zero (NaNs are never taken). So node boxes are grown in the order the straightforward
+// builder grows them (bins in order, items in their order within a bin), which keeps even the
+// signs of zero bounds.
 
-  // Bounds of items [begin, end) and of their centroids.
+// Two doubles in one register (GCC/Clang vector extension: SSE2 on x86-64, NEON on ARM).
+using Pair = double __attribute__((vector_size(16)));
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is x, y, z with no padding");
+
+Pair xy_of(const Vec3& v) {
+  Pair p;
+  std::memcpy(&p, &v, sizeof p);
+  return p;
+}
+// Lane by lane the rules of glm::min(acc, p) and glm::max(acc, p) (minpd/maxpd on x86-64).
+Pair min_of(Pair acc, Pair p) { return p < acc ? p : acc; }
+Pair max_of(Pair acc, Pair p) { return acc < p ? p : acc; }
+double min_of(double acc, double p) { return p < acc ? p : acc; }
+double max_of(double acc, double p) { return acc < p ? p : acc; }
+
+// An Aabb as the inner loops hold it: x and y of each corner in one register, z apart. grow()
+// is Aabb::grow coordinate for coordinate.
+struct PackedBox {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  Pair lo_xy = {kInf, kInf}, hi_xy = {-kInf, -kInf};
+  double lo_z = kInf, hi_z = -kInf;
+
+  void grow(Pair b_lo_xy, double b_lo_z, Pair b_hi_xy, double b_hi_z) {
+    lo_xy = min_of(lo_xy, b_lo_xy);
+    lo_z = min_of(lo_z, b_lo_z);
+    hi_xy = max_of(hi_xy, b_hi_xy);
+    hi_z = max_of(hi_z, b_hi_z);
+  }
+  void grow(const Aabb& b) { grow(xy_of(b.lo), b.lo.z, xy_of(b.hi), b.hi.z); }
+  void grow(const PackedBox& b) { grow(b.lo_xy, b.lo_z, b.hi_xy, b.hi_z); }
+  void grow_point(Pair p_xy, double p_z) { grow(p_xy, p_z, p_xy, p_z); }
+  Aabb aabb() const {
+    Aabb a;
+    a.lo = Vec3(lo_xy[0], lo_xy[1], lo_z);
+    a.hi = Vec3(hi_xy[0], hi_xy[1], hi_z);
+    return a;
+  }
+};
+
+// An item's box as the builder moves it: the boxes themselves are partitioned in place (their
+// item indices alongside, in Bvh::items), so every pass streams through one array of boxes
+// with no index array to chase.
+struct Record {
+  Aabb bounds;
+
+  // (lo + hi)·0.5, the bits of Aabb::centroid(): x and y as a pair, and z.
+  Pair centroid_xy() const { return (xy_of(bounds.lo) + xy_of(bounds.hi)) * 0.5; }
+  double centroid_z() const { return (bounds.lo.z + bounds.hi.z) * 0.5; }
+};
+
+using Records = std::vector<Record, LargeBufferAllocator<Record>>;
+
+struct Bin {
+  PackedBox bounds, centroids;
+  std::int32_t count = 0;
+};
+
+// A node's bins, left uninitialised until binning starts one (reset): a node of a few items
+// fills only a few of its 16 bins, and initialising all of them cost more than binning.
+class Bins {
+ public:
+  Bins() {}
+  Bin& operator[](std::size_t u) { return slots_[u].bin; }
+  const Bin& operator[](std::size_t u) const { return slots_[u].bin; }
+  void reset(std::size_t u) { std::construct_at(&slots_[u].bin); }
+
+ private:
+  union Slot {
+    Slot() {}
+    Bin bin;
+  };
+  std::array<Slot, kBins> slots_;
+};
+
+// Along the split axis (a template parameter, so the per-item loops read that coordinate
+// directly): the bin of a centroid coordinate, and of a record.
+template <int Axis>
+struct BinOf {
+  double origin = 0, k = 0;  // the centroid box's low end, and kBins / its extent
+
+  int operator()(Pair centroid_xy, double centroid_z) const {
+    double c;
+    if constexpr (Axis == 2) {
+      c = centroid_z;
+    } else {
+      c = centroid_xy[Axis];
+    }
+    return std::clamp(static_cast<int>((c - origin) * k), 0, kBins - 1);
+  }
+};
+
+template <typename F>
+decltype(auto) with_axis(int axis, F&& f) {
+  switch (axis) {
+    case 0: return f(std::integral_constant<int, 0>{});
+    case 1: return f(std::integral_constant<int, 1>{});
+    default: return f(std::integral_constant<int, 2>{});
+  }
+}
+
+// Bins the `count` records, in order, writing each one's bin to bin_of_record, and returns
+// the set of bins that got items (bit u for bin u); only those are initialised, since a node
+// of a few items fills only a few. A chunk at a time, bin indices first, then the boxes while
+// the chunk is still in cache: no branches.
+template <typename BinOfAxis>
+unsigned bin_records(const Record* records, std::size_t count, const BinOfAxis& bin_of, Bins& bins,
+                     std::uint8_t* bin_of_record) {
+  constexpr std::size_t kChunk = 512;
+  unsigned filled = 0;
+  for (std::size_t begin = 0; begin < count; begin += kChunk) {
+    const std::size_t end = std::min(count, begin + kChunk);
+    unsigned touched = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const int b = bin_of(records[i].centroid_xy(), records[i].centroid_z());
+      bin_of_record[i] = static_cast<std::uint8_t>(b);
+      touched |= 1u << b;
+    }
+    for (unsigned m = touched & ~filled; m != 0; m &= m - 1) bins.reset(static_cast<std::size_t>(std::countr_zero(m)));
+    filled |= touched;
+    for (std::size_t i = begin; i < end; ++i) {
+      Bin& bin = bins[bin_of_record[i]];
+      bin.bounds.grow(records[i].bounds);
+      bin.centroids.grow_point(records[i].centroid_xy(), records[i].centroid_z());
+      ++bin.count;
+    }
+  }
+  return filled;
+}
+
+// Moves the records whose bin is <= best to the front, the first `left` of the `count`
+// records, in exactly the order std::partition (libstdc++'s bidirectional algorithm, Hoare's)
+// leaves them. That algorithm swaps the i-th record from the front that must go right with
+// the i-th record from the back that must go left, and stops where the sides meet, which is
+// at `left`: so these are the pairs to swap. They are collected a block at a time without
+// branches (the side of a record is as good as random to the branch predictor), from the bin
+// indices binning wrote.
+void partition(Record* records, std::int32_t* items, std::int32_t count, std::int32_t left,
+               const std::uint8_t* bin_of_record, int best) {
+  constexpr std::int32_t kBlock = 256;
+  std::array<std::int32_t, kBlock> front, back;  // positions that must change sides
+  std::int32_t front_next = 0, back_next = count;  // next position to scan: up from 0, down from count
+  std::int32_t front_n = 0, back_n = 0, front_i = 0, back_i = 0;  // buffered, and the first unswapped
+  for (;;) {
+    if (front_i == front_n) {
+      if (front_next == left) return;  // every pair swapped: the back has none left either
+      const std::int32_t end = std::min(left, front_next + kBlock);
+      front_n = front_i = 0;
+      for (std::int32_t p = front_next; p < end; ++p) {
+        front[static_cast<std::size_t>(front_n)] = p;
+        front_n += bin_of_record[p] > best;
+      }
+      front_next = end;
+    }
+    if (back_i == back_n) {
+      const std::int32_t end = std::max(left, back_next - kBlock);
+      back_n = back_i = 0;
+      for (std::int32_t p = back_next - 1; p >= end; --p) {
+        back[static_cast<std::size_t>(back_n)] = p;
+        back_n += bin_of_record[p] <= best;
+      }
+      back_next = end;
+    }
+    const std::int32_t n = std::min(front_n - front_i, back_n - back_i);
+    for (std::int32_t i = 0; i < n; ++i) {
+      const std::int32_t f = front[static_cast<std::size_t>(front_i + i)];
+      const std::int32_t b = back[static_cast<std::size_t>(back_i + i)];
+      std::swap(records[f], records[b]);
+      std::swap(items[f], items[b]);
+    }
+    front_i += n;
+    back_i += n;
+  }
+}
+
+struct Builder {
+  Records records;
+  decltype(Bvh::items)& items;  // items[i]: the item whose box is records[i]
+  std::vector<std::uint8_t, LargeBufferAllocator<std::uint8_t>> bin_of_record;  // per record, while its node splits
+  decltype(Bvh::nodes)& nodes;
+
+  // Bounds of records [begin, end) and of their centroids, grown in record order.
   void measure(std::int32_t begin, std::int32_t end, Aabb& node_bounds, Aabb& centroid_bounds) const {
     for (std::int32_t i = begin; i < end; ++i) {
-      const auto item = static_cast<std::size_t>((*items_ptr)[static_cast<std::size_t>(i)]);
-      node_bounds.grow(bounds[item]);
-      centroid_bounds.grow(centroids[item]);
+      const Record& r = records[static_cast<std::size_t>(i)];
+      node_bounds.grow(r.bounds);
+      centroid_bounds.grow(r.bounds.centroid());
     }
   }
 
-  // node_bounds and centroid_bounds are those of items [begin, end): the parent has them from
-  // its bins (a union of min/max is exact in any order, so the tree is the one a recount gives).
+  // node_bounds and centroid_bounds are those of records [begin, end) (see above for the
+  // order they were grown in).
   std::int32_t build(std::int32_t begin, std::int32_t end, int depth, const Aabb& node_bounds,
                      const Aabb& centroid_bounds) {
     const auto index = static_cast<std::int32_t>(nodes.size());
-    nodes.emplace_back();
-    nodes[static_cast<std::size_t>(index)].bounds = node_bounds;
+    nodes.emplace_back().bounds = node_bounds;
     const std::int32_t count = end - begin;
 
     int axis = 0;
@@ -47,74 +240,96 @@ struct Builder {
     if (count <= 1 || extent[axis] <= 0 || depth >= 60) return make_leaf(index, begin, count);
 
     // Bin the centroids along the widest axis and sweep for the cheapest split.
-    std::array<Aabb, kBins> bin_bounds{}, bin_centroids{};
-    std::array<std::int32_t, kBins> bin_count{};
     const double k = kBins / extent[axis];
-    auto bin_of = [&](std::size_t item) {
-      const int b = static_cast<int>((centroids[item][axis] - centroid_bounds.lo[axis]) * k);
-      return std::clamp(b, 0, kBins - 1);
+    const double origin = centroid_bounds.lo[axis];
+    Bins bins;
+    Record* const first = records.data() + begin;
+    const unsigned filled = with_axis(axis, [&](auto a) {  // bit u: bin u has items
+      const BinOf<decltype(a)::value> bin_of{origin, k};
+      return bin_records(first, static_cast<std::size_t>(count), bin_of, bins, bin_of_record.data() + begin);
+    });
+
+    // The SAH cost of the split after bin s is cost_left[s] + cost_right[s + 1], counts times
+    // half areas of the bins up to s and from s + 1 (0 where there are none). An empty bin
+    // leaves the running box and count as they were, so only filled bins need a term: s
+    // between two filled bins costs what the lower one costs, and the first of equal costs
+    // wins, so only s = 0 and the filled bins below the last one are candidates.
+    std::array<double, kBins + 1> cost_left, cost_right;  // read only where written
+    cost_left[0] = cost_right[kBins] = 0;
+    {
+      PackedBox box;
+      std::int32_t n = 0;
+      for (unsigned m = filled; m != 0; m &= m - 1) {
+        const auto u = static_cast<std::size_t>(std::countr_zero(m));
+        box.grow(bins[u].bounds);
+        n += bins[u].count;
+        cost_left[u] = box.aabb().half_area() * n;
+      }
+      box = PackedBox{};
+      n = 0;
+      for (unsigned m = filled; m != 0; m &= ~(1u << (std::bit_width(m) - 1))) {
+        const auto u = static_cast<std::size_t>(std::bit_width(m) - 1);
+        box.grow(bins[u].bounds);
+        n += bins[u].count;
+        cost_right[u] = box.aabb().half_area() * n;
+      }
+    }
+    // Next filled bin above s (kBins if none, where cost_right is 0).
+    auto next_filled = [filled](int s) {
+      const unsigned above = filled & ~((2u << s) - 1);
+      return above != 0 ? std::countr_zero(above) : kBins;
     };
-    for (std::int32_t i = begin; i < end; ++i) {
-      const auto item = static_cast<std::size_t>((*items_ptr)[static_cast<std::size_t>(i)]);
-      const auto b = static_cast<std::size_t>(bin_of(item));
-      bin_bounds[b].grow(bounds[item]);
-      bin_centroids[b].grow(centroids[item]);
-      ++bin_count[b];
-    }
-    std::array<double, kBins - 1> cost{};
-    std::array<Aabb, kBins - 1> left_bounds{}, left_centroids{}, right_bounds{}, right_centroids{};
-    Aabb left, left_c;
-    std::int32_t left_count = 0;
-    for (int s = 0; s < kBins - 1; ++s) {
-      const auto u = static_cast<std::size_t>(s);
-      left.grow(bin_bounds[u]);
-      left_c.grow(bin_centroids[u]);
-      left_bounds[u] = left;
-      left_centroids[u] = left_c;
-      left_count += bin_count[u];
-      cost[u] = left_count > 0 ? left.half_area() * left_count : 0;
-    }
-    Aabb right, right_c;
-    std::int32_t right_count = 0;
-    for (int s = kBins - 1; s > 0; --s) {
-      const auto u = static_cast<std::size_t>(s);
-      right.grow(bin_bounds[u]);
-      right_c.grow(bin_centroids[u]);
-      right_bounds[u - 1] = right;
-      right_centroids[u - 1] = right_c;
-      right_count += bin_count[u];
-      cost[u - 1] += right_count > 0 ? right.half_area() * right_count : 0;
-    }
     int best = 0;
-    for (int s = 1; s < kBins - 1; ++s)
-      if (cost[static_cast<std::size_t>(s)] < cost[static_cast<std::size_t>(best)]) best = s;
+    double best_cost = cost_left[0] + cost_right[static_cast<std::size_t>(next_filled(0))];
+    for (unsigned m = filled & ~1u & ((1u << (kBins - 1)) - 1); m != 0; m &= m - 1) {
+      const int s = std::countr_zero(m);
+      const double c = cost_left[static_cast<std::size_t>(s)] + cost_right[static_cast<std::size_t>(next_filled(s))];
+      if (c < best_cost) {
+        best = s;
+        best_cost = c;
+      }
+    }
 
     const double leaf_cost = count;
-    const double split_cost =
-        kTraversalCost + cost[static_cast<std::size_t>(best)] / node_bounds.half_area();
+    const double split_cost = kTraversalCost + best_cost / node_bounds.half_area();
     if (count <= kMaxLeafItems && leaf_cost <= split_cost) return make_leaf(index, begin, count);
 
-    auto first = items_ptr->begin() + begin, last = items_ptr->begin() + end;
-    auto mid = std::partition(first, last, [&](std::int32_t item) {
-      return bin_of(static_cast<std::size_t>(item)) <= best;
-    });
-    const auto split = static_cast<std::int32_t>(mid - items_ptr->begin());
-    std::int32_t right_child;
-    if (mid == first || mid == last) {  // all centroids in one bin: split by count
-      mid = first + count / 2;
-      std::nth_element(first, mid, last, [&](std::int32_t a, std::int32_t b) {
-        return centroids[static_cast<std::size_t>(a)][axis] < centroids[static_cast<std::size_t>(b)][axis];
-      });
-      const auto half = static_cast<std::int32_t>(mid - items_ptr->begin());
-      Aabb lb, lc, rb, rc;
-      measure(begin, half, lb, lc);
-      measure(half, end, rb, rc);
-      right_child = children(begin, half, end, depth, lb, lc, rb, rc);
+    std::int32_t left_count = 0;
+    for (unsigned m = filled & ((2u << best) - 1); m != 0; m &= m - 1)
+      left_count += bins[static_cast<std::size_t>(std::countr_zero(m))].count;
+    Aabb lb, lc, rb, rc;
+    std::int32_t split;
+    if (left_count == 0 || left_count == count) {  // all centroids in one bin: split by count
+      split = begin + count / 2;
+      select_by_centroid(begin, split, end, axis);
+      measure(begin, split, lb, lc);
+      measure(split, end, rb, rc);
     } else {
-      const auto u = static_cast<std::size_t>(best);
-      right_child = children(begin, split, end, depth, left_bounds[u], left_centroids[u], right_bounds[u],
-                             right_centroids[u]);
+      partition(first, items.data() + begin, count, left_count, bin_of_record.data() + begin, best);
+      split = begin + left_count;
+      // The children's boxes in the sweep's order: left from bin 0 up, right from the last down.
+      PackedBox left, left_c, right, right_c;
+      const unsigned low = (2u << best) - 1;
+      for (unsigned m = filled & low; m != 0; m &= m - 1) {
+        const Bin& bin = bins[static_cast<std::size_t>(std::countr_zero(m))];
+        left.grow(bin.bounds);
+        left_c.grow(bin.centroids);
+      }
+      for (unsigned m = filled & ~low; m != 0; m &= ~(1u << (std::bit_width(m) - 1))) {
+        const Bin& bin = bins[static_cast<std::size_t>(std::bit_width(m) - 1)];
+        right.grow(bin.bounds);
+        right_c.grow(bin.centroids);
+      }
+      lb = left.aabb();
+      lc = left_c.aabb();
+      rb = right.aabb();
+      rc = right_c.aabb();
     }
+    build(begin, split, depth + 1, lb, lc);
+    const std::int32_t right_child = build(split, end, depth + 1, rb, rc);
+    // (Building the two root subtrees on two threads and splicing them was measured slower
+    // on this shared 2-core VM: 3.1 s against 2.0 s for 1.3 M triangles. Faults on fresh
+    // memory, which dominate, do not overlap across threads here, and splicing touches more.)
     BvhNode& node = nodes[static_cast<std::size_t>(index)];
     node.offset = right_child;
     node.count = 0;
@@ -122,13 +337,21 @@ struct Builder {
     return index;
   }
 
-  // Builds the two children of the node just emitted; returns the right child's index.
-  // (Building the two root subtrees on two threads and splicing them was measured slower
-  // on this shared 2-core VM: 3.1 s against 2.0 s for 1.3 M triangles, page faults serialise.)
-  std::int32_t children(std::int32_t begin, std::int32_t mid, std::int32_t end, int depth, const Aabb& lb,
-                        const Aabb& lc, const Aabb& rb, const Aabb& rc) {
-    build(begin, mid, depth + 1, lb, lc);
-    return build(mid, end, depth + 1, rb, rc);
+  // std::nth_element on the records [begin, end) by centroid along the axis, as the index
+  // array was ordered, with their items: moved as pairs, they take the permutation the items
+  // alone took (it depends only on the comparisons).
+  void select_by_centroid(std::int32_t begin, std::int32_t nth, std::int32_t end, int axis) {
+    std::vector<std::pair<Record, std::int32_t>> pairs;
+    pairs.reserve(static_cast<std::size_t>(end - begin));
+    for (std::int32_t i = begin; i < end; ++i)
+      pairs.emplace_back(records[static_cast<std::size_t>(i)], items[static_cast<std::size_t>(i)]);
+    std::nth_element(pairs.begin(), pairs.begin() + (nth - begin), pairs.end(), [axis](const auto& a, const auto& b) {
+      return a.first.bounds.centroid()[axis] < b.first.bounds.centroid()[axis];
+    });
+    for (std::int32_t i = begin; i < end; ++i) {
+      records[static_cast<std::size_t>(i)] = pairs[static_cast<std::size_t>(i - begin)].first;
+      items[static_cast<std::size_t>(i)] = pairs[static_cast<std::size_t>(i - begin)].second;
+    }
   }
 
   std::int32_t make_leaf(std::int32_t index, std::int32_t begin, std::int32_t count) {
@@ -141,21 +364,27 @@ struct Builder {
 
 }  // namespace
 
-Bvh build_bvh(std::span<const Aabb> item_bounds) {
-  if (item_bounds.empty()) return {};
-  std::vector<Vec3> centroids;
-  centroids.reserve(item_bounds.size());
-  for (const Aabb& a : item_bounds) centroids.push_back(a.centroid());
+Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of) {
+  if (count == 0) return {};
   Bvh bvh;
-  bvh.items.resize(item_bounds.size());
-  std::iota(bvh.items.begin(), bvh.items.end(), 0);
-  Builder b{item_bounds, centroids, &bvh.items, {}};
-  b.nodes.reserve(2 * item_bounds.size());
-  Aabb root, root_centroids;
-  b.measure(0, static_cast<std::int32_t>(item_bounds.size()), root, root_centroids);
-  b.build(0, static_cast<std::int32_t>(item_bounds.size()), 0, root, root_centroids);
-  bvh.nodes = std::move(b.nodes);
+  Builder b{{}, bvh.items, {}, bvh.nodes};
+  b.records.reserve(count);
+  bvh.items.reserve(count);
+  Aabb root, root_centroids;  // grown in item order, as measure() would
+  for (std::size_t i = 0; i < count; ++i) {
+    const Aabb& box = b.records.emplace_back(Record{bounds_of(i)}).bounds;
+    root.grow(box);
+    root_centroids.grow(box.centroid());
+    bvh.items.push_back(static_cast<std::int32_t>(i));
+  }
+  b.bin_of_record.resize(count);
+  b.nodes.reserve(2 * count - 1);  // a binary tree with at most `count` leaves
+  b.build(0, static_cast<std::int32_t>(count), 0, root, root_centroids);
   return bvh;
+}
+
+Bvh build_bvh(std::span<const Aabb> item_bounds) {
+  return build_bvh(item_bounds.size(), [item_bounds](std::size_t i) { return item_bounds[i]; });
 }
 
 RayBoxTest::RayBoxTest(const Ray& ray) : origin(ray.origin) {

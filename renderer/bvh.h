@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
 
+#include "renderer/large_buffer.h"
 #include "renderer/primitives.h"
 
 namespace phong {
@@ -21,14 +23,21 @@ struct BvhNode {
   std::int32_t axis = 0;    // inner: split axis, to visit the nearer child first
 };
 
+// Both arrays are large for big meshes (~1.2 nodes of 64 B per triangle): LargeBufferAllocator
+// maps them as huge pages, since touching fresh 4 KiB pages one at a time cost more here than
+// building the tree.
 struct Bvh {
-  std::vector<BvhNode> nodes;
-  std::vector<std::int32_t> items;  // item indices, leaf ranges point into this
+  std::vector<BvhNode, LargeBufferAllocator<BvhNode>> nodes;
+  std::vector<std::int32_t, LargeBufferAllocator<std::int32_t>> items;  // item indices, leaf ranges point into this
 
   bool empty() const { return nodes.empty(); }
 };
 
+// The tree is a function of the boxes and their order alone (see bvh.cpp for the exact rules).
 Bvh build_bvh(std::span<const Aabb> item_bounds);
+// The same tree over `count` items whose boxes bounds_of(i) returns, in item order, for callers
+// that would otherwise fill an array of boxes only to pass it here (the builder copies them).
+Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of);
 
 // The ray's slab-test constants, computed once per ray.
 struct RayBoxTest {

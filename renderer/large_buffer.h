@@ -10,14 +10,14 @@
 #include <new>
 #include <vector>
 
-#include <sys/mman.h>
+#include "scene/huge_pages.h"
 
 namespace phong {
 
 template <class T>
 struct LargeBufferAllocator {
   using value_type = T;
-  static constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  static constexpr std::size_t kHugePage = kHugePageBytes;
 
   LargeBufferAllocator() = default;
   template <class U>
@@ -29,7 +29,7 @@ struct LargeBufferAllocator {
     if (bytes < kHugePage) return static_cast<T*>(::operator new(bytes, std::align_val_t{alignof(T)}));
     const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     void* p = ::operator new(rounded, std::align_val_t{kHugePage});
-    ::madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure leaves ordinary pages
+    advise_huge_pages(p, rounded);  // advice only: failure leaves ordinary pages
     return static_cast<T*>(p);
   }
 

@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <thread>
 
 #include <glm/geometric.hpp>
 
 #include "renderer/shading.h"
+#include "renderer/worker_pool.h"
 
 namespace phong {
 
@@ -116,17 +118,17 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
     out.id.assign(pixels, -1.0f);
   }
   const int tiles = ((plan.width + kTileSize - 1) / kTileSize) * ((plan.height + kTileSize - 1) / kTileSize);
-  int threads = settings.threads > 0 ? settings.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(tiles, 1));
-
   Renderer renderer(plan, settings, out);
   std::atomic<int> next{0};
-  auto work = [&] {
+  const std::function<void()> work = [&] {
     for (int tile = next++; tile < tiles; tile = next++) renderer.render_tile(tile);
   };
-  std::vector<std::jthread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
+  if (settings.pool != nullptr) {
+    settings.pool->run(work);
+  } else {
+    const int threads = settings.threads > 0 ? settings.threads : static_cast<int>(std::thread::hardware_concurrency());
+    WorkerPool(std::clamp(threads, 1, std::max(tiles, 1))).run(work);
+  }
   return out;
 }
 

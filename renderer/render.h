@@ -10,9 +10,12 @@
 
 namespace phong {
 
+class WorkerPool;
+
 struct RenderSettings {
-  int threads = 0;      // 0: one per hardware thread
+  int threads = 0;      // 0: one per hardware thread; ignored when `pool` is given
   bool layers = false;  // also fill the per-term and auxiliary layers
+  WorkerPool* pool = nullptr;  // threads made by the caller (worker_pool.h), else made here
 };
 
 // All float, row 0 at the top, channels interleaved. `color` is always filled; the others

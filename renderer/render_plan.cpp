@@ -2,9 +2,12 @@
 // sees world-space primitives; spheres and boxes keep their cheap form wherever the
 // transform allows it.
 #include "renderer/render_plan.h"
+#include "scene/huge_pages.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -39,6 +42,8 @@ bool is_diagonal(const glm::dmat3& a) {
   return true;
 }
 
+// The per-triangle arrays are big (TrianglePrim is 160 B: 200 MiB for 1.3 M triangles): they
+// are reserved once and advised as huge pages before anything is written (scene/huge_pages.h).
 void add_triangle(RenderPlan& plan, const Vec3& p0, const Vec3& p1, const Vec3& p2,
                   const Vec3* normals, int material, int object) {
   TrianglePrim t;
@@ -113,77 +118,111 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
   }
   std::size_t triangle_count = scene.triangles.size();
   for (const Mesh& m : scene.meshes) triangle_count += m.indices.size();
-  plan.triangles.reserve(triangle_count);
+  reserve_huge(plan.triangles, triangle_count);
   for (const Triangle& t : scene.triangles) {
     add_triangle(plan, transform_point(t.transform, t.vertices[0]), transform_point(t.transform, t.vertices[1]),
                  transform_point(t.transform, t.vertices[2]), nullptr, t.material, t.object);
   }
   for (const Mesh& m : scene.meshes) {
-    std::vector<Vec3> positions, normals;
+    // World-space copies (LargeBufferAllocator: fresh pages are dear, see reserve_huge); the
+    // normals are the mesh's own under an identity transform.
+    std::vector<Vec3, LargeBufferAllocator<Vec3>> positions, transformed_normals;
     positions.reserve(m.positions.size());
     for (const Vec3& p : m.positions) positions.push_back(transform_point(m.transform, p));
-    if (!m.normals.empty()) {
+    const Vec3* normals = nullptr;
+    if (!m.normals.empty() && is_identity(m.transform)) {
+      normals = m.normals.data();
+    } else if (!m.normals.empty()) {
       const glm::dmat3 n_to_world = glm::transpose(glm::inverse(linear_part(m.transform)));
-      const bool identity = is_identity(m.transform);
-      normals.reserve(m.normals.size());
-      for (const Vec3& n : m.normals) normals.push_back(identity ? n : glm::normalize(n_to_world * n));
+      transformed_normals.reserve(m.normals.size());
+      for (const Vec3& n : m.normals) transformed_normals.push_back(glm::normalize(n_to_world * n));
+      normals = transformed_normals.data();
     }
     for (const glm::ivec3& f : m.indices) {
       const auto i0 = static_cast<std::size_t>(f.x), i1 = static_cast<std::size_t>(f.y),
                  i2 = static_cast<std::size_t>(f.z);
       Vec3 n3[3];
-      if (!normals.empty()) {
+      if (normals) {
         n3[0] = normals[i0];
         n3[1] = normals[i1];
         n3[2] = normals[i2];
       }
-      add_triangle(plan, positions[i0], positions[i1], positions[i2], normals.empty() ? nullptr : n3,
-                   m.material, m.object);
+      add_triangle(plan, positions[i0], positions[i1], positions[i2], normals ? n3 : nullptr, m.material, m.object);
     }
   }
+}
+
+// The BVH's items are the bounded primitives listed kind by kind, in PrimKind order, each kind
+// in its array's order: item i is the i-th of that list (no array of them is built).
+class ItemRefs {
+ public:
+  explicit ItemRefs(const RenderPlan& plan)
+      : ends_{plan.spheres.size(), plan.ellipsoids.size(), plan.boxes.size(), plan.oriented_boxes.size(),
+              plan.triangles.size()} {
+    for (std::size_t k = 1; k < ends_.size(); ++k) ends_[k] += ends_[k - 1];
+  }
+  std::size_t size() const { return ends_.back(); }
+  PrimRef operator[](std::size_t item) const {
+    std::size_t k = 0;
+    while (item >= ends_[k]) ++k;
+    return {kKinds[k], static_cast<int>(item - (k > 0 ? ends_[k - 1] : 0))};
+  }
+
+ private:
+  static constexpr std::array<PrimKind, 5> kKinds = {PrimKind::sphere, PrimKind::ellipsoid, PrimKind::box,
+                                                     PrimKind::oriented_box, PrimKind::triangle};
+  std::array<std::size_t, 5> ends_;
+};
+
+Aabb prim_bounds(const RenderPlan& plan, PrimRef ref) {
+  const auto i = static_cast<std::size_t>(ref.index);
+  switch (ref.kind) {
+    case PrimKind::sphere: return bounds_of(plan.spheres[i]);
+    case PrimKind::ellipsoid: return plan.ellipsoids[i].bounds;
+    case PrimKind::box: return bounds_of(plan.boxes[i]);
+    case PrimKind::oriented_box: return plan.oriented_boxes[i].bounds;
+    case PrimKind::triangle: return bounds_of(plan.triangles[i]);
+    case PrimKind::plane: break;  // unbounded: never in the BVH
+  }
+  return {};
 }
 
 // Lists bvh_prims in the order the BVH's leaves list them (so items[k] == k), and copies the
 // triangles' intersection data into triangle_geometry in that same order, so a leaf's
 // triangles sit side by side in memory. The traversal visits the same primitives in the same
 // order, so every hit (and every image) is unchanged; the primitive arrays keep their order.
-void store_in_leaf_order(RenderPlan& plan) {
-  std::vector<PrimRef> refs;
-  refs.reserve(plan.bvh_prims.size());
-  if (!plan.triangles.empty()) plan.triangle_geometry.resize(plan.bvh_prims.size());
-  for (std::int32_t& item : plan.bvh.items) {
-    const PrimRef ref = plan.bvh_prims[static_cast<std::size_t>(item)];
-    if (ref.kind == PrimKind::triangle) {
-      const TrianglePrim& t = plan.triangles[static_cast<std::size_t>(ref.index)];
-      plan.triangle_geometry[refs.size()] = {t.p0, t.e1, t.e2};
+void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs) {
+  const std::size_t n = plan.bvh.items.size();
+  reserve_huge(plan.bvh_prims, n);
+  if (!plan.triangles.empty()) reserve_huge(plan.triangle_geometry, n);
+  // The items visit the triangles out of order: fetch a few ahead, so the misses overlap.
+  constexpr std::size_t kAhead = 8;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k + kAhead < n) {
+      const PrimRef ahead = refs[static_cast<std::size_t>(plan.bvh.items[k + kAhead])];
+      if (ahead.kind == PrimKind::triangle) __builtin_prefetch(&plan.triangles[static_cast<std::size_t>(ahead.index)]);
     }
-    item = static_cast<std::int32_t>(refs.size());
-    refs.push_back(ref);
+    const PrimRef ref = refs[static_cast<std::size_t>(plan.bvh.items[k])];
+    if (!plan.triangles.empty()) {
+      TriangleGeom g;  // zero for the other kinds, which never read it
+      if (ref.kind == PrimKind::triangle) {
+        const TrianglePrim& t = plan.triangles[static_cast<std::size_t>(ref.index)];
+        g = {t.p0, t.e1, t.e2};
+      }
+      plan.triangle_geometry.push_back(g);
+    }
+    plan.bvh.items[k] = static_cast<std::int32_t>(k);
+    plan.bvh_prims.push_back(ref);
   }
-  plan.bvh_prims = std::move(refs);
 }
 
 void build_acceleration(RenderPlan& plan) {
-  std::vector<Aabb> bounds;
-  auto add = [&](PrimKind kind, int index, const Aabb& b) {
-    plan.bvh_prims.push_back({kind, index});
-    bounds.push_back(b);
-  };
-  for (std::size_t i = 0; i < plan.spheres.size(); ++i)
-    add(PrimKind::sphere, static_cast<int>(i), bounds_of(plan.spheres[i]));
-  for (std::size_t i = 0; i < plan.ellipsoids.size(); ++i)
-    add(PrimKind::ellipsoid, static_cast<int>(i), plan.ellipsoids[i].bounds);
-  for (std::size_t i = 0; i < plan.boxes.size(); ++i)
-    add(PrimKind::box, static_cast<int>(i), bounds_of(plan.boxes[i]));
-  for (std::size_t i = 0; i < plan.oriented_boxes.size(); ++i)
-    add(PrimKind::oriented_box, static_cast<int>(i), plan.oriented_boxes[i].bounds);
-  for (std::size_t i = 0; i < plan.triangles.size(); ++i)
-    add(PrimKind::triangle, static_cast<int>(i), bounds_of(plan.triangles[i]));
-  plan.bvh = build_bvh(bounds);
-  store_in_leaf_order(plan);
+  const ItemRefs refs(plan);
+  plan.bvh = build_bvh(refs.size(), [&](std::size_t item) { return prim_bounds(plan, refs[item]); });
+  // The root's box is the union of every item's box, grown in item order.
+  Aabb extent = plan.bvh.empty() ? Aabb{} : plan.bvh.nodes[0].bounds;
+  store_in_leaf_order(plan, refs);
 
-  Aabb extent;
-  for (const Aabb& b : bounds) extent.grow(b);
   extent.grow(plan.camera.origin);
   for (const LightPlan& l : plan.lights)
     if (l.type == LightType::point) extent.grow(l.position);

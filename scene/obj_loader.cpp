@@ -15,6 +15,7 @@
 // VMs this runs on, a 4 KiB page fault costs about 10 µs, which made faulting the file's text
 // and the arrays cost more than parsing them.
 #include "scene/obj_loader.h"
+#include "scene/huge_pages.h"
 #include "scene/vector_math.h"
 
 #include <tiny_obj_loader.h>
@@ -36,9 +37,6 @@
 #include <unordered_map>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace phong {
 namespace {
@@ -343,30 +341,6 @@ std::string written_index(std::string_view text, std::size_t line, std::size_t c
 
 // ----- memory -----
 
-// Asks the kernel to back [data, data + bytes) with 2 MiB pages where it can: one fault per
-// 2 MiB instead of 512. Only whole 4 KiB pages inside the range are marked (they belong to
-// this buffer alone), and only in buffers large enough to hold a huge page. A hint: where the
-// kernel has no huge pages free, or on other systems, nothing changes but the speed.
-void advise_huge_pages([[maybe_unused]] const void* data, [[maybe_unused]] std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t page = 4096;
-  constexpr std::size_t huge_page = std::size_t{2} << 20;
-  if (bytes < 2 * huge_page) return;
-  const auto address = reinterpret_cast<std::uintptr_t>(data);
-  const std::uintptr_t begin = (address + page - 1) & ~(page - 1);
-  const std::uintptr_t end = (address + bytes) & ~(page - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#endif
-}
-
-// Reserves room for n elements in an empty vector and advises huge pages for it before
-// anything is written there.
-template <class T>
-void reserve_fresh(std::vector<T>& v, std::size_t n) {
-  v.reserve(n);
-  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
-}
-
 // push_back for arrays that may grow to tens of megabytes: when full, the elements move to a
 // block of twice the size that was advised before the move wrote to it (vector's own growth
 // would write first).
@@ -374,7 +348,7 @@ template <class T>
 void push_back_fresh(std::vector<T>& v, const T& value) {
   if (v.size() == v.capacity()) {
     std::vector<T> bigger;
-    reserve_fresh(bigger, std::max<std::size_t>(1024, 2 * v.size()));
+    reserve_huge(bigger, std::max<std::size_t>(1024, 2 * v.size()));
     bigger.insert(bigger.end(), v.begin(), v.end());
     v.swap(bigger);
   }
@@ -399,10 +373,10 @@ class MeshBuilder {
               bool with_normals, Mesh& mesh, std::size_t expected_vertices,
               std::size_t expected_triangles)
       : positions_(positions), normals_(normals), with_normals_(with_normals), mesh_(mesh) {
-    reserve_fresh(first_use_, expected_vertices);
-    reserve_fresh(mesh_.positions, expected_vertices);
-    if (with_normals_) reserve_fresh(mesh_.normals, expected_vertices);
-    reserve_fresh(mesh_.indices, expected_triangles);
+    reserve_huge(first_use_, expected_vertices);
+    reserve_huge(mesh_.positions, expected_vertices);
+    if (with_normals_) reserve_huge(mesh_.normals, expected_vertices);
+    reserve_huge(mesh_.indices, expected_triangles);
   }
 
   bool with_normals() const { return with_normals_; }
@@ -629,8 +603,8 @@ FastParse parse_simple_obj(std::string_view text, bool normals_allowed, Mesh& me
   const std::size_t typical_lines = text.size() / 32;
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
-  reserve_fresh(positions, typical_lines);
-  reserve_fresh(normals, typical_lines);
+  reserve_huge(positions, typical_lines);
+  reserve_huge(normals, typical_lines);
   std::optional<MeshBuilder> builder;  // made at the first face
   std::vector<ObjCorner> corners;      // of the face being read
   int largest_normal = -1;             // any normal index must exist, used or not

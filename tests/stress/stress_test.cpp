@@ -5,6 +5,7 @@
 // "[stress] case: worst …" and recorded as a test property), and checks every pixel of every
 // image it renders for NaN and Inf. It does not test POV-Ray agreement (tests/povexport does).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -634,8 +635,17 @@ class StressDegenerate : public ::testing::TestWithParam<Degenerate> {};
 
 TEST_P(StressDegenerate, GivesADefinedImageOrAnErrorNamingTheObject) {
   const Degenerate& c = GetParam();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "phong-stress";
+  // A folder of this process's own: ctest runs the cases as concurrent processes.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("phong-stress-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
+  struct RemoveAtEnd {
+    std::filesystem::path dir;
+    ~RemoveAtEnd() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } remove_at_end{dir};
   std::ofstream(dir / "nan_normal.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn nan nan nan\nf 1//1 2//1 3//1\n";
   std::ofstream(dir / "zero_normal.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n";
   const std::string camera_inside = std::string(c.what).find("camera inside") != std::string::npos ? R"(, "camera": {"position": [0,0.5,0.5], "look_at": [0,0,-1]})"
