@@ -23,7 +23,9 @@ def main():
             if not name.startswith(prefix):
                 continue
             count = int(name[len(prefix):])
-            ph = statistics.median(p["trace"] for p in r["phong"])
+            # The trace of an image after the first in a batch where there is one: a single
+            # run's first trace shares the CPU with OpenImageIO loading (image/image_library.h).
+            ph = statistics.median(p.get("batch_trace", p["trace"]) for p in r["phong"])
             whole = statistics.median(p["wall"] for p in r["phong"])
             pov = statistics.median(p["trace"] for p in r["pov"]) if r["pov"] else float("nan")
             rows.append((count, ph, whole, pov))

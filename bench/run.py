@@ -126,8 +126,10 @@ def main():
                                "write": float(m[4]), "total": float(m[5])})
             if args.batch > 0:
                 wall, out = run([phong, "render"] + batch + ["-o", os.path.join(batch_dir, "{scene}.exr"),
-                                                             "--threads", "2"])
+                                                             "--threads", "2", "--stats"])
                 r["phong"][-1]["batch_per_image"] = wall / args.batch
+                # The last image's trace: the first shares the CPU with OpenImageIO loading.
+                r["phong"][-1]["batch_trace"] = float(STATS.findall(out)[-1][2])
             if not args.no_pov:
                 wall, out = run(pov_cmd, cwd=pov_dir)
                 t = dict((a, float(b)) for a, b in POV_TIME.findall(out))
@@ -148,8 +150,8 @@ def print_row(name, r, header):
     if header:
         print("| scene | POV-Ray trace s (wall s) | phong total s (wall s) | load / build / trace / write s "
               "| POV trace ÷ phong wall | POV trace ÷ phong total | phong batch wall s/image | POV trace ÷ phong batch "
-              "| Embree 1-ray / 16-wide s |")
-        print("|---|---|---|---|---|---|---|---|---|")
+              "| phong trace in batch s | Embree 1-ray / 16-wide s |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
     ph = r["phong"]
     cols = [f"{name}"]
     if r["pov"]:
@@ -175,6 +177,7 @@ def print_row(name, r, header):
             cols.append("–")
     else:
         cols += ["–", "–"]
+    cols.append(f"{med([p['batch_trace'] for p in ph]):.3f}" if "batch_trace" in ph[0] else "–")
     if r["embree"]:
         e = r["embree"]
         cols.append(f"{med([x['single'] for x in e]):.3f} / {med([x['packet16'] for x in e]):.3f}")
