@@ -10,7 +10,6 @@
 #include <map>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -244,7 +243,7 @@ int main(int argc, char** argv) {
   // render threads are made first, as no thread can start while it loads (worker_pool.h).
   std::optional<phong::WorkerPool> pool;
   if (cmd->parsed())
-    pool.emplace(render.threads > 0 ? render.threads : static_cast<int>(std::thread::hardware_concurrency()));
+    pool.emplace(render.threads);
   if (cmd->parsed() || validate_cmd->parsed()) phong::start_loading_image_library();
   if (cmd->parsed()) return run_render(render, *pool);
   if (export_cmd->parsed()) return run_export(exp);

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <future>
-#include <mutex>
 #include <string>
 
 #include "image/image_library.h"
@@ -37,15 +36,13 @@ Loaded load_module() {
   return {entry(), {}};
 }
 
-std::shared_future<Loaded>& loading() {
-  static std::shared_future<Loaded> future;
+// Started by the first call (the static is initialised once, thread-safely).
+const std::shared_future<Loaded>& loading() {
+  static const std::shared_future<Loaded> future = std::async(std::launch::async, load_module).share();
   return future;
 }
 
-std::once_flag started;
-
 const ImageFunctions& functions() {
-  start_loading_image_library();
   const Loaded& loaded = loading().get();
   if (loaded.functions == nullptr) {  // image_library_ready() was not asked first: a bug in main()
     std::fprintf(stderr, "phong: error: %s\n", loaded.error.c_str());
@@ -56,12 +53,9 @@ const ImageFunctions& functions() {
 
 }  // namespace
 
-void start_loading_image_library() {
-  std::call_once(started, [] { loading() = std::async(std::launch::async, load_module).share(); });
-}
+void start_loading_image_library() { loading(); }
 
 Diagnostics image_library_ready() {
-  start_loading_image_library();
   const Loaded& loaded = loading().get();
   if (loaded.functions == nullptr) return {{module_path().string(), loaded.error}};
   return {};

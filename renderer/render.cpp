@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
-#include <thread>
 
 #include <glm/geometric.hpp>
 
@@ -126,8 +125,8 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
   if (settings.pool != nullptr) {
     settings.pool->run(work);
   } else {
-    const int threads = settings.threads > 0 ? settings.threads : static_cast<int>(std::thread::hardware_concurrency());
-    WorkerPool(std::clamp(threads, 1, std::max(tiles, 1))).run(work);
+    // No more threads than tiles (a tiny image at --threads 1024).
+    WorkerPool(settings.threads > 0 ? std::min(settings.threads, std::max(tiles, 1)) : 0).run(work);
   }
   return out;
 }

@@ -3,6 +3,7 @@
 namespace phong {
 
 WorkerPool::WorkerPool(int threads) {
+  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
   for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { work(); });
 }
 

@@ -15,7 +15,8 @@ namespace phong {
 
 class WorkerPool {
  public:
-  // `threads` in all, the caller of run() included: threads − 1 workers (none for 1).
+  // `threads` in all, the caller of run() included: threads − 1 workers (none for 1);
+  // threads ≤ 0: one per hardware thread.
   explicit WorkerPool(int threads);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
