@@ -49,7 +49,10 @@ RTCScene build_scene(RTCDevice device, const phong::RenderPlan& plan) {
     for (unsigned i = 0; i < 3; ++i) idx[3 * k + i] = static_cast<unsigned>(3 * k + i);
     ++k;
   };
-  for (const phong::TrianglePrim& t : plan.triangles) put(t.p0, t.p0 + t.e1, t.p0 + t.e2);
+  for (const phong::TrianglePrim& t : plan.triangles) {
+    const phong::TriangleGeom tri = phong::geometry_of(plan, t);
+    put(tri.p0, tri.p0 + tri.e1, tri.p0 + tri.e2);
+  }
   for (const phong::PlanePrim& p : plan.planes) {
     // A square of side 2e3 scene sizes around the plane's point stands in for the plane.
     const Vec3 a = glm::normalize(glm::cross(p.normal, std::abs(p.normal.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));

@@ -41,7 +41,7 @@ BENCHMARK(BM_BvhBuild)->Arg(1 << 12)->Arg(1 << 16)->Arg(1 << 18)->Unit(benchmark
 void BM_BuildBvhFromBoxes(benchmark::State& state) {
   const RenderPlan plan = compile(random_triangles(static_cast<int>(state.range(0))), {64, 64, 1});
   std::vector<Aabb> boxes;
-  for (const TrianglePrim& t : plan.triangles) boxes.push_back(bounds_of(t));
+  for (const TrianglePrim& t : plan.triangles) boxes.push_back(bounds_of(geometry_of(plan, t)));
   for (auto _ : state) benchmark::DoNotOptimize(build_bvh(boxes));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }

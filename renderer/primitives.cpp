@@ -131,10 +131,6 @@ bool intersect(const OrientedBoxPrim& b, const Ray& ray, double t_min, Hit& hit)
   return intersect_box(r.origin, r.direction, b.lo, b.hi, scale, t_min, hit);
 }
 
-bool intersect(const TrianglePrim& tri, const Ray& ray, double t_min, Hit& hit) {
-  return intersect(TriangleGeom{tri.p0, tri.e1, tri.e2}, ray, t_min, hit);
-}
-
 Vec3 normal_at(const SpherePrim& s, const Vec3& p) { return (p - s.center) / s.radius; }
 
 Vec3 normal_at(const EllipsoidPrim& e, const Vec3& p) {
@@ -148,14 +144,12 @@ Vec3 normal_at(const OrientedBoxPrim& b, int face) {
   return glm::normalize(b.normal_to_world * box_face_normal(face));
 }
 
-Vec3 geometric_normal(const TrianglePrim& tri) { return glm::normalize(glm::cross(tri.e1, tri.e2)); }
+Vec3 geometric_normal(const TriangleGeom& tri) { return glm::normalize(glm::cross(tri.e1, tri.e2)); }
 
-Vec3 normal_at(const TrianglePrim& tri, double u, double v) {
-  if (!tri.smooth) return geometric_normal(tri);
-  const Vec3 n = (1 - u - v) * tri.n0 + u * tri.n1 + v * tri.n2;
-  const double len = glm::length(n);
-  // Vertex normals that cancel (opposite directions) define no direction: use the face's.
-  return len > 0 ? n / len : geometric_normal(tri);
+Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double v) {
+  const Vec3 sum = (1 - u - v) * n[0] + u * n[1] + v * n[2];
+  const double len = glm::length(sum);
+  return len > 0 ? sum / len : geometric_normal(tri);
 }
 
 Aabb bounds_of(const SpherePrim& s) {
@@ -172,7 +166,7 @@ Aabb bounds_of(const BoxPrim& b) {
   return a;
 }
 
-Aabb bounds_of(const TrianglePrim& tri) {
+Aabb bounds_of(const TriangleGeom& tri) {
   Aabb b;
   b.grow(tri.p0);
   b.grow(tri.p0 + tri.e1);

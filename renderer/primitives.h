@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -67,14 +68,17 @@ struct OrientedBoxPrim : PrimInfo {
   Aabb bounds;
 };
 
+// A triangle as the shading reads it (24 bytes): its corners are indices into the render
+// plan's world-space vertex arrays (RenderPlan::vertices, and ::vertex_normals when smooth),
+// so a mesh's shared vertices are stored once. What the intersection test reads is a
+// TriangleGeom, made from the corners (RenderPlan::triangle_geometry holds them in BVH leaf
+// order for the traversal).
 struct TrianglePrim : PrimInfo {
-  Vec3 p0{0, 0, 0}, e1{0, 0, 0}, e2{0, 0, 0};         // vertex 0 and the edges p1 − p0, p2 − p0
-  Vec3 n0{0, 0, 0}, n1{0, 0, 0}, n2{0, 0, 0};         // unit vertex normals (smooth only)
-  bool smooth = false;
+  std::int32_t corner[3] = {0, 0, 0};
+  bool smooth = false;  // interpolate the corners' unit vertex normals
 };
 
-// The part of a triangle the intersection test reads (72 bytes, against TrianglePrim's 160):
-// RenderPlan keeps these in their own array in BVH leaf order for the traversal.
+// Vertex 0 and the edges p1 − p0, p2 − p0 (72 bytes).
 struct TriangleGeom {
   Vec3 p0{0, 0, 0}, e1{0, 0, 0}, e2{0, 0, 0};
 };
@@ -88,8 +92,7 @@ struct PlanePrim : PrimInfo {
 bool intersect(const EllipsoidPrim& e, const Ray& ray, double t_min, Hit& hit);
 bool intersect(const BoxPrim& b, const Ray& ray, double t_min, Hit& hit);
 bool intersect(const OrientedBoxPrim& b, const Ray& ray, double t_min, Hit& hit);
-bool intersect(const TrianglePrim& tri, const Ray& ray, double t_min, Hit& hit);
-// The same test and the same arithmetic as for a TrianglePrim (inline, for the traversal).
+// Inline, for the traversal.
 inline bool intersect(const TriangleGeom& tri, const Ray& ray, double t_min, Hit& hit) {
   // Möller–Trumbore with inclusive edge tests, so a ray through a shared edge hits both
   // neighbours rather than neither.
@@ -155,13 +158,14 @@ Vec3 normal_at(const SpherePrim& s, const Vec3& p);
 Vec3 normal_at(const EllipsoidPrim& e, const Vec3& p);
 Vec3 normal_at(const BoxPrim& b, int face);  // face: Hit::face
 Vec3 normal_at(const OrientedBoxPrim& b, int face);
-// Smooth: normalised barycentric interpolation of the vertex normals; flat: the face normal.
-Vec3 normal_at(const TrianglePrim& tri, double u, double v);
-Vec3 geometric_normal(const TrianglePrim& tri);
+Vec3 geometric_normal(const TriangleGeom& tri);
+// Normalised barycentric interpolation of the unit vertex normals n[0..2]; where they cancel
+// (opposite directions) they define no direction, and the face normal is used.
+Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double v);
 
 Aabb bounds_of(const SpherePrim& s);
 Aabb bounds_of(const BoxPrim& b);
-Aabb bounds_of(const TrianglePrim& tri);
+Aabb bounds_of(const TriangleGeom& tri);
 // World bounds of the object-space box [lo, hi] under to_world (its eight corners).
 Aabb transformed_bounds(const Mat4& to_world, const Vec3& lo, const Vec3& hi);
 

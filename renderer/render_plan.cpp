@@ -42,23 +42,23 @@ bool is_diagonal(const glm::dmat3& a) {
   return true;
 }
 
-// The per-triangle arrays are big (TrianglePrim is 160 B: 200 MiB for 1.3 M triangles): they
-// are reserved once and advised as huge pages before anything is written (scene/huge_pages.h).
-void add_triangle(RenderPlan& plan, const Vec3& p0, const Vec3& p1, const Vec3& p2,
-                  const Vec3* normals, int material, int object) {
+// Adds the triangle with corners c0, c1, c2 of plan.vertices, unless it has zero area. Smooth
+// where the corners' normals differ (as POV-Ray's mesh2 decides; lone triangles have none).
+void add_triangle(RenderPlan& plan, std::int32_t c0, std::int32_t c1, std::int32_t c2, bool has_normals, int material,
+                  int object) {
   TrianglePrim t;
   t.material = material;
   t.object = object;
-  t.p0 = p0;
-  t.e1 = p1 - p0;
-  t.e2 = p2 - p0;
-  if (glm::dot(glm::cross(t.e1, t.e2), glm::cross(t.e1, t.e2)) == 0) return;  // zero area
-  if (normals) {
-    t.n0 = normals[0];
-    t.n1 = normals[1];
-    t.n2 = normals[2];
-    // Flat unless the three normals differ (as POV-Ray's mesh2 decides).
-    t.smooth = !(t.n0 == t.n1 && t.n1 == t.n2);
+  t.corner[0] = c0;
+  t.corner[1] = c1;
+  t.corner[2] = c2;
+  const TriangleGeom g = geometry_of(plan, t);
+  if (glm::dot(glm::cross(g.e1, g.e2), glm::cross(g.e1, g.e2)) == 0) return;  // zero area
+  if (has_normals) {
+    const auto& n = plan.vertex_normals;
+    const Vec3 &n0 = n[static_cast<std::size_t>(c0)], &n1 = n[static_cast<std::size_t>(c1)],
+               &n2 = n[static_cast<std::size_t>(c2)];
+    t.smooth = !(n0 == n1 && n1 == n2);
   }
   plan.triangles.push_back(t);
 }
@@ -116,39 +116,39 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
     p.normal = glm::normalize(glm::transpose(glm::inverse(linear_part(pl.transform))) * pl.normal);
     plan.planes.push_back(p);
   }
-  std::size_t triangle_count = scene.triangles.size();
-  for (const Mesh& m : scene.meshes) triangle_count += m.indices.size();
+  // The per-triangle and per-vertex arrays are big for big meshes (1.3 M triangles: 31 MB of
+  // TrianglePrim, 16 MB each of vertices and normals): reserved once and advised as huge pages
+  // before anything is written (scene/huge_pages.h).
+  std::size_t triangle_count = scene.triangles.size(), vertex_count = 3 * scene.triangles.size();
+  for (const Mesh& m : scene.meshes) {
+    triangle_count += m.indices.size();
+    vertex_count += m.positions.size();
+  }
   reserve_huge(plan.triangles, triangle_count);
+  reserve_huge(plan.vertices, vertex_count);
+  reserve_huge(plan.vertex_normals, vertex_count);
   for (const Triangle& t : scene.triangles) {
-    add_triangle(plan, transform_point(t.transform, t.vertices[0]), transform_point(t.transform, t.vertices[1]),
-                 transform_point(t.transform, t.vertices[2]), nullptr, t.material, t.object);
+    const auto c = static_cast<std::int32_t>(plan.vertices.size());
+    for (const Vec3& p : t.vertices) {
+      plan.vertices.push_back(transform_point(t.transform, p));
+      plan.vertex_normals.emplace_back(0.0);
+    }
+    add_triangle(plan, c, c + 1, c + 2, false, t.material, t.object);
   }
   for (const Mesh& m : scene.meshes) {
-    // World-space copies (LargeBufferAllocator: fresh pages are dear, see reserve_huge); the
-    // normals are the mesh's own under an identity transform.
-    std::vector<Vec3, LargeBufferAllocator<Vec3>> positions, transformed_normals;
-    positions.reserve(m.positions.size());
-    for (const Vec3& p : m.positions) positions.push_back(transform_point(m.transform, p));
-    const Vec3* normals = nullptr;
-    if (!m.normals.empty() && is_identity(m.transform)) {
-      normals = m.normals.data();
-    } else if (!m.normals.empty()) {
+    const auto base = static_cast<std::int32_t>(plan.vertices.size());
+    for (const Vec3& p : m.positions) plan.vertices.push_back(transform_point(m.transform, p));
+    // The normals are the mesh's own under an identity transform.
+    if (m.normals.empty()) {
+      plan.vertex_normals.resize(plan.vertices.size(), Vec3(0.0));
+    } else if (is_identity(m.transform)) {
+      plan.vertex_normals.insert(plan.vertex_normals.end(), m.normals.begin(), m.normals.end());
+    } else {
       const glm::dmat3 n_to_world = glm::transpose(glm::inverse(linear_part(m.transform)));
-      transformed_normals.reserve(m.normals.size());
-      for (const Vec3& n : m.normals) transformed_normals.push_back(glm::normalize(n_to_world * n));
-      normals = transformed_normals.data();
+      for (const Vec3& n : m.normals) plan.vertex_normals.push_back(glm::normalize(n_to_world * n));
     }
-    for (const glm::ivec3& f : m.indices) {
-      const auto i0 = static_cast<std::size_t>(f.x), i1 = static_cast<std::size_t>(f.y),
-                 i2 = static_cast<std::size_t>(f.z);
-      Vec3 n3[3];
-      if (normals) {
-        n3[0] = normals[i0];
-        n3[1] = normals[i1];
-        n3[2] = normals[i2];
-      }
-      add_triangle(plan, positions[i0], positions[i1], positions[i2], normals ? n3 : nullptr, m.material, m.object);
-    }
+    for (const glm::ivec3& f : m.indices)
+      add_triangle(plan, base + f.x, base + f.y, base + f.z, !m.normals.empty(), m.material, m.object);
   }
 }
 
@@ -181,7 +181,7 @@ Aabb prim_bounds(const RenderPlan& plan, PrimRef ref) {
     case PrimKind::ellipsoid: return plan.ellipsoids[i].bounds;
     case PrimKind::box: return bounds_of(plan.boxes[i]);
     case PrimKind::oriented_box: return plan.oriented_boxes[i].bounds;
-    case PrimKind::triangle: return bounds_of(plan.triangles[i]);
+    case PrimKind::triangle: return bounds_of(geometry_of(plan, plan.triangles[i]));
     case PrimKind::plane: break;  // unbounded: never in the BVH
   }
   return {};
@@ -205,10 +205,7 @@ void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs) {
     const PrimRef ref = refs[static_cast<std::size_t>(plan.bvh.items[k])];
     if (!plan.triangles.empty()) {
       TriangleGeom g;  // zero for the other kinds, which never read it
-      if (ref.kind == PrimKind::triangle) {
-        const TrianglePrim& t = plan.triangles[static_cast<std::size_t>(ref.index)];
-        g = {t.p0, t.e1, t.e2};
-      }
+      if (ref.kind == PrimKind::triangle) g = geometry_of(plan, plan.triangles[static_cast<std::size_t>(ref.index)]);
       plan.triangle_geometry.push_back(g);
     }
     plan.bvh.items[k] = static_cast<std::int32_t>(k);

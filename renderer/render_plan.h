@@ -58,6 +58,10 @@ struct RenderPlan {
   std::vector<BoxPrim> boxes;
   std::vector<OrientedBoxPrim> oriented_boxes;
   std::vector<TrianglePrim> triangles;
+  // World-space corners of the triangles (each mesh's vertices once, a lone triangle's three),
+  // and the unit vertex normals beside them (zero for vertices without one).
+  std::vector<Vec3> vertices;
+  std::vector<Vec3> vertex_normals;
   // p0, e1, e2 of the triangle at BVH item k (bvh_prims[k], which is in leaf order): what
   // the traversal reads, contiguous per leaf. Empty when there are no triangles.
   std::vector<TriangleGeom> triangle_geometry;
@@ -87,5 +91,12 @@ struct RenderPlan {
 inline constexpr double kEpsilonRelative = 1e-9;
 
 RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options = {});
+
+// The triangle's vertex 0 and edges, computed from its corners as compile() computes them.
+inline TriangleGeom geometry_of(const RenderPlan& plan, const TrianglePrim& t) {
+  const Vec3& p0 = plan.vertices[static_cast<std::size_t>(t.corner[0])];
+  return {p0, plan.vertices[static_cast<std::size_t>(t.corner[1])] - p0,
+          plan.vertices[static_cast<std::size_t>(t.corner[2])] - p0};
+}
 
 }  // namespace phong

@@ -91,7 +91,16 @@ Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {
     }
     case PrimKind::triangle: {
       const TrianglePrim& t = plan.triangles[i];
-      take(t, geometric_normal(t), normal_at(t, hit.u, hit.v));
+      const TriangleGeom g = geometry_of(plan, t);
+      const Vec3 face = geometric_normal(g);
+      if (t.smooth) {
+        const Vec3 n[3] = {plan.vertex_normals[static_cast<std::size_t>(t.corner[0])],
+                           plan.vertex_normals[static_cast<std::size_t>(t.corner[1])],
+                           plan.vertex_normals[static_cast<std::size_t>(t.corner[2])]};
+        take(t, face, smooth_normal(g, n, hit.u, hit.v));
+      } else {
+        take(t, face, face);
+      }
       break;
     }
     case PrimKind::plane: take(plan.planes[i], plan.planes[i].normal, plan.planes[i].normal); break;

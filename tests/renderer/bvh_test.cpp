@@ -28,7 +28,7 @@ Hit brute_force(const RenderPlan& plan, const Ray& ray, double t_min) {
   }
   for (std::size_t i = 0; i < plan.triangles.size(); ++i) {
     Hit h = best;
-    if (intersect(plan.triangles[i], ray, t_min, h)) { best = h; best.kind = PrimKind::triangle; best.prim = static_cast<int>(i); }
+    if (intersect(geometry_of(plan, plan.triangles[i]), ray, t_min, h)) { best = h; best.kind = PrimKind::triangle; best.prim = static_cast<int>(i); }
   }
   return best;
 }
@@ -86,7 +86,7 @@ TEST(Bvh, LeafOrderGeometryIsTheTrianglesOwn) {
     ASSERT_EQ(plan.bvh.items[k], static_cast<std::int32_t>(k));
     const PrimRef& ref = plan.bvh_prims[k];
     if (ref.kind != PrimKind::triangle) continue;
-    const TrianglePrim& t = plan.triangles[static_cast<std::size_t>(ref.index)];
+    const TriangleGeom t = geometry_of(plan, plan.triangles[static_cast<std::size_t>(ref.index)]);
     EXPECT_EQ(plan.triangle_geometry[k].p0, t.p0);
     EXPECT_EQ(plan.triangle_geometry[k].e1, t.e1);
     EXPECT_EQ(plan.triangle_geometry[k].e2, t.e2);

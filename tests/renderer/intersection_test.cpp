@@ -116,7 +116,7 @@ TEST(Box, RayParallelToAFaceOutsideTheSlabMisses) {
 }
 
 TEST(Triangle, HitInsideReportsBarycentrics) {
-  TrianglePrim t;
+  TriangleGeom t;
   t.p0 = {0, 0, 0};
   t.e1 = {1, 0, 0};
   t.e2 = {0, 1, 0};
@@ -130,7 +130,7 @@ TEST(Triangle, HitInsideReportsBarycentrics) {
 
 TEST(Triangle, PointOnSharedEdgeHitsBothNeighbours) {
   // Two triangles of the unit square sharing the diagonal x + y = 1.
-  TrianglePrim a, b;
+  TriangleGeom a, b;
   a.p0 = {0, 0, 0};
   a.e1 = {1, 0, 0};
   a.e2 = {0, 1, 0};
@@ -144,7 +144,7 @@ TEST(Triangle, PointOnSharedEdgeHitsBothNeighbours) {
 }
 
 TEST(Triangle, RayOutsideAndParallelMiss) {
-  TrianglePrim t;
+  TriangleGeom t;
   t.p0 = {0, 0, 0};
   t.e1 = {1, 0, 0};
   t.e2 = {0, 1, 0};

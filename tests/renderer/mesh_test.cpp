@@ -107,7 +107,7 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
     Hit best;
     for (std::size_t i = 0; i < plan_.triangles.size(); ++i) {
       Hit t = best;
-      if (intersect(plan_.triangles[i], r, 0, t)) {
+      if (intersect(geometry_of(plan_, plan_.triangles[i]), r, 0, t)) {
         best = t;
         best.prim = static_cast<int>(i);
       }
@@ -118,7 +118,7 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
     ASSERT_EQ(h.t, best.t);
     // The mesh's face for this triangle: compiled triangles keep the mesh's face order when
     // no face is degenerate, so find the face by its vertices instead of by index.
-    const TrianglePrim& tri = plan_.triangles[static_cast<std::size_t>(h.prim)];
+    const TriangleGeom tri = geometry_of(plan_, plan_.triangles[static_cast<std::size_t>(h.prim)]);
     const Surface surf = surface_at(plan_, r, h);
     for (const glm::ivec3& f : mesh.indices) {
       if (mesh.positions[static_cast<std::size_t>(f.x)] != tri.p0) continue;
