@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <new>
+#include <stdexcept>
 #include <optional>
 #include <string>
 
@@ -40,8 +42,8 @@ struct OutputOverrides {
   std::optional<int> width, height, samples;
 
   void add_to(CLI::App* cmd) {
-    cmd->add_option("--width", width, "override output.width")->check(CLI::Range(1, 16384));
-    cmd->add_option("--height", height, "override output.height")->check(CLI::Range(1, 16384));
+    cmd->add_option("--width", width, "override output.width")->check(CLI::Range(1, phong::kMaxImageSide));
+    cmd->add_option("--height", height, "override output.height")->check(CLI::Range(1, phong::kMaxImageSide));
     cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, 64));
   }
   void apply(phong::Scene& scene) const {
@@ -60,15 +62,29 @@ struct RenderArgs {
 };
 
 // One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
-bool render_image(const phong::Scene& scene, const phong::Output& output, const std::string& path,
-                  const RenderArgs& args, phong::WorkerPool& pool, double load_s) {
+// A scene too big for this machine's memory (or for the renderer's 32-bit indices) is an
+// error naming the scene, not a crash; nothing is written then.
+bool render_image(const phong::Scene& scene, const std::string& scene_file, const phong::Output& output,
+                  const std::string& path, const RenderArgs& args, phong::WorkerPool& pool, double load_s) {
   const auto t1 = Clock::now();
-  const phong::RenderPlan plan = phong::compile(scene, output);
-  const double build_s = seconds_since(t1);
-
-  const auto t2 = Clock::now();
-  const phong::ImageLayers image = phong::render(plan, {.layers = args.layers, .pool = &pool});
-  const double trace_s = seconds_since(t2);
+  phong::RenderPlan plan;
+  phong::ImageLayers image;
+  double build_s = 0, trace_s = 0;
+  try {
+    plan = phong::compile(scene, output);
+    build_s = seconds_since(t1);
+    const auto t2 = Clock::now();
+    image = phong::render(plan, {.layers = args.layers, .pool = &pool});
+    trace_s = seconds_since(t2);
+  } catch (const std::bad_alloc&) {
+    report({{scene_file, "out of memory compiling or rendering it at " + std::to_string(output.width) + "x" +
+                             std::to_string(output.height) + (args.layers ? " with --layers" : "") +
+                             ": render it smaller, without --layers, or on a machine with more memory"}});
+    return false;
+  } catch (const std::length_error& e) {
+    report({{scene_file, e.what()}});
+    return false;
+  }
 
   const auto waited = Clock::now();
   if (const phong::Diagnostics missing = phong::image_library_ready(); !missing.empty()) {
@@ -110,7 +126,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   std::vector<std::optional<phong::ImageSize>> sizes;
   for (const std::string& text : args.sizes) {
     sizes.push_back(phong::parse_image_size(text));
-    if (!sizes.back()) errors.push_back({"--size " + text, "expected WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…16384)"});
+    if (!sizes.back()) errors.push_back({"--size " + text, "expected WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…" + std::to_string(phong::kMaxImageSide) + ")"});
   }
   if (sizes.empty()) sizes.emplace_back();  // the scene's own (or --width/--height) size
   const auto pattern = phong::OutputPattern::parse(args.output, args.scenes.size(), sizes.size(), errors);
@@ -135,6 +151,12 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         output.height = size->height;
       }
       const std::string path = pattern->expand(scene_file, output.width, output.height, output.samples);
+      // The loader checked the scene's own size; an override gets the same limit.
+      if (const std::string e = phong::image_size_error(output.width, output.height); !e.empty()) {
+        report({{scene_file, e}});
+        ++failed;
+        continue;
+      }
       std::error_code ec;
       const auto [it, fresh] = written.emplace(std::filesystem::weakly_canonical(path, ec), scene_file);
       if (!fresh) {
@@ -143,7 +165,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         ++failed;
         continue;
       }
-      (render_image(loaded.scene, output, path, args, pool, load_s) ? images : failed)++;
+      (render_image(loaded.scene, scene_file, output, path, args, pool, load_s) ? images : failed)++;
       load_s = 0;
     }
   }

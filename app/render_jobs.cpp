@@ -3,6 +3,8 @@
 #include <charconv>
 #include <filesystem>
 
+#include "scene/loader.h"
+
 namespace phong {
 
 namespace {
@@ -10,7 +12,7 @@ namespace {
 std::optional<int> parse_side(std::string_view s) {
   int v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size() || v < 1 || v > 16384) return std::nullopt;
+  if (ec != std::errc() || end != s.data() + s.size() || v < 1 || v > kMaxImageSide) return std::nullopt;
   return v;
 }
 

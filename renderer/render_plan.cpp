@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -124,6 +126,12 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
     triangle_count += m.indices.size();
     vertex_count += m.positions.size();
   }
+  // Corners, BVH items and nodes are 32-bit indices.
+  constexpr std::size_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
+  if (vertex_count > kMaxIndex / 2 || triangle_count + scene.spheres.size() + scene.boxes.size() > kMaxIndex / 2)
+    throw std::length_error("the scene has " + std::to_string(triangle_count) + " triangles with " +
+                            std::to_string(vertex_count) + " corners; the renderer's 32-bit indices allow at most " +
+                            std::to_string(kMaxIndex / 2) + " of each");
   reserve_huge(plan.triangles, triangle_count);
   reserve_huge(plan.vertices, vertex_count);
   reserve_huge(plan.vertex_normals, vertex_count);

@@ -33,8 +33,6 @@ using Keys = std::vector<std::string_view>;
 
 constexpr std::size_t max_errors = 20;              // reported
 constexpr std::size_t max_collected_errors = 1000;  // collected before sorting; stops big loops
-constexpr long long max_image_pixels = 1LL << 26;
-constexpr long long max_image_side = 16384;
 
 // ---------------------------------------------------------------------------------------------
 // Text helpers
@@ -730,21 +728,17 @@ class Loader {
     if (!is_object(v, at)) return;
     check_keys(v, at, {"width", "height", "samples"});
     std::optional<long long> width, height;
-    if (auto f = field(v, at, "width")) width = integer(*f->value, f->at, 1, max_image_side);
-    if (auto f = field(v, at, "height")) height = integer(*f->value, f->at, 1, max_image_side);
+    if (auto f = field(v, at, "width")) width = integer(*f->value, f->at, 1, kMaxImageSide);
+    if (auto f = field(v, at, "height")) height = integer(*f->value, f->at, 1, kMaxImageSide);
     if (auto f = field(v, at, "samples")) {
       if (auto s = integer(*f->value, f->at, 1, 64)) scene_.output.samples = static_cast<int>(*s);
     }
     if (width) scene_.output.width = static_cast<int>(*width);
     if (height) scene_.output.height = static_cast<int>(*height);
-    const long long w = scene_.output.width;
-    const long long h = scene_.output.height;
-    if ((width || height) && w * h > max_image_pixels) {
-      // Said before anything is allocated: the colour layer alone is 3 floats per pixel.
-      const long long mib = (w * h * 3 * static_cast<long long>(sizeof(float)) + (1 << 20) - 1) >> 20;
-      out_.error(at, "image of " + std::to_string(w) + "×" + std::to_string(h) +
-                         " pixels is too large (limit " + std::to_string(max_image_pixels) +
-                         " pixels; its colour layer alone would need " + std::to_string(mib) + " MiB)");
+    // Said before anything is allocated.
+    if (width || height) {
+      if (const std::string e = image_size_error(scene_.output.width, scene_.output.height); !e.empty())
+        out_.error(at, e);
     }
   }
 
@@ -1438,6 +1432,15 @@ LoadResult load_scene_text(std::string_view text, const std::filesystem::path& p
   Loader(reporter, result.scene).load(root);
   result.errors = reporter.finish();
   return result;
+}
+
+std::string image_size_error(long long width, long long height) {
+  if (width * height <= kMaxImagePixels) return {};
+  // The colour layer alone is 3 floats per pixel.
+  const long long mib = (width * height * 3 * static_cast<long long>(sizeof(float)) + (1 << 20) - 1) >> 20;
+  return "image of " + std::to_string(width) + "×" + std::to_string(height) + " pixels is too large (limit " +
+         std::to_string(kMaxImagePixels) + " pixels; its colour layer alone would need " + std::to_string(mib) +
+         " MiB)";
 }
 
 LoadResult load_scene_file(const std::filesystem::path& path) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "scene/diagnostics.h"
@@ -16,6 +17,14 @@ struct LoadResult {
   Diagnostics errors;
   bool ok() const { return errors.empty(); }
 };
+
+// The largest image a scene or the command line may ask for: each side, and pixels in all
+// (the colour layer alone of 2^26 pixels is 768 MiB of floats).
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr long long kMaxImagePixels = 1LL << 26;
+// Why an image of width × height pixels (sides already within 1…kMaxImageSide) is refused,
+// or an empty string if it is not.
+std::string image_size_error(long long width, long long height);
 
 // Reads and parses the file. Mesh files are resolved relative to its folder.
 LoadResult load_scene_file(const std::filesystem::path& path);

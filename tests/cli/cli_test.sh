@@ -48,6 +48,30 @@ case $case in
     [ "$(cat "$work/disk/out.exr")" = precious ] || fail "existing output was touched"
     [ "$(ls -A "$work/disk" | wc -l)" -eq 1 ] || fail "stray files: $(ls -A "$work/disk")"
     ;;
+  out_of_memory_is_a_clear_error)
+    # 8192×8192 (the largest image allowed) with every layer needs 5 GiB of image buffers;
+    # 2 GB of address space is enough to start phong (and load OpenImageIO) but not for those.
+    echo precious > "$work/out.exr"
+    (ulimit -v 2000000; "$phong" render "$src/scenes/01-ambient.json" -o "$work/out.exr" --size 8192x8192 --layers) 2> "$work/err"
+    code=$?
+    [ $code -eq 1 ] || fail "exit $code, expected 1: $(cat "$work/err")"
+    grep -qF "01-ambient.json: error: out of memory compiling or rendering it at 8192x8192 with --layers" "$work/err" ||
+      fail "message: $(cat "$work/err")"
+    [ "$(cat "$work/out.exr")" = precious ] || fail "existing output was touched"
+    [ "$(ls -A "$work" | wc -l)" -eq 2 ] || fail "stray files: $(ls -A "$work")"
+    ;;
+  size_override_beyond_the_pixel_limit_is_refused)
+    # The scene's own size is checked by the loader; --size gets the same limit, before any
+    # allocation, and the other sizes still render.
+    "$phong" render "$src/scenes/01-ambient.json" -o "$work/{width}x{height}.png" --size 16384x16384 --size 8x8 \
+      2> "$work/err"
+    code=$?
+    [ $code -eq 1 ] || fail "exit $code, expected 1: $(cat "$work/err")"
+    grep -qF "01-ambient.json: error: image of 16384×16384 pixels is too large (limit 67108864 pixels; its colour layer alone would need 3072 MiB)" "$work/err" ||
+      fail "message: $(cat "$work/err")"
+    [ -f "$work/8x8.png" ] || fail "the 8x8 image was not rendered"
+    [ "$(ls -A "$work" | wc -l)" -eq 2 ] || fail "stray files: $(ls -A "$work")"
+    ;;
   export_pov_writes_sdl_command_and_report)
     "$phong" export-pov "$src/scenes/validation/04-attenuation.json" -o "$work/scene.pov" || fail "exit $?"
     ls "$work" | grep -q "scene.ambient.pov" || fail "no ambient pass: $(ls "$work")"
