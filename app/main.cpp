@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <map>
 #include <new>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -126,7 +126,9 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   std::vector<std::optional<phong::ImageSize>> sizes;
   for (const std::string& text : args.sizes) {
     sizes.push_back(phong::parse_image_size(text));
-    if (!sizes.back()) errors.push_back({"--size " + text, "expected WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…" + std::to_string(phong::kMaxImageSide) + ")"});
+    if (!sizes.back())
+      errors.push_back({"--size " + text, "expected WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…" +
+                                              std::to_string(phong::kMaxImageSide) + ")"});
   }
   if (sizes.empty()) sizes.emplace_back();  // the scene's own (or --width/--height) size
   const auto pattern = phong::OutputPattern::parse(args.output, args.scenes.size(), sizes.size(), errors);

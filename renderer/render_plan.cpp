@@ -126,12 +126,13 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
     triangle_count += m.indices.size();
     vertex_count += m.positions.size();
   }
-  // Corners, BVH items and nodes are 32-bit indices.
-  constexpr std::size_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
-  if (vertex_count > kMaxIndex / 2 || triangle_count + scene.spheres.size() + scene.boxes.size() > kMaxIndex / 2)
-    throw std::length_error("the scene has " + std::to_string(triangle_count) + " triangles with " +
-                            std::to_string(vertex_count) + " corners; the renderer's 32-bit indices allow at most " +
-                            std::to_string(kMaxIndex / 2) + " of each");
+  // Triangle corners, BVH items and BVH nodes (up to twice the items) are 32-bit indices.
+  constexpr std::size_t kMaxCount = std::numeric_limits<std::int32_t>::max() / 2;
+  const std::size_t bounded = triangle_count + scene.spheres.size() + scene.boxes.size();
+  if (vertex_count > kMaxCount || bounded > kMaxCount)
+    throw std::length_error("the scene has " + std::to_string(bounded) + " bounded objects and triangles and " +
+                            std::to_string(vertex_count) + " triangle vertices; the renderer's 32-bit indices allow " +
+                            "at most " + std::to_string(kMaxCount) + " of each");
   reserve_huge(plan.triangles, triangle_count);
   reserve_huge(plan.vertices, vertex_count);
   reserve_huge(plan.vertex_normals, vertex_count);

@@ -91,7 +91,8 @@ struct RenderPlan {
 inline constexpr double kEpsilonRelative = 1e-9;
 
 // Throws std::length_error for a scene beyond the 32-bit indices of the triangle corners and
-// the BVH (over 2^30 triangles or corners), std::bad_alloc when memory runs out.
+// the BVH (2^30 or more bounded objects and triangles, or triangle vertices), std::bad_alloc
+// when memory runs out.
 RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options = {});
 
 // The triangle's vertex 0 and edges, computed from its corners as compile() computes them.
