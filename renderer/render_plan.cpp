@@ -138,12 +138,10 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
   reserve_huge(plan.vertex_normals, vertex_count);
   for (const Triangle& t : scene.triangles) {
     const auto c = static_cast<std::int32_t>(plan.vertices.size());
-    for (const Vec3& p : t.vertices) {
-      plan.vertices.push_back(transform_point(t.transform, p));
-      plan.vertex_normals.emplace_back(0.0);
-    }
+    for (const Vec3& p : t.vertices) plan.vertices.push_back(transform_point(t.transform, p));
     add_triangle(plan, c, c + 1, c + 2, false, t.material, t.object);
   }
+  plan.vertex_normals.resize(plan.vertices.size(), Vec3(0.0));  // lone triangles have none
   for (const Mesh& m : scene.meshes) {
     const auto base = static_cast<std::int32_t>(plan.vertices.size());
     for (const Vec3& p : m.positions) plan.vertices.push_back(transform_point(m.transform, p));
