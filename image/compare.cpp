@@ -68,8 +68,8 @@ ImageData box_downsample(const ImageData& image, int factor) {
   return to_image_data(dst);
 }
 
-Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> mask, double full_scale,
-                          const std::filesystem::path& path) {
+Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> pixel_class,
+                          std::span<const HeatmapClass> classes, double full_scale, const std::filesystem::path& path) {
   ImageLayers out;
   out.width = a.width;
   out.height = a.height;
@@ -87,8 +87,12 @@ Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<cons
   const OIIO::ImageBuf coloured = OIIO::ImageBufAlgo::color_map(diff, 0, "inferno");
   out.color.resize(pixels * 3);
   coloured.get_pixels(OIIO::ROI(0, a.width, 0, a.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, out.color.data());
-  for (std::size_t p = 0; p < pixels; ++p)
-    if (!mask.empty() && !mask[p]) out.color[p * 3] = out.color[p * 3 + 1] = out.color[p * 3 + 2] = 0.5f;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    const std::size_t k = pixel_class.empty() ? 0 : pixel_class[p];
+    if (k == 0) continue;
+    const HeatmapClass drawn = k <= classes.size() ? classes[k - 1] : HeatmapClass{};
+    for (std::size_t c = 0; c < 3; ++c) out.color[p * 3 + c] = drawn.rgb[c];
+  }
   // The colour map's values are display values already.
   return write_image(out, path, {.bits = 8, .display_encoded = true});
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "image/image_io.h"
@@ -35,9 +36,16 @@ ErrorStats compare_images(const ImageData& a, const ImageData& b, std::span<cons
 // Averages each factor×factor block (the N×N box filter of the sample grid).
 ImageData box_downsample(const ImageData& image, int factor);
 
-// |a − b| (largest channel) divided by `full_scale`, through a perceptual colour map, with
-// masked-out pixels grey. Written atomically as PNG.
-Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> mask, double full_scale,
-                          const std::filesystem::path& path);
+// How the heatmap draws the pixels of one excluded class.
+struct HeatmapClass {
+  std::string label;          // e.g. "silhouette"
+  float rgb[3] = {0.5f, 0.5f, 0.5f};  // display-encoded colour
+};
+
+// |a − b| (largest channel) divided by `full_scale`, through a perceptual colour map; a pixel
+// whose pixel_class entry k is not 0 is drawn in classes[k − 1].rgb instead (an empty
+// pixel_class compares every pixel). Written atomically as PNG.
+Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> pixel_class,
+                          std::span<const HeatmapClass> classes, double full_scale, const std::filesystem::path& path);
 
 }  // namespace phong

@@ -76,9 +76,9 @@ ErrorStats compare_images(const ImageData& a, const ImageData& b, std::span<cons
 
 ImageData box_downsample(const ImageData& image, int factor) { return functions().box_downsample(image, factor); }
 
-Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> mask, double full_scale,
-                          const std::filesystem::path& path) {
-  return functions().write_heatmap(a, b, mask, full_scale, path);
+Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> pixel_class,
+                          std::span<const HeatmapClass> classes, double full_scale, const std::filesystem::path& path) {
+  return functions().write_heatmap(a, b, pixel_class, classes, full_scale, path);
 }
 
 }  // namespace phong

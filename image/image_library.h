@@ -22,8 +22,8 @@ struct ImageFunctions {
   ErrorStats (*compare_images)(const ImageData&, const ImageData&, std::span<const std::uint8_t>, double,
                                std::span<const double>);
   ImageData (*box_downsample)(const ImageData&, int);
-  Diagnostics (*write_heatmap)(const ImageData&, const ImageData&, std::span<const std::uint8_t>, double,
-                               const std::filesystem::path&);
+  Diagnostics (*write_heatmap)(const ImageData&, const ImageData&, std::span<const std::uint8_t>,
+                               std::span<const HeatmapClass>, double, const std::filesystem::path&);
 };
 
 // The module's one exported symbol.

@@ -898,7 +898,7 @@ class Loader {
     Light light;
     if (*type == "point") {
       light.type = LightType::point;
-      check_keys(v, at, {"type", "position", "intensity", "attenuation", "shadows"}, {"direction"},
+      check_keys(v, at, {"type", "name", "position", "intensity", "attenuation", "shadows"}, {"direction"},
                  [](std::string_view) {
                    return "\"direction\" applies only to a directional light (a point light "
                           "takes \"position\")";
@@ -907,7 +907,7 @@ class Loader {
       if (auto f = field(v, at, "attenuation")) light.attenuation = attenuation(*f->value, f->at);
     } else {
       light.type = LightType::directional;
-      check_keys(v, at, {"type", "direction", "intensity", "shadows"}, {"position", "attenuation"},
+      check_keys(v, at, {"type", "name", "direction", "intensity", "shadows"}, {"position", "attenuation"},
                  [](std::string_view key) -> std::string {
                    if (key == "position")
                      return "\"position\" applies only to a point light (a directional light "
@@ -920,6 +920,7 @@ class Loader {
     }
     if (auto f = field(v, at, "intensity")) assign(light.intensity, color(*f->value, f->at));
     if (auto f = field(v, at, "shadows")) assign(light.shadows, boolean(*f->value, f->at));
+    if (auto f = field(v, at, "name")) assign(light.name, string_value(*f->value, f->at));
     scene_.lights.push_back(light);
   }
 

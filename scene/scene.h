@@ -70,6 +70,7 @@ struct Light {
   Color intensity{1, 1, 1};   // Ip
   Attenuation attenuation;    // point lights only; directional lights are never attenuated
   bool shadows = true;
+  std::string name;           // optional "name" key, for reports; may be empty
 };
 
 // Objects. Every object carries the composite of its "transform" list (object to world) and

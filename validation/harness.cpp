@@ -179,7 +179,11 @@ class SceneValidation {
     // For people: both images as displayed, and where they differ.
     write_or_throw(full, dir_ / "phong.png", {});
     write_or_throw(as_layers(pov_image), dir_ / "povray.png", {});
-    const Diagnostics heat = write_heatmap(phong_image, pov_image, mask, 4 * range * kLsb, dir_ / "heatmap.png");
+    std::vector<std::uint8_t> classes(mask.size());
+    for (std::size_t p = 0; p < mask.size(); ++p)
+      classes[p] = static_cast<std::uint8_t>(mask[p] ? PixelClass::interior : PixelClass::silhouette);
+    const Diagnostics heat = write_heatmap(phong_image, pov_image, classes, heatmap_classes(), 4 * range * kLsb,
+                                           dir_ / "heatmap.png");
     if (!heat.empty()) throw Failure(format(heat));
 
     bool ok = report_.silhouette_fraction <= kMaxSilhouetteFraction;
@@ -283,6 +287,53 @@ class SceneValidation {
 };
 
 }  // namespace
+
+const char* to_string(PixelClass c) {
+  switch (c) {
+    case PixelClass::interior: return "interior";
+    case PixelClass::silhouette: return "silhouette";
+    case PixelClass::shadow_band: return "shadow_band";
+    case PixelClass::terminator: return "terminator";
+    case PixelClass::grazing: return "grazing";
+    case PixelClass::near_camera: return "near_camera";
+  }
+  return "?";
+}
+
+const char* describe(PixelClass c) {
+  switch (c) {
+    case PixelClass::interior: return "compared: every sample is outside POV-Ray's tolerance bands";
+    case PixelClass::silhouette: return "the renderers see different objects in some sample";
+    case PixelClass::shadow_band:
+      return "a shadow ray's occluder lies within POV-Ray's 1e-3 band of the point or of the light, which POV-Ray "
+             "ignores (or accepts through its shadow cache) where phong does the opposite";
+    case PixelClass::terminator:
+      return "N·L lies between 0 and POV-Ray's light-skip threshold (1e-10, widened by POV-Ray's float32 mesh "
+             "data): one renderer lights the sample, the other does not";
+    case PixelClass::grazing:
+      return "a primary or shadow ray meets a surface within POV-Ray's grazing tolerances (its float32 mesh "
+             "vertices and boxes, |N·D| < 1e-10, sphere half-chord)";
+    case PixelClass::near_camera: return "a primary hit closer than POV-Ray's 1e-4 or farther than its 1e7 POV units";
+  }
+  return "?";
+}
+
+const char* to_string(ValidationStatus s) {
+  switch (s) {
+    case ValidationStatus::passed: return "PASS";
+    case ValidationStatus::failed: return "FAIL";
+    case ValidationStatus::error: return "ERROR";
+  }
+  return "?";
+}
+
+std::span<const HeatmapClass> heatmap_classes() {
+  // Entry k − 1 draws PixelClass k: distinct from the inferno ramp (black → yellow).
+  static const HeatmapClass classes[kPixelClassCount - 1] = {
+      {"silhouette", {0.5f, 0.5f, 0.5f}},  {"shadow_band", {0.1f, 0.6f, 1.0f}}, {"terminator", {0.2f, 0.9f, 0.3f}},
+      {"grazing", {0.9f, 0.2f, 0.9f}},     {"near_camera", {1.0f, 1.0f, 1.0f}}};
+  return classes;
+}
 
 SceneReport validate_scene(const fs::path& scene_file, const ValidateOptions& options,
                            const std::function<void(Scene&)>& adjust) {
