@@ -25,9 +25,6 @@ double attenuation(const Attenuation& a, double d) {
   return 1.0;
 }
 
-namespace {
-
-// A shadow ray leaving a planar primitive, or a convex one outwards, cannot meet it again.
 ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L) {
   ShadowOrigin o;
   o.kind = hit.kind;
@@ -42,6 +39,8 @@ ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L
   }
   return o;
 }
+
+namespace {
 
 // One light's contribution, added to `terms`. The k* flags drop code a scene cannot use;
 // with every flag true this is the generic path. Each dropped branch is one whose result is

@@ -18,6 +18,10 @@ struct Terms {
 // clamps d to at least min_distance, so it never diverges; windowed is exactly 0 for d ≥ r0.
 double attenuation(const Attenuation& a, double d);
 
+// The shadow ray toward L leaving the surface of `hit`: a ray leaving a planar primitive, or a
+// convex one outwards, cannot meet it again, so every hit on it is skipped.
+ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L);
+
 // Shades the surface seen by `ray` (V = −ray.direction), with shadow rays as lights require.
 // The generic path: every light, every term (the reference the specialised paths must equal).
 Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface);

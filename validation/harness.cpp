@@ -11,10 +11,12 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <thread>
 
 #include "povexport/exporter.h"
 #include "renderer/render.h"
 #include "scene/loader.h"
+#include "validation/pixel_classes.h"
 #include "validation/povray_runner.h"
 
 namespace phong {
@@ -89,11 +91,23 @@ ImageData quantised(const ImageData& image, double range, const fs::path& file) 
   return back;
 }
 
-double max_value(const FloatBuffer& v) {
-  double m = 0;
-  for (float x : v) m = std::max(m, static_cast<double>(x));
-  return m;
+// Which class a pixel shows in the heatmap and is counted in: the first that applies.
+PixelClass displayed_class(bool silhouette, std::uint8_t classes) {
+  if (silhouette) return PixelClass::silhouette;
+  for (PixelClass c : {PixelClass::near_camera, PixelClass::grazing, PixelClass::shadow_band, PixelClass::terminator})
+    if (classes & class_bit(c)) return c;
+  return PixelClass::interior;
 }
+
+// A pass's image, scaled back to [0, range] and box-averaged over the sample grid (beauty), or
+// its raw samples (id).
+struct PovImage {
+  std::size_t job = 0;
+  bool id = false;
+  double range = 1;
+  int downsample = 1;
+  ImageData image;
+};
 
 class SceneValidation {
  public:
@@ -110,85 +124,94 @@ class SceneValidation {
     if (!loaded.ok()) throw Failure(format(loaded.errors));
     scene_ = std::move(loaded.scene);
     if (adjust_) adjust_(scene_);
+    name_everything();
     povray_ = find_povray();
     if (povray_.empty()) throw Failure("POV-Ray not found on PATH (install the Debian package povray, or set PHONG_POVRAY)");
-    fs::create_directories(dir_);
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) throw Failure(dir_.string() + ": error: cannot create the report folder: " + ec.message());
     const int n = scene_.output.samples;
     report_.width = scene_.output.width;
     report_.height = scene_.output.height;
     report_.samples = n;
+    report_.pixels = static_cast<std::int64_t>(report_.width) * report_.height;
 
+    // phong first: every sample's object, classes and value. The range covers every sample
+    // of every pass (POV-Ray renders the samples as pixels; each pass's sample is at most the
+    // whole image's, every term being ≥ 0), so no POV-Ray sample clips.
     const auto t0 = Clock::now();
+    const pov::ScenePlan pov_plan = pov::plan_scene(scene_);
+    if (!pov_plan.errors.empty()) throw Failure(format(pov_plan.errors));
+    report_.export_scale = pov_plan.scale;
+    samples_ = classify_samples(scene_, {.scale = pov_plan.scale}, options_.threads);
+    report_.range = std::max(1.0, std::exp2(std::ceil(std::log2(std::max(samples_.max_sample, 1e-300)))));
     const ImageLayers full = phong_render(scene_, true);
-    report_.range = std::max(1.0, std::exp2(std::ceil(std::log2(std::max(max_value(full.color), 1e-300)))));
-    const double range = report_.range;
-    const FloatBuffer phong_ids = phong_id_layer();
     report_.phong_seconds = seconds_since(t0);
 
+    // Every POV-Ray pass the comparisons need, each rendered once (passes with the same SDL are
+    // shared), all at once.
     const auto t1 = Clock::now();
-    // The whole image from the fewest passes the export needs (one where SDL can say it
-    // all), so its tolerance is the tightest; per-light passes for the layered comparisons.
     const pov::Export whole = export_passes(pov::ExportOptions::Terms::all, false, true);
-    report_.export_scale = whole.scale;
     for (const pov::Approximation& a : whole.approximations) report_.approximations.push_back(a.what + ": " + a.bound);
-    ImageData pov_image;
-    int image_passes = 0;
-    std::vector<std::uint8_t> mask;
-    for (const pov::Pass& pass : whole.passes) {
-      if (pass.kind == pov::PassKind::id) {
-        mask = interior_mask(phong_ids, run_pass(pass, "image", 1.0, 1));
-        continue;
-      }
-      add(pov_image, run_pass(pass, "image", range, n));
-      ++image_passes;
-    }
+    std::vector<std::size_t> image_passes;
+    std::size_t id_pass = 0;
+    for (const pov::Pass& pass : whole.passes)
+      (pass.kind == pov::PassKind::id ? id_pass : image_passes.emplace_back()) = plan_pass(pass, "image");
     const pov::Export split = export_passes(pov::ExportOptions::Terms::all, true, false);
-    ImageData pov_ambient;
-    std::vector<ImageData> pov_light(scene_.lights.size());
-    for (const pov::Pass& pass : split.passes) {
-      ImageData img = run_pass(pass, "all", range, n);
-      if (pass.light < 0) pov_ambient = img;
-      else pov_light[static_cast<std::size_t>(pass.light)] = img;
+    const pov::Export diffuse = export_passes(pov::ExportOptions::Terms::diffuse, true, false);
+    const pov::Export specular = export_passes(pov::ExportOptions::Terms::specular, true, false);
+    const std::size_t ambient_pass = plan_pass(find_pass(split, -1), "all");
+    std::vector<std::size_t> light_pass, diffuse_pass, specular_pass;
+    for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
+      const int light = static_cast<int>(i);
+      light_pass.push_back(plan_pass(find_pass(split, light), "all"));
+      diffuse_pass.push_back(plan_pass(find_pass(diffuse, light), "diffuse"));
+      specular_pass.push_back(plan_pass(find_pass(specular, light), "specular"));
     }
+    run_passes();
     report_.povray_seconds = seconds_since(t1);
 
-    report_.pixels = static_cast<std::int64_t>(report_.width) * report_.height;
-    report_.silhouette_pixels = report_.pixels - std::count(mask.begin(), mask.end(), std::uint8_t{1});
-    report_.silhouette_fraction = static_cast<double>(report_.silhouette_pixels) / static_cast<double>(report_.pixels);
+    // Pixel classes: silhouettes from the id pass, the rest from phong's samples.
+    const std::vector<std::uint8_t> silhouette = silhouettes(images_[id_pass].image);
+    count_classes(silhouette);
 
     // Layer by layer: the ambient term, each light alone, its diffuse and specular terms,
     // then the whole image.
     Scene ambient_only = scene_;
     ambient_only.lights.clear();
-    compare("ambient", rgb_of(full, phong_render(ambient_only, false).color), pov_ambient, 1, mask);
-    const pov::Export diffuse = export_passes(pov::ExportOptions::Terms::diffuse, true, false);
-    const pov::Export specular = export_passes(pov::ExportOptions::Terms::specular, true, false);
+    compare("ambient", -1, rgb_of(full, phong_render(ambient_only, false).color), images_[ambient_pass].image, 1,
+            silhouette);
     for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
       Scene one = scene_;
       one.lights = {scene_.lights[i]};
       one.ambient = Color(0);
       one.background = Color(0);
       const ImageLayers lit = phong_render(one, true);
+      const int light = static_cast<int>(i);
       const std::string name = "light " + std::to_string(i);
-      compare(name, rgb_of(lit, lit.color), pov_light[i], 1, mask);
-      compare(name + " diffuse", rgb_of(lit, lit.diffuse), light_pass(diffuse, static_cast<int>(i), "diffuse"), 1, mask);
-      compare(name + " specular", rgb_of(lit, lit.specular), light_pass(specular, static_cast<int>(i), "specular"), 1, mask);
+      compare(name, light, rgb_of(lit, lit.color), images_[light_pass[i]].image, 1, silhouette);
+      compare(name + " diffuse", light, rgb_of(lit, lit.diffuse), images_[diffuse_pass[i]].image, 1, silhouette);
+      compare(name + " specular", light, rgb_of(lit, lit.specular), images_[specular_pass[i]].image, 1, silhouette);
     }
-    const ImageData phong_image = compare("image", rgb_of(full, full.color), pov_image, image_passes, mask);
+    ImageData pov_image;
+    for (std::size_t k : image_passes) add(pov_image, images_[k].image);
+    const ImageData phong_image = compare("image", kAllLights, rgb_of(full, full.color), pov_image,
+                                          static_cast<int>(image_passes.size()), silhouette);
 
     // For people: both images as displayed, and where they differ.
-    write_or_throw(full, dir_ / "phong.png", {});
-    write_or_throw(as_layers(pov_image), dir_ / "povray.png", {});
-    std::vector<std::uint8_t> classes(mask.size());
-    for (std::size_t p = 0; p < mask.size(); ++p)
-      classes[p] = static_cast<std::uint8_t>(mask[p] ? PixelClass::interior : PixelClass::silhouette);
-    const Diagnostics heat = write_heatmap(phong_image, pov_image, classes, heatmap_classes(), 4 * range * kLsb,
-                                           dir_ / "heatmap.png");
+    write_file(full, "phong.png", {});
+    write_file(as_layers(pov_image), "povray.png", {});
+    const Diagnostics heat =
+        write_heatmap(phong_image, pov_image, report_.pixel_class, heatmap_classes(), 4 * report_.range * kLsb,
+                      dir_ / "heatmap.png");
     if (!heat.empty()) throw Failure(format(heat));
+    report_.files.push_back("heatmap.png");
 
-    bool ok = report_.silhouette_fraction <= kMaxSilhouetteFraction;
+    bool ok = true;
+    for (const ClassCount& c : report_.classes) ok = ok && c.passed;
     for (const Comparison& c : report_.comparisons) ok = ok && c.passed;
     report_.passed = ok;
+    report_.status = ok ? ValidationStatus::passed : ValidationStatus::failed;
   }
 
  private:
@@ -196,15 +219,20 @@ class SceneValidation {
     return render(compile(s, s.output), {.threads = options_.threads, .layers = layers});
   }
 
-  // phong's object ids at the sample grid's resolution (N·W × N·H, one sample per pixel).
-  FloatBuffer phong_id_layer() const {
-    Scene fine = scene_;
-    fine.output = {scene_.output.width * scene_.output.samples, scene_.output.height * scene_.output.samples, 1};
-    fine.lights.clear();  // ids do not depend on lighting: skip every shadow ray and light term
-    return phong_render(fine, true).id;
+  void name_everything() {
+    for (std::size_t k = 0; k < scene_.objects.size(); ++k) {
+      const ObjectRef& ref = scene_.objects[k];
+      report_.object_names.push_back(ref.name);
+      object_labels_.push_back(ref.name.empty() ? "objects/" + std::to_string(k) + " (" + to_string(ref.kind) + ")"
+                                                : ref.name);
+    }
+    for (const Material& m : scene_.materials) report_.material_names.push_back(m.name);
+    for (const Light& l : scene_.lights) report_.light_names.push_back(l.name);
   }
 
-  pov::Export export_passes(pov::ExportOptions::Terms terms, bool per_light, bool id_pass) const {
+  // The passes of one export; its includes (the meshes, shared by every pass) are written
+  // beside the pass files.
+  pov::Export export_passes(pov::ExportOptions::Terms terms, bool per_light, bool id_pass) {
     pov::ExportOptions o;
     o.per_light = per_light;
     o.terms = terms;
@@ -213,18 +241,27 @@ class SceneValidation {
     o.threads = 1;
     pov::Export e = pov::export_scene(scene_, o);
     if (!e.errors.empty()) throw Failure(format(e.errors));
+    for (const pov::SdlFile& inc : e.includes) {
+      if (std::find(report_.files.begin(), report_.files.end(), inc.name) != report_.files.end()) continue;
+      if (const Diagnostics errors = pov::write_includes(e, dir_); !errors.empty()) throw Failure(format(errors));
+      for (const pov::SdlFile& written : e.includes) report_.files.push_back(written.name);
+      break;
+    }
     return e;
   }
 
-  ImageData light_pass(const pov::Export& e, int light, const std::string& tag) {
+  static const pov::Pass& find_pass(const pov::Export& e, int light) {
     for (const pov::Pass& pass : e.passes)
-      if (pass.kind == pov::PassKind::beauty && pass.light == light) return run_pass(pass, tag, report_.range, scene_.output.samples);
-    throw Failure("the export has no pass for light " + std::to_string(light));
+      if (pass.kind == pov::PassKind::beauty && pass.light == light) return pass;
+    throw Failure("the export has no pass for " + (light < 0 ? std::string("the ambient term") : "light " + std::to_string(light)));
   }
 
-  // Renders one pass with POV-Ray; returns its image scaled back to [0, range] and
-  // box-averaged over the sample grid.
-  ImageData run_pass(const pov::Pass& pass, const std::string& tag, double range, int downsample) {
+  // Registers a POV-Ray run of `pass` (or finds the identical one already registered) and
+  // returns the index of its image in images_.
+  std::size_t plan_pass(const pov::Pass& pass, const std::string& tag) {
+    const bool id = pass.kind == pov::PassKind::id;
+    for (std::size_t k = 0; k < images_.size(); ++k)
+      if (jobs_[images_[k].job].args.size() && sdl_[images_[k].job] == pass.sdl && images_[k].id == id) return k;
     const std::string stem = "pov-" + tag + "-" + pass.name;
     const fs::path pov_file = dir_ / (stem + ".pov"), png = dir_ / (stem + ".png"), log = dir_ / (stem + ".log");
     {
@@ -232,39 +269,125 @@ class SceneValidation {
       out << pass.sdl;
       if (!out) throw Failure(pov_file.string() + ": error: cannot write");
     }
-    fs::remove(png);
-    const Diagnostics errors = run_povray(povray_, pov::povray_arguments(pass, pov_file, png), pov_file, png, log);
-    if (!errors.empty()) throw Failure(format(errors));
-    ImageData img = read_or_throw(png);
-    if (pass.kind == pov::PassKind::id) return img;
-    scale(img, range);
-    return box_downsample(img, downsample);
+    report_.files.push_back(pov_file.filename().string());
+    std::error_code ec;
+    fs::remove(png, ec);
+    jobs_.push_back({pov::povray_arguments(pass, pov_file, png), pov_file, png, log, {}});
+    sdl_.push_back(pass.sdl);
+    images_.push_back({jobs_.size() - 1, id, id ? 1.0 : report_.range, id ? 1 : scene_.output.samples, {}});
+    return images_.size() - 1;
   }
 
-  // 1 where every sample of the pixel sees the same object in both renderers.
-  std::vector<std::uint8_t> interior_mask(const FloatBuffer& phong_ids, const ImageData& pov_id) const {
+  void run_passes() {
+    const int jobs = options_.povray_jobs > 0 ? options_.povray_jobs
+                                               : 4 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::size_t finished = 0;
+    run_povray_jobs(povray_, jobs_, jobs, [&] {
+      ++finished;
+      if (options_.progress) options_.progress(report_.name, static_cast<int>(finished), static_cast<int>(jobs_.size()));
+    });
+    report_.povray_runs = static_cast<int>(jobs_.size());
+    for (const PovrayJob& job : jobs_)
+      if (!job.errors.empty()) throw Failure(format(job.errors));
+    for (PovImage& im : images_) {
+      const PovrayJob& job = jobs_[im.job];
+      report_.files.push_back(job.output.filename().string());
+      ImageData img = read_or_throw(job.output);
+      if (!im.id) {
+        scale(img, im.range);
+        img = box_downsample(img, im.downsample);
+      }
+      im.image = std::move(img);
+    }
+  }
+
+  // 1 where some sample of the pixel sees different objects in the two renderers.
+  std::vector<std::uint8_t> silhouettes(const ImageData& pov_id) {
     const int n = scene_.output.samples, w = scene_.output.width, h = scene_.output.height;
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 1);
+    std::vector<std::uint8_t> differs(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
     for (int y = 0; y < h * n; ++y)
       for (int x = 0; x < w * n; ++x) {
         const std::size_t fine = static_cast<std::size_t>(y) * static_cast<std::size_t>(w * n) + static_cast<std::size_t>(x);
         const float* px = &pov_id.pixels[fine * static_cast<std::size_t>(pov_id.channels)];
-        const long pov = std::lround(px[0] * 65535.0) + 65536L * std::lround(px[1] * 65535.0) - 1;
-        if (pov != std::lround(phong_ids[fine]))
-          mask[static_cast<std::size_t>(y / n) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x / n)] = 0;
+        const int pov = pov::decode_object_id(static_cast<std::uint16_t>(std::lround(px[0] * 65535.0)),
+                                               static_cast<std::uint16_t>(std::lround(px[1] * 65535.0)));
+        if (pov != samples_.ids[fine])
+          differs[static_cast<std::size_t>(y / n) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x / n)] = 1;
       }
-    return mask;
+    return differs;
+  }
+
+  void count_classes(const std::vector<std::uint8_t>& silhouette) {
+    const std::size_t pixels = silhouette.size();
+    report_.pixel_class.assign(pixels, 0);
+    std::vector<std::int64_t> count(kPixelClassCount, 0);
+    for (std::size_t p = 0; p < pixels; ++p) {
+      const PixelClass c = displayed_class(silhouette[p] != 0, samples_.classes_for(p, kAllLights));
+      report_.pixel_class[p] = static_cast<std::uint8_t>(c);
+      ++count[static_cast<std::size_t>(c)];
+    }
+    for (int k = 1; k < kPixelClassCount; ++k) {
+      ClassCount c;
+      c.pixel_class = static_cast<PixelClass>(k);
+      c.pixels = count[static_cast<std::size_t>(k)];
+      c.fraction = static_cast<double>(c.pixels) / static_cast<double>(std::max<std::size_t>(pixels, 1));
+      c.limit = kMaxSilhouetteFraction;
+      c.passed = c.fraction <= c.limit;
+      report_.classes.push_back(c);
+      if (c.pixel_class == PixelClass::silhouette) {
+        report_.silhouette_pixels = c.pixels;
+        report_.silhouette_fraction = c.fraction;
+      }
+      if (!c.passed)
+        for (std::size_t p = 0; p < pixels; ++p)
+          if (report_.pixel_class[p] == k) {
+            PixelFinding f;
+            f.comparison = "pixel classes";
+            f.pixel_class = to_string(c.pixel_class);
+            f.x = static_cast<int>(p % static_cast<std::size_t>(report_.width));
+            f.y = static_cast<int>(p / static_cast<std::size_t>(report_.width));
+            f.objects = objects_seen(p);
+            report_.findings.push_back(std::move(f));
+            break;
+          }
+    }
+  }
+
+  // The names of the objects phong's samples of pixel p see.
+  std::vector<std::string> objects_seen(std::size_t p) const {
+    const int n = scene_.output.samples, w = scene_.output.width;
+    const int px = static_cast<int>(p % static_cast<std::size_t>(w)), py = static_cast<int>(p / static_cast<std::size_t>(w));
+    std::vector<int> ids;
+    for (int l = 0; l < n; ++l)
+      for (int k = 0; k < n; ++k)
+        ids.push_back(samples_.ids[static_cast<std::size_t>(py * n + l) * static_cast<std::size_t>(w * n) +
+                                   static_cast<std::size_t>(px * n + k)]);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    std::vector<std::string> names;
+    for (int id : ids)
+      names.push_back(id < 0 ? std::string("background") : object_labels_[static_cast<std::size_t>(id)]);
+    return names;
+  }
+
+  void write_file(const ImageLayers& im, const std::string& name, const WriteOptions& o) {
+    write_or_throw(im, dir_ / name, o);
+    report_.files.push_back(name);
   }
 
   // Compares phong's float image, quantised as a 16-bit file, with POV-Ray's sum of `passes`
-  // quantised passes; returns the quantised phong image.
-  ImageData compare(const std::string& name, const ImageData& phong_float, const ImageData& pov, int passes,
-                    const std::vector<std::uint8_t>& mask) {
+  // quantised passes over the pixels no class excludes for `light`; returns the quantised
+  // phong image.
+  ImageData compare(const std::string& name, int light, const ImageData& phong_float, const ImageData& pov, int passes,
+                    const std::vector<std::uint8_t>& silhouette) {
     std::string file = "phong-" + name + ".png";
     for (char& ch : file) if (ch == ' ') ch = '-';
-    const ImageData phong_q = quantised(phong_float, report_.range, dir_ / file);
+    const double range = report_.range, lsb = range * kLsb;
+    const ImageData phong_q = quantised(phong_float, range, dir_ / file);
+    report_.files.push_back(file);
     Comparison c;
     c.name = name;
+    c.light = light >= 0 ? light : -1;
     if (scene_.validation.tolerance_lsb > 0) {
       c.tolerance = scene_.validation.tolerance_lsb;
       c.tolerance_reason = "declared by the scene: " + scene_.validation.reason;
@@ -273,10 +396,52 @@ class SceneValidation {
       c.tolerance_reason = "½ LSB of 16-bit rounding in phong's image and in each of POV-Ray's " +
                            std::to_string(passes) + " pass(es), plus POV-Ray's float32 colour arithmetic";
     }
-    c.stats = compare_images(phong_q, pov, mask, report_.range * kLsb, kThresholds);
+    std::vector<std::uint8_t> keep(silhouette.size());
+    for (std::size_t p = 0; p < keep.size(); ++p) keep[p] = !silhouette[p] && samples_.classes_for(p, light) == 0;
+    c.stats = compare_images(phong_q, pov, keep, lsb, kThresholds);
     c.passed = c.stats.max <= c.tolerance;
+    if (!c.passed) name_failing_pixels(c, phong_q, pov, keep);
     report_.comparisons.push_back(c);
     return phong_q;
+  }
+
+  // The worst interior pixels beyond the tolerance: "unexplained", since no class covers them.
+  void name_failing_pixels(const Comparison& c, const ImageData& a, const ImageData& b, const std::vector<std::uint8_t>& keep) {
+    constexpr std::size_t kNamed = 5;
+    const double lsb = report_.range * kLsb;
+    std::vector<PixelFinding> found;
+    for (std::size_t p = 0; p < keep.size(); ++p) {
+      if (!keep[p]) continue;
+      for (std::size_t ch = 0; ch < 3; ++ch) {
+        const double va = a.pixels[p * static_cast<std::size_t>(a.channels) + ch];
+        const double vb = b.pixels[p * static_cast<std::size_t>(b.channels) + ch];
+        const double e = std::abs(va - vb) / lsb;
+        if (e <= c.tolerance) continue;
+        PixelFinding f;
+        f.comparison = c.name;
+        f.pixel_class = "unexplained";
+        f.x = static_cast<int>(p % static_cast<std::size_t>(report_.width));
+        f.y = static_cast<int>(p / static_cast<std::size_t>(report_.width));
+        f.channel = static_cast<int>(ch);
+        f.error_lsb = e;
+        f.phong = va;
+        f.povray = vb;
+        f.light = c.light;
+        found.push_back(std::move(f));
+      }
+    }
+    std::sort(found.begin(), found.end(), [](const PixelFinding& x, const PixelFinding& y) {
+      return x.error_lsb != y.error_lsb ? x.error_lsb > y.error_lsb : (x.y != y.y ? x.y < y.y : x.x < y.x);
+    });
+    std::vector<std::pair<int, int>> named;
+    for (PixelFinding& f : found) {
+      if (named.size() == kNamed) break;
+      if (std::find(named.begin(), named.end(), std::pair{f.x, f.y}) != named.end()) continue;
+      named.emplace_back(f.x, f.y);
+      f.objects = objects_seen(static_cast<std::size_t>(f.y) * static_cast<std::size_t>(report_.width) +
+                               static_cast<std::size_t>(f.x));
+      report_.findings.push_back(std::move(f));
+    }
   }
 
   const ValidateOptions& options_;
@@ -284,6 +449,11 @@ class SceneValidation {
   SceneReport& report_;
   fs::path dir_, povray_;
   Scene scene_;
+  SampleClasses samples_;
+  std::vector<std::string> object_labels_;
+  std::vector<PovrayJob> jobs_;
+  std::vector<std::string> sdl_;   // per job, to share identical passes
+  std::vector<PovImage> images_;
 };
 
 }  // namespace
@@ -342,6 +512,7 @@ SceneReport validate_scene(const fs::path& scene_file, const ValidateOptions& op
     SceneValidation(scene_file, options, adjust, report).run();
   } catch (const std::exception& e) {
     report.passed = false;
+    report.status = ValidationStatus::error;
     report.error = e.what();
   }
   return report;

@@ -20,6 +20,9 @@ struct ValidateOptions {
   std::filesystem::path report_dir = "validation-report";
   int threads = 0;  // phong's render threads (POV-Ray runs single-threaded: +WT1)
   int povray_jobs = 0;  // POV-Ray processes at once for one scene's passes (0: 4 per hardware thread)
+  // Called after each POV-Ray pass of a scene finishes (from the harness's threads, one call
+  // at a time per scene): the scene's name, passes done, passes in all.
+  std::function<void(const std::string& scene, int done, int total)> progress = {};
 };
 
 // Why a pixel is left out of the interior comparison. Each class is a documented tolerance of

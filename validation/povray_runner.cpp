@@ -1,9 +1,13 @@
 // POV-Ray process handling with fork/execvp and waitpid.
 #include "validation/povray_runner.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <fstream>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -73,6 +77,26 @@ Diagnostics run_povray(const fs::path& povray, std::vector<std::string> args, co
   }
   if (!fs::exists(output)) return {{input.string(), "POV-Ray wrote no image; log " + log.string() + ":" + log_tail(log, 12)}};
   return {};
+}
+
+void run_povray_jobs(const fs::path& povray, std::vector<PovrayJob>& jobs, int concurrency,
+                     const std::function<void()>& done) {
+  std::atomic<std::size_t> next{0};
+  std::mutex report;
+  const auto work = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      PovrayJob& job = jobs[i];
+      job.errors = run_povray(povray, job.args, job.input, job.output, job.log);
+      if (done) {
+        const std::lock_guard lock(report);
+        done();
+      }
+    }
+  };
+  const auto threads = std::min(jobs.size(), static_cast<std::size_t>(std::max(concurrency, 1)));
+  std::vector<std::jthread> runners;
+  for (std::size_t t = 1; t < threads; ++t) runners.emplace_back(work);
+  work();
 }
 
 }  // namespace phong

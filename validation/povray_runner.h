@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,5 +19,18 @@ std::filesystem::path find_povray();
 Diagnostics run_povray(const std::filesystem::path& povray, std::vector<std::string> args,
                        const std::filesystem::path& input, const std::filesystem::path& output,
                        const std::filesystem::path& log);
+
+// One POV-Ray run of a batch: its arguments, files, and the diagnostics of its failure.
+struct PovrayJob {
+  std::vector<std::string> args;
+  std::filesystem::path input, output, log;
+  Diagnostics errors;
+};
+
+// Runs every job, `concurrency` POV-Ray processes at a time (at least 1), calling `done` (from
+// the runner's threads, one call at a time) after each. POV-Ray's wall time is mostly idle
+// (a 160×120 render: 0.85 s wall for 0.04 s of CPU), so runs overlap almost perfectly.
+void run_povray_jobs(const std::filesystem::path& povray, std::vector<PovrayJob>& jobs, int concurrency,
+                     const std::function<void()>& done = {});
 
 }  // namespace phong
