@@ -2,16 +2,21 @@
 //   phong render SCENE.json... -o OUT [--size WxH]... [--width W] [--height H] [--samples N]
 //                                     [--threads T] [--bits B] [--layers] [--stats]
 //   phong export-pov SCENE.json -o OUT.pov [--per-light] [--width W] [--height H] [--samples N]
-//   phong validate SCENE.json... [--report DIR] [--threads T]
+//   phong validate SCENE.json... [--report DIR] [--threads T] [--jobs J] [--povray-jobs P]
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -198,31 +203,115 @@ struct ValidateArgs {
   std::vector<std::string> scenes;
   OutputOverrides overrides;
   phong::ValidateOptions options;
+  int jobs = 0;
 };
 
-int run_validate(const ValidateArgs& args) {
-  if (const phong::Diagnostics missing = phong::image_library_ready(); !missing.empty()) return report(missing);
-  std::vector<phong::SceneReport> reports;
-  int passed = 0, failed = 0;
-  for (const std::string& scene : args.scenes) {
-    phong::SceneReport r = phong::validate_scene(scene, args.options, [&](phong::Scene& s) { args.overrides.apply(s); });
-    double image_max = 0;
-    for (const phong::Comparison& c : r.comparisons) {
-      if (c.name == "image") image_max = c.stats.max;
-      if (!c.passed)
-        std::fprintf(stderr, "  %s: %s max %.3f LSB at (%d, %d) > tolerance %.2f\n", r.name.c_str(), c.name.c_str(),
-                     c.stats.max, c.stats.max_x, c.stats.max_y, c.tolerance);
-    }
-    if (!r.error.empty()) std::fprintf(stderr, "%s", r.error.c_str());
-    std::printf("%s %s: image max %.3f LSB, silhouette %.3f%% of %lld pixels\n", r.passed ? "PASS" : "FAIL",
-                r.name.c_str(), image_max, 100 * r.silhouette_fraction, static_cast<long long>(r.pixels));
-    (r.passed ? passed : failed)++;
-    reports.push_back(std::move(r));
+// The validation's progress on a terminal (stderr), one line rewritten in place: scenes done
+// of all, and POV-Ray passes done of those planned so far. Nothing when stderr is not a terminal.
+class ValidateProgress {
+ public:
+  explicit ValidateProgress(std::size_t scenes) : scenes_(scenes), shown_(isatty(STDERR_FILENO) != 0) {}
+
+  void pass_done(const std::string& scene, int done, int total) {
+    const std::lock_guard lock(mutex_);
+    passes_[scene] = {done, total};
+    draw();
   }
-  const phong::Diagnostics errors = phong::write_reports(reports, args.options);
-  report(errors);
-  std::printf("report: %s\n%d passed, %d failed\n", (args.options.report_dir / "index.md").c_str(), passed, failed);
-  return failed == 0 && errors.empty() ? 0 : 1;
+  void scene_done() {
+    const std::lock_guard lock(mutex_);
+    ++done_;
+    draw();
+  }
+  // Clears the line before other output.
+  void clear() {
+    if (shown_ && drawn_) std::fputs("\r\033[K", stderr);
+    drawn_ = false;
+  }
+  std::mutex& mutex() { return mutex_; }
+
+ private:
+  void draw() {
+    if (!shown_) return;
+    int done = 0, total = 0;
+    for (const auto& [scene, p] : passes_) {
+      done += p.first;
+      total += p.second;
+    }
+    std::fprintf(stderr, "\r\033[Kvalidate: %zu/%zu scenes, %d/%d POV-Ray passes", done_, scenes_, done, total);
+    std::fflush(stderr);
+    drawn_ = true;
+  }
+
+  std::mutex mutex_;
+  std::size_t scenes_, done_ = 0;
+  std::map<std::string, std::pair<int, int>> passes_;
+  bool shown_, drawn_ = false;
+};
+
+// Validates every scene, `jobs` at a time; prints one line per scene as it finishes (PASS,
+// FAIL with the failing comparisons and classes, ERROR with its cause). Exit status 0 when all
+// passed, 1 when some failed, 2 when some could not be validated (or the reports not written).
+int run_validate(ValidateArgs& args) {
+  if (const phong::Diagnostics missing = phong::image_library_ready(); !missing.empty()) {
+    report(missing);
+    return 2;
+  }
+  const std::size_t count = args.scenes.size();
+  ValidateProgress progress(count);
+  args.options.progress = [&](const std::string& scene, int done, int total) { progress.pass_done(scene, done, total); };
+  std::vector<phong::SceneReport> reports(count);
+  std::atomic<std::size_t> next{0};
+  int passed = 0, failed = 0, errors = 0;
+  const auto work = [&] {
+    for (std::size_t i = next++; i < count; i = next++) {
+      phong::SceneReport r = phong::validate_scene(args.scenes[i], args.options,
+                                                   [&](phong::Scene& s) { args.overrides.apply(s); });
+      std::unique_lock lock(progress.mutex());
+      progress.clear();
+      if (r.status == phong::ValidationStatus::error) {
+        std::printf("ERROR %s: %s\n", r.name.c_str(), r.error.c_str());
+        ++errors;
+      } else {
+        double image_max = 0;
+        for (const phong::Comparison& c : r.comparisons)
+          if (c.name == "image") image_max = c.stats.max;
+        for (const phong::ClassCount& c : r.classes)
+          if (!c.passed)
+            std::fprintf(stderr, "  %s: %s pixels %.3f%% of the image > limit %.3f%%\n", r.name.c_str(),
+                         phong::to_string(c.pixel_class), 100 * c.fraction, 100 * c.limit);
+        for (const phong::PixelFinding& f : r.findings)
+          if (f.pixel_class == "unexplained")
+            std::fprintf(stderr, "  %s: %s: unexplained pixel (%d, %d) channel %d: phong %.6g, POV-Ray %.6g, %.3f LSB "
+                                 "(inspect: phong explain %s %d %d)\n",
+                         r.name.c_str(), f.comparison.c_str(), f.x, f.y, f.channel, f.phong, f.povray, f.error_lsb,
+                         r.scene.c_str(), f.x, f.y);
+        std::int64_t excluded = 0;
+        for (const phong::ClassCount& c : r.classes) excluded += c.pixels;
+        std::printf("%s %s: image max %.3f LSB, %lld of %lld pixels explained by a class (silhouette %lld)\n",
+                    phong::to_string(r.status), r.name.c_str(), image_max, static_cast<long long>(excluded),
+                    static_cast<long long>(r.pixels), static_cast<long long>(r.silhouette_pixels));
+        (r.passed ? passed : failed)++;
+      }
+      std::fflush(stdout);
+      lock.unlock();
+      reports[i] = std::move(r);
+      progress.scene_done();
+    }
+  };
+  {
+    const int jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::jthread> workers;
+    for (int t = 1; t < std::min<int>(jobs, static_cast<int>(count)); ++t) workers.emplace_back(work);
+    work();
+  }
+  progress.clear();
+  const phong::Diagnostics written = phong::write_reports(reports, args.options);
+  if (written.empty()) std::printf("report: %s\n", (args.options.report_dir / "index.md").c_str());
+  else report(written);
+  if (errors > 0) std::printf("%d could not be validated\n", errors);
+  std::printf("%d passed, %d failed\n", passed, failed);
+  if (errors > 0 || !written.empty()) return 2;
+  return failed == 0 ? 0 : 1;
 }
 
 }  // namespace
@@ -259,7 +348,12 @@ int main(int argc, char** argv) {
   CLI::App* validate_cmd = app.add_subcommand("validate", "render with phong and POV-Ray and compare, pixel by pixel");
   validate_cmd->add_option("scenes", val.scenes, "scene files (JSON)")->required();
   validate_cmd->add_option("--report", val.options.report_dir, "report folder")->capture_default_str();
-  validate_cmd->add_option("--threads", val.options.threads, "phong render threads (0: all)");
+  validate_cmd->add_option("--threads", val.options.threads, "phong render threads per scene (0: all)");
+  validate_cmd->add_option("--jobs", val.jobs, "scenes validated at once (0: one per hardware thread)")
+      ->check(CLI::Range(0, 256));
+  validate_cmd->add_option("--povray-jobs", val.options.povray_jobs,
+                           "POV-Ray processes at once per scene (0: four per hardware thread)")
+      ->check(CLI::Range(0, 256));
   val.overrides.add_to(validate_cmd);
 
   CLI11_PARSE(app, argc, argv);

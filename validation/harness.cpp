@@ -514,6 +514,7 @@ SceneReport validate_scene(const fs::path& scene_file, const ValidateOptions& op
     report.passed = false;
     report.status = ValidationStatus::error;
     report.error = e.what();
+    while (!report.error.empty() && report.error.back() == '\n') report.error.pop_back();
   }
   return report;
 }
