@@ -12,3 +12,35 @@ foreach(scene ${validation_scenes})
            COMMAND phong validate ${scene} --report ${CMAKE_BINARY_DIR}/validation-report --threads 1)
   set_tests_properties(validation.${name} PROPERTIES LABELS validation PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
 endforeach()
+
+# Randomized cross-validation (validation/random_scene.py, docs/random-scenes.md): fixed seeds,
+# each generated into the build tree and validated into the same report folder. Together they
+# hold every feature token of `random_scene.py --coverage` at least twice (printed by the test:
+# `random_scene.py --seed N --features`):
+#   2    48x36, 1 sample, perspective; sphere, smooth mesh (rotate), triangle (translate, rotate,
+#        non-uniform scale), flat mesh; directional + pov_fade light, both shadowed; ks 0 and > 0;
+#        tinted ambient, coloured background
+#   7    80x60, 1 sample, perspective; plane, triangles, flat mesh (translate); directional
+#        (no shadows), none (shadows), windowed (no shadows): shadows mixed; ks 0 and > 0;
+#        tinted ambient, coloured background
+#   45   80x60, 2 samples, perspective; plane, triangles (rotate, matrix, non-uniform scale),
+#        smooth mesh (uniform scale, rotate), sphere; none + inverse_square (shadows), directional
+#        (no shadows); ks > 0 with n = 0 and n ≥ 200; zero ambient, coloured background
+#   93   96x72, 3 samples, perspective; planes (one rotated), flat mesh (non-uniform scale,
+#        rotate), triangles, box (uniform scale, rotate), smooth mesh; directional, windowed,
+#        none, all shadowed; ks 0, ks > 0, n = 0; tinted ambient, coloured background
+#   126  48x36, 3 samples, orthographic; plane, triangle (matrix), boxes (rotate, uniform scale);
+#        pov_fade (shadows) + inverse_square (no shadows); ks 0 and > 0; tinted ambient
+#   155  80x60, 2 samples, orthographic; plane, sphere (matrix, rotate), box (non-uniform scale),
+#        flat meshes (uniform and non-uniform scale, matrix), triangle (matrix); windowed (shadows)
+#        + pov_fade (no shadows); ks 0, ks > 0, n ≥ 200; zero ambient
+# None has a smooth mesh under a non-uniform transform (known to differ from POV-Ray until its
+# normals are interpolated in object space; see docs/random-scenes.md).
+foreach(seed 2 7 45 93 126 155)
+  add_test(NAME validation.random.seed${seed}
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/random_scene.py --seed ${seed}
+                   --out ${CMAKE_BINARY_DIR}/validation-random/random-seed${seed}.json
+                   --validate $<TARGET_FILE:phong> --report ${CMAKE_BINARY_DIR}/validation-report)
+  set_tests_properties(validation.random.seed${seed} PROPERTIES LABELS validation
+                       PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+endforeach()
