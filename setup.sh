@@ -12,8 +12,11 @@ packages=(
   libglm-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   povray                                 # the reference renderer for validation
-  assimp-testmodels                      # real OBJ models for the mesh tests
+  assimp-testmodels                      # real OBJ models for the mesh tests and validation scenes
+  libcgal-demo                           # the Stanford bunny (validation scene 18)
   python3-jsonschema                     # the JSON Schema check of the bundled scenes
+  fonts-dejavu-core                      # the labels of the heatmap's legend (OIIO render_text)
+  chromium                               # the check that the validation index.html shows every image
 )
 if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
   sudo_cmd=""
@@ -21,6 +24,9 @@ if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${packages[@]}"
 fi
+
+# Real models that need a step before use: the bunny gets its vertex normals.
+[ -f scenes/models/cgal-bunny.obj ] || python3 scenes/models/make_cgal_bunny.py >/dev/null
 
 build_dir="${PHONG_BUILD_DIR:-build}"
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null

@@ -4,8 +4,9 @@
 // shadow_origin: the very functions the renderer uses):
 //   near_camera  the primary hit is closer than POV-Ray's 1e-4 or farther than its 1e7;
 //   grazing      a primary ray moved sideways by a few float32 roundings of the largest
-//                coordinate of the bounded objects (POV-Ray's mesh vertices and boxes are float32) sees another object or
-//                a normal turned by more than 1e-4 rad (a box edge, a flat mesh's edge); or a
+//                coordinate of the bounded objects (POV-Ray's mesh vertices and boxes are float32) sees another object, or
+//                another primitive or face whose normal is turned by more than 1e-4 rad (a box
+//                edge, a flat mesh's edge); or a
 //                shadow ray so moved changes its verdict;
 //   terminator   0 < N·L below POV-Ray's 1e-10 light skip (1e-6 on triangles: POV-Ray's mesh
 //                normals and vertices are float32), so one renderer lights the sample and the
@@ -91,7 +92,7 @@ class Classifier {
     const Terms t = shade(plan_, ray, hit, s);
     r.max_value = largest_channel(t.ambient + t.diffuse + t.specular);
     if (hit.t < min_depth_ || hit.t > max_depth_) r.primary |= class_bit(PixelClass::near_camera);
-    if (primary_grazes(ray, s)) r.primary |= class_bit(PixelClass::grazing);
+    if (primary_grazes(ray, hit, s)) r.primary |= class_bit(PixelClass::grazing);
 
     const Vec3& P = s.point;
     const Vec3& N = s.normal;
@@ -123,13 +124,17 @@ class Classifier {
   }
 
  private:
-  bool primary_grazes(const Ray& ray, const Surface& s) const {
+  // Another object, or another primitive or box face with a normal turned by more than
+  // kNormalTurn: a discontinuity POV-Ray may resolve the other way. On the same primitive and
+  // face the normal is continuous, so a curved surface seen at a grazing angle does not count.
+  bool primary_grazes(const Ray& ray, const Hit& hit, const Surface& s) const {
     const Perpendiculars p = perpendiculars(ray.direction);
     const double cos_turn = std::cos(kNormalTurn);
     for (const Vec3& offset : {p.a, -p.a, p.b, -p.b}) {
       const Ray moved{ray.origin + nudge_ * offset, ray.direction};
       const Hit h = closest_hit(plan_, moved, plan_.epsilon);
       if (!h.found()) return true;
+      if (h.kind == hit.kind && h.prim == hit.prim && h.face == hit.face) continue;
       const Surface m = surface_at(plan_, moved, h);
       if (m.object != s.object || glm::dot(m.normal, s.normal) < cos_turn) return true;
     }

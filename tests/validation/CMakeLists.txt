@@ -12,6 +12,26 @@ foreach(scene ${validation_scenes})
            COMMAND phong validate ${scene} --report ${CMAKE_BINARY_DIR}/validation-report --threads 1)
   set_tests_properties(validation.${name} PROPERTIES LABELS validation PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
 endforeach()
+# The bundled showcase (a smooth torus that shadows itself near its terminator) is validated too.
+add_test(NAME validation.showcase
+         COMMAND phong validate ${PROJECT_SOURCE_DIR}/scenes/showcase.json --report ${CMAKE_BINARY_DIR}/validation-report
+                 --threads 1)
+set_tests_properties(validation.showcase PROPERTIES LABELS validation PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+
+# The reports people read (report.md, index.md, index.html) and report.json, and the heatmap's
+# legend, on a synthetic report folder written without POV-Ray (report_fixture.h); then that
+# folder's index.html opened in headless Chromium: every image loads, every link resolves
+# inside the folder, and the check fails once an image is deleted (html_check.py).
+add_executable(report_tests report_test.cpp)
+target_link_libraries(report_tests PRIVATE phong_validation phong_image nlohmann_json::nlohmann_json GTest::gtest_main
+                      phong_warnings)
+gtest_discover_tests(report_tests TEST_PREFIX "report." PROPERTIES LABELS unit)
+add_executable(report_fixture report_fixture_main.cpp)
+target_link_libraries(report_fixture PRIVATE phong_validation phong_image phong_warnings)
+add_test(NAME report.index_html_in_chromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/html_check.py $<TARGET_FILE:report_fixture>
+                 ${CMAKE_CURRENT_BINARY_DIR}/report-html-check)
+set_tests_properties(report.index_html_in_chromium PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 180)
 
 # Randomized cross-validation (validation/random_scene.py, docs/random-scenes.md): fixed seeds,
 # each generated into the build tree and validated into the same report folder. Together they
