@@ -146,10 +146,14 @@ Vec3 normal_at(const OrientedBoxPrim& b, int face) {
 
 Vec3 geometric_normal(const TriangleGeom& tri) { return glm::normalize(glm::cross(tri.e1, tri.e2)); }
 
-Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double v) {
+Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double v, const glm::dmat3* to_world) {
   const Vec3 sum = (1 - u - v) * n[0] + u * n[1] + v * n[2];
   const double len = glm::length(sum);
-  return len > 0 ? sum / len : geometric_normal(tri);
+  if (!(len > 0)) return geometric_normal(tri);
+  const Vec3 s = sum / len;  // ŝ, in object space
+  if (to_world == nullptr) return s;
+  // M is invertible and ŝ a unit vector, so M·ŝ is never zero.
+  return glm::normalize(*to_world * s);
 }
 
 Aabb bounds_of(const SpherePrim& s) {

@@ -1,7 +1,8 @@
 // Compiled primitives in world space and their ray intersection routines (double precision).
 // The scene's objects are compiled into these (render_plan.cpp): similarity-transformed
 // spheres stay spheres, axis-aligned boxes under scale+translate stay boxes, everything else
-// keeps its inverse transform; triangles and mesh faces are baked into world space.
+// keeps its inverse transform; triangles and mesh faces are baked into world space, but a
+// mesh's vertex normals stay in its object space (smooth_normal maps the blend).
 // Each intersect_* returns true and lowers hit.t only for a hit with t_min < t < hit.t.
 #pragma once
 
@@ -68,15 +69,23 @@ struct OrientedBoxPrim : PrimInfo {
   Aabb bounds;
 };
 
+// How a triangle's shading normal is made (TrianglePrim::normal_matrix).
+inline constexpr std::int32_t kFlatTriangle = -1;  // the face normal
+inline constexpr std::int32_t kUntransformedNormals = 0;  // smooth, object space is world space
+
 // A triangle as the shading reads it (24 bytes): its corners are indices into the render
-// plan's world-space vertex arrays (RenderPlan::vertices, and ::vertex_normals when smooth),
-// so a mesh's shared vertices are stored once. What the intersection test reads is a
-// TriangleGeom, made from the corners (RenderPlan::triangle_geometry holds them in BVH leaf
-// order for the traversal).
+// plan's vertex arrays (RenderPlan::vertices, world space, and ::vertex_normals, the mesh's
+// object space, read when smooth), so a mesh's shared vertices are stored once. What the
+// intersection test reads is a TriangleGeom, made from the corners (RenderPlan::
+// triangle_geometry holds them in BVH leaf order for the traversal).
 struct TrianglePrim : PrimInfo {
   std::int32_t corner[3] = {0, 0, 0};
-  bool smooth = false;  // interpolate the corners' unit vertex normals
+  // kFlatTriangle, or smooth: the index in RenderPlan::normal_matrices of the matrix that maps
+  // the blend of the corners' object-space normals to world space (kUntransformedNormals: the
+  // identity, which is never multiplied; see smooth_normal).
+  std::int32_t normal_matrix = kFlatTriangle;
 };
+static_assert(sizeof(TrianglePrim) == 24, "TrianglePrim is read per hit and stored per triangle: keep it small");
 
 // Vertex 0 and the edges p1 − p0, p2 − p0 (72 bytes).
 struct TriangleGeom {
@@ -159,9 +168,15 @@ Vec3 normal_at(const EllipsoidPrim& e, const Vec3& p);
 Vec3 normal_at(const BoxPrim& b, int face);  // face: Hit::face
 Vec3 normal_at(const OrientedBoxPrim& b, int face);
 Vec3 geometric_normal(const TriangleGeom& tri);
-// Normalised barycentric interpolation of the unit vertex normals n[0..2]; where they cancel
-// (opposite directions) they define no direction, and the face normal is used.
-Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double v);
+// The shading normal of a smooth mesh triangle at barycentrics (u, v), POV-Ray's mesh2 rule:
+// the blend of the corners' object-space unit normals n[0..2] is normalised,
+//   ŝ = Σ / |Σ|,  Σ = (1 − u − v)·n[0] + u·n[1] + v·n[2],
+// then mapped to world space by the mesh's normal matrix M = (A⁻¹)ᵀ (A the linear part of the
+// mesh's transform) and normalised again: normalize(M·ŝ). to_world == nullptr stands for
+// A = I (exactly): the result is ŝ itself, which normalize(I·ŝ) equals in exact arithmetic.
+// Where the normals cancel (Σ = 0) they define no direction, and tri's (world) face normal
+// is used.
+Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double v, const glm::dmat3* to_world);
 
 Aabb bounds_of(const SpherePrim& s);
 Aabb bounds_of(const BoxPrim& b);

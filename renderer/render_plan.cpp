@@ -23,8 +23,6 @@ glm::dmat3 linear_part(const Mat4& m) { return glm::dmat3(m); }
 
 Vec3 transform_point(const Mat4& m, const Vec3& p) { return Vec3(m * glm::dvec4(p, 1.0)); }
 
-bool is_identity(const Mat4& m) { return m == Mat4(1.0); }
-
 // True if the linear part is s·Q with Q orthogonal (rotation/reflection and uniform scale),
 // which maps a sphere to a sphere of radius s·r.
 bool is_similarity(const glm::dmat3& a, double& s) {
@@ -44,10 +42,12 @@ bool is_diagonal(const glm::dmat3& a) {
   return true;
 }
 
-// Adds the triangle with corners c0, c1, c2 of plan.vertices, unless it has zero area. Smooth
-// where the corners' normals differ (as POV-Ray's mesh2 decides; lone triangles have none).
-void add_triangle(RenderPlan& plan, std::int32_t c0, std::int32_t c1, std::int32_t c2, bool has_normals, int material,
-                  int object) {
+// Adds the triangle with corners c0, c1, c2 of plan.vertices, unless it has zero area. With
+// normal_matrix ≠ kFlatTriangle (the mesh has normals) it is smooth where the corners'
+// object-space normals differ (as POV-Ray's mesh2 decides, on the object's own data); flat
+// where they are equal, and always for lone triangles.
+void add_triangle(RenderPlan& plan, std::int32_t c0, std::int32_t c1, std::int32_t c2, std::int32_t normal_matrix,
+                  int material, int object) {
   TrianglePrim t;
   t.material = material;
   t.object = object;
@@ -56,11 +56,11 @@ void add_triangle(RenderPlan& plan, std::int32_t c0, std::int32_t c1, std::int32
   t.corner[2] = c2;
   const TriangleGeom g = geometry_of(plan, t);
   if (glm::dot(glm::cross(g.e1, g.e2), glm::cross(g.e1, g.e2)) == 0) return;  // zero area
-  if (has_normals) {
+  if (normal_matrix != kFlatTriangle) {
     const auto& n = plan.vertex_normals;
     const Vec3 &n0 = n[static_cast<std::size_t>(c0)], &n1 = n[static_cast<std::size_t>(c1)],
                &n2 = n[static_cast<std::size_t>(c2)];
-    t.smooth = !(n0 == n1 && n1 == n2);
+    if (!(n0 == n1 && n1 == n2)) t.normal_matrix = normal_matrix;
   }
   plan.triangles.push_back(t);
 }
@@ -139,23 +139,30 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
   for (const Triangle& t : scene.triangles) {
     const auto c = static_cast<std::int32_t>(plan.vertices.size());
     for (const Vec3& p : t.vertices) plan.vertices.push_back(transform_point(t.transform, p));
-    add_triangle(plan, c, c + 1, c + 2, false, t.material, t.object);
+    add_triangle(plan, c, c + 1, c + 2, kFlatTriangle, t.material, t.object);
   }
   plan.vertex_normals.resize(plan.vertices.size(), Vec3(0.0));  // lone triangles have none
   for (const Mesh& m : scene.meshes) {
     const auto base = static_cast<std::int32_t>(plan.vertices.size());
     for (const Vec3& p : m.positions) plan.vertices.push_back(transform_point(m.transform, p));
-    // The normals are the mesh's own under an identity transform.
+    // The normals stay in object space: the shading blends them there and maps the blend
+    // (smooth_normal), as POV-Ray does. Mapping each normal to world space first would blend
+    // different directions with different weights whenever A is not a similarity.
+    std::int32_t normal_matrix = kFlatTriangle;
     if (m.normals.empty()) {
       plan.vertex_normals.resize(plan.vertices.size(), Vec3(0.0));
-    } else if (is_identity(m.transform)) {
-      plan.vertex_normals.insert(plan.vertex_normals.end(), m.normals.begin(), m.normals.end());
     } else {
-      const glm::dmat3 n_to_world = glm::transpose(glm::inverse(linear_part(m.transform)));
-      for (const Vec3& n : m.normals) plan.vertex_normals.push_back(glm::normalize(n_to_world * n));
+      plan.vertex_normals.insert(plan.vertex_normals.end(), m.normals.begin(), m.normals.end());
+      const glm::dmat3 a = linear_part(m.transform);
+      if (a == glm::dmat3(1.0)) {
+        normal_matrix = kUntransformedNormals;
+      } else {
+        normal_matrix = static_cast<std::int32_t>(plan.normal_matrices.size());
+        plan.normal_matrices.push_back(glm::transpose(glm::inverse(a)));
+      }
     }
     for (const glm::ivec3& f : m.indices)
-      add_triangle(plan, base + f.x, base + f.y, base + f.z, !m.normals.empty(), m.material, m.object);
+      add_triangle(plan, base + f.x, base + f.y, base + f.z, normal_matrix, m.material, m.object);
   }
 }
 

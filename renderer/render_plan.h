@@ -1,5 +1,5 @@
 // The render plan: everything that depends only on the scene, computed once before the first
-// ray (style.md "compile once, render many"): the camera frame for the output size, the
+// ray ("compile once, render many", docs/model.md): the camera frame for the output size, the
 // primitives baked into world space, the BVH over the bounded ones, the lights with their
 // culling radii, and the self-intersection tolerance derived from the scene's size.
 #pragma once
@@ -59,9 +59,14 @@ struct RenderPlan {
   std::vector<OrientedBoxPrim> oriented_boxes;
   std::vector<TrianglePrim> triangles;
   // World-space corners of the triangles (each mesh's vertices once, a lone triangle's three),
-  // and the unit vertex normals beside them (zero for vertices without one).
+  // and beside them the mesh's unit vertex normals as the scene gives them, in the mesh's
+  // object space (zero for vertices without one).
   std::vector<Vec3> vertices;
   std::vector<Vec3> vertex_normals;
+  // The normal matrices of the smooth triangles (TrianglePrim::normal_matrix): entry
+  // kUntransformedNormals is the identity, for every mesh whose transform's linear part is
+  // exactly the identity (applied as nothing); then one (A⁻¹)ᵀ per other mesh with normals.
+  std::vector<glm::dmat3> normal_matrices{glm::dmat3(1.0)};
   // p0, e1, e2 of the triangle at BVH item k (bvh_prims[k], which is in leaf order): what
   // the traversal reads, contiguous per leaf. Empty when there are no triangles.
   std::vector<TriangleGeom> triangle_geometry;

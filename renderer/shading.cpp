@@ -1,4 +1,4 @@
-// Phong shading of one surface sample. Symbols follow docs/phong-model.md.
+// Phong shading of one surface sample. Symbols follow docs/model.md.
 #include "renderer/shading.h"
 
 #include <algorithm>

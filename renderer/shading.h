@@ -1,4 +1,4 @@
-// The Phong reflection model of docs/phong-model.md, one sample at a time:
+// The Phong reflection model of docs/model.md, one sample at a time:
 //   I = Ia·Ka·O + Σ_i Ip_i · f_att,i(d_i) · S_i · ( Kd·O·max(L_i·N, 0) + Ks·max(V·R_i, 0)^n )
 // with the specular term of a light only where L_i·N > 0. Terms are returned separately so
 // the renderer can write each as its own layer.

@@ -93,11 +93,14 @@ Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {
       const TrianglePrim& t = plan.triangles[i];
       const TriangleGeom g = geometry_of(plan, t);
       const Vec3 face = geometric_normal(g);
-      if (t.smooth) {
+      if (t.normal_matrix != kFlatTriangle) {
         const Vec3 n[3] = {plan.vertex_normals[static_cast<std::size_t>(t.corner[0])],
                            plan.vertex_normals[static_cast<std::size_t>(t.corner[1])],
                            plan.vertex_normals[static_cast<std::size_t>(t.corner[2])]};
-        take(t, face, smooth_normal(g, n, hit.u, hit.v));
+        const glm::dmat3* to_world = t.normal_matrix == kUntransformedNormals
+                                         ? nullptr
+                                         : &plan.normal_matrices[static_cast<std::size_t>(t.normal_matrix)];
+        take(t, face, smooth_normal(g, n, hit.u, hit.v, to_world));
       } else {
         take(t, face, face);
       }

@@ -4,6 +4,7 @@ add_executable(renderer_tests
   render_test.cpp
   bvh_test.cpp
   mesh_test.cpp
+  mesh_normal_test.cpp
   specialisation_test.cpp
   large_buffer_test.cpp
 )

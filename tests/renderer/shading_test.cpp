@@ -1,10 +1,10 @@
 // Closed-form checks of every term of the Phong model and every attenuation model, on a
 // single camera ray, each expected value derived beside its assertion from
-//   I = Ia·Ka·O + Σ Ip·f_att·S·(Kd·O·max(L·N,0) + Ks·max(V·R,0)^n)   (docs/phong-model.md).
+//   I = Ia·Ka·O + Σ Ip·f_att·S·(Kd·O·max(L·N,0) + Ks·max(V·R,0)^n)   (docs/model.md).
 //
-// The common set-up (E0 of povray-semantics.md): the ray starts at (0,0,5) heading −z and hits
-// the plane z = 0 at P = (0,0,0), N = (0,0,1), V = (0,0,1). A light at (3,0,4) gives
-// d = 5, L = (0.6, 0, 0.8), L·N = 0.8, R = 2(L·N)N − L = (−0.6, 0, 0.8), V·R = 0.8.
+// The common set-up (docs/model.md, "A worked example"): the ray starts at (0,0,5) heading
+// −z and hits the plane z = 0 at P = (0,0,0), N = (0,0,1), V = (0,0,1). A light at (3,0,4)
+// gives d = 5, L = (0.6, 0, 0.8), L·N = 0.8, R = 2(L·N)N − L = (−0.6, 0, 0.8), V·R = 0.8.
 #include <cmath>
 
 #include <glm/trigonometric.hpp>

@@ -1,6 +1,6 @@
 // A reference ray caster in long double for the stress suite: spheres, planes, axis-aligned
 // boxes and triangles under identity transforms, point and directional lights with every
-// attenuation model, hard shadows. It is the closed form of docs/phong-model.md evaluated with
+// attenuation model, hard shadows. It is the closed form of docs/model.md evaluated with
 // 64-bit mantissas (x86 extended precision), written for clarity, not speed, and independent of
 // renderer/ except for the camera frame (scene/camera.h), whose rays it then traces itself.
 // It deliberately does not handle transforms, meshes or sampling: the suite builds its
@@ -36,7 +36,7 @@ inline V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b
 inline Real length(V3 a) { return std::sqrt(dot(a, a)); }
 inline V3 normalize(V3 a) { return (1 / length(a)) * a; }
 
-// f_att(d) of docs/phong-model.md, with the documented guards (README "What it computes").
+// f_att(d) of docs/model.md, with the documented guards (README "What it computes").
 inline Real attenuation(const Attenuation& a, Real d) {
   switch (a.model) {
     case AttenuationModel::none: return 1;
