@@ -1,8 +1,11 @@
-// The exporter's public API: chooses the passes, builds each pass's POV model and SDL, collects
-// the fidelity report, and writes everything to disk atomically.
+// The exporter's public API: chooses the passes, builds each pass's POV model and SDL, declares
+// the meshes once for every pass, collects the fidelity report, and writes everything (passes,
+// driver, includes, script, report) to disk atomically.
 #include "povexport/exporter.h"
 
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <system_error>
@@ -24,7 +27,7 @@ std::string num(double v) {
 std::vector<std::string> command_line(int width, int height, int threads) {
   return {"+I{input}", "+O{output}", "+FN16", "+W" + std::to_string(width), "+H" + std::to_string(height),
           "-D",        "-V",         "+Q9",   "-A",
-          "-UA",       "File_Gamma=1.0", "+WT" + std::to_string(threads)};
+          "-UA",       "File_Gamma=1.0", "+WT" + std::to_string(threads), "+L{input_dir}"};
 }
 
 // Markdown table cells: no pipes or newlines.
@@ -39,7 +42,14 @@ std::string report(const Scene& scene, const Export& e) {
   md += "* scale: " + num(e.scale) + " (every length is multiplied by it for POV-Ray; a power of two, the image is unchanged)\n";
   md += "* range: " + num(e.range) + " (light colours, ambient_light and background are divided by it)\n";
   md += "* beauty image = range x sum over the beauty passes of box_average(pass / 65535, downsample)\n";
-  md += "* id pass: id = R16 + 65536*G16 - 1 per sample (-1 = background); never averaged\n\n";
+  md += "* id pass: id = R16 + 65536*G16 - 1 per sample (-1 = background); never averaged\n";
+  if (e.passes.size() > 1)
+    md += "* to run: OUT.sh renders every pass in one POV-Ray process (frame k of the driver OUT.pov is pass k, "
+          "written to OUT.frame<k>.png) and writes the beauty image OUT.final.exr\n";
+  else
+    md += "* to run: OUT.sh renders OUT.pov to OUT.png and writes the beauty image OUT.final.exr\n";
+  for (const SdlFile& f : e.includes) md += "* shared include: " + f.name + " (declared once, used by every pass)\n";
+  md += "\n";
   md += "## Passes\n\n| pass | kind | light | render size | downsample | povray arguments |\n|---|---|---|---|---|---|\n";
   for (const Pass& p : e.passes) {
     std::string args;
@@ -63,6 +73,19 @@ std::string shell_quote(const std::string& s) {
 
 void replace_all(std::string& s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+}
+
+// FNV-1a, 64 bits: names an include file after its text, so that exports of different scenes
+// written into one folder never replace each other's includes.
+std::string text_hash(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 }  // namespace
@@ -90,6 +113,20 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
   }
   if (!e.errors.empty()) return e;
 
+  // Every mesh once, in an include file that each pass #includes.
+  std::vector<std::string> include_names;
+  for (const PovMeshDeclaration& d : declare_meshes(scene, plan)) {
+    SdlText text = write_declaration(d, src);
+    e.errors.insert(e.errors.end(), text.errors.begin(), text.errors.end());
+    const std::string name = "phong-mesh" + std::to_string(d.objects.front()) + "-" + text_hash(text.text) + ".inc";
+    include_names.push_back(name);
+    e.includes.push_back({name, std::move(text.text)});
+  }
+  if (!e.errors.empty()) {
+    e.includes.clear();
+    return e;
+  }
+
   bool split = options.per_light || options.terms != TermSelection::all;
   for (const Light& l : scene.lights) {
     split = split || (l.type == LightType::point && l.attenuation.model == AttenuationModel::windowed);
@@ -113,7 +150,9 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
   if (options.id_pass) planned.push_back({"id", PassKind::id, {PassContent::Kind::id, -1, options.terms, 1.0}});
 
   for (const Planned& p : planned) {
-    SdlText sdl = write_sdl(build_pass(scene, plan, p.content));
+    PovScene pov = build_pass(scene, plan, p.content);
+    pov.includes = include_names;
+    SdlText sdl = write_sdl(pov);
     for (Diagnostic& d : sdl.errors) {
       bool seen = false;
       for (const Diagnostic& x : e.errors) seen = seen || (x.location == d.location && x.message == d.message);
@@ -132,6 +171,7 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
   }
   if (!e.errors.empty()) {
     e.passes.clear();
+    e.includes.clear();
     return e;
   }
 
@@ -148,85 +188,293 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
   return e;
 }
 
-PassFiles pass_files(const Export& e, const Pass& pass, const std::filesystem::path& out_pov) {
-  std::filesystem::path base = out_pov;
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path without_extension(const fs::path& out_pov) {
+  fs::path base = out_pov;
   base.replace_extension();
-  const std::string stem = e.passes.size() == 1 ? base.string() : base.string() + "." + pass.name;
-  return PassFiles{stem + ".pov", stem + ".png"};
+  return base;
+}
+
+std::size_t pass_index(const Export& e, const Pass& pass) {
+  for (std::size_t i = 0; i < e.passes.size(); ++i)
+    if (&e.passes[i] == &pass) return i;
+  for (std::size_t i = 0; i < e.passes.size(); ++i)
+    if (e.passes[i].name == pass.name) return i;
+  return 0;
+}
+
+// POV-Ray names animation frames by inserting the frame number, zero-padded to the digits of
+// the final frame, before the output's extension: X.frame.png → X.frame1.png … X.frame12.png as
+// X.frame01.png … X.frame12.png.
+std::string frame_number(std::size_t frame, std::size_t frames) {
+  std::string k = std::to_string(frame);
+  const std::size_t digits = std::to_string(frames).size();
+  return std::string(digits > k.size() ? digits - k.size() : 0, '0') + k;
+}
+
+// POV-Ray joins its arguments into one command line and splits it again at white space; a
+// path with a space survives only inside double quotes (a path holding '"' cannot be given).
+std::string pov_path(const fs::path& p) {
+  const std::string s = p.string();
+  return s.find_first_of(" \t") == std::string::npos ? s : "\"" + s + "\"";
+}
+
+// The driver names its pass files inside SDL strings: printable ASCII without '"' and '\'
+// (POV-Ray replaces any other byte and cannot open the file).
+bool is_sdl_string_safe(const std::string& s) {
+  for (unsigned char c : s)
+    if (c < 0x20 || c > 0x7E || c == '"' || c == '\\') return false;
+  return true;
+}
+
+// Text for a shell comment: never a line break (which would end the comment).
+std::string comment_safe(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) out += (c < 0x20 || c == 0x7F) ? '?' : static_cast<char>(c);
+  return out;
+}
+
+std::string pass_kind(const Pass& p) { return p.kind == PassKind::id ? "id" : "beauty"; }
+
+std::string driver_text(const Export& e, const fs::path& out_pov) {
+  const std::string stem = without_extension(out_pov).filename().string();
+  const std::string n = std::to_string(e.passes.size());
+  std::string t = "// phong POV-Ray export: the driver of its " + n + " passes, animation frame k rendering pass k, so that\n"
+                  "//   povray +I" + stem + ".pov +O" + stem + ".frame.png +KFI1 +KFF" + n + " (and the passes' options)\n"
+                  "// renders them all in one process, frame k to " + stem + ".frame<k>.png; " + stem +
+                  ".sh does that and sums them.\n"
+                  "// Each pass file also renders alone.\n"
+                  "#version 3.7;\n"
+                  "#switch (frame_number)\n";
+  for (std::size_t i = 0; i < e.passes.size(); ++i)
+    t += "  #case (" + std::to_string(i + 1) + ")  // " + e.passes[i].name + " (" + pass_kind(e.passes[i]) + ")\n    #include \"" +
+         pass_files(e, e.passes[i], out_pov).sdl.filename().string() + "\"\n  #break\n";
+  t += "  #else\n    #error \"this export has " + std::to_string(e.passes.size()) + " passes: render frames 1 to " +
+       std::to_string(e.passes.size()) + " (+KFI1 +KFF" + std::to_string(e.passes.size()) + ")\"\n#end\n";
+  return t;
+}
+
+std::string quoted_command(const std::string& program, const std::vector<std::string>& args) {
+  std::string line = program;
+  for (const std::string& a : args) {
+    line += ' ';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on " " + std::string
+    line += shell_quote(a);
+  }
+  return line + "\n";
+}
+
+std::string script_text(const Export& e, const fs::path& out_pov) {
+  const fs::path local = out_pov.filename();  // the script runs in its own folder
+  const std::string stem = without_extension(local).string();
+  const Pass& first = e.passes.front();
+  const int n = first.downsample;
+  std::string s = "#!/bin/sh\n"
+                  "# Renders the POV-Ray 3.7 passes of a phong export and combines them into phong's image.\n"
+                  "# Written by `phong export-pov`; " + comment_safe(stem) + ".export.md says what is exact and what is approximated.\n#\n";
+  if (e.passes.size() > 1) {
+    s += "# 1. povray renders the driver " + comment_safe(local.string()) + " as an animation, one process for every pass:\n";
+    for (std::size_t i = 0; i < e.passes.size(); ++i) {
+      const PassFiles f = pass_files(e, e.passes[i], local);
+      s += "#      frame " + std::to_string(i + 1) + ": " + comment_safe(f.sdl.string()) + " -> " + comment_safe(f.image.string()) + " (" +
+           pass_kind(e.passes[i]) + ")\n";
+    }
+  } else {
+    s += "# 1. povray renders " + comment_safe(local.string()) + " -> " + comment_safe(pass_files(e, first, local).image.string()) + "\n";
+  }
+  s += "#    as 16-bit linear PNG at the sample grid's resolution, " + std::to_string(first.width) + "x" + std::to_string(first.height) +
+       " (clipped at 1, i.e. at range in scene units).\n"
+       "# 2. oiiotool computes, per pixel and channel,\n"
+       "#      final = range * box_N( sum over the beauty images of sample / 65535 )\n"
+       "#    range = " + format_number(e.range) + " (the export divided every light, ambient_light and background by it),\n"
+       "#    box_N = the mean of each N x N block, N = " + std::to_string(n) +
+       (n > 1 ? ": the N x N samples of one output pixel, " : " (one sample per pixel: nothing to average), ") +
+       std::to_string(first.width / n) + "x" + std::to_string(first.height / n) + " pixels;\n"
+       "#    an id image (object ids) is not part of the sum. It writes\n"
+       "#      " + comment_safe(stem) + ".final.exr  32-bit float, linear, unclipped: phong's image\n"
+       "#      " + comment_safe(stem) + ".final.png  8-bit sRGB, clipped at 1: for display\n"
+       "# Needs povray (POV-Ray 3.7) and oiiotool (OpenImageIO) on PATH.\n"
+       "set -e\n"
+       "cd \"$(dirname \"$0\")\"\n"
+       "for tool in povray oiiotool; do\n"
+       "  command -v \"$tool\" > /dev/null 2>&1 || { echo \"$0: $tool not found on PATH\" >&2; exit 1; }\n"
+       "done\n";
+  const fs::path first_image = pass_files(e, first, local).image;
+  const fs::path output = e.passes.size() > 1 ? fs::path(stem + ".frame.png") : first_image;
+  s += quoted_command("povray", driver_arguments(e, local, output));
+  s += quoted_command("oiiotool", oiiotool_arguments(e, local));
+  return s;
+}
+
+struct OutFile {
+  fs::path path;
+  const std::string* text = nullptr;
+  bool executable = false;
+};
+
+// Writes every file to a temporary name beside its target, then renames them all. A target
+// that existed is first linked (or copied) to a backup name, so that a failed rename can put
+// every file back: on failure no file is new, no file is changed and no temporary is left.
+Diagnostics write_atomically(const std::vector<OutFile>& files) {
+  static std::atomic<unsigned> counter{0};
+  const std::string suffix = ".tmp" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(counter++);
+  struct Slot {
+    fs::path tmp, backup;
+    bool written = false, backed_up = false, renamed = false;
+  };
+  std::vector<Slot> slots(files.size());
+  const auto undo = [&] {
+    std::error_code ec;
+    for (std::size_t i = files.size(); i-- > 0;) {
+      Slot& s = slots[i];
+      if (s.renamed) {
+        if (s.backed_up) fs::rename(s.backup, files[i].path, ec);
+        else fs::remove(files[i].path, ec);
+      }
+      if (s.written && !s.renamed) fs::remove(s.tmp, ec);
+      if (s.backed_up && !s.renamed) fs::remove(s.backup, ec);
+    }
+  };
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    Slot& s = slots[i];
+    s.tmp = files[i].path.string() + suffix;
+    std::ofstream out(s.tmp, std::ios::binary | std::ios::trunc);
+    s.written = static_cast<bool>(out);
+    out.write(files[i].text->data(), static_cast<std::streamsize>(files[i].text->size()));
+    out.close();
+    if (!out) {
+      undo();
+      return {{files[i].path.string(), "cannot write file"}};
+    }
+    if (files[i].executable) {
+      std::error_code ec;
+      fs::permissions(s.tmp, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add, ec);
+    }
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    Slot& s = slots[i];
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(files[i].path, ec);
+    if (fs::is_directory(st)) {
+      undo();
+      return {{files[i].path.string(), "cannot write file: it is a directory"}};
+    }
+    if (!fs::exists(st)) continue;
+    s.backup = files[i].path.string() + ".old" + suffix;
+    fs::create_hard_link(files[i].path, s.backup, ec);
+    if (ec) {
+      ec.clear();
+      fs::copy_file(files[i].path, s.backup, ec);
+    }
+    if (ec) {
+      undo();
+      return {{files[i].path.string(), "cannot keep the existing file while replacing it: " + ec.message()}};
+    }
+    s.backed_up = true;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::error_code ec;
+    fs::rename(slots[i].tmp, files[i].path, ec);
+    if (ec) {
+      undo();
+      return {{files[i].path.string(), "cannot rename temporary file: " + ec.message()}};
+    }
+    slots[i].renamed = true;
+  }
+  std::error_code ec;
+  for (const Slot& s : slots)
+    if (s.backed_up) fs::remove(s.backup, ec);
+  return {};
+}
+
+Diagnostics write_files(const Export& e, const fs::path& out_pov) {
+  if (e.passes.empty()) return {{out_pov.string(), "nothing to write: the export has no passes"}};
+  const fs::path base = without_extension(out_pov);
+  const fs::path driver = base.string() + ".pov";
+  if (e.passes.size() > 1) {
+    if (!is_sdl_string_safe(base.filename().string()))
+      return {{out_pov.string(), "the name of a multi-pass export must be printable ASCII without '\"' or '\\': its driver " +
+                                     driver.filename().string() + " #includes the pass files by name"}};
+    for (const Pass& p : e.passes)
+      if (p.povray_args != e.passes.front().povray_args)
+        return {{out_pov.string(), "the passes differ in their POV-Ray arguments: one driver cannot render them"}};
+  }
+  const std::string script = script_text(e, driver);
+  const std::string driver_sdl = e.passes.size() > 1 ? driver_text(e, driver) : std::string();
+
+  std::vector<OutFile> files;
+  for (const Pass& p : e.passes) files.push_back({pass_files(e, p, driver).sdl, &p.sdl});
+  if (e.passes.size() > 1) files.push_back({driver, &driver_sdl});
+  for (const SdlFile& f : e.includes) files.push_back({driver.parent_path() / f.name, &f.text});
+  files.push_back({base.string() + ".sh", &script, true});
+  files.push_back({base.string() + ".export.md", &e.report_markdown});
+  return write_atomically(files);
+}
+
+}  // namespace
+
+PassFiles pass_files(const Export& e, const Pass& pass, const std::filesystem::path& out_pov) {
+  const std::string base = without_extension(out_pov).string();
+  if (e.passes.size() <= 1) return PassFiles{base + ".pov", base + ".png"};
+  const std::size_t i = pass_index(e, pass);
+  return PassFiles{base + "." + pass.name + ".pov", base + ".frame" + frame_number(i + 1, e.passes.size()) + ".png"};
 }
 
 std::vector<std::string> povray_arguments(const Pass& pass, const std::filesystem::path& input,
                                           const std::filesystem::path& output) {
   std::vector<std::string> args = pass.povray_args;
+  const fs::path dir = input.parent_path().empty() ? fs::path(".") : input.parent_path();
   for (std::string& a : args) {
-    replace_all(a, "{input}", input.string());
-    replace_all(a, "{output}", output.string());
+    replace_all(a, "{input_dir}", pov_path(dir));
+    replace_all(a, "{input}", pov_path(input));
+    replace_all(a, "{output}", pov_path(output));
   }
   return args;
 }
 
-namespace {
-
-Diagnostics write_files(const Export& e, const std::filesystem::path& out_pov) {
-  Diagnostics errors;
-  if (e.passes.empty()) return {{out_pov.string(), "nothing to write: the export has no passes"}};
-
-  std::filesystem::path base = out_pov;
-  base.replace_extension();
-  std::vector<std::pair<std::filesystem::path, std::string>> files;
-  std::string script = "#!/bin/sh\n# POV-Ray passes of this export (phong povexport); see " +
-                       shell_quote(base.filename().string() + ".export.md") +
-                       ".\n# beauty image = range x sum over the beauty passes of box_average(pass, downsample)\nset -e\n"
-                       "cd \"$(dirname \"$0\")\"\n";
-  for (const Pass& p : e.passes) {
-    const PassFiles f = pass_files(e, p, out_pov);
-    files.emplace_back(f.sdl, p.sdl);
-    script += "povray";
-    for (const std::string& a : povray_arguments(p, f.sdl.filename(), f.image.filename())) {
-      script += ' ';
-      script += shell_quote(a);
-    }
-    script += "\n";
+std::vector<std::string> driver_arguments(const Export& e, const std::filesystem::path& input,
+                                          const std::filesystem::path& output) {
+  if (e.passes.empty()) return {};
+  std::vector<std::string> args = povray_arguments(e.passes.front(), input, output);
+  if (e.passes.size() > 1) {
+    args.push_back("+KFI1");
+    args.push_back("+KFF" + std::to_string(e.passes.size()));
   }
-  const std::filesystem::path script_path = base.string() + ".sh";
-  files.emplace_back(script_path, script);
-  files.emplace_back(base.string() + ".export.md", e.report_markdown);
-
-  const std::string suffix = ".tmp" + std::to_string(static_cast<long>(::getpid()));
-  std::vector<std::filesystem::path> temps;
-  const auto remove_temps = [&] {
-    std::error_code ec;
-    for (const auto& t : temps) std::filesystem::remove(t, ec);
-  };
-  for (const auto& [path, text] : files) {
-    const std::filesystem::path tmp = path.string() + suffix;
-    temps.push_back(tmp);
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      errors.push_back({path.string(), "cannot write file"});
-      remove_temps();
-      return errors;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::permissions(temps[temps.size() - 2],
-                               std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec |
-                                   std::filesystem::perms::others_exec,
-                               std::filesystem::perm_options::add, ec);
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    std::filesystem::rename(temps[i], files[i].first, ec);
-    if (ec) {
-      errors.push_back({files[i].first.string(), "cannot rename temporary file: " + ec.message()});
-      remove_temps();
-      return errors;
-    }
-  }
-  return errors;
+  return args;
 }
 
-}  // namespace
+std::vector<std::string> oiiotool_arguments(const Export& e, const std::filesystem::path& out_pov) {
+  if (e.passes.empty()) return {};
+  const std::string base = without_extension(out_pov).string();
+  // No frame-number wildcards ('#', '@') and no {expressions} in the file names.
+  std::vector<std::string> args = {"--wildcardoff", "--evaloff"};
+  int beauty = 0;
+  for (const Pass& p : e.passes) {
+    if (p.kind != PassKind::beauty) continue;
+    args.push_back("-i");
+    args.push_back(pass_files(e, p, out_pov).image.string());
+    if (++beauty > 1) args.push_back("--add");
+  }
+  if (e.range != 1) {
+    args.push_back("--mulc");
+    args.push_back(format_number(e.range));
+  }
+  const Pass& first = e.passes.front();
+  if (first.downsample > 1) {
+    // An exact box average: for an integer factor the box filter one output pixel wide weighs
+    // the factor x factor input pixels inside the output pixel equally (the same OIIO resize
+    // as phong's own box_downsample).
+    args.push_back("--resize:filter=box");
+    args.push_back(std::to_string(first.width / first.downsample) + "x" + std::to_string(first.height / first.downsample));
+  }
+  for (const std::string& a : {std::string("-o:datatype=float"), base + ".final.exr", std::string("--colorconvert"),
+                               std::string("linear"), std::string("sRGB"), std::string("-o:datatype=uint8"),
+                               base + ".final.png"})
+    args.push_back(a);
+  return args;
+}
 
 Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov) {
   if (!e.errors.empty()) return e.errors;
@@ -234,6 +482,17 @@ Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov) 
     return write_files(e, out_pov);
   } catch (const std::exception& ex) {
     return {{out_pov.string(), std::string("cannot write the export: ") + ex.what()}};
+  }
+}
+
+Diagnostics write_includes(const Export& e, const std::filesystem::path& dir) {
+  if (!e.errors.empty()) return e.errors;
+  try {
+    std::vector<OutFile> files;
+    for (const SdlFile& f : e.includes) files.push_back({dir / f.name, &f.text});
+    return write_atomically(files);
+  } catch (const std::exception& ex) {
+    return {{dir.string(), std::string("cannot write the export's include files: ") + ex.what()}};
   }
 }
 

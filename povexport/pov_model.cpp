@@ -290,6 +290,26 @@ ScenePlan plan_scene(const Scene& scene) {
     }
   }
 
+  // Equal meshes (the same OBJ file used by several objects) share one declaration.
+  plan.mesh_declaration.assign(scene.objects.size(), -1);
+  std::vector<int> distinct;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    const ObjectRef& ref = scene.objects[k];
+    if (ref.kind != ObjectKind::mesh || common_of(scene, ref) == nullptr) continue;
+    const Mesh& mesh = scene.meshes[static_cast<std::size_t>(ref.index)];
+    if (mesh.indices.empty()) continue;
+    int same = static_cast<int>(k);
+    for (int d : distinct) {
+      const Mesh& other = scene.meshes[static_cast<std::size_t>(scene.objects[static_cast<std::size_t>(d)].index)];
+      if (other.indices == mesh.indices && other.positions == mesh.positions && other.normals == mesh.normals) {
+        same = d;
+        break;
+      }
+    }
+    if (same == static_cast<int>(k)) distinct.push_back(same);
+    plan.mesh_declaration[k] = same;
+  }
+
   plan.bounds = scene_bounds(scene);
   plan.scale = choose_scale(plan.bounds.extent());
   // Directional lights sit this far behind the scene centre: beyond every bounded object by
@@ -436,6 +456,31 @@ PovShape convert_shape(const Scene& scene, const ObjectRef& ref, double s) {
 
 }  // namespace
 
+std::string mesh_identifier(int object_index) { return "Phong_Mesh_" + std::to_string(object_index); }
+
+std::vector<PovMeshDeclaration> declare_meshes(const Scene& scene, const ScenePlan& plan) {
+  std::vector<PovMeshDeclaration> out;
+  std::vector<std::size_t> slot(plan.mesh_declaration.size(), 0);
+  for (std::size_t k = 0; k < plan.mesh_declaration.size() && k < scene.objects.size(); ++k) {
+    const int d = plan.mesh_declaration[k];
+    if (d < 0) continue;
+    if (d == static_cast<int>(k)) {
+      const ObjectRef& ref = scene.objects[k];
+      PovMeshDeclaration decl;
+      decl.identifier = mesh_identifier(d);
+      decl.mesh = std::get<PovMesh2>(convert_shape(scene, ref, plan.scale));
+      decl.comment = "mesh of object " + std::to_string(k) + ", declared once for every pass of the export" +
+                     (ref.name.empty() ? "" : "; object name:");
+      decl.name = ref.name;
+      decl.origin = object_origin(d);
+      slot[k] = out.size();
+      out.push_back(std::move(decl));
+    }
+    out[slot[static_cast<std::size_t>(d)]].objects.push_back(static_cast<int>(k));
+  }
+  return out;
+}
+
 PovScene build_pass(const Scene& scene, const ScenePlan& plan, const PassContent& content) {
   using Kind = PassContent::Kind;
   const double s = plan.scale;
@@ -501,7 +546,11 @@ PovScene build_pass(const Scene& scene, const ScenePlan& plan, const PassContent
     o.origin = object_origin(static_cast<int>(k));
     o.comment = "object " + std::to_string(k) + ": " + to_string(ref.kind);
     o.name = ref.name;
-    o.shape = convert_shape(scene, ref, s);
+    const int declared = k < plan.mesh_declaration.size() ? plan.mesh_declaration[k] : -1;
+    if (ref.kind == ObjectKind::mesh && declared >= 0)
+      o.shape = PovDeclared{mesh_identifier(declared)};
+    else
+      o.shape = convert_shape(scene, ref, s);
     if (!is_identity(common->transform)) o.matrix = scaled_matrix(common->transform, s);
     o.no_shadow = no_shadow;
     if (content.kind == Kind::id) {

@@ -77,7 +77,10 @@ struct PovMesh2 {
   std::vector<Vec3> normals;  // empty, or one per vertex (normal_indices = face_indices)
   std::vector<glm::ivec3> faces;
 };
-using PovShape = std::variant<PovSphere, PovPlane, PovBox, PovTriangle, PovMesh2>;
+// An object declared in an include file (PovScene::includes) by `#declare identifier = …`,
+// written as `object { identifier … }`: the passes of an export share one copy of each mesh.
+struct PovDeclared { std::string identifier; };
+using PovShape = std::variant<PovSphere, PovPlane, PovBox, PovTriangle, PovMesh2, PovDeclared>;
 
 struct PovObject {
   PovShape shape;
@@ -100,6 +103,18 @@ struct PovScene {
   std::optional<PovWindow> window;    // set in a windowed light's pass
   std::vector<PovTexture> textures;
   std::vector<PovObject> objects;
+  std::vector<std::string> includes;  // files #included after the header (declared meshes), by generated name
+};
+
+// One mesh as an include file declares it: `#declare identifier = mesh2 { … }`, shared by every
+// pass and by every object with the same mesh data.
+struct PovMeshDeclaration {
+  std::string identifier;    // "Phong_Mesh_<k>", k the first object (JSON index) with this mesh
+  PovMesh2 mesh;             // POV units
+  std::vector<int> objects;  // the objects (JSON indices) that use it
+  std::string comment;
+  std::string name;          // the first object's name
+  std::string origin;        // "objects/<k>"
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -144,6 +159,9 @@ struct ScenePlan {
   double parallel_distance = 0;           // POV units from the bounds' centre to a directional light
   std::vector<double> light_clearance;    // per light: distance_lower_bound to every object (scene units)
   std::vector<double> fade_epsilon;       // per light: inverse_square's fade_distance (POV units), else 0
+  std::vector<int> mesh_declaration;      // per object: the object whose mesh declaration it uses (the first
+                                          // with equal positions, normals and indices), -1 for non-meshes and
+                                          // meshes without triangles (not exported)
   Diagnostics errors;                     // invalid indices, non-affine or singular transforms, …
 };
 ScenePlan plan_scene(const Scene& scene);
@@ -188,10 +206,17 @@ struct PassContent {
   double range = 1;
 };
 
+// The distinct meshes of the scene, one declaration each (ScenePlan::mesh_declaration), in
+// object order. build_pass refers to them by identifier.
+std::vector<PovMeshDeclaration> declare_meshes(const Scene& scene, const ScenePlan& plan);
+std::string mesh_identifier(int object_index);  // "Phong_Mesh_<k>"
+
 // The POV model of one pass: Kind::scene = ambient + background + every light (all lights must
 // share one shadow flag); Kind::ambient = ambient + background, no lights; Kind::light = one
 // light, ambient 0, black background, every object no_shadow if the light casts no shadows;
-// Kind::id = flat id colours, ambient_light 1, no lights, black background.
+// Kind::id = flat id colours, ambient_light 1, no lights, black background. Mesh objects are
+// PovDeclared shapes naming their declaration (declare_meshes); the caller puts the include
+// files that declare them in PovScene::includes.
 PovScene build_pass(const Scene& scene, const ScenePlan& plan, const PassContent& content);
 
 // What the export reproduces exactly and what it approximates (with a bound), for this scene.

@@ -1,5 +1,6 @@
 // SDL formatting of the POV model. Identifiers are generated (M<i> textures, MB black, FW the
-// window function); the layout is one statement per line so that diffs of exports read well.
+// window function, Phong_Mesh_<k> declared meshes); the layout is one statement per line so
+// that diffs of exports read well.
 #include "povexport/sdl_writer.h"
 
 #include <cfloat>
@@ -25,17 +26,49 @@ std::string sanitize_comment(std::string_view text) {
   return out;
 }
 
+bool is_sdl_identifier(std::string_view text) {
+  if (text.empty() || (text[0] >= '0' && text[0] <= '9')) return false;
+  for (char c : text)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  return true;
+}
+
+bool is_include_name(std::string_view text) {
+  if (text.empty() || text[0] == '.' || text[0] == '-') return false;
+  for (char c : text)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.'))
+      return false;
+  return true;
+}
+
 namespace {
 
 class Writer {
  public:
   explicit Writer(const PovScene& scene) : scene_(scene) {}
 
+  SdlText declaration(const PovMeshDeclaration& d) {
+    comment(d.comment, d.name);
+    const bool valid = is_sdl_identifier(d.identifier);
+    if (!valid) error(d.origin, "not a generated SDL identifier: " + sanitize_comment(d.identifier));
+    out_ += "#declare " + (valid ? d.identifier : std::string("Invalid")) + " = ";
+    shape(d.mesh, d.origin);
+    out_ += "}\n";
+    return SdlText{std::move(out_), std::move(errors_)};
+  }
+
   SdlText run() {
     for (const std::string& c : scene_.comments) comment(c);
     out_ += "#version 3.7;\n";
     out_ += "global_settings { assumed_gamma 1.0 ambient_light rgb " + colour(scene_.ambient_light, "", "ambient_light") +
             " max_trace_level " + std::to_string(scene_.max_trace_level) + " }\n";
+    for (const std::string& inc : scene_.includes) {
+      if (!is_include_name(inc)) {
+        error("", "not a generated include file name: " + sanitize_comment(inc));
+        continue;
+      }
+      out_ += "#include \"" + inc + "\"\n";
+    }
     camera();
     out_ += "background { color rgb " + colour(scene_.background, "", "background") + " }\n";
     for (const PovLight& l : scene_.lights) light(l);
@@ -167,6 +200,12 @@ class Writer {
     out_ += "\n  }\n";
   }
 
+  void shape(const PovDeclared& d, const std::string& o) {
+    const bool valid = is_sdl_identifier(d.identifier);
+    if (!valid) error(o, "not a generated SDL identifier: " + sanitize_comment(d.identifier));
+    out_ += "object {\n  " + (valid ? d.identifier : std::string("Invalid")) + "\n";
+  }
+
   void object(const PovObject& o) {
     if (!o.comment.empty() || !o.name.empty()) comment(o.comment, o.name);
     std::visit([&](const auto& s) { shape(s, o.origin); }, o.shape);
@@ -199,5 +238,11 @@ class Writer {
 }  // namespace
 
 SdlText write_sdl(const PovScene& scene) { return Writer(scene).run(); }
+
+SdlText write_declaration(const PovMeshDeclaration& declaration, const std::string& source) {
+  PovScene context;
+  context.source = source;
+  return Writer(context).declaration(declaration);
+}
 
 }  // namespace phong::pov

@@ -24,6 +24,17 @@ struct SdlText {
   Diagnostics errors;  // non-finite numbers, colours beyond float32; the text is unusable then
 };
 
+// A pass: header, #include of PovScene::includes, camera, lights, textures, objects.
 SdlText write_sdl(const PovScene& scene);
+
+// An include file: `#declare Phong_Mesh_<k> = mesh2 { … }` and nothing else (no #version, no
+// texture: the passes that include it give those). `source` names the scene in diagnostics.
+SdlText write_declaration(const PovMeshDeclaration& declaration, const std::string& source);
+
+// What the writer accepts as a generated identifier ([A-Za-z_][A-Za-z0-9_]*) and as an include
+// file name ([A-Za-z0-9_.-]+, not starting with '.' or '-'); anything else is an error, never
+// written.
+bool is_sdl_identifier(std::string_view text);
+bool is_include_name(std::string_view text);
 
 }  // namespace phong::pov

@@ -73,10 +73,25 @@ case $case in
     [ "$(ls -A "$work" | wc -l)" -eq 2 ] || fail "stray files: $(ls -A "$work")"
     ;;
   export_pov_writes_sdl_command_and_report)
-    "$phong" export-pov "$src/scenes/validation/04-attenuation.json" -o "$work/scene.pov" || fail "exit $?"
-    ls "$work" | grep -q "scene.ambient.pov" || fail "no ambient pass: $(ls "$work")"
-    [ -f "$work/scene.sh" ] && [ -f "$work/scene.export.md" ] || fail "no command script or report: $(ls "$work")"
-    grep -q "povray" "$work/scene.sh" || fail "no povray command"
+    # Multi-pass (windowed lights): OUT.pov is a driver of the pass files; OUT.sh renders every
+    # pass and writes the final image, run from any folder. Single pass: OUT.pov is the scene.
+    mkdir "$work/my dir"
+    "$phong" export-pov "$src/scenes/validation/04-attenuation.json" -o "$work/my dir/scene.pov" --width 16 --height 12 ||
+      fail "exit $?"
+    for f in scene.pov scene.ambient.pov scene.light0.pov scene.sh scene.export.md; do
+      [ -f "$work/my dir/$f" ] || fail "no $f: $(ls "$work/my dir")"
+    done
+    grep -q '#include "scene.ambient.pov"' "$work/my dir/scene.pov" || fail "scene.pov is not the driver"
+    "$phong" export-pov "$src/scenes/01-ambient.json" -o "$work/single.pov" || fail "single pass: exit $?"
+    grep -q "^camera {" "$work/single.pov" || fail "single.pov is not the scene"
+    if command -v povray > /dev/null && command -v oiiotool > /dev/null; then
+      (cd / && "$work/my dir/scene.sh") > "$work/log" 2>&1 || fail "scene.sh: $(tail -5 "$work/log")"
+      oiiotool --info "$work/my dir/scene.final.exr" | grep -q "16 x   12, 3 channel, float" ||
+        fail "scene.final.exr: $(oiiotool --info "$work/my dir/scene.final.exr" 2>&1)"
+      [ -f "$work/my dir/scene.final.png" ] || fail "no display image"
+    elif [ "${CI:-}" = true ]; then
+      fail "povray and oiiotool are needed to run the export's script (CI=true)"
+    fi
     ;;
   batch_renders_every_scene_at_every_size)
     "$phong" render "$src/scenes/01-ambient.json" "$src/scenes/02-diffuse.json" -o "$work/{scene}-{width}x{height}.png" \

@@ -262,5 +262,29 @@ TEST(PovModel, PlanReportsInvalidIndicesAndTransforms) {
   EXPECT_NE(plan.errors[2].message.find("affine"), std::string::npos);
 }
 
+TEST(PovModel, EqualMeshesShareTheFirstObjectsDeclaration) {
+  // Objects 2 and 3 hold equal octahedra (different transforms and materials): both use object
+  // 2's declaration. Object 4's mesh differs. Non-meshes use none.
+  const Scene s = test::multipass_mesh_scene();
+  const ScenePlan plan = plan_scene(s);
+  EXPECT_EQ(plan.mesh_declaration, (std::vector<int>{-1, -1, 2, 2, 4}));
+  const std::vector<PovMeshDeclaration> d = declare_meshes(s, plan);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].identifier, "Phong_Mesh_2");
+  EXPECT_EQ(d[0].objects, (std::vector<int>{2, 3}));
+  EXPECT_EQ(d[1].identifier, "Phong_Mesh_4");
+  EXPECT_EQ(d[1].objects, std::vector<int>{4});
+  // The declaration holds the mesh in POV units (object space × scale); each object its matrix.
+  ASSERT_EQ(d[0].mesh.vertices.size(), 6u);
+  EXPECT_EQ(d[0].mesh.vertices[0], Vec3(plan.scale, 0, 0));
+  const PovScene pass = build_pass(s, plan, {PassContent::Kind::ambient, -1, TermSelection::all, 1});
+  ASSERT_EQ(pass.objects.size(), 5u);
+  EXPECT_EQ(std::get<PovDeclared>(pass.objects[2].shape).identifier, "Phong_Mesh_2");
+  EXPECT_EQ(std::get<PovDeclared>(pass.objects[3].shape).identifier, "Phong_Mesh_2");
+  EXPECT_EQ(std::get<PovDeclared>(pass.objects[4].shape).identifier, "Phong_Mesh_4");
+  EXPECT_TRUE(pass.objects[3].matrix.has_value());
+  EXPECT_EQ(pass.objects[3].texture, 1);
+}
+
 }  // namespace
 }  // namespace phong::pov

@@ -3,6 +3,7 @@
 #include "povray_runner.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -20,12 +21,25 @@ std::optional<std::filesystem::path> find_povray() {
   return p;
 }
 
+std::optional<std::filesystem::path> find_on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / program;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return std::nullopt;
+}
+
+bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
 std::uint16_t quantize16(double value) {
   const double v = value < 0 ? 0 : value > 1 ? 1 : value;
   return static_cast<std::uint16_t>(std::floor(v * 65535.0 + 0.5));
 }
-
-namespace {
 
 // The 16-bit samples of a PNG16, read as stored (no gamma).
 std::optional<Image16> read_png16(const std::filesystem::path& path, std::string& error) {
@@ -45,8 +59,6 @@ std::optional<Image16> read_png16(const std::filesystem::path& path, std::string
   return img;
 }
 
-}  // namespace
-
 Renders render_passes(const pov::Export& e, const std::string& test_name) {
   Renders r;
   const auto povray = find_povray();
@@ -60,6 +72,10 @@ Renders render_passes(const pov::Export& e, const std::string& test_name) {
   std::filesystem::create_directories(r.folder, ec);
   if (ec) {
     r.error = "cannot create " + r.folder.string();
+    return r;
+  }
+  if (const Diagnostics inc = pov::write_includes(e, r.folder); !inc.empty()) {
+    r.error = format(inc);
     return r;
   }
   const std::size_t n = e.passes.size();

@@ -1,6 +1,7 @@
 // Runs the real POV-Ray on the passes of an export and reads its 16-bit PNGs as raw integers
 // (ignoring the gAMA chunk), for the end-to-end tests. POV-Ray is looked up at run time
-// ($PHONG_POVRAY, else `povray` on PATH); tests skip when it is absent.
+// ($PHONG_POVRAY, else `povray` on PATH), oiiotool on PATH; tests skip when one is absent,
+// except in CI (CI=true), where a missing tool is a failure.
 #pragma once
 
 #include <cstdint>
@@ -24,6 +25,11 @@ struct Image16 {
 };
 
 std::optional<std::filesystem::path> find_povray();
+std::optional<std::filesystem::path> find_on_path(const std::string& program);
+bool in_ci();  // CI=true in the environment
+
+// The raw 16-bit samples of a PNG16 (no gamma), or nullopt with `error` set.
+std::optional<Image16> read_png16(const std::filesystem::path& path, std::string& error);
 
 // Renders every pass of e (concurrently: POV-Ray spends most of a tiny render asleep, ~0.7 s)
 // in a fresh folder under /tmp, running POV-Ray from that folder with relative file names, as
@@ -33,7 +39,7 @@ struct Renders {
   std::string error;
   std::filesystem::path folder;
 };
-Renders render_passes(const pov::Export& e, const std::string& test_name);
+Renders render_passes(const pov::Export& e, const std::string& test_name);  // includes beside the passes
 
 // POV-Ray's 16-bit encoding of a linear value (povray-semantics.md §5.2): round to nearest, clipped.
 std::uint16_t quantize16(double value);
@@ -47,9 +53,13 @@ int sum_beauty(const pov::Export& e, const Renders& r, int x, int y, int c);
 // may land one step away (povray-semantics.md §8).
 inline constexpr int kOneLsb16 = 1;
 
-#define PHONG_REQUIRE_POVRAY()                                                                     \
+#define PHONG_REQUIRE_TOOL(found, what)                                                            \
   do {                                                                                              \
-    if (!::phong::test::find_povray())                                                              \
-      GTEST_SKIP() << "POV-Ray not found (no `povray` on PATH and PHONG_POVRAY unset): "            \
-                      "end-to-end export test skipped";                                             \
+    if (!(found)) {                                                                                 \
+      if (::phong::test::in_ci()) GTEST_FAIL() << what << " not found, and CI=true: a failure, not a skip"; \
+      GTEST_SKIP() << what << " not found: end-to-end export test skipped";                         \
+    }                                                                                               \
   } while (0)
+#define PHONG_REQUIRE_POVRAY() \
+  PHONG_REQUIRE_TOOL(::phong::test::find_povray(), "POV-Ray (no `povray` on PATH and PHONG_POVRAY unset)")
+#define PHONG_REQUIRE_OIIOTOOL() PHONG_REQUIRE_TOOL(::phong::test::find_on_path("oiiotool"), "oiiotool (OpenImageIO)")

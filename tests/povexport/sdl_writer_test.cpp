@@ -157,5 +157,52 @@ TEST(SdlWriter, ColourBeyondFloat32IsADiagnostic) {
   EXPECT_EQ(write_sdl(s).errors.size(), 1u);
 }
 
+TEST(SdlWriter, DeclaredMeshIsAnObjectNamingItsIncludeIdentifier) {
+  // The pass #includes the declaration after the header and wraps the identifier in an object
+  // that carries this object's matrix, texture and shadow flag.
+  PovScene s = one_sphere();
+  s.includes = {"phong-mesh0-0123456789abcdef.inc"};
+  s.objects[0].shape = PovDeclared{"Phong_Mesh_0"};
+  s.objects[0].no_shadow = true;
+  const SdlText t = write_sdl(s);
+  EXPECT_TRUE(t.errors.empty()) << format(t.errors);
+  EXPECT_NE(t.text.find("max_trace_level 5 }\n#include \"phong-mesh0-0123456789abcdef.inc\"\ncamera {"), std::string::npos)
+      << t.text;
+  EXPECT_NE(t.text.find("object {\n  Phong_Mesh_0\n  texture { M0 }\n  no_shadow\n}\n"), std::string::npos) << t.text;
+}
+
+TEST(SdlWriter, DeclarationIsTheMesh2AloneUnderItsIdentifier) {
+  PovMeshDeclaration d;
+  d.identifier = "Phong_Mesh_3";
+  d.mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  d.mesh.faces = {{0, 1, 2}};
+  d.comment = "mesh of object 3";
+  d.name = "bunny\n#declare X = 1;";
+  d.origin = "objects/3";
+  const SdlText t = write_declaration(d, "t.json");
+  EXPECT_TRUE(t.errors.empty());
+  EXPECT_EQ(t.text, "// mesh of object 3 bunny__declare X _ 1_\n#declare Phong_Mesh_3 = mesh2 {\n  vertex_vectors {\n    3,\n"
+                    "    <0, 0, 0>,\n    <1, 0, 0>,\n    <0, 1, 0>\n  }\n  face_indices {\n    1,\n    <0, 1, 2>\n  }\n}\n");
+}
+
+TEST(SdlWriter, OnlyGeneratedIdentifiersAndIncludeNamesAreWritten) {
+  EXPECT_TRUE(is_sdl_identifier("Phong_Mesh_12"));
+  EXPECT_TRUE(is_include_name("phong-mesh12-00ff.inc"));
+  for (const char* bad : {"", "1x", "a b", "a\"b", "a;b"}) EXPECT_FALSE(is_sdl_identifier(bad)) << bad;
+  for (const char* bad : {"", ".hidden", "-x.inc", "a/b.inc", "a\"b.inc", "a b.inc", "../x.inc"}) EXPECT_FALSE(is_include_name(bad)) << bad;
+  PovScene s = one_sphere();
+  s.includes = {"a\"} #declare"};
+  s.objects[0].shape = PovDeclared{"x } light_source"};
+  const SdlText t = write_sdl(s);
+  EXPECT_EQ(t.errors.size(), 2u);
+  EXPECT_EQ(t.text.find("#include"), std::string::npos) << t.text;
+  EXPECT_EQ(t.text.find("light_source"), std::string::npos) << t.text;
+  PovMeshDeclaration d;
+  d.identifier = "x = 1; light_source";
+  const SdlText decl = write_declaration(d, "t.json");
+  EXPECT_EQ(decl.errors.size(), 1u);
+  EXPECT_EQ(decl.text.find("light_source"), std::string::npos) << decl.text;
+}
+
 }  // namespace
 }  // namespace phong::pov

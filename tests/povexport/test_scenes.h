@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec4.hpp>
+
 #include "../support/scene_builder.h"
 #include "scene/scene.h"
 
@@ -35,5 +37,38 @@ inline constexpr double e0_diffuse = 0.24;
 inline constexpr double e0_specular = 0.0536870912;
 // Ambient plus one unattenuated light: 0.3436870912.
 inline constexpr double e0_value = e0_ambient + e0_diffuse + e0_specular;
+
+// A scene that needs several passes and shares a mesh: 16×12 pixels, 2×2 samples, a windowed
+// light (its own pass; bright enough for highlights above 1) and a point light with shadows, a
+// floor plane, a sphere, and one octahedron mesh (smooth normals) used by two objects, the
+// second moved and with another material, plus a flat-shaded triangle mesh of its own.
+inline Scene multipass_mesh_scene() {
+  Scene s;
+  s.source = "multipass.json";
+  s.output = {16, 12, 2};
+  s.camera.position = {0.4, 1.2, 5};
+  s.camera.look_at = {0, 0, 0};
+  s.camera.fov = 50;
+  s.ambient = {0.3, 0.3, 0.3};
+  s.background = {0.05, 0.1, 0.2};
+  const int red = add_material(s, {0.9, 0.2, 0.1}, 0.2, 0.7, 0.5, 20);
+  const int grey = add_material(s, {0.6, 0.6, 0.6}, 0.3, 0.8, 0.1, 5);
+  add_plane(s, {0, -1, 0}, {0, 1, 0}, grey);
+  add_sphere(s, {-1.3, -0.3, 0}, 0.7, red);
+  const std::vector<Vec3> octa = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const std::vector<glm::ivec3> faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  Mesh& a = add_mesh(s, octa, octa, faces, red);
+  a.transform[3] = glm::dvec4(0.6, 0, 0.3, 1);
+  Mesh& b = add_mesh(s, octa, octa, faces, grey);
+  b.transform[0][0] = b.transform[1][1] = b.transform[2][2] = 0.5;
+  b.transform[3] = glm::dvec4(1.6, 0.2, -1, 1);
+  add_mesh(s, {{-2, 1, -2}, {2, 1, -2}, {0, 2.5, -2}}, {}, {{0, 1, 2}}, grey);
+  Light& w = add_point_light(s, {1.5, 2.5, 2}, {1.8, 1.6, 1.5});
+  w.attenuation.model = AttenuationModel::windowed;
+  w.attenuation.radius = 6;
+  w.attenuation.exponent = 2;
+  add_point_light(s, {-3, 4, 3}, {0.5, 0.5, 0.6});
+  return s;
+}
 
 }  // namespace phong::test
