@@ -5,6 +5,13 @@ target_link_libraries(validation_tests PRIVATE phong_validation phong_image GTes
 target_compile_definitions(validation_tests PRIVATE PHONG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
 
+# The pixel classes on scenes built at each band's edge: no POV-Ray needed (label unit).
+add_executable(pixel_classes_tests pixel_classes_test.cpp)
+target_link_libraries(pixel_classes_tests PRIVATE phong_validation phong_renderer phong_scene GTest::gtest_main
+                                                  phong_warnings)
+target_include_directories(pixel_classes_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+gtest_discover_tests(pixel_classes_tests PROPERTIES LABELS unit)
+
 file(GLOB validation_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/validation/*.json)
 foreach(scene ${validation_scenes})
   get_filename_component(name ${scene} NAME_WE)

@@ -39,8 +39,17 @@ fs::path write_scene(const fs::path& dir, const std::string& extra = "") {
 
 bool povray_available() { return !find_povray().empty(); }
 
+// In CI (CI=true) a missing POV-Ray is a failure; elsewhere the test is skipped.
+#define REQUIRE_POVRAY()                                                                   \
+  do {                                                                                     \
+    if (povray_available()) break;                                                         \
+    const char* ci = std::getenv("CI");                                                    \
+    if (ci != nullptr && std::string(ci) == "true") FAIL() << "POV-Ray missing in CI";     \
+    GTEST_SKIP() << "POV-Ray not installed (Debian package povray)";                       \
+  } while (false)
+
 TEST(Harness, MatchingSceneComparesEveryLayerAndPasses) {
-  if (!povray_available()) GTEST_SKIP() << "POV-Ray not installed (Debian package povray)";
+  REQUIRE_POVRAY();
   const fs::path dir = temp_dir("match");
   const SceneReport r = validate_scene(write_scene(dir), {.report_dir = dir / "report", .threads = 1});
   ASSERT_TRUE(r.error.empty()) << r.error;
@@ -59,7 +68,7 @@ TEST(Harness, MatchingSceneComparesEveryLayerAndPasses) {
 }
 
 TEST(Harness, DeclaredToleranceReplacesTheDerivedOne) {
-  if (!povray_available()) GTEST_SKIP() << "POV-Ray not installed (Debian package povray)";
+  REQUIRE_POVRAY();
   const fs::path dir = temp_dir("declared");
   const SceneReport r = validate_scene(
       write_scene(dir, R"(, "validation": { "tolerance_lsb": 7, "reason": "a test of the mechanism" })"),
@@ -80,6 +89,8 @@ TEST(Harness, FailingPovRayIsAClearErrorWithItsLog) {
   const SceneReport r = validate_scene(write_scene(dir), {.report_dir = dir / "report", .threads = 1});
   ::unsetenv("PHONG_POVRAY");
   EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.status, ValidationStatus::error);
+  EXPECT_TRUE(r.comparisons.empty()) << "an error has no figures";
   EXPECT_NE(r.error.find("POV-Ray exited with status 3"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("Parse Error: this is not POV-Ray"), std::string::npos) << r.error;
 }
@@ -90,6 +101,7 @@ TEST(Harness, MissingPovRayIsAClearError) {
   const SceneReport r = validate_scene(write_scene(dir), {.report_dir = dir / "report", .threads = 1});
   ::unsetenv("PHONG_POVRAY");
   EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.status, ValidationStatus::error);
   EXPECT_NE(r.error.find("cannot run POV-Ray"), std::string::npos) << r.error;
 }
 
@@ -99,7 +111,73 @@ TEST(Harness, BadSceneIsReportedWithTheLoaderDiagnostics) {
   std::ofstream(p) << R"({ "format": "phong-scene", "version": 1, "objects": [ { "type": "sphere", "radius": -1 } ] })";
   const SceneReport r = validate_scene(p, {.report_dir = dir / "report"});
   EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.status, ValidationStatus::error);
+  EXPECT_TRUE(r.files.empty()) << "nothing was written for a scene that does not load";
   EXPECT_NE(r.error.find("#/objects/0/radius: error:"), std::string::npos) << r.error;
+}
+
+TEST(Harness, RangeCoversTheBrightestSampleNotThePixelAverage) {
+  REQUIRE_POVRAY();
+  // 2×2 samples of one pixel on the wall x = 0 at y, z = ±0.25; an inverse-square light 0.1 in
+  // front of one sample gives it Kd·O·Ip/h² = 0.0105/0.01 = 1.05 while the pixel averages
+  // below 0.3 (pixel_classes_test.cpp derives it). POV-Ray renders the samples as pixels, so
+  // the range must be 2 (the power of two above 1.05), or that sample clips at 65535 and the
+  // image differs by ~800 LSB.
+  const fs::path dir = temp_dir("range");
+  const fs::path p = dir / "bright-sample.json";
+  std::ofstream(p) << R"({ "format": "phong-scene", "version": 1,
+    "output": { "width": 1, "height": 1, "samples": 2 },
+    "camera": { "type": "orthographic", "position": [1, 0, 0], "look_at": [0, 0, 0], "height": 1 },
+    "ambient": [0, 0, 0],
+    "materials": { "m": { "color": [1, 1, 1], "ka": 0, "kd": 1, "ks": 0 } },
+    "lights": [ { "type": "point", "position": [0.1, 0.25, 0.25], "intensity": [0.0105, 0.0105, 0.0105],
+                  "attenuation": { "model": "inverse_square" } } ],
+    "objects": [ { "type": "plane", "point": [0, 0, 0], "normal": [1, 0, 0], "material": "m" } ] })";
+  const SceneReport r = validate_scene(p, {.report_dir = dir / "report", .threads = 1});
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.range, 2.0);
+  for (const Comparison& c : r.comparisons) EXPECT_TRUE(c.passed) << c.name << " max " << c.stats.max;
+  EXPECT_EQ(r.status, ValidationStatus::passed);
+}
+
+TEST(Harness, DifferenceNoClassExplainsFailsNamingPixelLayerAndObject) {
+  REQUIRE_POVRAY();
+  // A "POV-Ray" that runs the real one and then paints sample (5, 4) of every beauty pass
+  // white: pixel (5, 4) of the image now differs by far more than any tolerance, on the
+  // sphere, with no band of POV-Ray's to explain it.
+  const fs::path dir = temp_dir("injected");
+  const fs::path fake = dir / "povray";
+  std::ofstream(fake) << R"(#!/bin/sh
+set -e
+for a in "$@"; do case "$a" in +O*) out="${a#+O}";; esac; done
+)" << '"' << find_povray().string() << R"(" "$@"
+case "$out" in *-id.png) ;; *) oiiotool "$out" --fill:color=1,1,1 1x1+5+4 -d uint16 -o "$out";; esac
+)";
+  fs::permissions(fake, fs::perms::owner_all);
+  std::ofstream(dir / "named.json") << R"({ "format": "phong-scene", "version": 1,
+    "output": { "width": 16, "height": 12 },
+    "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 30 },
+    "materials": { "m": { "color": [0.8, 0.4, 0.2], "ka": 0.1, "kd": 0.7 } },
+    "lights": [ { "type": "point", "name": "key", "position": [3, 4, 3] } ],
+    "objects": [ { "type": "sphere", "name": "ball", "radius": 1.5, "material": "m" } ] })";
+  ::setenv("PHONG_POVRAY", fake.c_str(), 1);
+  const SceneReport r = validate_scene(dir / "named.json", {.report_dir = dir / "report", .threads = 1});
+  ::unsetenv("PHONG_POVRAY");
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.status, ValidationStatus::failed);
+  bool named = false;
+  for (const PixelFinding& f : r.findings) {
+    if (f.comparison != "image" || f.pixel_class != "unexplained") continue;
+    EXPECT_EQ(f.x, 5);
+    EXPECT_EQ(f.y, 4);
+    EXPECT_GT(f.error_lsb, 1000);
+    ASSERT_EQ(f.objects.size(), 1u);
+    EXPECT_EQ(f.objects[0], "ball");
+    named = true;
+  }
+  EXPECT_TRUE(named) << "no unexplained finding for the image";
+  for (const Comparison& c : r.comparisons) EXPECT_EQ(c.passed, false) << c.name << ": every pass was painted";
+  EXPECT_EQ(r.light_names, std::vector<std::string>{"key"});
 }
 
 }  // namespace
