@@ -101,7 +101,8 @@ struct Triangle : ObjectCommon {
 };
 
 // A triangle mesh, from an OBJ file or inline arrays. With normals (one per position) it is
-// smooth-shaded by barycentric interpolation of the unit vertex normals.
+// smooth-shaded by barycentric interpolation of the unit vertex normals in object space, the
+// blend then mapped by the inverse transpose of the transform (POV-Ray's mesh2 rule).
 struct Mesh : ObjectCommon {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;        // empty, or one unit normal per position

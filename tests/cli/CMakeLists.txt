@@ -4,7 +4,8 @@ foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_out
         export_pov_writes_sdl_command_and_report batch_renders_every_scene_at_every_size
         batch_output_pattern_errors batch_reports_bad_scene_and_renders_the_rest batch_never_overwrites_its_own_image
         missing_image_library_is_a_clear_error out_of_memory_is_a_clear_error
-        size_override_beyond_the_pixel_limit_is_refused)
+        size_override_beyond_the_pixel_limit_is_refused validate_exit_status_pass_fail_error
+        validate_progress_on_a_terminal_only)
   add_test(NAME cli.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:phong> ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()

@@ -142,6 +142,50 @@ case $case in
     [ "$(cat "$work/out.png")" = precious ] || fail "existing output was touched"
     "$work/phong" export-pov "$src/scenes/01-ambient.json" -o "$work/s.pov" || fail "export-pov needs no image library"
     ;;
+  validate_exit_status_pass_fail_error)
+    # 0 when every scene passed, 1 when one failed, 2 when one could not be validated; the last
+    # line is always "N passed, N failed".
+    scene="$src/scenes/validation/01-sphere-plane.json"
+    "$phong" validate "$scene" --report "$work/r0" --width 32 --height 24 > "$work/out0" 2>&1
+    code=$?
+    [ $code -eq 0 ] || fail "a passing scene: exit $code: $(cat "$work/out0")"
+    [ "$(tail -n 1 "$work/out0")" = "1 passed, 0 failed" ] || fail "last line: $(tail -n 1 "$work/out0")"
+    # A POV-Ray that paints one sample of each beauty pass white: a real, unexplained difference.
+    real=$(command -v povray)
+    printf '#!/bin/sh\nset -e\nfor a in "$@"; do case "$a" in +O*) out="${a#+O}";; esac; done\n"%s" "$@"\ncase "$out" in *-id.png) ;; *) oiiotool "$out" --fill:color=1,1,1 1x1+3+2 -d uint16 -o "$out";; esac\n' "$real" > "$work/povray"
+    chmod +x "$work/povray"
+    PHONG_POVRAY="$work/povray" "$phong" validate "$scene" --report "$work/r1" --width 32 --height 24 > "$work/out1" 2>&1
+    code=$?
+    [ $code -eq 1 ] || fail "a failing scene: exit $code: $(cat "$work/out1")"
+    grep -q "^FAIL 01-sphere-plane" "$work/out1" || fail "no FAIL line: $(cat "$work/out1")"
+    grep -q "unexplained pixel (3, 2)" "$work/out1" || fail "the pixel is not named: $(cat "$work/out1")"
+    grep -q "phong explain .*01-sphere-plane.json 3 2" "$work/out1" || fail "no command to inspect it: $(cat "$work/out1")"
+    [ "$(tail -n 1 "$work/out1")" = "0 passed, 1 failed" ] || fail "last line: $(tail -n 1 "$work/out1")"
+    # A scene that does not load, beside one that passes: ERROR with its cause, exit 2.
+    printf '{ "format": ' > "$work/broken.json"
+    "$phong" validate "$work/broken.json" "$scene" --report "$work/r2" --width 32 --height 24 > "$work/out2" 2>&1
+    code=$?
+    [ $code -eq 2 ] || fail "an unloadable scene: exit $code: $(cat "$work/out2")"
+    grep -q "^ERROR broken: .*broken.json:1:13: error: syntax error" "$work/out2" || fail "no ERROR line: $(cat "$work/out2")"
+    grep -q "FAIL broken" "$work/out2" && fail "an error reported as a failure"
+    [ "$(tail -n 1 "$work/out2")" = "1 passed, 0 failed" ] || fail "last line: $(tail -n 1 "$work/out2")"
+    # An unwritable report folder is an error, and no report is claimed.
+    touch "$work/file"
+    "$phong" validate "$scene" --report "$work/file/r" --width 32 --height 24 > "$work/out3" 2>&1
+    code=$?
+    [ $code -eq 2 ] || fail "an unwritable report: exit $code: $(cat "$work/out3")"
+    grep -q "^report:" "$work/out3" && fail "claims a report it did not write: $(cat "$work/out3")"
+    ;;
+  validate_progress_on_a_terminal_only)
+    # On a terminal (script(1) gives it one) a progress line counts scenes and POV-Ray passes;
+    # piped, nothing but the results.
+    scene="$src/scenes/validation/01-sphere-plane.json"
+    script -qec "'$phong' validate '$scene' --report '$work/r' --width 16 --height 12" /dev/null > "$work/tty" 2>&1 ||
+      fail "on a terminal: exit $?: $(cat "$work/tty")"
+    grep -q "validate: 1/1 scenes, [0-9]*/[0-9]* POV-Ray passes" "$work/tty" || fail "no progress line: $(cat -v "$work/tty")"
+    "$phong" validate "$scene" --report "$work/r" --width 16 --height 12 > "$work/pipe" 2>&1 || fail "piped: exit $?"
+    grep -q "POV-Ray passes" "$work/pipe" && fail "progress when not on a terminal: $(cat "$work/pipe")"
+    ;;
   *) fail "unknown case $case" ;;
 esac
 echo "PASS $case"
