@@ -1,8 +1,8 @@
 // validate_scene: phong and POV-Ray images of one scene, compared layer by layer.
 //
 // Precision: both renderers' images are compared as 16-bit PNG samples of value/range, where
-// range (a power of two ≥ 1) is chosen from phong's image so no value clips: one LSB is
-// range/65535. Each quantised image is within ½ LSB of its float value, so a comparison of
+// range (a power of two ≥ 1) is chosen from phong's brightest sample so no value of any pass
+// clips: one LSB is range/65535. Each quantised image is within ½ LSB of its float value, so a comparison of
 // phong's image with the sum of P POV-Ray passes may differ by (1 + P)/2 LSB from rounding
 // alone; that is its tolerance, plus kFloatSlack for POV-Ray's float32 colour arithmetic.
 #include "validation/harness.h"
@@ -155,8 +155,11 @@ class SceneValidation {
     for (const pov::Approximation& a : whole.approximations) report_.approximations.push_back(a.what + ": " + a.bound);
     std::vector<std::size_t> image_passes;
     std::size_t id_pass = 0;
-    for (const pov::Pass& pass : whole.passes)
-      (pass.kind == pov::PassKind::id ? id_pass : image_passes.emplace_back()) = plan_pass(pass, "image");
+    for (const pov::Pass& pass : whole.passes) {
+      const std::size_t k = plan_pass(pass, "image");
+      if (pass.kind == pov::PassKind::id) id_pass = k;
+      else image_passes.push_back(k);
+    }
     const pov::Export split = export_passes(pov::ExportOptions::Terms::all, true, false);
     const pov::Export diffuse = export_passes(pov::ExportOptions::Terms::diffuse, true, false);
     const pov::Export specular = export_passes(pov::ExportOptions::Terms::specular, true, false);
@@ -261,7 +264,7 @@ class SceneValidation {
   std::size_t plan_pass(const pov::Pass& pass, const std::string& tag) {
     const bool id = pass.kind == pov::PassKind::id;
     for (std::size_t k = 0; k < images_.size(); ++k)
-      if (jobs_[images_[k].job].args.size() && sdl_[images_[k].job] == pass.sdl && images_[k].id == id) return k;
+      if (images_[k].id == id && sdl_[images_[k].job] == pass.sdl) return k;
     const std::string stem = "pov-" + tag + "-" + pass.name;
     const fs::path pov_file = dir_ / (stem + ".pov"), png = dir_ / (stem + ".png"), log = dir_ / (stem + ".log");
     {
