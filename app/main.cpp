@@ -49,7 +49,7 @@ struct OutputOverrides {
   void add_to(CLI::App* cmd) {
     cmd->add_option("--width", width, "override output.width")->check(CLI::Range(1, phong::kMaxImageSide));
     cmd->add_option("--height", height, "override output.height")->check(CLI::Range(1, phong::kMaxImageSide));
-    cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, 64));
+    cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, phong::kMaxSamples));
   }
   void apply(phong::Scene& scene) const {
     if (width) scene.output.width = *width;
@@ -107,17 +107,16 @@ bool render_image(const phong::Scene& scene, const std::string& scene_file, cons
   const double write_s = seconds_since(t3);
 
   if (args.stats) {
+    const phong::PlanStats st = phong::stats_of(plan);
     std::fprintf(stderr,
                  "phong: %s: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the "
                  "light BVH), shading: specular %s, attenuation %s, shadows %s\n"
                  "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s; waited %.4f s for "
                  "OpenImageIO to load\n",
-                 path.c_str(), plan.width, plan.height, plan.samples, plan.samples, plan.triangles.size(),
-                 plan.bvh.nodes.size(),
-                 static_cast<double>(plan.bvh.nodes.size() * sizeof(phong::BvhNode) +
-                                     plan.bvh.items.size() * sizeof(std::int32_t)) / (1 << 20),
-                 plan.lights.size(), plan.culled_lights.size(), plan.features.specular ? "on" : "off",
-                 plan.features.attenuation ? "on" : "off", plan.features.shadows ? "on" : "off", load_s, build_s,
+                 path.c_str(), plan.width, plan.height, plan.samples, plan.samples, st.triangles, st.bvh_nodes,
+                 static_cast<double>(st.bvh_bytes) / (1 << 20), st.lights, st.culled_lights,
+                 st.features.specular ? "on" : "off", st.features.attenuation ? "on" : "off",
+                 st.features.shadows ? "on" : "off", load_s, build_s,
                  trace_s, write_s, load_s + build_s + trace_s + write_s, wait_s);
   }
   return true;

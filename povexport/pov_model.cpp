@@ -12,6 +12,7 @@
 #include <glm/matrix.hpp>
 
 #include "scene/camera.h"
+#include "scene/vector_math.h"
 
 namespace phong::pov {
 
@@ -109,7 +110,7 @@ double point_box_surface_distance(const Vec3& p, const Vec3& lo, const Vec3& hi)
 // The world plane of a (transformed) plane object: unit normal and a point.
 void world_plane(const Plane& plane, Vec3& normal, Vec3& point) {
   const glm::dmat3 a(plane.transform);
-  normal = glm::normalize(glm::transpose(glm::inverse(a)) * plane.normal);
+  normal = glm::normalize(normal_matrix(a) * plane.normal);
   point = transform_point(plane.transform, plane.point);
 }
 

@@ -236,8 +236,8 @@ struct Builder {
     const Vec3 extent = centroid_bounds.hi - centroid_bounds.lo;
     if (extent.y > extent[axis]) axis = 1;
     if (extent.z > extent[axis]) axis = 2;
-    // The stack in traverse() holds 64 entries; depth 60 is far beyond any sane SAH tree.
-    if (count <= 1 || extent[axis] <= 0 || depth >= 60) return make_leaf(index, begin, count);
+    // kMaxBvhDepth (bvh.h) is far beyond any sane SAH tree; it keeps traverse()'s stack safe.
+    if (count <= 1 || extent[axis] <= 0 || depth >= kMaxBvhDepth) return make_leaf(index, begin, count);
 
     // Bin the centroids along the widest axis and sweep for the cheapest split.
     const double k = kBins / extent[axis];

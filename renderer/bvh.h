@@ -63,13 +63,19 @@ struct RayBoxTest {
   }
 };
 
+// The traversal keeps the far children it has yet to visit on a fixed stack: one entry per level
+// at most, so the builder stops splitting at kMaxBvhDepth.
+inline constexpr int kBvhTraversalStack = 64;
+inline constexpr int kMaxBvhDepth = 60;
+static_assert(kMaxBvhDepth < kBvhTraversalStack, "a tree of kMaxBvhDepth levels must fit the traversal stack");
+
 // Visits leaves in near-to-far order. hit_item(item, t_max&) tests one item and returns true
 // if it found a hit (lowering t_max to its distance); with any_hit the first hit ends the walk.
 template <bool any_hit, typename HitItem>
 bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitItem&& hit_item) {
   if (bvh.empty()) return false;
   const RayBoxTest test(ray);
-  std::int32_t stack[64];
+  std::int32_t stack[kBvhTraversalStack];
   int top = 0;
   std::int32_t node = 0;
   bool found = false;
@@ -103,7 +109,7 @@ bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitIte
 template <typename Visit>
 void visit_containing(const Bvh& bvh, const Vec3& p, Visit&& visit) {
   if (bvh.empty()) return;
-  std::int32_t stack[64];
+  std::int32_t stack[kBvhTraversalStack];
   int top = 0;
   std::int32_t node = 0;
   for (;;) {

@@ -3,6 +3,7 @@
 // transform allows it.
 #include "renderer/render_plan.h"
 #include "scene/huge_pages.h"
+#include "scene/vector_math.h"
 
 #include <algorithm>
 #include <array>
@@ -81,7 +82,7 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
       e.material = s.material;
       e.object = s.object;
       e.world_to_object = glm::inverse(s.transform);
-      e.normal_to_world = glm::transpose(glm::inverse(a));
+      e.normal_to_world = normal_matrix(a);
       e.center = s.center;
       e.radius = s.radius;
       e.bounds = transformed_bounds(s.transform, s.center - Vec3(s.radius), s.center + Vec3(s.radius));
@@ -103,7 +104,7 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
       o.material = b.material;
       o.object = b.object;
       o.world_to_object = glm::inverse(b.transform);
-      o.normal_to_world = glm::transpose(glm::inverse(a));
+      o.normal_to_world = normal_matrix(a);
       o.lo = b.min;
       o.hi = b.max;
       o.bounds = transformed_bounds(b.transform, b.min, b.max);
@@ -115,7 +116,7 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
     p.material = pl.material;
     p.object = pl.object;
     p.point = transform_point(pl.transform, pl.point);
-    p.normal = glm::normalize(glm::transpose(glm::inverse(linear_part(pl.transform))) * pl.normal);
+    p.normal = glm::normalize(normal_matrix(linear_part(pl.transform)) * pl.normal);
     plan.planes.push_back(p);
   }
   // The per-triangle and per-vertex arrays are big for big meshes (1.3 M triangles: 31 MB of
@@ -148,21 +149,21 @@ void compile_objects(const Scene& scene, RenderPlan& plan) {
     // The normals stay in object space: the shading blends them there and maps the blend
     // (smooth_normal), as POV-Ray does. Mapping each normal to world space first would blend
     // different directions with different weights whenever A is not a similarity.
-    std::int32_t normal_matrix = kFlatTriangle;
+    std::int32_t normals = kFlatTriangle;  // the triangles' index into plan.normal_matrices
     if (m.normals.empty()) {
       plan.vertex_normals.resize(plan.vertices.size(), Vec3(0.0));
     } else {
       plan.vertex_normals.insert(plan.vertex_normals.end(), m.normals.begin(), m.normals.end());
       const glm::dmat3 a = linear_part(m.transform);
       if (a == glm::dmat3(1.0)) {
-        normal_matrix = kUntransformedNormals;
+        normals = kUntransformedNormals;
       } else {
-        normal_matrix = static_cast<std::int32_t>(plan.normal_matrices.size());
-        plan.normal_matrices.push_back(glm::transpose(glm::inverse(a)));
+        normals = static_cast<std::int32_t>(plan.normal_matrices.size());
+        plan.normal_matrices.push_back(normal_matrix(a));
       }
     }
     for (const glm::ivec3& f : m.indices)
-      add_triangle(plan, base + f.x, base + f.y, base + f.z, normal_matrix, m.material, m.object);
+      add_triangle(plan, base + f.x, base + f.y, base + f.z, normals, m.material, m.object);
   }
 }
 
@@ -302,12 +303,20 @@ RenderPlan compile(const Scene& scene, const Output& output, const CompileOption
     p.shadows = l.shadows;
     plan.lights.push_back(p);
   }
-  plan.options = options;
   plan.features = options.specialise ? features_of(plan) : SceneFeatures{};
   if (options.cull_lights) build_light_culling(plan);
   compile_objects(scene, plan);
   build_acceleration(plan);
   return plan;
+}
+
+PlanStats stats_of(const RenderPlan& plan) {
+  return {.triangles = plan.triangles.size(),
+          .bvh_nodes = plan.bvh.nodes.size(),
+          .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh.items.size() * sizeof(std::int32_t),
+          .lights = plan.lights.size(),
+          .culled_lights = plan.culled_lights.size(),
+          .features = plan.features};
 }
 
 }  // namespace phong

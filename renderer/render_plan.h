@@ -75,7 +75,6 @@ struct RenderPlan {
   std::vector<PrimRef> bvh_prims;
   Bvh bvh;
 
-  CompileOptions options;
   SceneFeatures features;
   // Light culling (options.cull_lights and at least one windowed point light): the lights a
   // point may receive are always_lit ∪ {windowed lights whose padded bounding box holds it},
@@ -99,6 +98,17 @@ inline constexpr double kEpsilonRelative = 1e-9;
 // the BVH (2^30 or more bounded objects and triangles, or triangle vertices), std::bad_alloc
 // when memory runs out.
 RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options = {});
+
+// What --stats reports of a plan, so callers need not reach into the BVH.
+struct PlanStats {
+  std::size_t triangles = 0;
+  std::size_t bvh_nodes = 0;
+  std::size_t bvh_bytes = 0;      // nodes and item indices
+  std::size_t lights = 0;
+  std::size_t culled_lights = 0;  // windowed lights in the light BVH
+  SceneFeatures features;
+};
+PlanStats stats_of(const RenderPlan& plan);
 
 // The triangle's vertex 0 and edges, computed from its corners as compile() computes them.
 inline TriangleGeom geometry_of(const RenderPlan& plan, const TrianglePrim& t) {

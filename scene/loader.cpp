@@ -731,7 +731,7 @@ class Loader {
     if (auto f = field(v, at, "width")) width = integer(*f->value, f->at, 1, kMaxImageSide);
     if (auto f = field(v, at, "height")) height = integer(*f->value, f->at, 1, kMaxImageSide);
     if (auto f = field(v, at, "samples")) {
-      if (auto s = integer(*f->value, f->at, 1, 64)) scene_.output.samples = static_cast<int>(*s);
+      if (auto s = integer(*f->value, f->at, 1, kMaxSamples)) scene_.output.samples = static_cast<int>(*s);
     }
     if (width) scene_.output.width = static_cast<int>(*width);
     if (height) scene_.output.height = static_cast<int>(*height);

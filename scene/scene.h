@@ -24,10 +24,13 @@ using Vec3 = glm::dvec3;
 using Mat4 = glm::dmat4;
 using Color = glm::dvec3;
 
+// The largest N of an N×N sample grid (the loader and the command line both take 1…kMaxSamples).
+inline constexpr int kMaxSamples = 64;
+
 struct Output {
   int width = 640;
   int height = 480;
-  int samples = 1;  // N: an N×N grid of sample positions per pixel
+  int samples = 1;  // N: an N×N grid of sample positions per pixel, 1…kMaxSamples
 };
 
 enum class CameraType { perspective, orthographic };

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 
 #include "scene/scene.h"
 
@@ -28,5 +29,9 @@ inline std::optional<Vec3> unit(Vec3 v) {
   v /= m;
   return v / glm::length(v);
 }
+
+// The matrix that maps normals of an object transformed by `linear` (its linear part): the
+// inverse transpose. The one definition the renderer and the exporter use.
+inline glm::dmat3 normal_matrix(const glm::dmat3& linear) { return glm::transpose(glm::inverse(linear)); }
 
 }  // namespace phong
