@@ -42,9 +42,13 @@ struct HeatmapClass {
   float rgb[3] = {0.5f, 0.5f, 0.5f};  // display-encoded colour
 };
 
-// |a − b| (largest channel) divided by `full_scale`, through a perceptual colour map; a pixel
-// whose pixel_class entry k is not 0 is drawn in classes[k − 1].rgb instead (an empty
-// pixel_class compares every pixel). Written atomically as PNG.
+// |a − b| (largest channel) divided by `full_scale`, through the perceptual colour map
+// "inferno" (black at 0, yellow at ≥ 1, sRGB-encoded); a pixel whose pixel_class entry k is
+// not 0 is drawn in classes[k − 1].rgb instead (an empty pixel_class compares every pixel).
+// Where the image is at least 96 pixels wide, a legend strip goes below it (the file is that
+// much taller; the map's own pixels are unchanged): the ramp from "0" to ">= full scale" with
+// a tick every quarter, and a swatch and label for each class the image shows (labels in
+// ASCII, font DejaVuSans; without the font, unlabelled). Written atomically as 8-bit PNG.
 Diagnostics write_heatmap(const ImageData& a, const ImageData& b, std::span<const std::uint8_t> pixel_class,
                           std::span<const HeatmapClass> classes, double full_scale, const std::filesystem::path& path);
 
