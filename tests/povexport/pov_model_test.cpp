@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include "povexport/pov_model.h"
-#include "scene/camera.h"
 #include "test_scenes.h"
 
 namespace phong::pov {
@@ -14,46 +13,91 @@ namespace {
 
 using test::add_material;
 
-TEST(PovModel, PerspectiveCameraIsMakeCameraFrameVerbatim) {
+// The camera's vectors, derived by hand from the camera definition (docs/model.md, "Camera rays
+// and sampling", and scene/camera.h): D̂ = normalize(look_at − position), R̂ = normalize(D̂ × up),
+// Û = R̂ × D̂; perspective |U| = 1, |D| = 1/(2·tan(fov/2)), |R| = W/H; orthographic |U| = height,
+// |R| = height·W/H, |D| = 1. The exporter writes them as direction/right/up (docs/model.md,
+// "POV-Ray 3.7 semantics", Camera), with lengths × scale only where they are lengths.
+constexpr double kCameraTolerance = 1e-15;  // a few roundings of numbers of size ~1
+
+void expect_near(const Vec3& actual, const Vec3& expected, const char* what) {
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(actual[a], expected[a], kCameraTolerance) << what << ", component " << a;
+}
+
+TEST(PovModel, PerspectiveCameraVectorsAreTheDerivedFrame) {
+  // Looking from (1, 2, 3) towards (4, 2, −1): the view vector is (3, 0, −4), length 5, so
+  // D̂ = (0.6, 0, −0.8). With up = (0, 1, 0):
+  //   D̂ × up = (0·0 − (−0.8)·1, (−0.8)·0 − 0.6·0, 0.6·1 − 0·0) = (0.8, 0, 0.6) = R̂ (unit already),
+  //   Û = R̂ × D̂ = (0·(−0.8) − 0.6·0, 0.6·0.6 − 0.8·(−0.8), 0.8·0 − 0·0.6) = (0, 1, 0).
+  // fov = 90°: |D| = 1/(2·tan 45°) = 0.5; 8×6 pixels: |R| = 8/6 = 4/3; |U| = 1.
+  //   D = (0.3, 0, −0.4), R = (16/15, 0, 0.8), U = (0, 1, 0).
   Camera cam;
   cam.position = {1, 2, 3};
-  cam.look_at = {-1, 0.5, 2};
-  cam.up = {0, 1, 0.2};
-  cam.fov = 50;
-  const Output out{8, 6, 1};
-  const CameraFrame f = make_camera_frame(cam, 8, 6);
-  const PovCamera c = convert_camera(cam, out, 1);
+  cam.look_at = {4, 2, -1};
+  cam.up = {0, 1, 0};
+  cam.fov = 90;
+  const PovCamera c = convert_camera(cam, Output{8, 6, 1}, 1);
   EXPECT_FALSE(c.orthographic);
-  EXPECT_EQ(c.location, f.origin);
-  EXPECT_EQ(c.direction, f.D);
-  EXPECT_EQ(c.right, f.R);
-  EXPECT_EQ(c.up, f.U);
+  EXPECT_EQ(c.location, Vec3(1, 2, 3));
+  expect_near(c.direction, Vec3(0.3, 0, -0.4), "direction");
+  expect_near(c.right, Vec3(16.0 / 15.0, 0, 0.8), "right");
+  expect_near(c.up, Vec3(0, 1, 0), "up");
+}
+
+TEST(PovModel, PerspectiveCameraRollsWithUpAndIgnoresItsComponentAlongTheView) {
+  // From (0, 0, 5) towards the origin: D̂ = (0, 0, −1). up = (1, 1, 7) leans 45° to the right and
+  // has a component along the view, which the cross products drop:
+  //   D̂ × up = (0·7 − (−1)·1, (−1)·1 − 0·7, 0·1 − 0·1) = (1, −1, 0), R̂ = (1, −1, 0)/√2,
+  //   Û = R̂ × D̂ = ((−1)·(−1) − 0·0, 0·0 − 1·(−1), 1·0 − (−1)·0)/√2 = (1, 1, 0)/√2.
+  // fov = 60°: |D| = 1/(2·tan 30°) = √3/2; 4×2 pixels: |R| = 2; |U| = 1.
+  Camera cam;
+  cam.position = {0, 0, 5};
+  cam.look_at = {0, 0, 0};
+  cam.up = {1, 1, 7};
+  cam.fov = 60;
+  const PovCamera c = convert_camera(cam, Output{4, 2, 1}, 1);
+  const double r2 = 1 / std::sqrt(2.0);
+  EXPECT_EQ(c.location, Vec3(0, 0, 5));
+  expect_near(c.direction, Vec3(0, 0, -std::sqrt(3.0) / 2), "direction");
+  expect_near(c.right, Vec3(2 * r2, -2 * r2, 0), "right");
+  expect_near(c.up, Vec3(r2, r2, 0), "up");
+  // The vertical field of view follows: the ray through the top edge's middle, D + U/2, makes
+  // fov/2 = 30° with D (tan = |U/2|/|D| = 0.5/(√3/2) = 1/√3).
+  const Vec3 top = c.direction + 0.5 * c.up;
+  EXPECT_NEAR(std::acos(glm::dot(glm::normalize(top), glm::normalize(c.direction))), M_PI / 6, 1e-14);
 }
 
 TEST(PovModel, PerspectiveCameraKeepsItsAnglesUnderRescale) {
+  // The default camera, (0, 0, 5) looking at the origin with up (0, 1, 0) and fov 45°, 4×3:
+  // D̂ = (0, 0, −1), R̂ = (0, 0, −1) × (0, 1, 0) = (0·0 − (−1)·1, (−1)·0 − 0·0, 0) = (1, 0, 0),
+  // Û = (1, 0, 0) × (0, 0, −1) = (0·(−1) − 0·0, 0·0 − 1·(−1), 0) = (0, 1, 0);
+  // |D| = 1/(2·tan 22.5°) = 1/(2(√2 − 1)) = (√2 + 1)/2, |R| = 4/3, |U| = 1.
+  // Only the location is a length: × 8; D, R, U fix the field of view and stay.
   Camera cam;
   cam.position = {0, 0, 5};
-  const CameraFrame f = make_camera_frame(cam, 4, 3);
   const PovCamera c = convert_camera(cam, Output{4, 3, 1}, 8);
-  // Only the location is a length; D, R, U fix the field of view.
-  EXPECT_EQ(c.location, f.origin * 8.0);
-  EXPECT_EQ(c.direction, f.D);
-  EXPECT_EQ(c.right, f.R);
-  EXPECT_EQ(c.up, f.U);
+  EXPECT_EQ(c.location, Vec3(0, 0, 40));
+  expect_near(c.direction, Vec3(0, 0, -(std::sqrt(2.0) + 1) / 2), "direction");
+  expect_near(c.right, Vec3(4.0 / 3.0, 0, 0), "right");
+  expect_near(c.up, Vec3(0, 1, 0), "up");
 }
 
 TEST(PovModel, OrthographicCameraScalesLocationRightAndUp) {
+  // From (0, 1, −5) towards (0, 1, 0): D̂ = (0, 0, 1); with up = (0, 1, 0),
+  //   R̂ = (0, 0, 1) × (0, 1, 0) = (0·0 − 1·1, 1·0 − 0·0, 0·1 − 0·0) = (−1, 0, 0)
+  //   (looking along +z with y up, the image's right is −x), Û = (−1, 0, 0) × (0, 0, 1) =
+  //   (0·1 − 0·0, 0·0 − (−1)·1, 0) = (0, 1, 0).
+  // height 2, 4×2 pixels: |U| = 2, |R| = 2·4/2 = 4, |D| = 1. Scale 4 multiplies the lengths
+  // (location, R, U) but not the unit direction: location (0, 4, −20), right (−16, 0, 0),
+  // up (0, 8, 0), direction (0, 0, 1).
   const Camera cam = test::orthographic_camera({0, 1, -5}, {0, 1, 0}, 2);
-  const CameraFrame f = make_camera_frame(cam, 4, 2);
   const PovCamera c = convert_camera(cam, Output{4, 2, 1}, 4);
   EXPECT_TRUE(c.orthographic);
-  EXPECT_EQ(c.location, f.origin * 4.0);
-  EXPECT_EQ(c.direction, f.D);
-  // |R| × |U| is the view in POV units: (height·W/H) × height, times the scale.
-  EXPECT_EQ(c.right, f.R * 4.0);
-  EXPECT_EQ(c.up, f.U * 4.0);
-  EXPECT_DOUBLE_EQ(glm::length(c.up), 8.0);
-  EXPECT_DOUBLE_EQ(glm::length(c.right), 16.0);
+  EXPECT_EQ(c.location, Vec3(0, 4, -20));
+  expect_near(c.direction, Vec3(0, 0, 1), "direction");
+  expect_near(c.right, Vec3(-16, 0, 0), "right");
+  expect_near(c.up, Vec3(0, 8, 0), "up");
 }
 
 TEST(PovModel, FinishCarriesEveryCoefficientOfTheMaterial) {

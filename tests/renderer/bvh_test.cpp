@@ -1,12 +1,15 @@
 // The BVH returns exactly the brute-force closest hit and any-hit answer, on seeded random
-// scenes and rays; and the optimised builder makes, node for node and bit for bit, the tree of
-// the straightforward binned-SAH builder it replaced (kept below as the reference).
+// scenes and rays; both build_bvh overloads make trees with the structure traversal relies on
+// and find the brute-force nearest box; and the optimised builder makes, node for node and bit
+// for bit, the tree of the straightforward binned-SAH builder it replaced (kept below).
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -255,18 +258,196 @@ TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
   }
 }
 
-TEST(Bvh, BoundsCallbackBuildsTheSpanTree) {
-  std::mt19937_64 rng(99);
-  const std::vector<Aabb> boxes = random_boxes(rng, 3000, 0);
-  const Bvh a = build_bvh(boxes);
-  const Bvh b = build_bvh(boxes.size(), [&](std::size_t i) { return boxes[i]; });
-  ASSERT_EQ(a.nodes.size(), b.nodes.size());
-  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
-    ASSERT_EQ(std::memcmp(&a.nodes[i].bounds, &b.nodes[i].bounds, sizeof(Aabb)), 0);
-    ASSERT_EQ(a.nodes[i].offset, b.nodes[i].offset);
-    ASSERT_EQ(a.nodes[i].count, b.nodes[i].count);
+// Both overloads are checked below against properties that do not come from the builder: a
+// tree of boxes that hold what they must, and the brute-force nearest box on random rays.
+enum class Overload { span, callback };
+
+Bvh build_with(Overload overload, const std::vector<Aabb>& boxes) {
+  if (overload == Overload::span) return build_bvh(boxes);
+  return build_bvh(boxes.size(), [&](std::size_t i) { return boxes[i]; });
+}
+
+const char* name_of(Overload overload) { return overload == Overload::span ? "span" : "callback"; }
+
+bool contains(const Aabb& outer, const Aabb& inner) {
+  for (int a = 0; a < 3; ++a)
+    if (!(outer.lo[a] <= inner.lo[a] && inner.hi[a] <= outer.hi[a])) return false;
+  return true;
+}
+
+// The structure traverse() relies on (bvh.h): nodes in depth-first order (a left child right
+// after its parent, the right child after the whole left subtree), every item in exactly one
+// leaf, every item's box inside its leaf's box and every child's box inside its parent's, each
+// box the tight union of what it holds, leaves of 1…4 items (kMaxLeafItems in bvh.cpp) unless
+// every centroid in the leaf is the same point (nothing left to split) or the leaf is at the
+// builder's depth limit kMaxBvhDepth (which keeps traverse()'s stack from overflowing; flat
+// boxes, whose SAH costs are all 0, reach it), and no node deeper than that.
+void expect_valid_tree(const Bvh& bvh, const std::vector<Aabb>& boxes, const std::string& what) {
+  const std::size_t n = boxes.size();
+  if (n == 0) {
+    EXPECT_TRUE(bvh.empty()) << what;
+    EXPECT_TRUE(bvh.items.empty()) << what;
+    return;
   }
-  ASSERT_TRUE(std::equal(a.items.begin(), a.items.end(), b.items.begin(), b.items.end()));
+  ASSERT_FALSE(bvh.empty()) << what;
+  ASSERT_EQ(bvh.items.size(), n) << what;
+  ASSERT_LE(bvh.nodes.size(), 2 * n - 1) << what << ": a binary tree of at most n leaves";
+  std::vector<int> in_leaves(n, 0);  // per item: how many leaves list it
+  std::vector<int> slot_used(n, 0);  // per position in bvh.items: how many leaves cover it
+  struct Frame {
+    std::int32_t node;
+    int depth;
+  };
+  std::vector<Frame> stack{{0, 0}};
+  std::int32_t next_in_order = 0;  // depth-first pre-order: nodes are visited as 0, 1, 2, …
+  while (!stack.empty()) {
+    const Frame f = stack.back();
+    stack.pop_back();
+    ASSERT_EQ(f.node, next_in_order++) << what << ": nodes are not in depth-first order";
+    ASSERT_LE(f.depth, kMaxBvhDepth) << what << ": deeper than the builder's limit";
+    const BvhNode& node = bvh.nodes[static_cast<std::size_t>(f.node)];
+    if (node.count > 0) {
+      ASSERT_GE(node.offset, 0) << what;
+      ASSERT_LE(static_cast<std::size_t>(node.offset) + static_cast<std::size_t>(node.count), n) << what;
+      Aabb items_box, centroids;
+      for (std::int32_t k = node.offset; k < node.offset + node.count; ++k) {
+        ++slot_used[static_cast<std::size_t>(k)];
+        const std::int32_t item = bvh.items[static_cast<std::size_t>(k)];
+        ASSERT_GE(item, 0) << what;
+        ASSERT_LT(static_cast<std::size_t>(item), n) << what;
+        ++in_leaves[static_cast<std::size_t>(item)];
+        const Aabb& b = boxes[static_cast<std::size_t>(item)];
+        EXPECT_TRUE(contains(node.bounds, b)) << what << ": item " << item << " sticks out of leaf " << f.node;
+        items_box.grow(b);
+        centroids.grow(b.centroid());
+      }
+      EXPECT_TRUE(items_box.lo == node.bounds.lo && items_box.hi == node.bounds.hi)
+          << what << ": leaf " << f.node << "'s box is not the union of its items' boxes";
+      if (node.count > 4 && f.depth < kMaxBvhDepth) {
+        EXPECT_TRUE(centroids.lo == centroids.hi)
+            << what << ": leaf " << f.node << " holds " << node.count << " items with distinct centroids";
+      }
+    } else {
+      ASSERT_EQ(node.count, 0) << what;
+      const std::int32_t left = f.node + 1, right = node.offset;
+      ASSERT_GT(right, left) << what << ": inner node " << f.node;
+      ASSERT_LT(static_cast<std::size_t>(right), bvh.nodes.size()) << what << ": inner node " << f.node;
+      ASSERT_TRUE(node.axis >= 0 && node.axis <= 2) << what;
+      const Aabb& lb = bvh.nodes[static_cast<std::size_t>(left)].bounds;
+      const Aabb& rb = bvh.nodes[static_cast<std::size_t>(right)].bounds;
+      EXPECT_TRUE(contains(node.bounds, lb)) << what << ": left child of " << f.node << " sticks out";
+      EXPECT_TRUE(contains(node.bounds, rb)) << what << ": right child of " << f.node << " sticks out";
+      Aabb children = lb;
+      children.grow(rb);
+      EXPECT_TRUE(children.lo == node.bounds.lo && children.hi == node.bounds.hi)
+          << what << ": node " << f.node << "'s box is not the union of its children's";
+      stack.push_back({right, f.depth + 1});  // popped after the whole left subtree
+      stack.push_back({left, f.depth + 1});
+    }
+  }
+  EXPECT_EQ(static_cast<std::size_t>(next_in_order), bvh.nodes.size()) << what << ": unreachable nodes";
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(in_leaves[i], 1) << what << ": item " << i << " is in " << in_leaves[i] << " leaves";
+    ASSERT_EQ(slot_used[i], 1) << what << ": items[" << i << "] is in " << slot_used[i] << " leaves";
+  }
+}
+
+// Boxes that share centroids exactly (copies of a few boxes, and boxes centred on one point):
+// the one case where a leaf may hold more than 4 items.
+std::vector<Aabb> boxes_with_shared_centroids(std::mt19937_64& rng, int count) {
+  std::vector<Aabb> boxes = random_boxes(rng, 5, 0);
+  std::uniform_real_distribution<double> size(0.1, 2);
+  for (int i = 5; i < count; ++i) {
+    if (i % 2) {
+      boxes.push_back(boxes[static_cast<std::size_t>(i) % 5]);
+    } else {
+      Aabb b;
+      const Vec3 h(size(rng), size(rng), size(rng));
+      b.grow(Vec3(1, 2, 3) - h);
+      b.grow(Vec3(1, 2, 3) + h);
+      boxes.push_back(b);
+    }
+  }
+  return boxes;
+}
+
+TEST(Bvh, EveryItemIsInOneLeafAndEveryBoxHoldsItsSubtree) {
+  std::mt19937_64 rng(4242);
+  for (const Overload overload : {Overload::span, Overload::callback}) {
+    for (int shape = 0; shape < 6; ++shape) {
+      for (const int count : {0, 1, 2, 3, 4, 5, 9, 17, 100, 1000, 5000}) {
+        const std::vector<Aabb> boxes =
+            shape < 5 ? random_boxes(rng, count, shape) : boxes_with_shared_centroids(rng, std::max(count, 5));
+        const std::string what = std::string(name_of(overload)) + ", shape " + std::to_string(shape) + ", " +
+                                 std::to_string(boxes.size()) + " boxes";
+        expect_valid_tree(build_with(overload, boxes), boxes, what);
+        if (HasFatalFailure()) return;
+      }
+    }
+  }
+}
+
+// Where the ray enters the box, by the slab method written out on its own (not RayBoxTest):
+// the largest entry and smallest exit over the three slabs, clipped to [t_min, t_max].
+std::optional<double> entry_distance(const Aabb& b, const Ray& ray, double t_min, double t_max) {
+  for (int a = 0; a < 3; ++a) {
+    const double t0 = (b.lo[a] - ray.origin[a]) / ray.direction[a];
+    const double t1 = (b.hi[a] - ray.origin[a]) / ray.direction[a];
+    t_min = std::max(t_min, std::min(t0, t1));
+    t_max = std::min(t_max, std::max(t0, t1));
+  }
+  if (t_min > t_max) return std::nullopt;
+  return t_min;
+}
+
+TEST(Bvh, TraversalFindsTheBruteForceNearestBoxOnRandomRays) {
+  // Each item is its box: the nearest hit is the smallest entry distance over every box, found
+  // by testing all of them; the BVH must find that distance, and its any-hit walk must agree
+  // on whether anything is hit at all. Rays start inside the cloud and outside it.
+  std::mt19937_64 rng(31337);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int rays_hitting = 0, rays_missing = 0;
+  for (const Overload overload : {Overload::span, Overload::callback}) {
+    for (const int count : {1, 7, 64, 700, 4000}) {
+      const std::vector<Aabb> boxes = random_boxes(rng, count, 0);
+      const Bvh bvh = build_with(overload, boxes);
+      for (int r = 0; r < 2000; ++r) {
+        Vec3 d(u(rng), u(rng), u(rng));
+        if (glm::length(d) < 1e-3) d = Vec3(0.3, -0.5, 0.8);
+        const Ray ray{Vec3(u(rng), u(rng), u(rng)) * (r % 2 ? 8.0 : 25.0), glm::normalize(d)};
+        const double t_max = r % 3 ? std::numeric_limits<double>::infinity() : 15.0;
+        std::optional<double> expected;
+        for (const Aabb& b : boxes) {
+          const std::optional<double> t = entry_distance(b, ray, 0, t_max);
+          if (t && (!expected || *t < *expected)) expected = t;
+        }
+        std::optional<double> found;
+        auto hit_item = [&](std::int32_t item, double& t_far) {
+          const std::optional<double> t = entry_distance(boxes[static_cast<std::size_t>(item)], ray, 0, t_far);
+          if (!t) return false;
+          t_far = *t;
+          found = t;
+          return true;
+        };
+        const bool closest = traverse<false>(bvh, ray, 0, t_max, hit_item);
+        const std::string what =
+            std::string(name_of(overload)) + ", " + std::to_string(count) + " boxes, ray " + std::to_string(r);
+        ASSERT_EQ(closest, expected.has_value()) << what;
+        ASSERT_EQ(found.has_value(), expected.has_value()) << what;
+        if (expected) {
+          ASSERT_EQ(*found, *expected) << what;
+          ++rays_hitting;
+        } else {
+          ++rays_missing;
+        }
+        found.reset();
+        ASSERT_EQ(traverse<true>(bvh, ray, 0, t_max, hit_item), expected.has_value()) << what << " (any hit)";
+      }
+    }
+  }
+  // Both outcomes must have been exercised for the comparison to mean anything.
+  EXPECT_GT(rays_hitting, 2000);
+  EXPECT_GT(rays_missing, 2000);
 }
 
 }  // namespace

@@ -1,35 +1,100 @@
-// The allocator behind the image layers: big buffers on 2 MiB boundaries (where the kernel can
-// back them with transparent huge pages), small ones as usual, contents as a std::vector's.
+// The allocator behind the image layers and the BVH (renderer/large_buffer.h): an allocation of
+// 2 MiB or more starts on a 2 MiB boundary (where the kernel can back it with transparent huge
+// pages), a smaller one is aligned as its type requires, and contents behave as a std::vector's.
+#include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "renderer/bvh.h"
 #include "renderer/large_buffer.h"
 
 namespace phong {
 namespace {
 
-constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+// The boundary large_buffer.h promises, written out here rather than taken from the header.
+constexpr std::size_t kTwoMiB = std::size_t{2} << 20;
 
-TEST(LargeBuffer, BigBuffersStartOnAHugePageBoundary) {
-  FloatBuffer layer(1920 * 1080 * 3, 0.5f);  // 24 MiB, the size of a 1080p RGB layer
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(layer.data()) % kHugePage, 0u);
-  EXPECT_EQ(layer.front(), 0.5f);
-  EXPECT_EQ(layer.back(), 0.5f);
+std::uintptr_t address_of(const void* p) { return reinterpret_cast<std::uintptr_t>(p); }
+
+TEST(LargeBuffer, HugePageSizeIsTwoMebibytes) {
+  EXPECT_EQ(LargeBufferAllocator<float>::kHugePage, kTwoMiB);
+  EXPECT_EQ(kHugePageBytes, kTwoMiB);
 }
 
-TEST(LargeBuffer, SmallBuffersAndGrowthKeepTheirContents) {
+// Element counts whose byte size is exactly 2 MiB, just above it, a few huge pages and an odd
+// number of them, and a 1080p RGB float layer (24 MiB): all big, so all on a 2 MiB boundary.
+template <class T>
+std::vector<std::size_t> big_counts() {
+  const std::size_t at_threshold = (kTwoMiB + sizeof(T) - 1) / sizeof(T);  // first count ≥ 2 MiB
+  return {at_threshold, at_threshold + 1, 3 * kTwoMiB / sizeof(T) + 7, 1920u * 1080u * 3u * sizeof(float) / sizeof(T)};
+}
+
+template <class T>
+void expect_big_allocations_on_huge_page_boundaries(const char* type) {
+  LargeBufferAllocator<T> allocator;
+  std::vector<std::pair<T*, std::size_t>> held;  // all alive at once, so none reuses another's block
+  for (const std::size_t n : big_counts<T>()) {
+    ASSERT_GE(n * sizeof(T), kTwoMiB);
+    T* p = allocator.allocate(n);
+    held.emplace_back(p, n);
+    EXPECT_EQ(address_of(p) % kTwoMiB, 0u) << type << " × " << n << " (" << n * sizeof(T) << " bytes)";
+    // The whole range is usable (the sanitizer build would catch an overrun).
+    reinterpret_cast<unsigned char*>(p)[0] = 1;
+    reinterpret_cast<unsigned char*>(p)[n * sizeof(T) - 1] = 1;
+  }
+  for (const auto& [p, n] : held) allocator.deallocate(p, n);
+}
+
+TEST(LargeBuffer, AllocationsOfTwoMebibytesOrMoreStartOnATwoMebibyteBoundary) {
+  expect_big_allocations_on_huge_page_boundaries<float>("float");
+  expect_big_allocations_on_huge_page_boundaries<std::uint8_t>("uint8_t");
+  expect_big_allocations_on_huge_page_boundaries<std::int32_t>("int32_t");
+  expect_big_allocations_on_huge_page_boundaries<BvhNode>("BvhNode");
+}
+
+// A type whose alignment exceeds what plain operator new gives (16 bytes on x86-64 glibc).
+struct alignas(256) OverAligned {
+  unsigned char bytes[256];
+};
+
+TEST(LargeBuffer, SmallAllocationsAreAlignedAsTheirTypeRequires) {
+  // Below 2 MiB the allocator promises the type's own alignment (operator new with
+  // align_val_t{alignof(T)}): for an over-aligned type that is more than malloc's 16 bytes, so
+  // the check below fails for an allocator that forgets it (16 allocations alive at once:
+  // malloc would have to land on 256-byte boundaries by chance every time).
+  LargeBufferAllocator<OverAligned> allocator;
+  std::vector<std::pair<OverAligned*, std::size_t>> held;
+  for (const std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{100}, kTwoMiB / sizeof(OverAligned) - 1}) {
+    for (int copy = 0; copy < 4; ++copy) {
+      ASSERT_LT(n * sizeof(OverAligned), kTwoMiB);
+      OverAligned* p = allocator.allocate(n);
+      held.emplace_back(p, n);
+      EXPECT_EQ(address_of(p) % alignof(OverAligned), 0u) << n << " elements of 256 bytes";
+    }
+  }
+  for (const auto& [p, n] : held) allocator.deallocate(p, n);
+}
+
+TEST(LargeBuffer, GrowingPastTwoMebibytesKeepsTheContentsAndMovesToABoundary) {
   FloatBuffer v;
   for (int i = 0; i < 1'000'000; ++i) v.push_back(static_cast<float>(i));  // crosses 2 MiB while growing
   ASSERT_EQ(v.size(), 1'000'000u);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % kHugePage, 0u);  // 4 MB: big
-  double sum = std::accumulate(v.begin(), v.end(), 0.0);
+  EXPECT_EQ(address_of(v.data()) % kTwoMiB, 0u);  // 4 MB of floats: big
+  const double sum = std::accumulate(v.begin(), v.end(), 0.0);
   EXPECT_EQ(sum, 999'999.0 * 1'000'000.0 / 2);  // 0 + 1 + … + 999 999, exact in double
-  FloatBuffer small(10, 1.0f);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % alignof(float), 0u);
   FloatBuffer copy = v;  // copies allocate through the same allocator
   EXPECT_EQ(copy, v);
+  EXPECT_EQ(address_of(copy.data()) % kTwoMiB, 0u);
+}
+
+TEST(LargeBuffer, AFilledLayerHoldsItsValueEverywhere) {
+  const FloatBuffer layer(1920 * 1080 * 3, 0.5f);  // 24 MiB, the size of a 1080p RGB layer
+  EXPECT_EQ(address_of(layer.data()) % kTwoMiB, 0u);
+  EXPECT_EQ(std::count(layer.begin(), layer.end(), 0.5f), static_cast<std::ptrdiff_t>(layer.size()));
 }
 
 }  // namespace

@@ -1,10 +1,13 @@
 // Meshes: a generated sphere mesh with analytic vertex normals, and a real model nobody here
 // wrote (Debian's assimp-testmodels spider.obj) with its own smooth normals: hits agree with a
 // brute-force search, and the shading normal is the normalised barycentric blend of the file's
-// unit normals, computed here independently from the loaded Mesh.
+// unit normals, computed here independently from the loaded Mesh. Without assimp-testmodels the
+// real-model test is skipped, except under CI=true, where that is a failure.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -15,6 +18,21 @@
 
 namespace phong {
 namespace {
+
+bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
+// A test model from a Debian package: skip without it, but fail under CI=true, where every
+// package setup.sh installs must be there.
+#define REQUIRE_TEST_MODEL(path, package)                                                          \
+  do {                                                                                             \
+    if (!std::filesystem::exists(path)) {                                                          \
+      if (in_ci()) GTEST_FAIL() << (path) << " is missing and CI=true: install " << (package);   \
+      GTEST_SKIP() << (path) << " is missing: install " << (package) << " (setup.sh installs it)"; \
+    }                                                                                              \
+  } while (false)
 
 // A UV sphere of radius 1: `rings` × `segments` quads split into triangles, each vertex
 // normal the exact sphere normal (= the position).
@@ -52,11 +70,24 @@ TEST(Mesh, SmoothSphereMeshShadesLikeTheSphereAtItsVertices) {
   EXPECT_NEAR(pole.normal.y, 1.0, 1e-12);
   // Everywhere else the interpolated normal is within the tessellation's angle of the true
   // normal at the hit point: chord angle π/24 between rings, so well under 0.2 rad.
+  // Which rays must hit: every vertex is on the unit sphere, so the (convex) mesh lies inside
+  // it and a ray at distance √(x² + y²) > 1 from the z axis misses; its facets are at least
+  // cos(√2·π/48) ≈ 0.9957 from the centre (below), so one within 0.95 of the axis hits.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-0.9, 0.9);
+  int must_hit = 0;
   for (int k = 0; k < 500; ++k) {
     const Ray r{{u(rng), u(rng), 5}, {0, 0, -1}};
+    const double off_axis = std::hypot(r.origin.x, r.origin.y);
     const Hit hit = closest_hit(plan, r, 0);
+    if (off_axis > 1) {
+      EXPECT_FALSE(hit.found()) << "ray " << k << " passes " << off_axis << " from the axis";
+      continue;
+    }
+    if (off_axis <= 0.95) {
+      ++must_hit;
+      ASSERT_TRUE(hit.found()) << "ray " << k << " passes " << off_axis << " from the axis";
+    }
     if (!hit.found()) continue;
     const Surface surf = surface_at(plan, r, hit);
     EXPECT_NEAR(glm::length(surf.normal), 1.0, 1e-12);
@@ -66,13 +97,15 @@ TEST(Mesh, SmoothSphereMeshShadesLikeTheSphereAtItsVertices) {
     EXPECT_LE(glm::length(surf.point), 1.0 + 1e-12);
     EXPECT_GE(glm::length(surf.point), std::cos(std::sqrt(2.0) * M_PI / 48) - 1e-12);
   }
+  // The disc of radius 0.95 is 0.95²·π/1.8² ≈ 87 % of the square the rays start in.
+  EXPECT_GT(must_hit, 400);
 }
 
 class RealModel : public ::testing::Test {
  protected:
   void SetUp() override {
     const std::filesystem::path file = "/usr/share/assimp/models/OBJ/spider.obj";
-    if (!std::filesystem::exists(file)) GTEST_SKIP() << "needs Debian's assimp-testmodels (setup.sh installs it)";
+    REQUIRE_TEST_MODEL(file, "Debian's assimp-testmodels");
     // A scene file beside the model is not needed: the loader resolves "file" against the
     // scene's folder, so hand it an absolute path.
     const std::string text = R"({ "format": "phong-scene", "version": 1,
@@ -97,7 +130,7 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
   const double size = glm::length(box.hi - box.lo);
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(-1, 1);
-  int hits = 0;
+  int hits = 0, normals_checked = 0;
   for (int k = 0; k < 2000; ++k) {
     const Vec3 dir = glm::normalize(Vec3(u(rng), u(rng), u(rng)));
     const Vec3 target = centre + 0.3 * size * Vec3(u(rng), u(rng), u(rng));
@@ -120,6 +153,7 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
     // no face is degenerate, so find the face by its vertices instead of by index.
     const TriangleGeom tri = geometry_of(plan_, plan_.triangles[static_cast<std::size_t>(h.prim)]);
     const Surface surf = surface_at(plan_, r, h);
+    bool face_found = false;
     for (const glm::ivec3& f : mesh.indices) {
       if (mesh.positions[static_cast<std::size_t>(f.x)] != tri.p0) continue;
       const Vec3 p1 = mesh.positions[static_cast<std::size_t>(f.y)], p2 = mesh.positions[static_cast<std::size_t>(f.z)];
@@ -131,12 +165,16 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
                                     : glm::normalize((1 - h.u - h.v) * n0 + h.u * n1 + h.v * n2);
       if (glm::dot(n, r.direction) > 0) n = -n;  // face-forwarded
       EXPECT_NEAR(glm::distance(n, surf.normal), 0.0, 1e-12);
+      ++normals_checked;
+      face_found = true;
       break;
     }
+    ASSERT_TRUE(face_found) << "ray " << k << ": no face of the mesh has the hit triangle's corners";
     EXPECT_NEAR(glm::length(surf.normal), 1.0, 1e-12);
     EXPECT_LE(glm::dot(surf.normal, r.direction), 0.0);
   }
   EXPECT_GT(hits, 500);  // the rays aim at the model: most of them must hit it
+  EXPECT_EQ(normals_checked, hits);  // every hit's normal was compared with the file's blend
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ namespace phong {
 namespace {
 
 TEST(Camera, PixelCentreRayMatchesPovRayMapping) {
-  // povray-semantics §1.2: pixel (i, j) of W×H goes through D + x0·R + y0·U with
+  // docs/model.md, "Camera rays and sampling" (POV-Ray's mapping, "POV-Ray 3.7 semantics",
+  // Camera): pixel (i, j) of W×H goes through D + x0·R + y0·U with
   // x0 = (i+0.5)/W − 0.5, y0 = 0.5 − (j+0.5)/H. For a 4×2 image, pixel (0,0) has x0 = −0.375,
   // y0 = 0.25: a ray up and to the left.
   Camera cam;

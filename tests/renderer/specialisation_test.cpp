@@ -1,7 +1,14 @@
 // Every compile-time skip gives the identical image: each scene is rendered through the
-// generic path (CompileOptions all off: every light, every term) and through every
-// combination of the specialisations, and every float of every layer must be equal.
+// generic path (CompileOptions{.specialise = false, .cull_lights = false}: every light, every
+// term) and through the specialised paths (the default options, and each switch on alone), and
+// every layer, id included, must be equal bit for bit. Each scene is first checked to take the
+// specialisation it is named for, so a test cannot pass by comparing the generic path with
+// itself.
+#include <algorithm>
+#include <cstring>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -11,24 +18,69 @@
 namespace phong {
 namespace {
 
+constexpr CompileOptions kGeneric{.specialise = false, .cull_lights = false};
+
 ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
   return render(compile(s, s.output, options), {.threads = threads, .layers = true});
 }
 
-void expect_identical_to_generic(const Scene& s) {
-  const ImageLayers generic = render_with(s, {.specialise = false, .cull_lights = false});
-  for (bool specialise : {false, true}) {
-    for (bool cull : {false, true}) {
-      const ImageLayers im = render_with(s, {.specialise = specialise, .cull_lights = cull});
-      const std::string what = std::string("specialise ") + (specialise ? "on" : "off") + ", cull " + (cull ? "on" : "off");
-      // EXPECT_EQ on vectors of float: exact equality of every element.
-      EXPECT_EQ(generic.color, im.color) << what;
-      EXPECT_EQ(generic.ambient, im.ambient) << what;
-      EXPECT_EQ(generic.diffuse, im.diffuse) << what;
-      EXPECT_EQ(generic.specular, im.specular) << what;
-      EXPECT_EQ(generic.normal, im.normal) << what;
-      EXPECT_EQ(generic.depth, im.depth) << what;
-    }
+// Bit for bit (so −0 against +0 counts, and a NaN would not compare equal to itself), with the
+// first differing value named.
+void expect_bits_equal(const FloatBuffer& generic, const FloatBuffer& specialised, const char* layer,
+                       const std::string& what) {
+  ASSERT_FALSE(generic.empty()) << layer << " layer not rendered";
+  ASSERT_EQ(generic.size(), specialised.size()) << layer << ", " << what;
+  if (std::memcmp(generic.data(), specialised.data(), generic.size() * sizeof(float)) == 0) return;
+  std::size_t k = 0;
+  while (std::memcmp(&generic[k], &specialised[k], sizeof(float)) == 0) ++k;
+  ADD_FAILURE() << layer << " layer differs, " << what << ": value " << k << " is " << specialised[k]
+                << ", the generic path gives " << generic[k];
+}
+
+// Which specialisation a scene must take under the default options (checked, so that the
+// comparison is between two different shading paths).
+struct Expect {
+  bool specular = true, attenuation = true, shadows = true, cull_lights = false;
+};
+
+void expect_identical_to_generic(const Scene& s, const Expect& expect) {
+  const RenderPlan generic_plan = compile(s, s.output, kGeneric);
+  ASSERT_TRUE(generic_plan.features.specular && generic_plan.features.attenuation && generic_plan.features.shadows);
+  ASSERT_FALSE(generic_plan.cull_lights);
+  const RenderPlan plan = compile(s, s.output);
+  ASSERT_EQ(plan.features.specular, expect.specular) << "the scene does not take the path under test";
+  ASSERT_EQ(plan.features.attenuation, expect.attenuation) << "the scene does not take the path under test";
+  ASSERT_EQ(plan.features.shadows, expect.shadows) << "the scene does not take the path under test";
+  ASSERT_EQ(plan.cull_lights, expect.cull_lights) << "the scene does not take the path under test";
+
+  const ImageLayers generic = render(generic_plan, {.threads = 2, .layers = true});
+  // The scene must show something of every layer, or equal layers prove little.
+  ASSERT_TRUE(std::any_of(generic.id.begin(), generic.id.end(), [](float id) { return id >= 0; }));
+  ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
+  if (expect.specular) {
+    ASSERT_TRUE(std::any_of(generic.specular.begin(), generic.specular.end(), [](float v) { return v > 0; }));
+  }
+  // The default options; where the scene culls, also each switch on alone (without windowed
+  // lights, culling on or off is the same path; with every feature present, specialising alone
+  // picks the generic path itself, so that pair is not compared).
+  const bool specialised_shading = !(expect.specular && expect.attenuation && expect.shadows);
+  ASSERT_TRUE(specialised_shading || expect.cull_lights) << "the default options would take the generic path";
+  std::vector<CompileOptions> specialised{CompileOptions{}};
+  if (expect.cull_lights) {
+    if (specialised_shading) specialised.push_back({.specialise = true, .cull_lights = false});
+    specialised.push_back({.specialise = false, .cull_lights = true});
+  }
+  for (const CompileOptions& options : specialised) {
+    const ImageLayers im = render_with(s, options);
+    const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
+                             (options.cull_lights ? "on" : "off");
+    expect_bits_equal(generic.color, im.color, "color", what);
+    expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
+    expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
+    expect_bits_equal(generic.specular, im.specular, "specular", what);
+    expect_bits_equal(generic.normal, im.normal, "normal", what);
+    expect_bits_equal(generic.depth, im.depth, "depth", what);
+    expect_bits_equal(generic.id, im.id, "id", what);
   }
 }
 
@@ -57,16 +109,45 @@ Scene field(int lights, AttenuationModel model, bool shadows, double ks, Vec3 of
 }
 
 TEST(Specialisation, NoSpecularAnywhereGivesTheGenericImage) {
-  expect_identical_to_generic(field(3, AttenuationModel::none, true, 0.0));
+  // Every ks = 0: the specular code is dropped; attenuation none: so is the attenuation code.
+  expect_identical_to_generic(field(3, AttenuationModel::none, true, 0.0),
+                              {.specular = false, .attenuation = false, .shadows = true});
+}
+
+TEST(Specialisation, NoSpecularWithAttenuationGivesTheGenericImage) {
+  // Only the specular code dropped (pov_fade keeps the attenuation code).
+  expect_identical_to_generic(field(3, AttenuationModel::pov_fade, true, 0.0),
+                              {.specular = false, .attenuation = true, .shadows = true});
+}
+
+TEST(Specialisation, NoAttenuationGivesTheGenericImage) {
+  expect_identical_to_generic(field(3, AttenuationModel::none, true, 0.5),
+                              {.specular = true, .attenuation = false, .shadows = true});
+}
+
+TEST(Specialisation, NoShadowsGiveTheGenericImage) {
+  // No light casts shadows: the shadow code is dropped; inverse-square keeps attenuation.
+  expect_identical_to_generic(field(3, AttenuationModel::inverse_square, false, 0.5),
+                              {.specular = true, .attenuation = true, .shadows = false});
 }
 
 TEST(Specialisation, NoAttenuationAndNoShadowsGiveTheGenericImage) {
-  expect_identical_to_generic(field(3, AttenuationModel::none, false, 0.5));
+  expect_identical_to_generic(field(3, AttenuationModel::none, false, 0.5),
+                              {.specular = true, .attenuation = false, .shadows = false});
+}
+
+TEST(Specialisation, NothingButDiffuseGivesTheGenericImage) {
+  // Every skip at once: no specular, no attenuation, no shadows.
+  expect_identical_to_generic(field(3, AttenuationModel::none, false, 0.0),
+                              {.specular = false, .attenuation = false, .shadows = false});
 }
 
 TEST(Specialisation, EveryAttenuationModelGivesTheGenericImage) {
+  // Each model through the path without specular code (with specular, a scene that uses every
+  // feature takes the generic path itself); windowed lights are culled too.
   for (AttenuationModel m : {AttenuationModel::inverse_square, AttenuationModel::windowed, AttenuationModel::pov_fade})
-    expect_identical_to_generic(field(4, m, true, 0.4));
+    expect_identical_to_generic(field(4, m, true, 0.0),
+                                {.specular = false, .cull_lights = m == AttenuationModel::windowed});
 }
 
 TEST(Specialisation, CulledWindowedLightsGiveTheGenericImage) {
@@ -77,13 +158,20 @@ TEST(Specialisation, CulledWindowedLightsGiveTheGenericImage) {
   Light& l = test::add_point_light(s, {0, 6, 0}, Color(3));
   l.attenuation.model = AttenuationModel::inverse_square;
   std::swap(s.lights.front(), s.lights.back());  // an unbounded light first, one last
-  expect_identical_to_generic(s);
+  expect_identical_to_generic(s, {.cull_lights = true});
+}
+
+TEST(Specialisation, CulledWindowedLightsWithoutSpecularOrShadowsGiveTheGenericImage) {
+  // Culling together with the other skips.
+  expect_identical_to_generic(field(150, AttenuationModel::windowed, false, 0.0),
+                              {.specular = false, .attenuation = true, .shadows = false, .cull_lights = true});
 }
 
 TEST(Specialisation, CulledWindowedLightsAtLargeCoordinatesGiveTheGenericImage) {
   // Far from the origin |P − c| rounds coarsest relative to a small radius: the culling box's
   // padding must cover it.
-  expect_identical_to_generic(field(120, AttenuationModel::windowed, true, 0.3, Vec3(3e4, -2e4, 5e4), 0.9));
+  expect_identical_to_generic(field(120, AttenuationModel::windowed, true, 0.3, Vec3(3e4, -2e4, 5e4), 0.9),
+                              {.cull_lights = true});
 }
 
 TEST(Specialisation, CullingRendersBitIdenticalForAnyThreadCount) {

@@ -25,6 +25,13 @@ gtest_discover_tests(scene_tests
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit)
 
+# Not a test: rewrites invalid/*.expected from the loader's actual diagnostics after a deliberate
+# message change (the test never does). Built on request only:
+#   cmake --build build --target update_invalid_expected && build/tests/scene/update_invalid_expected
+add_executable(update_invalid_expected EXCLUDE_FROM_ALL update_invalid_expected.cpp)
+target_link_libraries(update_invalid_expected PRIVATE phong_scene phong_warnings)
+target_compile_definitions(update_invalid_expected PRIVATE PHONG_SCENE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 add_test(NAME scene_schema_validates_bundled_scenes
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_schema.py
           --schema ${PROJECT_SOURCE_DIR}/scenes/phong-scene.schema.json

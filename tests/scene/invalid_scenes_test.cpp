@@ -2,8 +2,10 @@
 // in invalid/NAME.expected, byte for byte. Scenes are loaded as "invalid/NAME.json" from
 // tests/scene, so that is how messages name them; "$DIR" in an .expected file stands for the
 // absolute path of tests/scene (mesh errors show resolved absolute paths).
-// To (re)write the .expected files from the actual output, run the tests with
-// PHONG_UPDATE_EXPECTED=1 and review the diff: message quality is reviewed like code.
+// The test never writes an .expected file, whatever the environment: after a deliberate change of
+// a message, rewrite them with the separate tool and review the diff like code:
+//   cmake --build build --target update_invalid_expected && build/tests/scene/update_invalid_expected
+//   git diff tests/scene/invalid
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,24 +17,16 @@
 #include <string>
 #include <vector>
 
-#include "scene/loader.h"
+#include "invalid_catalogue.h"
 
 namespace phong {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path test_dir = PHONG_SCENE_TEST_DIR;
-
 std::vector<std::string> stems_with_extension(const std::string& extension) {
-  std::vector<std::string> names;
-  std::error_code status;
-  for (const fs::directory_entry& entry : fs::directory_iterator(test_dir / "invalid", status)) {
-    if (entry.is_regular_file() && entry.path().extension() == extension)
-      names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
+  std::error_code error;  // a missing folder gives no names, which the catalogue tests catch
+  return test::catalogue_stems(test::kSceneTestDir, extension, error);
 }
 
 std::string read_all(const fs::path& path) {
@@ -40,27 +34,22 @@ std::string read_all(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void replace_all(std::string& s, const std::string& from, const std::string& to) {
-  if (from.empty()) return;
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
-    s.replace(at, from.size(), to);
-}
+// The switch the test once honoured by rewriting every .expected file (and passing): now it
+// only makes the test fail, so a run with it set can never report the catalogue as checked.
+constexpr const char* kRetiredUpdateSwitch = "PHONG_UPDATE_EXPECTED";
 
 class InvalidScene : public testing::TestWithParam<std::string> {};
 
 TEST_P(InvalidScene, ReportsExactlyTheExpectedDiagnostics) {
-  fs::current_path(test_dir);
+  ASSERT_EQ(std::getenv(kRetiredUpdateSwitch), nullptr)
+      << kRetiredUpdateSwitch << " is set: this test does not rewrite its expectations; run "
+      << "build/tests/scene/update_invalid_expected instead, then this test without it";
   const std::string name = GetParam();
-  const LoadResult result = load_scene_file(fs::path("invalid") / (name + ".json"));
-  EXPECT_FALSE(result.ok()) << "invalid/" << name << ".json loaded without errors";
-  std::string actual = format(result.errors);
-  replace_all(actual, fs::current_path().string(), "$DIR");
+  bool loaded = false;
+  const std::string actual = test::actual_diagnostics(test::kSceneTestDir, name, loaded);
+  EXPECT_FALSE(loaded) << "invalid/" << name << ".json loaded without errors";
 
-  const fs::path expected_path = test_dir / "invalid" / (name + ".expected");
-  if (std::getenv("PHONG_UPDATE_EXPECTED")) {
-    std::ofstream(expected_path, std::ios::binary) << actual;
-    return;
-  }
+  const fs::path expected_path = test::kSceneTestDir / "invalid" / (name + ".expected");
   ASSERT_TRUE(fs::exists(expected_path)) << "invalid/" << name << ".json has no invalid/" << name
                                          << ".expected; its actual diagnostics are:\n"
                                          << actual;
@@ -77,6 +66,11 @@ std::string test_name(const testing::TestParamInfo<std::string>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, InvalidScene, testing::ValuesIn(stems_with_extension(".json")),
                          test_name);
+
+TEST(InvalidSceneCatalogue, TheUpdateSwitchIsNotSet) {
+  EXPECT_EQ(std::getenv(kRetiredUpdateSwitch), nullptr)
+      << kRetiredUpdateSwitch << " no longer rewrites the .expected files; use update_invalid_expected";
+}
 
 TEST(InvalidSceneCatalogue, EveryExpectedFileHasItsScene) {
   const std::vector<std::string> scenes = stems_with_extension(".json");
@@ -95,7 +89,9 @@ TEST(InvalidSceneCatalogue, EverySceneHasItsExpectedFile) {
 }
 
 TEST(InvalidSceneCatalogue, CoversAtLeastThirtyErrors) {
-  EXPECT_GE(stems_with_extension(".json").size(), 30u);
+  std::error_code error;
+  EXPECT_GE(test::catalogue_stems(test::kSceneTestDir, ".json", error).size(), 30u);
+  EXPECT_FALSE(error) << "tests/scene/invalid: " << error.message();
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <set>
 #include <string>
 
 namespace phong {
@@ -451,9 +452,45 @@ TEST(Loader, MeshPathsAreRelativeToTheSceneFile) {
   EXPECT_EQ(result.scene.meshes[1].positions, result.scene.meshes[0].positions);  // loaded once
 }
 
+// The bundled scenes (the tutorial steps, the showcase and the validation suite): the folder
+// must hold at least these, so the test cannot pass on an empty or misplaced folder. Scenes
+// added later are loaded too without being listed here.
+const char* const kBundledScenes[] = {
+    "01-ambient.json",
+    "02-diffuse.json",
+    "03-ambient-diffuse.json",
+    "04-specular.json",
+    "05-all-terms.json",
+    "06-attenuation-inverse-square.json",
+    "06-attenuation-none.json",
+    "06-attenuation-pov-fade.json",
+    "06-attenuation-windowed.json",
+    "07-several-lights.json",
+    "showcase.json",
+    "validation/01-sphere-plane.json",
+    "validation/02-boxes-transforms.json",
+    "validation/03-meshes.json",
+    "validation/04-attenuation.json",
+    "validation/05-shadows-mixed.json",
+    "validation/06-directional.json",
+    "validation/07-antialias-3x3.json",
+    "validation/08-antialias-2x2.json",
+    "validation/09-orthographic.json",
+    "validation/10-light-behind-surface.json",
+    "validation/11-normal-away-from-camera.json",
+    "validation/12-highlight-at-terminator.json",
+    "validation/13-scale-tiny.json",
+    "validation/14-scale-huge.json",
+    "validation/15-smooth-mesh-nonuniform-scale.json",
+    "validation/16-wuson-real-model.json",
+    "validation/17-spider-nonuniform-scale.json",
+    "validation/18-bunny-terminator.json",
+};
+
 TEST(BundledScenes, EveryOneLoadsWithoutErrors) {
   const std::filesystem::path scenes = PHONG_SCENES_DIR;
-  int count = 0;
+  ASSERT_TRUE(std::filesystem::is_directory(scenes)) << scenes << " is not a folder";
+  std::set<std::string> loaded;  // relative to scenes/, with '/' separators
   for (const auto& entry : std::filesystem::recursive_directory_iterator(scenes)) {
     const std::string name = entry.path().filename().string();
     if (!entry.is_regular_file() || entry.path().extension() != ".json" ||
@@ -461,9 +498,10 @@ TEST(BundledScenes, EveryOneLoadsWithoutErrors) {
       continue;
     const LoadResult result = load_scene_file(entry.path());
     EXPECT_TRUE(result.ok()) << format(result.errors);
-    ++count;
+    loaded.insert(entry.path().lexically_relative(scenes).generic_string());
   }
-  if (count == 0) GTEST_SKIP() << "no scenes in " << scenes;
+  for (const char* expected : kBundledScenes)
+    EXPECT_TRUE(loaded.contains(expected)) << "scenes/" << expected << " is missing (or was not loaded)";
 }
 
 }  // namespace

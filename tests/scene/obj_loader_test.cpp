@@ -1,12 +1,14 @@
 // The OBJ loader: triangulation, (v, vn) unification, relative indices and normals on small
 // files written here; its errors with their lines; and real files from Debian's
-// assimp-testmodels, checked against an independent count of their faces.
+// assimp-testmodels, checked against an independent count of their faces (skipped without the
+// package, except under CI=true, where that is a failure).
 #include "scene/obj_loader.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
@@ -21,6 +23,21 @@ namespace fs = std::filesystem;
 
 constexpr double tight = 1e-12;  // exact geometry in double, a few roundings
 const fs::path debian_models = "/usr/share/assimp/models";
+
+bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
+// A file of Debian's assimp-testmodels: skip without it, but fail under CI=true, where every
+// package setup.sh installs must be there.
+#define REQUIRE_DEBIAN_MODEL(path)                                                                   \
+  do {                                                                                               \
+    if (!fs::exists(path)) {                                                                         \
+      if (in_ci()) GTEST_FAIL() << (path) << " is missing and CI=true: install assimp-testmodels";  \
+      GTEST_SKIP() << (path) << " is missing: install the Debian package assimp-testmodels";        \
+    }                                                                                                \
+  } while (false)
 
 // A file in a fresh temporary folder, removed with the fixture.
 class ObjFile : public testing::Test {
@@ -236,9 +253,7 @@ void expect_well_formed(const Mesh& mesh) {
 
 void check_debian_model(const std::string& name, bool expect_normals) {
   const fs::path path = debian_models / "OBJ" / name;
-  if (!fs::exists(path)) {
-    GTEST_SKIP() << path << " is missing: install the Debian package assimp-testmodels";
-  }
+  REQUIRE_DEBIAN_MODEL(path);
   const FaceCount count = count_faces(path);
   ASSERT_GT(count.faces, 0u);
   const ObjLoadResult r = load_obj_file(path);
@@ -261,17 +276,13 @@ TEST(DebianModels, WusonHasOneTrianglePerFaceAndUnitNormals) {
 TEST(DebianModels, BoxQuadsBecomeTwelveTrianglesWithoutNormals) {
   // box.obj: 6 quads, no vn → 12 triangles.
   check_debian_model("box.obj", false);
-  const fs::path path = debian_models / "OBJ" / "box.obj";
-  if (fs::exists(path)) {
-    EXPECT_EQ(load_obj_file(path).mesh.indices.size(), 12u);
-  }
+  if (HasFatalFailure() || IsSkipped()) return;
+  EXPECT_EQ(load_obj_file(debian_models / "OBJ" / "box.obj").mesh.indices.size(), 12u);
 }
 
 TEST(DebianModels, MalformedFileIsAnErrorNotACrash) {
   const fs::path path = debian_models / "invalid" / "malformed.obj";
-  if (!fs::exists(path)) {
-    GTEST_SKIP() << path << " is missing: install the Debian package assimp-testmodels";
-  }
+  REQUIRE_DEBIAN_MODEL(path);
   const ObjLoadResult r = load_obj_file(path);
   ASSERT_FALSE(r.ok());
   // Its face "f 0 7 8 5" (line 28) uses index 0, which OBJ does not have.
@@ -280,9 +291,7 @@ TEST(DebianModels, MalformedFileIsAnErrorNotACrash) {
 
 TEST(DebianModels, EmptyFileHasNoFaces) {
   const fs::path path = debian_models / "invalid" / "empty.obj";
-  if (!fs::exists(path)) {
-    GTEST_SKIP() << path << " is missing: install the Debian package assimp-testmodels";
-  }
+  REQUIRE_DEBIAN_MODEL(path);
   const ObjLoadResult r = load_obj_file(path);
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors[0].message, "the file has no faces (a mesh needs at least one triangle)");

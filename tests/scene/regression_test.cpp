@@ -56,6 +56,17 @@ TEST_P(LoaderRegression, LoadsOrReportsLocatedDiagnosticsQuickly) {
   EXPECT_LT(seconds, 20.0) << GetParam() << " took " << seconds << " s";
 }
 
+// The inputs this suite was written for (docs/robustness.md): the folder must hold them, so the
+// parametrised test above cannot pass by finding nothing to run.
+TEST(LoaderRegressionInputs, TheFolderHoldsEveryKnownInput) {
+  const std::vector<std::string> found = regression_files();
+  for (const char* name : {"obj_degenerate_face_9000_corners.obj", "obj_many_degenerate_faces.obj",
+                           "obj_zigzag_polygon_3000_corners.obj", "scene_deep_array.json", "scene_deep_in_name.json",
+                           "scene_deep_in_objects.json", "scene_deep_object.json", "scene_mesh_file_is_dev_zero.json"})
+    EXPECT_TRUE(std::binary_search(found.begin(), found.end(), std::string(name)))
+        << "regression/" << name << " is missing";
+}
+
 INSTANTIATE_TEST_SUITE_P(Inputs, LoaderRegression, testing::ValuesIn(regression_files()),
                          [](const testing::TestParamInfo<std::string>& p) {
                            std::string n;

@@ -593,7 +593,7 @@ const Degenerate kDegenerate[] = {
     {"mesh with one zero-area face among good ones",
      R"([{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,0,0],[0,1,0],[2,2,0]], "indices": [[0,1,2],[0,0,1],[1,1,1]]}])", "", ""},
     {"mesh whose faces are all zero-area",
-     R"([{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,1,1],[2,2,2]], "indices": [[0,1,2]]}])", "", "?"},
+     R"([{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,1,1],[2,2,2]], "indices": [[0,1,2]]}])", "", ""},
     {"zero normal in a mesh",
      R"([{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,0,0],[0,1,0]], "normals": [[0,0,1],[0,0,0],[0,0,1]], "indices": [[0,1,2]]}])", "", "#/objects/0/normals/1"},
     {"opposite normals that cancel inside a face",
@@ -625,7 +625,7 @@ const Degenerate kDegenerate[] = {
      R"([{"type": "sphere", "material": "m", "radius": 1, "transform": [{"scale": [1e-200,1e-200,1e-200]}, {"scale": [1e-200,1e-200,1e-200]}]}])", "", "#/objects/0/transform"},
     {"camera coordinates whose difference overflows", "[]", R"(, "camera": {"position": [1e308,0,0], "look_at": [-1e308,0,0]})", "#/camera/look_at"},
     {"mesh with huge coordinates",
-     R"([{"type": "mesh", "material": "m", "positions": [[-1e308,0,0],[1e308,0,0],[0,1e308,0]], "indices": [[0,1,2]]}])", "", "?"},
+     R"([{"type": "mesh", "material": "m", "positions": [[-1e308,0,0],[1e308,0,0],[0,1e308,0]], "indices": [[0,1,2]]}])", "", ""},
 };
 
 // Names the case in test listings (ctest shows the parameter).
@@ -657,17 +657,13 @@ TEST_P(StressDegenerate, GivesADefinedImageOrAnErrorNamingTheObject) {
       "objects": )") + c.objects + c.extra + camera_inside + "}";
   const LoadResult r = load_scene_text(text, dir / "degenerate.json");
   const std::string expected = c.error_location;
-  if (expected == "?") {  // either outcome is defined; the test reports which
-    std::printf("[stress] %s: %s\n", c.what, r.ok() ? "loads" : format(r.errors).c_str());
-  } else if (!expected.empty()) {
+  if (!expected.empty()) {
     ASSERT_FALSE(r.ok()) << c.what << " must be refused";
     EXPECT_NE(r.errors[0].location.find(expected), std::string::npos)
         << c.what << ": the error must name " << expected << ", got " << format(r.errors);
     return;
-  } else {
-    ASSERT_TRUE(r.ok()) << c.what << ": " << format(r.errors);
   }
-  if (!r.ok()) return;
+  ASSERT_TRUE(r.ok()) << c.what << ": " << format(r.errors);
   const ImageLayers im = test::render_layers(r.scene);
   expect_finite(im, c.what);
   long long bad = 0;
@@ -681,6 +677,26 @@ INSTANTIATE_TEST_SUITE_P(Cases, StressDegenerate, ::testing::ValuesIn(kDegenerat
                            for (const char ch : std::string(p.param.what)) n += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
                            return n;
                          });
+
+TEST(StressDegenerateMesh, OnlyZeroAreaFacesLoadsAndRendersTheBackground) {
+  // The mesh's one face has collinear corners: the loader keeps it (a mesh, unlike a lone
+  // triangle, may hold such faces), compile drops it, and every pixel sees the background.
+  const LoadResult r = load_scene_text(R"({"format": "phong-scene", "version": 1, "output": {"width": 8, "height": 6},
+      "background": [0.25, 0.5, 0.75], "materials": {"m": {"ks": 0.5, "n": 30}},
+      "lights": [{"type": "point", "position": [0.3,0.2,4]}],
+      "objects": [{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,1,1],[2,2,2]], "indices": [[0,1,2]]}]})",
+                                       "zero-area-mesh.json");
+  ASSERT_TRUE(r.ok()) << format(r.errors);
+  EXPECT_TRUE(compile(r.scene, r.scene.output).triangles.empty());
+  const ImageLayers im = test::render_layers(r.scene);
+  ASSERT_EQ(im.id.size(), 48u);
+  for (std::size_t p = 0; p < im.id.size(); ++p) {
+    EXPECT_EQ(im.id[p], -1.0f) << "pixel " << p;
+    EXPECT_EQ(im.color[3 * p + 0], 0.25f) << "pixel " << p;
+    EXPECT_EQ(im.color[3 * p + 1], 0.5f) << "pixel " << p;
+    EXPECT_EQ(im.color[3 * p + 2], 0.75f) << "pixel " << p;
+  }
+}
 
 }  // namespace
 }  // namespace phong
