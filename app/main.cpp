@@ -305,7 +305,8 @@ int run_validate(ValidateArgs& args) {
   }
   progress.clear();
   const phong::Diagnostics written = phong::write_reports(reports, args.options);
-  if (written.empty()) std::printf("report: %s\n", (args.options.report_dir / "index.md").c_str());
+  if (written.empty())
+    std::printf("report: %s (and index.md)\n", (args.options.report_dir / "index.html").c_str());
   else report(written);
   if (errors > 0) std::printf("%d could not be validated\n", errors);
   std::printf("%d passed, %d failed\n", passed, failed);

@@ -744,10 +744,19 @@ class Loader {
 
   void validation(const Json& v, const At& at) {
     if (!is_object(v, at)) return;
-    check_keys(v, at, {"tolerance_lsb", "reason"});
-    const auto tolerance = required(v, at, "tolerance_lsb");
+    check_keys(v, at, {"tolerance_lsb", "max_class_percent", "reason"});
+    const auto tolerance = field(v, at, "tolerance_lsb");
+    const auto limit = field(v, at, "max_class_percent");
+    if (!tolerance && !limit)
+      out_.error(at, "missing required key \"tolerance_lsb\" or \"max_class_percent\" (what the scene changes)");
     const auto reason = required(v, at, "reason");
     if (tolerance) assign(scene_.validation.tolerance_lsb, number(*tolerance->value, tolerance->at, Bound::positive));
+    if (limit) {
+      if (auto p = number(*limit->value, limit->at, Bound::positive)) {
+        if (*p > 100) out_.error(limit->at, "expected a percentage of the image, at most 100");
+        else scene_.validation.max_class_percent = *p;
+      }
+    }
     if (reason) {
       if (auto text = string_value(*reason->value, reason->at)) {
         if (text->empty()) out_.error(reason->at, "expected a non-empty reason for the tolerance");

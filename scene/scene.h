@@ -126,7 +126,8 @@ struct ObjectRef {
 // from the output format's error floor; a scene may declare a larger one, with its reason.
 struct ValidationSettings {
   double tolerance_lsb = 0;  // 0: derived; else the largest allowed error, in LSB of 16-bit
-  std::string reason;        // required with tolerance_lsb
+  double max_class_percent = 0;  // 0: the default (0.1 %); else each pixel class's limit, % of the image
+  std::string reason;        // required with either
 };
 
 struct Scene {

@@ -205,7 +205,8 @@ class SceneValidation {
     write_file(full, "phong.png", {});
     write_file(as_layers(pov_image), "povray.png", {});
     const Diagnostics heat =
-        write_heatmap(phong_image, pov_image, report_.pixel_class, heatmap_classes(), 4 * report_.range * kLsb,
+        write_heatmap(phong_image, pov_image, report_.pixel_class, heatmap_classes(),
+                      kHeatmapFullScaleLsb * report_.range * kLsb,
                       dir_ / "heatmap.png");
     if (!heat.empty()) throw Failure(format(heat));
     report_.files.push_back("heatmap.png");
@@ -226,6 +227,7 @@ class SceneValidation {
     for (std::size_t k = 0; k < scene_.objects.size(); ++k) {
       const ObjectRef& ref = scene_.objects[k];
       report_.object_names.push_back(ref.name);
+      report_.object_kinds.push_back(to_string(ref.kind));
       object_labels_.push_back(ref.name.empty() ? "objects/" + std::to_string(k) + " (" + to_string(ref.kind) + ")"
                                                 : ref.name);
     }
@@ -334,7 +336,8 @@ class SceneValidation {
       c.pixel_class = static_cast<PixelClass>(k);
       c.pixels = count[static_cast<std::size_t>(k)];
       c.fraction = static_cast<double>(c.pixels) / static_cast<double>(std::max<std::size_t>(pixels, 1));
-      c.limit = kMaxSilhouetteFraction;
+      c.limit = scene_.validation.max_class_percent > 0 ? scene_.validation.max_class_percent / 100
+                                                        : kMaxSilhouetteFraction;
       c.passed = c.fraction <= c.limit;
       report_.classes.push_back(c);
       if (c.pixel_class == PixelClass::silhouette) {

@@ -94,10 +94,14 @@ struct SceneReport {
   std::vector<std::string> approximations;  // from the exporter's report
   // Names from the scene ("" where it gives none), for reports.
   std::vector<std::string> object_names, material_names, light_names;
+  std::vector<std::string> object_kinds;  // "sphere", "mesh", … per object
   std::vector<std::string> files;      // files written into the scene's report folder
   double phong_seconds = 0, povray_seconds = 0;
   int povray_runs = 0;
 };
+
+// The heatmap's full scale: black at 0, the colour map's end (yellow) at this many LSB and more.
+inline constexpr double kHeatmapFullScaleLsb = 4;
 
 // The heatmap's colour of each excluded class (entry k − 1 for PixelClass k).
 std::span<const HeatmapClass> heatmap_classes();

@@ -28,8 +28,6 @@ constexpr const char* kReportFormat = "phong-validation-report";
 constexpr int kReportVersion = 2;
 constexpr const char* kPixelOrigin = "pixel (x, y): x from the left, y from the top, 0-based";
 constexpr const char* kPixelOriginSentence = "Pixel (x, y): x from the left, y from the top, 0-based.";
-// The heatmap's full scale, as the harness passes it to write_heatmap (4 × range/65535).
-constexpr double kHeatmapFullScaleLsb = 4;
 constexpr std::size_t kFindingsShown = 50;  // per scene in report.md and index.html; report.json has all
 
 // OIIO's "inferno" (the heatmap's colour map) at every 16th of full scale, sRGB-encoded as the
@@ -132,7 +130,8 @@ json to_json(const SceneReport& r) {
           {"silhouette_pixels", r.silhouette_pixels}, {"silhouette_fraction", r.silhouette_fraction},
           {"max_silhouette_fraction", kMaxSilhouetteFraction}, {"classes", classes}, {"comparisons", comparisons},
           {"findings", findings},
-          {"names", {{"objects", r.object_names}, {"materials", r.material_names}, {"lights", r.light_names}}},
+          {"names", {{"objects", r.object_names}, {"object_kinds", r.object_kinds}, {"materials", r.material_names},
+                     {"lights", r.light_names}}},
           {"approximations", r.approximations}, {"files", files}, {"heatmap", heatmap_json()},
           {"phong_seconds", r.phong_seconds}, {"povray_seconds", r.povray_seconds}, {"povray_runs", r.povray_runs}};
 }
@@ -216,9 +215,12 @@ std::vector<std::string> labels(const json& r, const char* kind) {
   const auto all = r.find("names");
   if (all == r.end() || !all->is_object()) return out;
   const json& names = array(*all, kind);
+  const json& kinds = array(*all, std::string(kind) == "objects" ? "object_kinds" : "");
   for (std::size_t k = 0; k < names.size(); ++k) {
     const std::string n = names[k].is_string() ? names[k].get<std::string>() : std::string();
-    out.push_back(n.empty() ? std::string(kind) + "/" + std::to_string(k) : n);
+    std::string fallback = std::string(kind) + "/" + std::to_string(k);
+    if (k < kinds.size() && kinds[k].is_string()) fallback += " (" + kinds[k].get<std::string>() + ")";
+    out.push_back(n.empty() ? fallback : n);
   }
   return out;
 }

@@ -180,5 +180,33 @@ case "$out" in *-id.png) ;; *) oiiotool "$out" --fill:color=1,1,1 1x1+5+4 -d uin
   EXPECT_EQ(r.light_names, std::vector<std::string>{"key"});
 }
 
+TEST(Harness, ClassOverItsLimitFailsUnlessTheSceneRaisesTheLimitWithAReason) {
+  REQUIRE_POVRAY();
+  // One pixel whose ray, (−1, 0, −1)/√2 from (2, 0, 2), meets the box [−1, 1]³ exactly on its
+  // edge: a grazing pixel, 100 % of the image. By default (0.1 %) the scene fails on that
+  // class, named as a finding; with "max_class_percent": 100 it passes.
+  const fs::path dir = temp_dir("class_limit");
+  const auto write = [&](const std::string& name, const std::string& validation) {
+    const fs::path p = dir / (name + ".json");
+    std::ofstream(p) << R"({ "format": "phong-scene", "version": 1, "output": { "width": 1, "height": 1 },
+      "camera": { "type": "orthographic", "position": [2, 0, 2], "look_at": [1, 0, 1], "height": 1e-6 },
+      "objects": [ { "type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "material": { "kd": 0.7 } } ],
+      "lights": [ { "type": "point", "position": [5, 3, 1] } ])" << validation << "}";
+    return p;
+  };
+  const SceneReport strict = validate_scene(write("strict", ""), {.report_dir = dir / "report", .threads = 1});
+  ASSERT_TRUE(strict.error.empty()) << strict.error;
+  EXPECT_EQ(strict.status, ValidationStatus::failed);
+  bool named = false;
+  for (const PixelFinding& f : strict.findings) named = named || (f.pixel_class == "grazing" && f.x == 0 && f.y == 0);
+  EXPECT_TRUE(named) << "the grazing class over its limit is not a finding";
+  const SceneReport raised = validate_scene(
+      write("raised", R"(, "validation": { "max_class_percent": 100, "reason": "a test of the limit" })"),
+      {.report_dir = dir / "report", .threads = 1});
+  ASSERT_TRUE(raised.error.empty()) << raised.error;
+  EXPECT_EQ(raised.status, ValidationStatus::passed);
+  for (const ClassCount& c : raised.classes) EXPECT_EQ(c.limit, 1.0) << to_string(c.pixel_class);
+}
+
 }  // namespace
 }  // namespace phong
