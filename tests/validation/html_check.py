@@ -13,7 +13,7 @@ WORK_DIR/report. Then:
     the DOM, which --dump-dom prints. Every image must have loaded, at the size its scene's
     report.json gives (the heatmap is taller by its legend strip);
   * and the check must be able to fail: one image is deleted and both checks must then name it.
-Exit 0 on success, 1 on a failure, 77 (skipped) without Chromium.
+Exit 0 on success, 1 on a failure, 77 (skipped) without Chromium (1 under CI=true).
 """
 import html.parser
 import json
@@ -173,6 +173,9 @@ def main():
     fixture, work = args
     browser = chromium()
     if not browser:
+        if os.environ.get("CI") == "true":
+            print("FAIL: no chromium on PATH in CI (setup.sh installs the Debian package chromium)")
+            return 1
         print("skipped: no chromium on PATH (Debian package chromium)")
         return 77
     report_dir = os.path.join(work, "report")
