@@ -481,8 +481,9 @@ const char* describe(PixelClass c) {
     case PixelClass::interior: return "compared: every sample is outside POV-Ray's tolerance bands";
     case PixelClass::silhouette: return "the renderers see different objects in some sample";
     case PixelClass::shadow_band:
-      return "a shadow ray's occluder lies within POV-Ray's 1e-3 band of the point or of the light, which POV-Ray "
-             "ignores (or accepts through its shadow cache) where phong does the opposite";
+      return "a shadow verdict rests on an occluder within POV-Ray's 1e-3 band of the point or of the light, which "
+             "POV-Ray ignores (or accepts through its shadow cache), or on a mesh whose nearest hit is that close "
+             "(POV-Ray's mesh then casts no shadow on the ray)";
     case PixelClass::terminator:
       return "N·L lies between 0 and POV-Ray's light-skip threshold (1e-10, widened by POV-Ray's float32 mesh "
              "data): one renderer lights the sample, the other does not";
