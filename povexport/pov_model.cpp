@@ -20,7 +20,7 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// POV-Ray's fixed tolerances (povray-semantics.md §2, §4.1, §7.1), in POV units.
+// POV-Ray's fixed tolerances (docs/model.md, "POV-Ray 3.7 semantics"), in POV units.
 constexpr double pov_epsilon = 1e-10;         // N·L skip, |N·D| miss, fade_distance minimum
 constexpr double pov_min_isect_depth = 1e-4;  // primary hits
 constexpr double pov_shadow_tolerance = 1e-3; // shadow occluders, both ends

@@ -1,5 +1,5 @@
 // A small model of the POV-Ray 3.7 SDL the exporter writes, and the pure conversion of our Scene
-// into it, one model per render pass (exporter-techniques.md, povray-semantics.md). It holds
+// into it, one model per render pass (docs/model.md, "POV-Ray 3.7 semantics"). It holds
 // numbers in POV-Ray's terms (rescaled lengths, compensated light colours, unit plane normals),
 // never text: sdl_writer.h formats it. Nothing here reads files or prints.
 #pragma once
@@ -20,7 +20,7 @@ namespace phong::pov {
 // The POV-Ray side.
 
 // Written as `perspective|orthographic location direction right up`, with no look_at, angle or
-// sky, so POV-Ray shoots exactly the rays of make_camera_frame (povray-semantics.md §1).
+// sky, so POV-Ray shoots exactly the rays of make_camera_frame (docs/model.md, "Camera").
 struct PovCamera {
   bool orthographic = false;
   Vec3 location{0, 0, 0};
@@ -141,7 +141,7 @@ Bounds object_bounds(const Scene& scene, const ObjectRef& ref);
 Bounds scene_bounds(const Scene& scene);
 
 // POV-Ray's tolerances are absolute (hits need t ≥ 1e-4 and < 1e7, shadow occluders
-// 1e-3 < t < d − 1e-3; povray-semantics.md §7.1). They are comfortable for extents of about
+// 1e-3 < t < d − 1e-3; docs/model.md, "Tolerances and the shadow cache"). They are comfortable for extents of about
 // 64..4096 units: inside that range the scale is 1, outside it is the power of two that brings
 // the extent into [64, 4096]. A power of two scales every double exactly.
 inline constexpr double comfortable_extent_min = 64;

@@ -1,5 +1,5 @@
 // The camera's ray frame for a given image size: the vectors D, R, U of POV-Ray's camera model
-// (povray-semantics.md §1.2), shared by the renderer and the exporter so that both shoot
+// (docs/model.md, "Camera rays and sampling"), shared by the renderer and the exporter so that both shoot
 // exactly the same rays. A pure function of the scene description.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Image files: quantisation and encoding match POV-Ray's (povray-semantics §5, E4), layers
+// Image files: quantisation and encoding match POV-Ray's (docs/model.md, "Header and output"), layers
 // land in EXR channels, and a failed write leaves nothing behind and harms no existing file.
 #include <cmath>
 #include <filesystem>

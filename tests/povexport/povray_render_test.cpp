@@ -1,5 +1,5 @@
 // End-to-end tests: export tiny scenes, render them with the real POV-Ray 3.7, and compare the
-// 16-bit pixels with values derived in closed form from our model (phong-model.md). Each
+// 16-bit pixels with values derived in closed form from our model (docs/model.md). Each
 // expected value is derived in the comment above it. Skipped when POV-Ray is absent.
 #include <cmath>
 

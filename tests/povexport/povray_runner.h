@@ -41,7 +41,7 @@ struct Renders {
 };
 Renders render_passes(const pov::Export& e, const std::string& test_name);  // includes beside the passes
 
-// POV-Ray's 16-bit encoding of a linear value (povray-semantics.md §5.2): round to nearest, clipped.
+// POV-Ray's 16-bit encoding of a linear value (docs/model.md, "Header and output"): round to nearest, clipped.
 std::uint16_t quantize16(double value);
 
 // Σ over the beauty passes of the raw 16-bit sample, for 1-sample-per-pixel exports.
@@ -50,7 +50,7 @@ int sum_beauty(const pov::Export& e, const Renders& r, int x, int y, int c);
 }  // namespace phong::test
 
 // One LSB of 16-bit output: POV-Ray computes colours in float32, so a value on a rounding tie
-// may land one step away (povray-semantics.md §8).
+// may land one step away (docs/model.md, "Geometry and float32 data").
 inline constexpr int kOneLsb16 = 1;
 
 #define PHONG_REQUIRE_TOOL(found, what)                                                            \

@@ -1,4 +1,4 @@
-// The reference scene E0 (povray-semantics.md, E0) for the exporter tests, built in C++, and
+// The reference scene E0 (docs/model.md, "A worked example") for the exporter tests, built in C++, and
 // its closed-form values in our model.
 #pragma once
 
