@@ -31,11 +31,6 @@ std::optional<std::filesystem::path> find_on_path(const std::string& program) {
   return std::nullopt;
 }
 
-bool in_ci() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
-
 std::uint16_t quantize16(double value) {
   const double v = value < 0 ? 0 : value > 1 ? 1 : value;
   return static_cast<std::uint16_t>(std::floor(v * 65535.0 + 0.5));

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/requirements.h"
 #include "povexport/exporter.h"
 
 namespace phong::test {
@@ -26,7 +27,6 @@ struct Image16 {
 
 std::optional<std::filesystem::path> find_povray();
 std::optional<std::filesystem::path> find_on_path(const std::string& program);
-bool in_ci();  // CI=true in the environment
 
 // The raw 16-bit samples of a PNG16 (no gamma), or nullopt with `error` set.
 std::optional<Image16> read_png16(const std::filesystem::path& path, std::string& error);
@@ -53,13 +53,7 @@ int sum_beauty(const pov::Export& e, const Renders& r, int x, int y, int c);
 // may land one step away (docs/model.md, "Geometry and float32 data").
 inline constexpr int kOneLsb16 = 1;
 
-#define PHONG_REQUIRE_TOOL(found, what)                                                            \
-  do {                                                                                              \
-    if (!(found)) {                                                                                 \
-      if (::phong::test::in_ci()) GTEST_FAIL() << what << " not found, and CI=true: a failure, not a skip"; \
-      GTEST_SKIP() << what << " not found: end-to-end export test skipped";                         \
-    }                                                                                               \
-  } while (0)
+#define PHONG_REQUIRE_TOOL(found, what) PHONG_REQUIRE(found, what)
 #define PHONG_REQUIRE_POVRAY() \
   PHONG_REQUIRE_TOOL(::phong::test::find_povray(), "POV-Ray (no `povray` on PATH and PHONG_POVRAY unset)")
 #define PHONG_REQUIRE_OIIOTOOL() PHONG_REQUIRE_TOOL(::phong::test::find_on_path("oiiotool"), "oiiotool (OpenImageIO)")

@@ -14,25 +14,11 @@
 
 #include "renderer/trace.h"
 #include "scene/loader.h"
+#include "../support/requirements.h"
 #include "scene_builder.h"
 
 namespace phong {
 namespace {
-
-bool in_ci() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
-
-// A test model from a Debian package: skip without it, but fail under CI=true, where every
-// package setup.sh installs must be there.
-#define REQUIRE_TEST_MODEL(path, package)                                                          \
-  do {                                                                                             \
-    if (!std::filesystem::exists(path)) {                                                          \
-      if (in_ci()) GTEST_FAIL() << (path) << " is missing and CI=true: install " << (package);   \
-      GTEST_SKIP() << (path) << " is missing: install " << (package) << " (setup.sh installs it)"; \
-    }                                                                                              \
-  } while (false)
 
 // A UV sphere of radius 1: `rings` × `segments` quads split into triangles, each vertex
 // normal the exact sphere normal (= the position).
@@ -105,7 +91,7 @@ class RealModel : public ::testing::Test {
  protected:
   void SetUp() override {
     const std::filesystem::path file = "/usr/share/assimp/models/OBJ/spider.obj";
-    REQUIRE_TEST_MODEL(file, "Debian's assimp-testmodels");
+    PHONG_REQUIRE(std::filesystem::exists(file), file << " (Debian's assimp-testmodels)");
     // A scene file beside the model is not needed: the loader resolves "file" against the
     // scene's folder, so hand it an absolute path.
     const std::string text = R"({ "format": "phong-scene", "version": 1,

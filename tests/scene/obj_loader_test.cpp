@@ -4,6 +4,8 @@
 // package, except under CI=true, where that is a failure).
 #include "scene/obj_loader.h"
 
+#include "../support/requirements.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,20 +26,8 @@ namespace fs = std::filesystem;
 constexpr double tight = 1e-12;  // exact geometry in double, a few roundings
 const fs::path debian_models = "/usr/share/assimp/models";
 
-bool in_ci() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
-
-// A file of Debian's assimp-testmodels: skip without it, but fail under CI=true, where every
-// package setup.sh installs must be there.
-#define REQUIRE_DEBIAN_MODEL(path)                                                                   \
-  do {                                                                                               \
-    if (!fs::exists(path)) {                                                                         \
-      if (in_ci()) GTEST_FAIL() << (path) << " is missing and CI=true: install assimp-testmodels";  \
-      GTEST_SKIP() << (path) << " is missing: install the Debian package assimp-testmodels";        \
-    }                                                                                                \
-  } while (false)
+// A file of Debian's assimp-testmodels.
+#define REQUIRE_DEBIAN_MODEL(path) PHONG_REQUIRE(fs::exists(path), (path) << " (Debian package assimp-testmodels)")
 
 // A file in a fresh temporary folder, removed with the fixture.
 class ObjFile : public testing::Test {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/requirements.h"
 #include "validation/harness.h"
 #include "validation/povray_runner.h"
 
@@ -39,14 +40,7 @@ fs::path write_scene(const fs::path& dir, const std::string& extra = "") {
 
 bool povray_available() { return !find_povray().empty(); }
 
-// In CI (CI=true) a missing POV-Ray is a failure; elsewhere the test is skipped.
-#define REQUIRE_POVRAY()                                                                   \
-  do {                                                                                     \
-    if (povray_available()) break;                                                         \
-    const char* ci = std::getenv("CI");                                                    \
-    if (ci != nullptr && std::string(ci) == "true") FAIL() << "POV-Ray missing in CI";     \
-    GTEST_SKIP() << "POV-Ray not installed (Debian package povray)";                       \
-  } while (false)
+#define REQUIRE_POVRAY() PHONG_REQUIRE(povray_available(), "POV-Ray (Debian package povray)")
 
 TEST(Harness, MatchingSceneComparesEveryLayerAndPasses) {
   REQUIRE_POVRAY();
