@@ -2,9 +2,9 @@
 """Seeded random phong scenes for cross-validation against POV-Ray 3.7, and a campaign runner
 that pushes any number of them through `phong validate`. A seed always gives the same scene
 (Python's `random.Random(seed)`, stable across Python 3 releases). The scenes are small
-(48×36 to 96×72, 1–3 samples) and built to be worth comparing: every object in view, lights
-4.5–8 units from the origin and clear of every surface, attenuation scaled so no light is
-negligible. It does not judge a failure: that is `phong validate`'s report (docs/random-scenes.md).
+(48×36 to 96×72, 1–3 samples) and built to be worth comparing: the camera framed on the
+objects, lights 4.5–8 units from the origin and at least 1 unit from every surface, attenuation
+scaled so no light is negligible. It does not judge a failure: that is `phong validate`'s report (docs/random-scenes.md).
 
 Usage:
   random_scene.py --seed S [--out FILE.json]     one scene; JSON on stdout without --out, and
@@ -147,6 +147,7 @@ class Generator:
     def __init__(self, seed):
         self.seed = seed
         self.rng = random.Random(seed)
+        self.bounds = []   # world-space bounding points of the placed objects (not the planes)
 
     def u(self, a, b, digits=3):
         return round(self.rng.uniform(a, b), digits)
@@ -173,17 +174,42 @@ class Generator:
         dist = self.rng.uniform(6.5, 9)
         look = [self.u(-0.3, 0.3), self.u(-0.3, 0.2), self.u(-0.3, 0.3)]
         pos = add(look, [dist * math.cos(el) * math.sin(az), dist * math.sin(el), dist * math.cos(el) * math.cos(az)])
+        self.view = (az, el, dist, look)   # for frame(), once the objects are placed
         cam = {"type": "perspective" if self.chance(0.7) else "orthographic",
                "position": [round(x, 3) for x in pos], "look_at": look}
         cam["up"] = [0, 1, 0] if self.chance(0.8) else [self.u(-0.25, 0.25), 1, self.u(-0.25, 0.25)]
         if cam["type"] == "perspective":
             # The view's half height at the look-at point, 2.3 to 2.8 units (and 4:3 wide), holds
-            # the objects' slots.
+            # every slot; frame() narrows it to the objects placed.
             half = self.rng.uniform(2.3, 2.8)
             cam["fov"] = round(math.degrees(2 * math.atan(half / dist)), 2)
         else:
             cam["height"] = self.u(4.8, 5.8)
         return cam
+
+    def frame(self, cam, aspect):
+        """Aims the camera at the centre of the placed objects' bounds from the direction and
+        distance drawn in camera(), and sizes the view so their bounding points, projected, fill
+        1/1.05 to 1/1.35 of it: objects fill the frame rather than sit in a field of background."""
+        pts = self.bounds
+        lo = [min(p[k] for p in pts) for k in range(3)]
+        hi = [max(p[k] for p in pts) for k in range(3)]
+        az, el, dist, jitter = self.view
+        look = [round((lo[k] + hi[k]) / 2 + 0.3 * jitter[k], 3) for k in range(3)]
+        pos = [round(x, 3) for x in add(look, [dist * math.cos(el) * math.sin(az), dist * math.sin(el),
+                                               dist * math.cos(el) * math.cos(az)])]
+        cam["position"], cam["look_at"] = pos, look
+        forward = normalize(sub(look, pos))
+        right = normalize(cross(forward, cam["up"]))
+        up = cross(right, forward)
+        margin = self.rng.uniform(1.05, 1.35)
+        if cam["type"] == "perspective":   # tangents of the half angles, vertical and horizontal/aspect
+            ext = max(max(abs(dot(sub(p, pos), up)), abs(dot(sub(p, pos), right)) / aspect) / dot(sub(p, pos), forward)
+                      for p in pts)
+            cam["fov"] = round(math.degrees(2 * math.atan(min(ext * margin, 1.5))), 2)
+        else:
+            ext = max(max(abs(dot(sub(p, look), up)), abs(dot(sub(p, look), right)) / aspect) for p in pts)
+            cam["height"] = round(2 * ext * margin, 3)
 
     def material(self):
         m = {"color": self.colour(0.1, 1.0)}
@@ -404,8 +430,10 @@ class Generator:
                 world = [add(mat_vec(lin, q), tr) for q in bound]
                 if all(REGION_MIN[k] <= w[k] <= REGION_MAX[k] for w in world for k in range(3)):
                     obj["transform"] = steps
+                    self.bounds += world
                     return obj
         offset = slot
+        self.bounds += [add(q, slot) for q in bound]
         if obj["type"] == "sphere":
             obj["center"] = [round(c + o, 4) for c, o in zip(obj["center"], offset)]
         elif obj["type"] == "box":
@@ -460,6 +488,7 @@ class Generator:
             else:
                 obj["material"] = rng.choice(names)
         scene["objects"] = objects
+        self.frame(scene["camera"], scene["output"]["width"] / scene["output"]["height"])
         scene["description"] = f"random_scene.py --seed {self.seed}: " + summary(scene)
         # Conventional key order: the description after the header.
         order = ["format", "version", "description", "output", "camera", "ambient", "background", "materials",

@@ -56,14 +56,15 @@ set_tests_properties(report.index_html_in_chromium PROPERTIES LABELS unit SKIP_R
 #   93   96x72, 3 samples, perspective; planes (one rotated), flat mesh (non-uniform scale,
 #        rotate), triangles, box (uniform scale, rotate), smooth mesh; directional, windowed,
 #        none, all shadowed; ks 0, ks > 0, n = 0; tinted ambient, coloured background
-#   126  48x36, 3 samples, orthographic; plane, triangle (matrix), boxes (rotate, uniform scale);
-#        pov_fade (shadows) + inverse_square (no shadows); ks 0 and > 0; tinted ambient
 #   155  80x60, 2 samples, orthographic; plane, sphere (matrix, rotate), box (non-uniform scale),
 #        flat meshes (uniform and non-uniform scale, matrix), triangle (matrix); windowed (shadows)
 #        + pov_fade (no shadows); ks 0, ks > 0, n ≥ 200; zero ambient
-# None has a smooth mesh under a non-uniform transform (known to differ from POV-Ray until its
-# normals are interpolated in object space; see docs/random-scenes.md).
-foreach(seed 2 7 45 93 126 155)
+#   161  64x48, 3 samples, orthographic; plane (rotate), triangle (matrix), spheres (matrix,
+#        rotate; non-uniform scale), box (non-uniform scale); inverse_square (shadows) + pov_fade
+#        (no shadows); ks > 0, n ≥ 200; tinted ambient
+# They pass with phong before and after the object-space mesh normals and the per-sample range
+# (52a9599 and 1104970), with no pixel left to a tolerance class.
+foreach(seed 2 7 45 93 155 161)
   add_test(NAME validation.random.seed${seed}
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/random_scene.py --seed ${seed}
                    --out ${CMAKE_BINARY_DIR}/validation-random/random-seed${seed}.json
