@@ -36,7 +36,7 @@ struct Setup {
 RTCScene build_scene(RTCDevice device, const phong::RenderPlan& plan) {
   RTCScene scene = rtcNewScene(device);
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  const std::size_t n = plan.triangles.size() + 2 * plan.planes.size();
+  const std::size_t n = plan.of<phong::TrianglePrim>().size() + 2 * plan.of<phong::PlanePrim>().size();
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                         3 * sizeof(float), 3 * n));
   auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -49,11 +49,11 @@ RTCScene build_scene(RTCDevice device, const phong::RenderPlan& plan) {
     for (unsigned i = 0; i < 3; ++i) idx[3 * k + i] = static_cast<unsigned>(3 * k + i);
     ++k;
   };
-  for (const phong::TrianglePrim& t : plan.triangles) {
+  for (const phong::TrianglePrim& t : plan.of<phong::TrianglePrim>()) {
     const phong::TriangleGeom tri = phong::geometry_of(plan, t);
     put(tri.p0, tri.p0 + tri.e1, tri.p0 + tri.e2);
   }
-  for (const phong::PlanePrim& p : plan.planes) {
+  for (const phong::PlanePrim& p : plan.of<phong::PlanePrim>()) {
     // A square of side 2e3 scene sizes around the plane's point stands in for the plane.
     const Vec3 a = glm::normalize(glm::cross(p.normal, std::abs(p.normal.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
     const Vec3 b = glm::cross(p.normal, a);
@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
   const double packet = trace_packet16(s, threads, lit16);
   std::printf("{\"triangles\": %zu, \"build\": %.4f, \"single\": %.4f, \"packet16\": %.4f, \"lit_single\": %ld, "
               "\"lit_packet16\": %ld}\n",
-              s.plan.triangles.size(), build, single, packet, lit1.load(), lit16.load());
+              s.plan.of<phong::TrianglePrim>().size(), build, single, packet, lit1.load(), lit16.load());
   rtcReleaseScene(s.scene);
   rtcReleaseDevice(s.device);
   return 0;

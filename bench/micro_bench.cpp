@@ -23,9 +23,7 @@ Scene random_triangles(int count) {
     t.vertices[0] = c;
     t.vertices[1] = c + Vec3(size(rng), 0, size(rng));
     t.vertices[2] = c + Vec3(0, size(rng), size(rng));
-    t.object = i;
-    s.objects.push_back({ObjectKind::triangle, i, ""});
-    s.triangles.push_back(t);
+    s.objects.push_back({t, Mat4(1.0), 0, ""});
   }
   return s;
 }
@@ -41,7 +39,7 @@ BENCHMARK(BM_BvhBuild)->Arg(1 << 12)->Arg(1 << 16)->Arg(1 << 18)->Unit(benchmark
 void BM_BuildBvhFromBoxes(benchmark::State& state) {
   const RenderPlan plan = compile(random_triangles(static_cast<int>(state.range(0))), {64, 64, 1});
   std::vector<Aabb> boxes;
-  for (const TrianglePrim& t : plan.triangles) boxes.push_back(bounds_of(geometry_of(plan, t)));
+  for (const TrianglePrim& t : plan.of<TrianglePrim>()) boxes.push_back(bounds_of(geometry_of(plan, t)));
   for (auto _ : state) benchmark::DoNotOptimize(build_bvh(boxes));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
@@ -78,7 +76,8 @@ BENCHMARK(BM_AnyHit)->Arg(1 << 12)->Arg(1 << 18);
 
 // Spheres on a plane under `lights` point lights; arg 1 selects the path: 0 generic
 // (baseline), 1 specialised, 2 specialised + light culling.
-Scene lit_field(int lights, AttenuationModel model, double ks, bool shadows) {
+// Every light has `model`'s attenuation (a windowed one with radius 1.5).
+Scene lit_field(int lights, const Attenuation& model, double ks, bool shadows) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-6, 6);
   Scene s;
@@ -90,23 +89,20 @@ Scene lit_field(int lights, AttenuationModel model, double ks, bool shadows) {
   s.materials.push_back(m);
   Plane p;
   p.point = {0, -1, 0};
-  s.objects.push_back({ObjectKind::plane, 0, ""});
-  s.planes.push_back(p);
+  s.objects.push_back({p, Mat4(1.0), 0, ""});
   for (int i = 0; i < 100; ++i) {
     Sphere sp;
     sp.center = {u(rng), -0.6, u(rng)};
     sp.radius = 0.4;
-    sp.object = i + 1;
-    s.objects.push_back({ObjectKind::sphere, i, ""});
-    s.spheres.push_back(sp);
+    s.objects.push_back({sp, Mat4(1.0), 0, ""});
   }
   for (int i = 0; i < lights; ++i) {
     Light l;
     l.position = {u(rng), 0.5, u(rng)};
     l.intensity = Color(0.3);
     l.shadows = shadows;
-    l.attenuation.model = model;
-    l.attenuation.radius = 1.5;
+    l.attenuation = model;
+    if (Windowed* w = std::get_if<Windowed>(&l.attenuation)) w->radius = 1.5;
     s.lights.push_back(l);
   }
   return s;
@@ -120,15 +116,15 @@ void run_render(benchmark::State& state, const Scene& s) {
 }
 
 void BM_ShadeNoSpecularNoAttenuation(benchmark::State& state) {
-  run_render(state, lit_field(4, AttenuationModel::none, 0.0, true));
+  run_render(state, lit_field(4, NoAttenuation{}, 0.0, true));
 }
 BENCHMARK(BM_ShadeNoSpecularNoAttenuation)->Arg(0)->Arg(1);
 
-void BM_ShadeNoShadows(benchmark::State& state) { run_render(state, lit_field(4, AttenuationModel::none, 0.5, false)); }
+void BM_ShadeNoShadows(benchmark::State& state) { run_render(state, lit_field(4, NoAttenuation{}, 0.5, false)); }
 BENCHMARK(BM_ShadeNoShadows)->Arg(0)->Arg(1);
 
 void BM_Shade1000WindowedLights(benchmark::State& state) {
-  run_render(state, lit_field(1000, AttenuationModel::windowed, 0.5, true));
+  run_render(state, lit_field(1000, Windowed{}, 0.5, true));
 }
 BENCHMARK(BM_Shade1000WindowedLights)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 

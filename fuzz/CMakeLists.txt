@@ -12,11 +12,11 @@ endif()
 set(PHONG_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer -g -O1)
 
-add_library(phong_scene_fuzz STATIC
-  ${PROJECT_SOURCE_DIR}/scene/scene.cpp
-  ${PROJECT_SOURCE_DIR}/scene/camera.cpp
-  ${PROJECT_SOURCE_DIR}/scene/loader.cpp
-  ${PROJECT_SOURCE_DIR}/scene/obj_loader.cpp)
+# The same sources as phong_scene (scene/CMakeLists.txt), so that a file split off there is
+# fuzzed too without being listed here again.
+get_target_property(phong_scene_sources phong_scene SOURCES)
+list(TRANSFORM phong_scene_sources PREPEND ${PROJECT_SOURCE_DIR}/scene/)
+add_library(phong_scene_fuzz STATIC ${phong_scene_sources})
 target_include_directories(phong_scene_fuzz PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(phong_scene_fuzz PUBLIC cxx_std_20)
 target_compile_options(phong_scene_fuzz PUBLIC ${PHONG_FUZZ_FLAGS})

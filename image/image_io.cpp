@@ -3,7 +3,7 @@
 #include "image/oiio_image_data.h"
 
 #include <cmath>
-#include <random>
+#include "scene/file_io.h"
 #include <system_error>
 
 #include <OpenImageIO/imagebuf.h>
@@ -44,17 +44,6 @@ std::string lower_extension(const fs::path& p) {
   return e;
 }
 
-fs::path temporary_path_for(const fs::path& target) {
-  std::random_device rd;
-  const auto tag = std::to_string(rd() % 1000000000u);
-  // Keep the extension last: some plugins check it when opening.
-  std::string name = ".";
-  name += target.stem().string();
-  name += ".tmp";
-  name += tag;
-  name += target.extension().string();
-  return target.parent_path() / name;
-}
 
 }  // namespace
 
@@ -130,20 +119,14 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
       return {{where, "sRGB conversion failed: " + buf.geterror()}};
   }
 
-  const fs::path temporary = temporary_path_for(path);
-  auto fail = [&](const std::string& why) {
-    std::error_code ec;
-    fs::remove(temporary, ec);
-    return Diagnostics{{where, why}};
-  };
-  if (!out->open(temporary.string(), spec)) return fail("cannot write: " + out->geterror());
-  const bool written = out->write_image(OIIO::TypeDesc::FLOAT, pixels_to_write);
-  const std::string write_error = written ? std::string() : out->geterror();
-  if (!out->close() || !written) return fail("cannot write: " + write_error + out->geterror());
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec) return fail("cannot replace the file: " + ec.message());
-  return {};
+  return replace_file({path, [&](const fs::path& temporary) -> Diagnostics {
+                         if (!out->open(temporary.string(), spec)) return {{where, "cannot write: " + out->geterror()}};
+                         const bool written = out->write_image(OIIO::TypeDesc::FLOAT, pixels_to_write);
+                         const std::string write_error = written ? std::string() : out->geterror();
+                         if (!out->close() || !written)
+                           return {{where, "cannot write: " + write_error + out->geterror()}};
+                         return {};
+                       }});
 }
 
 bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {

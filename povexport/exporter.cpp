@@ -3,26 +3,20 @@
 // driver, includes, script, report) to disk atomically.
 #include "povexport/exporter.h"
 
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <system_error>
 
-#include <unistd.h>
 
+#include "povexport/attenuation.h"
 #include "povexport/sdl_writer.h"
+#include "scene/file_io.h"
+#include "scene/text.h"
 
 namespace phong::pov {
 
 namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 std::vector<std::string> command_line(int width, int height, int threads) {
   return {"+I{input}", "+O{output}", "+FN16", "+W" + std::to_string(width), "+H" + std::to_string(height),
@@ -39,8 +33,8 @@ std::string cell(const std::string& s) {
 
 std::string report(const Scene& scene, const Export& e) {
   std::string md = "# POV-Ray export of " + sanitize_comment(scene.source.filename().string()) + "\n\n";
-  md += "* scale: " + num(e.scale) + " (every length is multiplied by it for POV-Ray; a power of two, the image is unchanged)\n";
-  md += "* range: " + num(e.range) + " (light colours, ambient_light and background are divided by it)\n";
+  md += "* scale: " + format_number(e.scale) + " (every length is multiplied by it for POV-Ray; a power of two, the image is unchanged)\n";
+  md += "* range: " + format_number(e.range) + " (light colours, ambient_light and background are divided by it)\n";
   md += "* beauty image = range x sum over the beauty passes of box_average(pass / 65535, downsample)\n";
   md += "* id pass: id = R16 + 65536*G16 - 1 per sample (-1 = background); never averaged\n";
   if (e.passes.size() > 1)
@@ -95,7 +89,7 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
   e.range = options.range;
   const std::string src = scene.source.empty() ? std::string("scene") : scene.source.string();
   if (!(options.range > 0) || !std::isfinite(options.range))
-    e.errors.push_back({"export options", "range must be a finite number > 0, got " + num(options.range)});
+    e.errors.push_back({"export options", "range must be a finite number > 0, got " + format_number(options.range)});
   if (options.threads < 1) e.errors.push_back({"export options", "threads must be >= 1"});
 
   ScenePlan plan = plan_scene(scene);
@@ -106,10 +100,9 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
   if (w > 1 << 20 || h > 1 << 20) e.errors.push_back({src + "#/output", "render size beyond POV-Ray's reach"});
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& l = scene.lights[i];
-    if (l.type == LightType::point && l.attenuation.model == AttenuationModel::pov_fade && l.attenuation.power > 0 &&
-        !(l.attenuation.distance * plan.scale > 1e-10))
-      e.errors.push_back({src + "#/lights/" + std::to_string(i) + "/attenuation",
-                          "pov_fade distance is at most 1e-10 POV units, which POV-Ray treats as no fade"});
+    if (l.type == LightType::point)
+      check_attenuation(l, static_cast<int>(i), plan.scale,
+                        [&](const std::string& where, const std::string& message) { e.errors.push_back({src + "#/" + where, message}); });
   }
   if (!e.errors.empty()) return e;
 
@@ -129,7 +122,7 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
 
   bool split = options.per_light || options.terms != TermSelection::all;
   for (const Light& l : scene.lights) {
-    split = split || (l.type == LightType::point && l.attenuation.model == AttenuationModel::windowed);
+    split = split || (l.type == LightType::point && needs_own_pass(l.attenuation));
     split = split || l.shadows != scene.lights.front().shadows;
   }
 
@@ -180,7 +173,7 @@ Export export_scene(const Scene& scene, const ExportOptions& options) {
   e.approximations = std::move(fid.approximations);
   if (const auto beauty = static_cast<int>(e.passes.size()) - (options.id_pass ? 1 : 0); beauty > 1)
     e.approximations.push_back({"the beauty image is the sum of " + std::to_string(beauty) + " separately quantised passes",
-                                "rounding error <= " + num(beauty * 0.5) + " LSB16 x range (one pass: 0.5)"});
+                                "rounding error <= " + format_number(beauty * 0.5) + " LSB16 x range (one pass: 0.5)"});
   if (options.terms != TermSelection::all)
     e.exact.push_back(std::string("terms: light passes carry only the ") +
                       (options.terms == TermSelection::diffuse ? "diffuse" : "specular") + " term");
@@ -288,7 +281,7 @@ std::string script_text(const Export& e, const fs::path& out_pov) {
        " (clipped at 1, i.e. at range in scene units).\n"
        "# 2. oiiotool computes, per pixel and channel,\n"
        "#      final = range * box_N( sum over the beauty images of sample / 65535 )\n"
-       "#    range = " + format_number(e.range) + " (the export divided every light, ambient_light and background by it),\n"
+       "#    range = " + sdl_number(e.range) + " (the export divided every light, ambient_light and background by it),\n"
        "#    box_N = the mean of each N x N block, N = " + std::to_string(n) +
        (n > 1 ? ": the N x N samples of one output pixel, " : " (one sample per pixel: nothing to average), ") +
        std::to_string(first.width / n) + "x" + std::to_string(first.height / n) + " pixels;\n"
@@ -308,87 +301,6 @@ std::string script_text(const Export& e, const fs::path& out_pov) {
   return s;
 }
 
-struct OutFile {
-  fs::path path;
-  const std::string* text = nullptr;
-  bool executable = false;
-};
-
-// Writes every file to a temporary name beside its target, then renames them all. A target
-// that existed is first linked (or copied) to a backup name, so that a failed rename can put
-// every file back: on failure no file is new, no file is changed and no temporary is left.
-Diagnostics write_atomically(const std::vector<OutFile>& files) {
-  static std::atomic<unsigned> counter{0};
-  const std::string suffix = ".tmp" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(counter++);
-  struct Slot {
-    fs::path tmp, backup;
-    bool written = false, backed_up = false, renamed = false;
-  };
-  std::vector<Slot> slots(files.size());
-  const auto undo = [&] {
-    std::error_code ec;
-    for (std::size_t i = files.size(); i-- > 0;) {
-      Slot& s = slots[i];
-      if (s.renamed) {
-        if (s.backed_up) fs::rename(s.backup, files[i].path, ec);
-        else fs::remove(files[i].path, ec);
-      }
-      if (s.written && !s.renamed) fs::remove(s.tmp, ec);
-      if (s.backed_up && !s.renamed) fs::remove(s.backup, ec);
-    }
-  };
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    Slot& s = slots[i];
-    s.tmp = files[i].path.string() + suffix;
-    std::ofstream out(s.tmp, std::ios::binary | std::ios::trunc);
-    s.written = static_cast<bool>(out);
-    out.write(files[i].text->data(), static_cast<std::streamsize>(files[i].text->size()));
-    out.close();
-    if (!out) {
-      undo();
-      return {{files[i].path.string(), "cannot write file"}};
-    }
-    if (files[i].executable) {
-      std::error_code ec;
-      fs::permissions(s.tmp, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add, ec);
-    }
-  }
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    Slot& s = slots[i];
-    std::error_code ec;
-    const fs::file_status st = fs::symlink_status(files[i].path, ec);
-    if (fs::is_directory(st)) {
-      undo();
-      return {{files[i].path.string(), "cannot write file: it is a directory"}};
-    }
-    if (!fs::exists(st)) continue;
-    s.backup = files[i].path.string() + ".old" + suffix;
-    fs::create_hard_link(files[i].path, s.backup, ec);
-    if (ec) {
-      ec.clear();
-      fs::copy_file(files[i].path, s.backup, ec);
-    }
-    if (ec) {
-      undo();
-      return {{files[i].path.string(), "cannot keep the existing file while replacing it: " + ec.message()}};
-    }
-    s.backed_up = true;
-  }
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    std::error_code ec;
-    fs::rename(slots[i].tmp, files[i].path, ec);
-    if (ec) {
-      undo();
-      return {{files[i].path.string(), "cannot rename temporary file: " + ec.message()}};
-    }
-    slots[i].renamed = true;
-  }
-  std::error_code ec;
-  for (const Slot& s : slots)
-    if (s.backed_up) fs::remove(s.backup, ec);
-  return {};
-}
-
 Diagnostics write_files(const Export& e, const fs::path& out_pov) {
   if (e.passes.empty()) return {{out_pov.string(), "nothing to write: the export has no passes"}};
   const fs::path base = without_extension(out_pov);
@@ -404,13 +316,13 @@ Diagnostics write_files(const Export& e, const fs::path& out_pov) {
   const std::string script = script_text(e, driver);
   const std::string driver_sdl = e.passes.size() > 1 ? driver_text(e, driver) : std::string();
 
-  std::vector<OutFile> files;
-  for (const Pass& p : e.passes) files.push_back({pass_files(e, p, driver).sdl, &p.sdl});
-  if (e.passes.size() > 1) files.push_back({driver, &driver_sdl});
-  for (const SdlFile& f : e.includes) files.push_back({driver.parent_path() / f.name, &f.text});
-  files.push_back({base.string() + ".sh", &script, true});
-  files.push_back({base.string() + ".export.md", &e.report_markdown});
-  return write_atomically(files);
+  std::vector<FileWrite> files;
+  for (const Pass& p : e.passes) files.push_back(text_file(pass_files(e, p, driver).sdl, p.sdl));
+  if (e.passes.size() > 1) files.push_back(text_file(driver, driver_sdl));
+  for (const SdlFile& f : e.includes) files.push_back(text_file(driver.parent_path() / f.name, f.text));
+  files.push_back(text_file(base.string() + ".sh", script, true));
+  files.push_back(text_file(base.string() + ".export.md", e.report_markdown));
+  return replace_files(files);
 }
 
 }  // namespace
@@ -459,7 +371,7 @@ std::vector<std::string> oiiotool_arguments(const Export& e, const std::filesyst
   }
   if (e.range != 1) {
     args.push_back("--mulc");
-    args.push_back(format_number(e.range));
+    args.push_back(sdl_number(e.range));
   }
   const Pass& first = e.passes.front();
   if (first.downsample > 1) {
@@ -488,9 +400,9 @@ Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov) 
 Diagnostics write_includes(const Export& e, const std::filesystem::path& dir) {
   if (!e.errors.empty()) return e.errors;
   try {
-    std::vector<OutFile> files;
-    for (const SdlFile& f : e.includes) files.push_back({dir / f.name, &f.text});
-    return write_atomically(files);
+    std::vector<FileWrite> files;
+    for (const SdlFile& f : e.includes) files.push_back(text_file(dir / f.name, f.text));
+    return replace_files(files);
   } catch (const std::exception& ex) {
     return {{dir.string(), std::string("cannot write the export's include files: ") + ex.what()}};
   }

@@ -25,7 +25,7 @@
 //     size × samples) and each output pixel owns a downsample × downsample block of samples; never
 //     average ids. The object index seen by a sample is
 //         id = round(R·65535) + 65536·round(G·65535) − 1 = R16 + 65536·G16 − 1   (−1 = background),
-//     R16, G16 being the raw 16-bit samples (decode_object_id); it is ObjectCommon::object, the
+//     R16, G16 being the raw 16-bit samples (decode_object_id); it is the object's index in Scene::objects, the
 //     index in the JSON "objects" array. Object k is drawn in rgb <(k+1) & 0xFFFF, (k+1) >> 16, 0>/65535.
 #pragma once
 

@@ -11,6 +11,7 @@
 #include <variant>
 #include <vector>
 
+#include "scene/aabb.h"
 #include "scene/diagnostics.h"
 #include "scene/scene.h"
 
@@ -72,6 +73,19 @@ struct PovSphere { Vec3 center{0, 0, 0}; double radius = 1; };
 struct PovPlane { Vec3 normal{0, 1, 0}; double distance = 0; };  // unit normal, n·p = distance
 struct PovBox { Vec3 corner1{-1, -1, -1}; Vec3 corner2{1, 1, 1}; };
 struct PovTriangle { Vec3 vertices[3]{}; };
+// `cylinder { base, cap, radius [open] }`: POV-Ray's Cone in its cylinder form.
+struct PovCylinder { Vec3 base{0, 0, 0}; Vec3 cap{0, 1, 0}; double radius = 1; bool open = false; };
+// `cone { base, base_radius, cap, cap_radius [open] }`; POV-Ray itself turns it so that the
+// larger end is at its top (Cone::Compute_Cone_Data), which changes nothing it draws.
+struct PovCone {
+  Vec3 base{0, 0, 0};
+  double base_radius = 1;
+  Vec3 cap{0, 1, 0};
+  double cap_radius = 0;
+  bool open = false;
+};
+// `disc { center, normal, radius [, hole_radius] }`; the hole radius is written only when > 0.
+struct PovDisc { Vec3 center{0, 0, 0}; Vec3 normal{0, 0, 1}; double radius = 1; double hole_radius = 0; };
 struct PovMesh2 {
   std::vector<Vec3> vertices;
   std::vector<Vec3> normals;  // empty, or one per vertex (normal_indices = face_indices)
@@ -80,7 +94,8 @@ struct PovMesh2 {
 // An object declared in an include file (PovScene::includes) by `#declare identifier = …`,
 // written as `object { identifier … }`: the passes of an export share one copy of each mesh.
 struct PovDeclared { std::string identifier; };
-using PovShape = std::variant<PovSphere, PovPlane, PovBox, PovTriangle, PovMesh2, PovDeclared>;
+using PovShape =
+    std::variant<PovSphere, PovPlane, PovBox, PovTriangle, PovMesh2, PovCylinder, PovCone, PovDisc, PovDeclared>;
 
 struct PovObject {
   PovShape shape;
@@ -122,23 +137,14 @@ struct PovMeshDeclaration {
 
 enum class TermSelection { all, diffuse, specular };
 
-struct Bounds {
-  Vec3 lo{std::numeric_limits<double>::infinity()};
-  Vec3 hi{-std::numeric_limits<double>::infinity()};
-  bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
-  void add(const Vec3& p);        // ignores non-finite points
-  void add(const Bounds& b);
-  double extent() const;          // largest side, 0 if empty
-  Vec3 center() const;            // (0,0,0) if empty
-  double half_diagonal() const;   // 0 if empty
-};
-
-// World-space axis-aligned bounds of one bounded object (planes give an empty box).
-Bounds object_bounds(const Scene& scene, const ObjectRef& ref);
+// World-space axis-aligned bounds of one bounded object (planes give an empty box). Exact for
+// untransformed spheres and boxes and for triangles, meshes, cylinders, cones and discs; the box
+// of the transformed box for transformed spheres and boxes. Non-finite points are left out.
+Aabb object_bounds(const Object& object);
 
 // The extent that decides the rescale: bounded objects, the camera (with the corners of an
 // orthographic view) and point lights.
-Bounds scene_bounds(const Scene& scene);
+Aabb scene_bounds(const Scene& scene);
 
 // POV-Ray's tolerances are absolute (hits need t ≥ 1e-4 and < 1e7, shadow occluders
 // 1e-3 < t < d − 1e-3; docs/model.md, "Tolerances and the shadow cache"). They are comfortable for extents of about
@@ -149,20 +155,22 @@ inline constexpr double comfortable_extent_max = 4096;
 double choose_scale(double extent);
 
 // Lower bound on the distance from a point to any point of the object's surface, in scene
-// units (exact for untransformed spheres, boxes, planes and triangles; conservative otherwise).
-double distance_lower_bound(const Scene& scene, const ObjectRef& ref, const Vec3& point);
+// units (exact for planes and for untransformed spheres, boxes, triangles, meshes, cylinders,
+// cones and discs; conservative under any other transform).
+double distance_lower_bound(const Object& object, const Vec3& point);
 
 // Everything that depends only on the scene, computed once and shared by every pass.
 struct ScenePlan {
   double scale = 1;                       // POV length = scale × scene length
-  Bounds bounds;                          // scene_bounds, scene units
+  Aabb bounds;                            // scene_bounds, scene units
   double parallel_distance = 0;           // POV units from the bounds' centre to a directional light
   std::vector<double> light_clearance;    // per light: distance_lower_bound to every object (scene units)
   std::vector<double> fade_epsilon;       // per light: inverse_square's fade_distance (POV units), else 0
   std::vector<int> mesh_declaration;      // per object: the object whose mesh declaration it uses (the first
                                           // with equal positions, normals and indices), -1 for non-meshes and
                                           // meshes without triangles (not exported)
-  Diagnostics errors;                     // invalid indices, non-affine or singular transforms, …
+  Diagnostics errors;                     // invalid indices, non-affine or singular transforms, shapes
+                                          // POV-Ray cannot take, …
 };
 ScenePlan plan_scene(const Scene& scene);
 
@@ -189,7 +197,7 @@ double inverse_square_epsilon(double clearance_pov, double extent_pov);
 // `parallel point_at`, placed parallel_distance behind the bounds' centre.
 PovLight convert_light(const Scene& scene, const ScenePlan& plan, int light, double range);
 
-// The window pattern of a windowed point light, in POV units.
+// The window pattern of a windowed point light (one whose attenuation is Windowed), in POV units.
 PovWindow convert_window(const Light& light, double scale);
 
 // Object-id encoding for the id pass: k = object index + 1 in rgb <(k & 0xFFFF)/65535,

@@ -10,7 +10,7 @@
 
 namespace phong::pov {
 
-std::string format_number(double value) {
+std::string sdl_number(double value) {
   if (value == 0) return "0";  // also −0
   char buf[64];
   const auto result = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, 17);
@@ -99,7 +99,7 @@ class Writer {
       error(origin, what + " is not finite (" + std::string(std::isnan(v) ? "nan" : "inf") + "), cannot be written as SDL");
       return "0";
     }
-    return format_number(v);
+    return sdl_number(v);
   }
 
   std::string vector(const Vec3& v, const std::string& origin, const std::string& what) {
@@ -184,6 +184,21 @@ class Writer {
   void shape(const PovTriangle& t, const std::string& o) {
     out_ += "triangle {\n  " + vector(t.vertices[0], o, "vertex") + ", " + vector(t.vertices[1], o, "vertex") + ", " +
             vector(t.vertices[2], o, "vertex") + "\n";
+  }
+  void shape(const PovCylinder& c, const std::string& o) {
+    out_ += "cylinder {\n  " + vector(c.base, o, "base") + ", " + vector(c.cap, o, "cap") + ", " + number(c.radius, o, "radius") + "\n";
+    if (c.open) out_ += "  open\n";
+  }
+  void shape(const PovCone& c, const std::string& o) {
+    out_ += "cone {\n  " + vector(c.base, o, "base") + ", " + number(c.base_radius, o, "base radius") + ", " +
+            vector(c.cap, o, "cap") + ", " + number(c.cap_radius, o, "cap radius") + "\n";
+    if (c.open) out_ += "  open\n";
+  }
+  // POV-Ray's disc takes an optional fourth number, the hole radius; 0 is its default.
+  void shape(const PovDisc& d, const std::string& o) {
+    out_ += "disc {\n  " + vector(d.center, o, "centre") + ", " + vector(d.normal, o, "normal") + ", " + number(d.radius, o, "radius");
+    if (d.hole_radius != 0) out_ += ", " + number(d.hole_radius, o, "hole radius");
+    out_ += "\n";
   }
   void shape(const PovMesh2& m, const std::string& o) {
     out_ += "mesh2 {\n  vertex_vectors {\n    " + std::to_string(m.vertices.size());

@@ -12,9 +12,10 @@
 
 namespace phong::pov {
 
-// 17 significant digits, shortest exponent form ("0.10000000000000001", "1e+30", "-2.5").
-// Requires a finite value; −0 is written as 0.
-std::string format_number(double value);
+// A number as SDL: 17 significant digits, which POV-Ray's strtod reads back as the same double
+// ("0.10000000000000001", "1e+30", "-2.5"), unlike the shortest round trip of scene/text.h's
+// format_number for people. Requires a finite value; −0 is written as 0.
+std::string sdl_number(double value);
 
 // Keeps [A-Za-z0-9_ -], replaces every other byte by '_', and truncates to 80 characters.
 std::string sanitize_comment(std::string_view text);

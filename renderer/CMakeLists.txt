@@ -1,7 +1,15 @@
 # The ray caster: compiles a Scene into a render plan and renders it into float image layers.
-# No file formats here: scene/ loads, image/ writes.
+# No file formats here: scene/ loads, image/ writes. One file per compiled kind in kinds/,
+# listed once in kinds.h.
 add_library(phong_renderer
-  primitives.cpp
+  kinds/common.cpp
+  kinds/sphere.cpp
+  kinds/box.cpp
+  kinds/triangle.cpp
+  kinds/round.cpp
+  kinds/cylinder.cpp
+  kinds/cone.cpp
+  kinds/disc.cpp
   bvh.cpp
   render_plan.cpp
   trace.cpp

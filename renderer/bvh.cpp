@@ -80,7 +80,7 @@ struct PackedBox {
 struct Record {
   Aabb bounds;
 
-  // (lo + hi)·0.5, the bits of Aabb::centroid(): x and y as a pair, and z.
+  // (lo + hi)·0.5, the bits of Aabb::center(): x and y as a pair, and z.
   Pair centroid_xy() const { return (xy_of(bounds.lo) + xy_of(bounds.hi)) * 0.5; }
   double centroid_z() const { return (bounds.lo.z + bounds.hi.z) * 0.5; }
 };
@@ -220,7 +220,7 @@ struct Builder {
     for (std::int32_t i = begin; i < end; ++i) {
       const Record& r = records[static_cast<std::size_t>(i)];
       node_bounds.grow(r.bounds);
-      centroid_bounds.grow(r.bounds.centroid());
+      centroid_bounds.grow(r.bounds.center());
     }
   }
 
@@ -346,7 +346,7 @@ struct Builder {
     for (std::int32_t i = begin; i < end; ++i)
       pairs.emplace_back(records[static_cast<std::size_t>(i)], items[static_cast<std::size_t>(i)]);
     std::nth_element(pairs.begin(), pairs.begin() + (nth - begin), pairs.end(), [axis](const auto& a, const auto& b) {
-      return a.first.bounds.centroid()[axis] < b.first.bounds.centroid()[axis];
+      return a.first.bounds.center()[axis] < b.first.bounds.center()[axis];
     });
     for (std::int32_t i = begin; i < end; ++i) {
       records[static_cast<std::size_t>(i)] = pairs[static_cast<std::size_t>(i - begin)].first;
@@ -374,7 +374,7 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
   for (std::size_t i = 0; i < count; ++i) {
     const Aabb& box = b.records.emplace_back(Record{bounds_of(i)}).bounds;
     root.grow(box);
-    root_centroids.grow(box.centroid());
+    root_centroids.grow(box.center());
     bvh.items.push_back(static_cast<std::int32_t>(i));
   }
   b.bin_of_record.resize(count);

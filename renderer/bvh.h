@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "renderer/large_buffer.h"
-#include "renderer/primitives.h"
+#include "renderer/ray.h"
+#include "scene/aabb.h"
 
 namespace phong {
 

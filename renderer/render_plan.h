@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "renderer/bvh.h"
-#include "renderer/primitives.h"
+#include "renderer/kinds.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
 
@@ -41,7 +41,7 @@ struct CompileOptions {
 
 // One entry of the BVH: which array and which element.
 struct PrimRef {
-  PrimKind kind = PrimKind::sphere;
+  PrimKind kind{};
   int index = 0;
 };
 
@@ -53,24 +53,17 @@ struct RenderPlan {
   std::vector<Material> materials;
   std::vector<LightPlan> lights;
 
-  std::vector<SpherePrim> spheres;
-  std::vector<EllipsoidPrim> ellipsoids;
-  std::vector<BoxPrim> boxes;
-  std::vector<OrientedBoxPrim> oriented_boxes;
-  std::vector<TrianglePrim> triangles;
-  // World-space corners of the triangles (each mesh's vertices once, a lone triangle's three),
-  // and beside them the mesh's unit vertex normals as the scene gives them, in the mesh's
-  // object space (zero for vertices without one).
-  std::vector<Vec3> vertices;
-  std::vector<Vec3> vertex_normals;
-  // The normal matrices of the smooth triangles (TrianglePrim::normal_matrix): entry
-  // kUntransformedNormals is the identity, for every mesh whose transform's linear part is
-  // exactly the identity (applied as nothing); then one (A⁻¹)ᵀ per other mesh with normals.
-  std::vector<glm::dmat3> normal_matrices{glm::dmat3(1.0)};
-  // p0, e1, e2 of the triangle at BVH item k (bvh_prims[k], which is in leaf order): what
-  // the traversal reads, contiguous per leaf. Empty when there are no triangles.
-  std::vector<TriangleGeom> triangle_geometry;
-  std::vector<PlanePrim> planes;  // unbounded: tested by every ray, outside the BVH
+  // One store per kind of renderer/kinds.h: store<P>().prims is the array of kind P (PrimRef
+  // and Hit index it); the triangles' store also holds the vertex arrays and the triangles'
+  // geometry in BVH leaf order (renderer/kinds/triangle.h). Unbounded kinds (planes) are
+  // outside the BVH and tested by every ray.
+  KindStores stores;
+  template <class P>
+  KindStore<P>& store() { return std::get<KindStore<P>>(stores); }
+  template <class P>
+  const KindStore<P>& store() const { return std::get<KindStore<P>>(stores); }
+  template <class P>
+  const std::vector<P>& of() const { return store<P>().prims; }
 
   std::vector<PrimRef> bvh_prims;
   Bvh bvh;
@@ -112,9 +105,7 @@ PlanStats stats_of(const RenderPlan& plan);
 
 // The triangle's vertex 0 and edges, computed from its corners as compile() computes them.
 inline TriangleGeom geometry_of(const RenderPlan& plan, const TrianglePrim& t) {
-  const Vec3& p0 = plan.vertices[static_cast<std::size_t>(t.corner[0])];
-  return {p0, plan.vertices[static_cast<std::size_t>(t.corner[1])] - p0,
-          plan.vertices[static_cast<std::size_t>(t.corner[2])] - p0};
+  return geometry_of(plan.store<TrianglePrim>(), t);
 }
 
 }  // namespace phong

@@ -10,33 +10,11 @@
 
 namespace phong {
 
-double attenuation(const Attenuation& a, double d) {
-  switch (a.model) {
-    case AttenuationModel::none: return 1.0;
-    case AttenuationModel::inverse_square: {
-      const double dd = std::max(d, a.min_distance);
-      return 1.0 / (dd * dd);
-    }
-    case AttenuationModel::windowed:
-      if (d >= a.radius) return 0.0;
-      return std::max(1.0 - std::pow(d / a.radius, a.exponent), 0.0);
-    case AttenuationModel::pov_fade: return 2.0 / (1.0 + std::pow(d / a.distance, a.power));
-  }
-  return 1.0;
-}
-
 ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L) {
   ShadowOrigin o;
   o.kind = hit.kind;
   o.prim = hit.prim;
-  switch (hit.kind) {
-    case PrimKind::plane:
-    case PrimKind::triangle: o.skip = true; break;
-    case PrimKind::sphere:
-    case PrimKind::ellipsoid:
-    case PrimKind::box:
-    case PrimKind::oriented_box: o.skip = glm::dot(surface.outward, L) > 0; break;
-  }
+  o.skip = shadow_rule(hit.kind) == ShadowRule::flat || glm::dot(surface.outward, L) > 0;
   return o;
 }
 
@@ -65,7 +43,7 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
   if (NdotL <= 0) return;  // light behind the surface: no diffuse, no specular, no shadow ray
   double f_att = 1.0;
   if constexpr (kAttenuation) {
-    f_att = light.type == LightType::point ? attenuation(light.attenuation, d) : 1.0;
+    f_att = light.type == LightType::point ? attenuation_factor(light.attenuation, d) : 1.0;
     if (f_att == 0) return;  // beyond a windowed light's radius: no shadow ray either
   }
   if constexpr (kShadows) {

@@ -14,12 +14,11 @@ struct Terms {
   Color specular{0, 0, 0};
 };
 
-// f_att(d) of one light (1 for directional lights, whose d is infinite). inverse_square
-// clamps d to at least min_distance, so it never diverges; windowed is exactly 0 for d ≥ r0.
-double attenuation(const Attenuation& a, double d);
+// f_att(d) is the scene's attenuation_factor (scene/scene.h), for point lights only.
 
 // The shadow ray toward L leaving the surface of `hit`: a ray leaving a planar primitive, or a
-// convex one outwards, cannot meet it again, so every hit on it is skipped.
+// convex one outwards, cannot meet it again, so every hit on it is skipped (the kind's
+// ShadowRule).
 ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L);
 
 // Shades the surface seen by `ray` (V = −ray.direction), with shadow rays as lights require.

@@ -1,4 +1,5 @@
-// Closest-hit and any-hit queries: the BVH for bounded primitives, a loop for planes.
+// Closest-hit and any-hit queries: the BVH for bounded primitives, a loop for the unbounded
+// kinds (planes). Every per-kind step is one visit_kind over renderer/kinds.h's list.
 #include "renderer/trace.h"
 
 #include <glm/geometric.hpp>
@@ -7,26 +8,35 @@ namespace phong {
 
 namespace {
 
-// `item` is the BVH item (the position in bvh_prims), or -1 for a primitive outside the BVH.
+// One primitive of kind P: `item` is its BVH item (the position in bvh_prims), or -1 outside
+// the BVH.
+template <class P>
+bool intersect_one(const RenderPlan& plan, int index, std::int32_t item, const Ray& ray, double t_min, Hit& hit) {
+  if (!intersect_item(plan.store<P>(), index, item, ray, t_min, hit)) return false;
+  hit.kind = kind_of<P>;
+  hit.prim = index;
+  return true;
+}
+
 bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, std::int32_t item, const Ray& ray, double t_min,
                    Hit& hit) {
-  const auto i = static_cast<std::size_t>(ref.index);
-  bool found = false;
-  switch (ref.kind) {
-    case PrimKind::sphere: found = intersect(plan.spheres[i], ray, t_min, hit); break;
-    case PrimKind::ellipsoid: found = intersect(plan.ellipsoids[i], ray, t_min, hit); break;
-    case PrimKind::box: found = intersect(plan.boxes[i], ray, t_min, hit); break;
-    case PrimKind::oriented_box: found = intersect(plan.oriented_boxes[i], ray, t_min, hit); break;
-    case PrimKind::triangle:
-      found = intersect(plan.triangle_geometry[static_cast<std::size_t>(item)], ray, t_min, hit);
-      break;
-    case PrimKind::plane: found = intersect(plan.planes[i], ray, t_min, hit); break;
-  }
-  if (found) {
-    hit.kind = ref.kind;
-    hit.prim = ref.index;
-  }
-  return found;
+  return visit_kind(ref.kind, [&]<class P>(std::type_identity<P>) {
+    return intersect_one<P>(plan, ref.index, item, ray, t_min, hit);
+  });
+}
+
+// f(kind, index) for every primitive of the unbounded kinds (outside the BVH), in list order
+// then array order, with the kind as a type; stops and returns true at the first f that does.
+template <class F>
+bool for_each_unbounded(const RenderPlan& plan, F&& f) {
+  bool stop = false;
+  Kinds::for_each([&]<class P>(std::type_identity<P> kind) {
+    if constexpr (!P::kBounded) {
+      const std::size_t n = plan.of<P>().size();
+      for (std::size_t i = 0; i < n && !stop; ++i) stop = f(kind, static_cast<int>(i));
+    }
+  });
+  return stop;
 }
 
 }  // namespace
@@ -38,76 +48,43 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min) {
     t_max = hit.t;
     return true;
   });
-  for (std::size_t i = 0; i < plan.planes.size(); ++i)
-    intersect_ref(plan, {PrimKind::plane, static_cast<int>(i)}, -1, ray, t_min, hit);
+  for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
+    intersect_one<P>(plan, i, -1, ray, t_min, hit);
+    return false;
+  });
   return hit;
 }
 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin) {
-  auto blocks = [&](const PrimRef& ref, std::int32_t item) {
-    if (origin.skip && ref.kind == origin.kind && ref.index == origin.prim) return false;
+  auto skipped = [&](PrimKind kind, int index) { return origin.skip && kind == origin.kind && index == origin.prim; };
+  const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
+    if (skipped(kind_of<P>, i)) return false;
+    Hit hit;
+    hit.t = t_max;
+    return intersect_one<P>(plan, i, -1, ray, t_min, hit);
+  });
+  if (unbounded) return true;
+  return traverse<true>(plan.bvh, ray, t_min, t_max, [&](std::int32_t item, double&) {
+    const PrimRef& ref = plan.bvh_prims[static_cast<std::size_t>(item)];
+    if (skipped(ref.kind, ref.index)) return false;
     Hit hit;
     hit.t = t_max;
     return intersect_ref(plan, ref, item, ray, t_min, hit);
-  };
-  for (std::size_t i = 0; i < plan.planes.size(); ++i)
-    if (blocks({PrimKind::plane, static_cast<int>(i)}, -1)) return true;
-  return traverse<true>(plan.bvh, ray, t_min, t_max, [&](std::int32_t item, double&) {
-    return blocks(plan.bvh_prims[static_cast<std::size_t>(item)], item);
   });
 }
 
 Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {
   Surface s;
   s.point = ray.origin + hit.t * ray.direction;
-  const auto i = static_cast<std::size_t>(hit.prim);
-  Vec3 shading{0, 0, 1};
-  auto take = [&](const PrimInfo& info, const Vec3& outward, const Vec3& shading_normal) {
+  const Vec3 shading = visit_kind(hit.kind, [&]<class P>(std::type_identity<P>) {
+    const KindStore<P>& store = plan.store<P>();
+    const PrimInfo& info = store.prims[static_cast<std::size_t>(hit.prim)];
     s.material = info.material;
     s.object = info.object;
-    s.outward = outward;
-    shading = shading_normal;
-  };
-  switch (hit.kind) {
-    case PrimKind::sphere: {
-      const Vec3 n = normal_at(plan.spheres[i], s.point);
-      take(plan.spheres[i], n, n);
-      break;
-    }
-    case PrimKind::ellipsoid: {
-      const Vec3 n = normal_at(plan.ellipsoids[i], s.point);
-      take(plan.ellipsoids[i], n, n);
-      break;
-    }
-    case PrimKind::box: {
-      const Vec3 n = normal_at(plan.boxes[i], hit.face);
-      take(plan.boxes[i], n, n);
-      break;
-    }
-    case PrimKind::oriented_box: {
-      const Vec3 n = normal_at(plan.oriented_boxes[i], hit.face);
-      take(plan.oriented_boxes[i], n, n);
-      break;
-    }
-    case PrimKind::triangle: {
-      const TrianglePrim& t = plan.triangles[i];
-      const TriangleGeom g = geometry_of(plan, t);
-      const Vec3 face = geometric_normal(g);
-      if (t.normal_matrix != kFlatTriangle) {
-        const Vec3 n[3] = {plan.vertex_normals[static_cast<std::size_t>(t.corner[0])],
-                           plan.vertex_normals[static_cast<std::size_t>(t.corner[1])],
-                           plan.vertex_normals[static_cast<std::size_t>(t.corner[2])]};
-        const glm::dmat3* to_world = t.normal_matrix == kUntransformedNormals
-                                         ? nullptr
-                                         : &plan.normal_matrices[static_cast<std::size_t>(t.normal_matrix)];
-        take(t, face, smooth_normal(g, n, hit.u, hit.v, to_world));
-      } else {
-        take(t, face, face);
-      }
-      break;
-    }
-    case PrimKind::plane: take(plan.planes[i], plan.planes[i].normal, plan.planes[i].normal); break;
-  }
+    const Normals n = normals_item(store, hit.prim, s.point, hit);
+    s.outward = n.outward;
+    return n.shading;
+  });
   // Face-forward against the ray, as POV-Ray does (also for interpolated normals).
   s.normal = glm::dot(shading, ray.direction) > 0 ? -shading : shading;
   return s;

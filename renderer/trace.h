@@ -10,10 +10,11 @@ namespace phong {
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min);
 
 // The primitive a shadow ray leaves from. A ray leaving a planar primitive can never hit it
-// again, nor can one leaving a convex primitive outwards; such self-hits are skipped outright,
-// which is exact at every scale, where a distance tolerance alone would fail at grazing angles.
+// again, nor can one leaving a convex primitive outwards (its kind's ShadowRule,
+// renderer/kinds/common.h); such self-hits are skipped outright, which is exact at every scale,
+// where a distance tolerance alone would fail at grazing angles.
 struct ShadowOrigin {
-  PrimKind kind = PrimKind::sphere;
+  PrimKind kind{};
   int prim = -1;
   bool skip = false;  // true: ignore every hit on this primitive
 };

@@ -1,13 +1,23 @@
-# The scene description, its camera frame, and the JSON/OBJ loaders. nlohmann-json and
+# The scene description, its camera frame, and the JSON/OBJ loaders: the generic JSON reader
+# (json_reader) under the phong format (loader), and the OBJ loader in its parts (obj_*). nlohmann-json and
 # tinyobjloader stay private to this library: nothing downstream sees the file formats.
 # tinyobjloader_double is the same library built with double coordinates (geometry is double).
 add_library(phong_scene
-  scene.cpp
   camera.cpp
+  file_io.cpp
+  json_reader.cpp
   loader.cpp
+  obj_fast_parser.cpp
+  obj_general_parser.cpp
   obj_loader.cpp
+  obj_mesh_builder.cpp
+  obj_triangulate.cpp
+  text.cpp
+  read_file.cpp
 )
 target_include_directories(phong_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(phong_scene
   PUBLIC glm::glm phong_warnings
   PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader_double)
+# Position-independent: the OIIO module (image/) links file_io.cpp's writer into a shared object.
+set_target_properties(phong_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)

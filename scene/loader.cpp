@@ -1,501 +1,83 @@
-// The phong JSON scene loader, format version 1 (scenes/README.md is the reference). A SAX
-// handler of our own builds an order-preserving DOM and reports duplicate keys and number
-// overflow with their places; then the DOM is checked and converted, collecting every error
-// with its JSON pointer, and the errors are sorted into document order. Nothing here prints.
+// The phong JSON scene loader, format version 1 (scenes/README.md is the reference): the phong
+// format on top of the generic JSON reader (json_reader.h), which parses with places, collects
+// every error with its JSON pointer and sorts them into document order. The kinds of object and
+// the attenuation models are read through one table each (kObjectKinds, kAttenuationModels):
+// their names, keys and "did you mean" candidates all come from it, and the compiler checks it
+// against scene.h's type lists. Nothing here prints.
 #include "scene/loader.h"
-#include "scene/vector_math.h"
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
+#include <array>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
-#include <limits>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "scene/json_reader.h"
 #include "scene/obj_loader.h"
+#include "scene/text.h"
+#include "scene/vector_math.h"
 
 namespace phong {
 namespace {
 
-using Json = nlohmann::ordered_json;
-using Keys = std::vector<std::string_view>;
+using json::At;
+using json::Bound;
+using json::Field;
+using json::Json;
+using json::Keys;
+using json::closest;
+using json::describe;
+using json::describe_value;
+using json::did_you_mean;
+using json::field;
+using json::quote;
+using json::plain_list;
+using json::quoted_list;
 
-constexpr std::size_t max_errors = 20;              // reported
-constexpr std::size_t max_collected_errors = 1000;  // collected before sorting; stops big loops
+using json::Reporter;
 
-// ---------------------------------------------------------------------------------------------
-// Text helpers
-
-std::string format_number(double x) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);  // shortest round trip
-  return std::string(buffer, result.ptr);
-}
-
-std::string format_vec(const Vec3& v) {
-  return "[" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + "]";
-}
-
-// A JSON string literal, escaped, for quoting keys and values in messages.
-std::string quote(std::string_view s) {
-  return Json(std::string(s)).dump();
-}
-
-// "a string", "-1", "an array of 2 elements", … for "expected …, got X".
-std::string describe(const Json& v) {
-  switch (v.type()) {
-    case Json::value_t::null:
-      return "null";
-    case Json::value_t::boolean:
-      return v.get<bool>() ? "true" : "false";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned:
-      return v.dump();
-    case Json::value_t::number_float:
-      return format_number(v.get<double>());
-    case Json::value_t::string:
-      return "a string";
-    case Json::value_t::array:
-      if (v.empty()) return "an empty array";
-      return "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " element" : " elements");
-    case Json::value_t::object:
-      return "an object";
-    case Json::value_t::binary:
-    case Json::value_t::discarded:
-      break;
+// A fixed list of keys that a constexpr table can hold.
+struct KeyList {
+  std::array<std::string_view, 6> items{};
+  std::size_t size = 0;
+  constexpr KeyList(std::initializer_list<std::string_view> keys) {
+    for (std::string_view key : keys) items[size++] = key;  // (more than 6: not a constant)
   }
-  return "an unsupported value";
-}
-
-// Like describe, but shows a string's value: for enumerations and constants.
-std::string describe_value(const Json& v) {
-  return v.is_string() ? v.dump() : describe(v);
-}
-
-std::string quoted_list(const Keys& words, std::string_view last_join = " or ") {
-  std::string out;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    if (i > 0) out += (i + 1 == words.size()) ? std::string(last_join) : ", ";
-    out += quote(words[i]);
-  }
-  return out;
-}
-
-// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
-// The closest candidate within edit distance 2 (and closer than the word's own length, so "x"
-// does not suggest "n"); ties go to the earlier candidate.
-std::optional<std::string_view> closest(std::string_view word, const Keys& candidates) {
-  std::optional<std::string_view> best;
-  std::size_t best_distance = 3;
-  for (std::string_view candidate : candidates) {
-    const std::size_t distance = edit_distance(word, candidate);
-    if (distance < best_distance && distance < word.size()) {
-      best = candidate;
-      best_distance = distance;
-    }
-  }
-  return best;
-}
-
-std::string did_you_mean(std::string_view word, const Keys& candidates) {
-  if (auto best = closest(word, candidates)) return " (did you mean " + quote(*best) + "?)";
-  return "";
-}
-
-// One RFC 6901 token in a URI fragment: "~" → "~0", "/" → "~1", then percent-encoding of every
-// byte that RFC 3986 does not allow in a fragment.
-std::string escape_token(std::string_view token) {
-  static constexpr std::string_view allowed = "-._~!$&'()*+,;=:@?";
-  static constexpr char hex[] = "0123456789ABCDEF";
-  std::string out;
-  for (const char c : token) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else if ((u < 0x80 && std::isalnum(u)) || allowed.find(c) != std::string_view::npos) {
-      out += c;
-    } else {
-      out += '%';
-      out += hex[u >> 4];
-      out += hex[u & 15];
-    }
-  }
-  return out;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Locations and the error list
-
-// A place in the document: a chain of steps up to the root. `rank` is the step's position among
-// its siblings (member position in its object, or array index): the path of ranks sorts errors
-// into document order.
-struct At {
-  const At* parent = nullptr;
-  std::string_view key;  // member name, when !is_index
-  std::size_t rank = 0;
-  bool is_index = false;
-
-  At member(std::string_view name, std::size_t position) const {
-    return {this, name, position, false};
-  }
-  At element(std::size_t i) const { return {this, {}, i, true}; }
+  Keys keys() const { return Keys(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(size)); }
 };
 
-struct PathParts {
-  std::string pointer;  // "/objects/2/radius"
-  std::vector<std::uint64_t> order;
-};
-
-PathParts parts_of(const At& at) {
-  std::vector<const At*> chain;
-  for (const At* a = &at; a->parent; a = a->parent) chain.push_back(a);
-  PathParts parts;
-  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-    const At& a = **it;
-    parts.pointer += '/';
-    parts.pointer += a.is_index ? std::to_string(a.rank) : escape_token(a.key);
-    parts.order.push_back(2 * static_cast<std::uint64_t>(a.rank) + 1);
+// The index of T among the alternatives of std::variant V; not a constant if T is none of them.
+template <class T, class V, std::size_t I = 0>
+constexpr std::size_t alternative_index() {
+  if constexpr (I == std::variant_size_v<V>) {
+    static_assert(I < std::variant_size_v<V>, "not an alternative of the variant");
+    return I;
+  } else if constexpr (std::is_same_v<T, std::variant_alternative_t<I, V>>) {
+    return I;
+  } else {
+    return alternative_index<T, V, I + 1>();
   }
-  return parts;
 }
 
-class Reporter {
+// Whether row i of a table is alternative i of its variant, for every i: each alternative has
+// exactly one row, in the variant's order.
+template <class Row, std::size_t N>
+constexpr bool rows_in_variant_order(const Row (&rows)[N]) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (rows[i].alternative != i) return false;
+  return true;
+}
+
+class Loader : public json::Reader {
  public:
-  explicit Reporter(std::string file) : file_(std::move(file)) {}
-
-  // An error at a value.
-  void error(const At& at, std::string message) {
-    PathParts parts = parts_of(at);
-    add(file_ + "#" + parts.pointer, std::move(parts.order), std::move(message));
-  }
-  // An error about member `position` of the object at `object`, located at the object (unknown
-  // keys: there is no value of theirs to point at).
-  void error_at_member(const At& object, std::size_t position, std::string message) {
-    PathParts parts = parts_of(object);
-    parts.order.push_back(2 * static_cast<std::uint64_t>(position) + 1);
-    add(file_ + "#" + parts.pointer, std::move(parts.order), std::move(message));
-  }
-  void add(std::string location, std::vector<std::uint64_t> order, std::string message) {
-    if (saturated()) return;
-    errors_.push_back({std::move(order), {std::move(location), std::move(message)}});
-  }
-
-  bool saturated() const { return errors_.size() >= max_collected_errors; }
-  bool empty() const { return errors_.empty(); }
-  const std::string& file() const { return file_; }
-
-  Diagnostics finish() {
-    std::stable_sort(errors_.begin(), errors_.end(),
-                     [](const Entry& a, const Entry& b) { return a.order < b.order; });
-    Diagnostics out;
-    for (Entry& e : errors_) {
-      if (out.size() == max_errors) {
-        out.push_back({file_, "too many errors; stopping"});
-        break;
-      }
-      out.push_back(std::move(e.diagnostic));
-    }
-    return out;
-  }
-
- private:
-  struct Entry {
-    std::vector<std::uint64_t> order;
-    Diagnostic diagnostic;
-  };
-  std::string file_;
-  std::vector<Entry> errors_;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Parsing: a SAX handler that builds an ordered DOM, reports duplicate keys, and keeps the
-// position and text of the first syntax error.
-
-class DomBuilder : public nlohmann::json_sax<Json> {
- public:
-  DomBuilder(Json& root, Reporter& reporter) : root_(root), reporter_(reporter) {}
-
-  bool null() override { return put(Json(nullptr)); }
-  bool boolean(bool value) override { return put(Json(value)); }
-  bool number_integer(number_integer_t value) override { return put(Json(value)); }
-  bool number_unsigned(number_unsigned_t value) override { return put(Json(value)); }
-  bool number_float(number_float_t value, const string_t&) override { return put(Json(value)); }
-  bool string(string_t& value) override { return put(Json(std::move(value))); }
-  bool binary(binary_t& value) override { return put(Json::binary(std::move(value))); }
-
-  bool start_object(std::size_t) override { return open(Json::object()); }
-  bool start_array(std::size_t) override { return open(Json::array()); }
-  bool end_object() override { return close(); }
-  bool end_array() override { return close(); }
-
-  bool key(string_t& name) override {
-    Frame& top = frames_.back();
-    auto [it, inserted] = top.positions.try_emplace(name, top.positions.size());
-    if (!inserted) {
-      // Placed just before the member that follows the duplicate in the document.
-      std::string pointer;
-      std::vector<std::uint64_t> order;
-      for (std::size_t i = 1; i < frames_.size(); ++i) {
-        pointer += "/" + frames_[i].token;
-        order.push_back(2 * frames_[i].rank + 1);
-      }
-      order.push_back(2 * static_cast<std::uint64_t>(top.positions.size()));
-      reporter_.add(reporter_.file() + "#" + pointer, std::move(order),
-                    "duplicate key " + quote(name));
-    }
-    top.current_key = name;
-    top.current_rank = it->second;
-    return true;
-  }
-
-  bool parse_error(std::size_t position, const std::string& last_token,
-                   const nlohmann::detail::exception& ex) override {
-    error_position = position;
-    error_token = last_token;
-    error_id = ex.id;
-    error_what = ex.what();
-    return false;
-  }
-
-  std::size_t error_position = 0;
-  std::string error_token;
-  int error_id = 0;
-  std::string error_what;
-
- private:
-  struct Frame {
-    Json* json = nullptr;
-    std::string token;  // escaped pointer token of this container in its parent
-    std::uint64_t rank = 0;
-    std::unordered_map<std::string, std::size_t> positions;  // objects: key → member position
-    std::string current_key;
-    std::uint64_t current_rank = 0;  // objects: position of current_key; arrays: next index
-  };
-
-  // Stores a value where the document is, returning where it went. (A duplicate key overwrites
-  // the earlier value in place, as nlohmann does; the duplicate is reported anyway.)
-  Json* place(Json value) {
-    if (frames_.empty()) {
-      root_ = std::move(value);
-      return &root_;
-    }
-    Frame& top = frames_.back();
-    if (top.json->is_object()) {
-      // The ordered map is a vector searched linearly; the member's position is known already.
-      auto& members = static_cast<Json::object_t::Container&>(top.json->get_ref<Json::object_t&>());
-      const auto position = static_cast<std::size_t>(top.current_rank);
-      if (position == members.size()) {
-        members.emplace_back(top.current_key, std::move(value));
-        return &members.back().second;
-      }
-      members[position].second = std::move(value);
-      return &members[position].second;
-    }
-    top.json->push_back(std::move(value));
-    return &top.json->back();
-  }
-
-  void advance() {
-    if (!frames_.empty() && frames_.back().json->is_array()) ++frames_.back().current_rank;
-  }
-
-  bool put(Json value) {
-    place(std::move(value));
-    advance();
-    return true;
-  }
-
-  bool open(Json empty) {
-    Frame frame;
-    if (!frames_.empty()) {
-      const Frame& top = frames_.back();
-      frame.token =
-          top.json->is_object() ? escape_token(top.current_key) : std::to_string(top.current_rank);
-      frame.rank = top.current_rank;
-    }
-    frame.json = place(std::move(empty));
-    frames_.push_back(std::move(frame));
-    return true;
-  }
-
-  bool close() {
-    frames_.pop_back();
-    advance();
-    return true;
-  }
-
-  Json& root_;
-  Reporter& reporter_;
-  std::vector<Frame> frames_;
-};
-
-// 1-based line and column (in code points) of byte `offset`; a UTF-8 byte order mark does not
-// count as a column.
-std::pair<std::size_t, std::size_t> line_and_column(std::string_view text, std::size_t offset) {
-  offset = std::min(offset, text.size());
-  std::size_t line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  if (line_start == 0 && text.substr(0, 3) == "\xEF\xBB\xBF" && offset >= 3) line_start = 3;
-  std::size_t column = 1;
-  for (std::size_t i = line_start; i < offset; ++i) {
-    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++column;
-  }
-  return {line, column};
-}
-
-void replace_all(std::string& s, std::string_view from, std::string_view to) {
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
-    s.replace(at, from.size(), to);
-}
-
-// nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error
-// while parsing value - unexpected '}'; expected '[', '{', or a literal" → "syntax error:
-// unexpected '}'; expected a value".
-std::string humanize_syntax_error(std::string what, bool after_comma) {
-  if (const std::size_t at = what.find("parse error at line"); at != std::string::npos) {
-    if (const std::size_t colon = what.find(": ", at); colon != std::string::npos)
-      what.erase(0, colon + 2);
-  }
-  std::string context;
-  if (what.rfind("syntax error while parsing ", 0) == 0) {
-    const std::size_t dash = what.find(" - ");
-    if (dash != std::string::npos) {
-      context = what.substr(27, dash - 27);
-      what = "syntax error: " + what.substr(dash + 3);
-    }
-  }
-  // The "last read" text is nlohmann's lexer buffer, often more than the offending token.
-  if (const std::size_t at = what.find("; last read: '"); at != std::string::npos) {
-    std::size_t end = what.find("'; expected ", at + 14);
-    end = end == std::string::npos ? what.size() : end + 1;
-    what.erase(at, end - at);
-  }
-  if (after_comma && what.find("unexpected '}'") != std::string::npos)
-    return "syntax error: unexpected '}' after a comma (JSON allows no comma after the last "
-           "member)";
-  if (after_comma && what.find("unexpected ']'") != std::string::npos)
-    return "syntax error: unexpected ']' after a comma (JSON allows no comma after the last "
-           "element)";
-  if (context == "object key" && what.find("invalid literal") != std::string::npos)
-    return "syntax error: expected a key (a string in double quotes)";
-  replace_all(what, "expected '[', '{', or a literal", "expected a value");
-  replace_all(what, "unexpected number literal", "unexpected number");
-  replace_all(what, "unexpected string literal", "unexpected string");
-  replace_all(what, "expected string literal", "expected a key (a string)");
-  replace_all(what, "; expected end of input", "; expected the end of the document");
-  if (context == "object") replace_all(what, "expected '}'", "expected ',' or '}'");
-  if (context == "array") replace_all(what, "expected ']'", "expected ',' or ']'");
-  replace_all(
-      what, "invalid literal",
-      "invalid literal (the literals are true, false and null; strings need double quotes)");
-  return what;
-}
-
-// nlohmann reports the position of the last character it read; for a whole token (a number, a
-// string, an invalid literal) the error is placed at the token's first character instead.
-Diagnostic syntax_diagnostic(std::string_view text, const std::string& file,
-                             const DomBuilder& parser) {
-  std::size_t offset = parser.error_position > 0 ? parser.error_position - 1 : 0;
-  const std::string& what = parser.error_what;
-  const std::string& token = parser.error_token;
-  std::string message;
-  if (parser.error_id == 406 || what.find("unexpected number literal") != std::string::npos) {
-    std::size_t start = token.size();
-    while (start > 0 &&
-           std::string_view("0123456789+-.eE").find(token[start - 1]) != std::string_view::npos)
-      --start;
-    const std::string number = token.substr(start);
-    offset = offset + 1 >= number.size() ? offset + 1 - number.size() : 0;
-    if (parser.error_id == 406) {
-      message = "number " + number +
-                " is out of range (its magnitude exceeds the largest double, about 1.8e308)";
-    }
-  } else if (what.find("unexpected string literal") != std::string::npos && !token.empty() &&
-             token[0] == '"') {
-    offset = offset + 1 >= token.size() ? offset + 1 - token.size() : 0;
-  } else if (what.find("invalid literal") != std::string::npos) {
-    while (offset > 0 && offset <= text.size() &&
-           (std::isalnum(static_cast<unsigned char>(text[offset - 1])) || text[offset - 1] == '_'))
-      --offset;
-  }
-  if (message.empty()) {
-    std::size_t before = std::min(offset, text.size());
-    while (before > 0 &&
-           std::string_view(" \t\r\n").find(text[before - 1]) != std::string_view::npos)
-      --before;
-    message = humanize_syntax_error(what, before > 0 && text[before - 1] == ',');
-  }
-  const auto [line, column] = line_and_column(text, offset);
-  return {file + ":" + std::to_string(line) + ":" + std::to_string(column), message};
-}
-
-// ---------------------------------------------------------------------------------------------
-// Typed access to values. Each function reports what is wrong and returns nothing.
-
-struct Field {
-  const Json* value;
-  At at;
-};
-
-std::optional<Field> field(const Json& object, const At& at, std::string_view key) {
-  std::size_t position = 0;
-  for (auto it = object.begin(); it != object.end(); ++it, ++position) {
-    if (it.key() == key) return Field{&it.value(), at.member(it.key(), position)};
-  }
-  return std::nullopt;
-}
-
-enum class Bound { any, positive, non_negative };
-
-const char* expected_number(Bound bound) {
-  switch (bound) {
-    case Bound::any:
-      return "a number";
-    case Bound::positive:
-      return "a number > 0";
-    case Bound::non_negative:
-      return "a number >= 0";
-  }
-  return "a number";
-}
-
-class Loader {
- public:
-  Loader(Reporter& reporter, Scene& scene) : out_(reporter), scene_(scene) {}
+  Loader(Reporter& reporter, Scene& scene) : Reader(reporter), scene_(scene) {}
 
   void load(const Json& root) {
     const At at;
@@ -526,169 +108,15 @@ class Loader {
     if (value) target = *value;
   }
 
-  // ----- generic checks -----
-
-  bool is_object(const Json& v, const At& at, std::string_view what = "an object") {
-    if (v.is_object()) return true;
-    out_.error(at, "expected " + std::string(what) + ", got " + describe(v));
-    return false;
+  template <class T>
+  static bool read(T& target, const std::optional<T>& value) {
+    if (value) target = *value;
+    return value.has_value();
   }
 
-  bool is_array(const Json& v, const At& at, std::string_view what) {
-    if (v.is_array()) return true;
-    out_.error(at, "expected " + std::string(what) + ", got " + describe(v));
-    return false;
-  }
-
-  // Unknown keys are errors at the object, with a hint. Keys of another variant of the object
-  // (another camera type, light type, object type, attenuation model) get `foreign(key)` at the
-  // member instead.
-  void check_keys(const Json& object, const At& at, const Keys& allowed, const Keys& others = {},
-                  const std::function<std::string(std::string_view)>& foreign = {}) {
-    std::size_t position = 0;
-    for (auto it = object.begin(); it != object.end(); ++it, ++position) {
-      const std::string& key = it.key();
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      if (foreign && std::find(others.begin(), others.end(), key) != others.end()) {
-        out_.error(at.member(key, position), foreign(key));
-      } else {
-        out_.error_at_member(at, position,
-                             "unknown key " + quote(key) + did_you_mean(key, allowed));
-      }
-    }
-  }
-
-  // A missing key that is misspelt in the object is reported once, as an unknown key with its
-  // hint ("raduis" → "radius"), not also as missing.
-  std::optional<Field> required(const Json& object, const At& at, std::string_view key) {
-    auto f = field(object, at, key);
-    if (f) return f;
-    const Keys wanted{key};
-    for (auto it = object.begin(); it != object.end(); ++it) {
-      if (closest(it.key(), wanted)) return std::nullopt;
-    }
-    out_.error(at, "missing required key " + quote(key));
-    return std::nullopt;
-  }
-
-  std::optional<std::string> string_value(const Json& v, const At& at) {
-    if (v.is_string()) return v.get<std::string>();
-    out_.error(at, "expected a string, got " + describe(v));
-    return std::nullopt;
-  }
-
-  std::optional<bool> boolean(const Json& v, const At& at) {
-    if (v.is_boolean()) return v.get<bool>();
-    out_.error(at, "expected true or false, got " + describe(v));
-    return std::nullopt;
-  }
-
-  std::optional<double> number(const Json& v, const At& at, Bound bound = Bound::any) {
-    if (!v.is_number()) {
-      out_.error(at, std::string("expected ") + expected_number(bound) + ", got " + describe(v));
-      return std::nullopt;
-    }
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) {
-      out_.error(at, "expected a finite number, got " + describe(v));
-      return std::nullopt;
-    }
-    if ((bound == Bound::positive && !(x > 0)) || (bound == Bound::non_negative && !(x >= 0))) {
-      out_.error(at, std::string("expected ") + expected_number(bound) + ", got " + describe(v));
-      return std::nullopt;
-    }
-    return x;
-  }
-
-  // An integer: an integer literal, or a number with no fractional part (as JSON Schema's
-  // "integer"). With lo <= hi, also checks the range.
-  std::optional<long long> integer(const Json& v, const At& at, long long lo = 1,
-                                   long long hi = 0) {
-    const bool ranged = lo <= hi;
-    const std::string range =
-        ranged ? " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" : "";
-    if (!v.is_number()) {
-      out_.error(at, "expected an integer" + range + ", got " + describe(v));
-      return std::nullopt;
-    }
-    long long value = 0;
-    bool in_long_range = true;
-    if (v.is_number_unsigned()) {
-      const auto u = v.get<std::uint64_t>();
-      in_long_range = u <= static_cast<std::uint64_t>(std::numeric_limits<long long>::max());
-      value = static_cast<long long>(u);
-    } else if (v.is_number_integer()) {
-      value = v.get<std::int64_t>();
-    } else {
-      const double x = v.get<double>();
-      if (!(std::floor(x) == x)) {
-        out_.error(at, "expected an integer" + range + ", got " + describe(v));
-        return std::nullopt;
-      }
-      in_long_range = std::abs(x) < 9.2e18;
-      value = in_long_range ? static_cast<long long>(x) : 0;
-    }
-    if (ranged && (!in_long_range || value < lo || value > hi)) {
-      out_.error(at, "expected an integer" + range + ", got " + describe(v));
-      return std::nullopt;
-    }
-    if (!in_long_range) {
-      out_.error(at, "expected an integer of at most 19 digits, got " + describe(v));
-      return std::nullopt;
-    }
-    return value;
-  }
-
-  std::optional<Vec3> vec3(const Json& v, const At& at, Bound bound = Bound::any) {
-    if (!v.is_array() || v.size() != 3) {
-      out_.error(at, "expected an array of 3 numbers, got " + describe(v));
-      return std::nullopt;
-    }
-    Vec3 result{0, 0, 0};
-    bool ok = true;
-    for (int i = 0; i < 3; ++i) {
-      const auto index = static_cast<std::size_t>(i);
-      if (auto x = number(v[index], at.element(index), bound))
-        result[i] = *x;
-      else
-        ok = false;
-    }
-    return ok ? std::optional<Vec3>(result) : std::nullopt;
-  }
-
+  // A colour: linear RGB, each component >= 0.
   std::optional<Color> color(const Json& v, const At& at) {
     return vec3(v, at, Bound::non_negative);
-  }
-
-  // A non-zero vector, normalised when `normalise`.
-  std::optional<Vec3> direction(const Json& v, const At& at, bool normalise = true) {
-    auto value = vec3(v, at);
-    if (!value) return std::nullopt;
-    auto u = unit(*value);
-    if (!u) {
-      out_.error(at, "expected a non-zero vector, got " + format_vec(*value));
-      return std::nullopt;
-    }
-    return normalise ? *u : *value;
-  }
-
-  // A string from a fixed set; unknown values get a hint or the list.
-  std::optional<std::string> choice(const Json& v, const At& at, std::string_view what,
-                                    const Keys& values) {
-    if (!v.is_string()) {
-      out_.error(at, "expected " + std::string(what) + " (" + quoted_list(values) + "), got " +
-                         describe(v));
-      return std::nullopt;
-    }
-    const std::string s = v.get<std::string>();
-    if (std::find(values.begin(), values.end(), s) != values.end()) return s;
-    std::string message = "unknown " + std::string(what) + " " + quote(s);
-    if (auto best = closest(s, values))
-      message += " (did you mean " + quote(*best) + "?)";
-    else
-      message += " (expected " + quoted_list(values) + ")";
-    out_.error(at, message);
-    return std::nullopt;
   }
 
   // ----- the document -----
@@ -835,12 +263,6 @@ class Loader {
     }
   }
 
-  template <class T>
-  static bool read(T& target, const std::optional<T>& value) {
-    if (value) target = *value;
-    return value.has_value();
-  }
-
   void material_fields(const Json& v, const At& at, Material& m) {
     if (!is_object(v, at, "a material object")) return;
     check_keys(v, at, {"color", "ka", "kd", "ks", "n"});
@@ -933,148 +355,124 @@ class Loader {
     scene_.lights.push_back(light);
   }
 
-  Attenuation attenuation(const Json& v, const At& at) {
-    Attenuation a;
-    if (!is_object(v, at, "an attenuation object")) return a;
-    static const Keys models{"none", "inverse_square", "windowed", "pov_fade"};
-    static const std::map<std::string, Keys, std::less<>> parameters{
-        {"none", {}},
-        {"inverse_square", {"min_distance"}},
-        {"windowed", {"radius", "exponent"}},
-        {"pov_fade", {"distance", "power"}}};
-    std::optional<std::string> model = "none";
-    if (auto f = field(v, at, "model"))
-      model = choice(*f->value, f->at, "attenuation model", models);
-    if (!model) {
-      check_keys(v, at, {"model", "min_distance", "radius", "exponent", "distance", "power"});
-      return a;
-    }
-    const Keys& own = parameters.at(*model);
-    Keys allowed{"model"};
-    allowed.insert(allowed.end(), own.begin(), own.end());
-    const std::string takes =
-        own.empty() ? "which takes no parameters" : "which takes " + quoted_list(own, " and ");
-    check_keys(v, at, allowed, {"min_distance", "radius", "exponent", "distance", "power"},
-               [&](std::string_view key) {
-                 return "key " + quote(key) + " does not belong to attenuation model " +
-                        quote(*model) + " (" + takes + ")";
-               });
-    if (*model == "none") {
-      a.model = AttenuationModel::none;
-    } else if (*model == "inverse_square") {
-      a.model = AttenuationModel::inverse_square;
-      if (auto f = field(v, at, "min_distance"))
-        assign(a.min_distance, number(*f->value, f->at, Bound::positive));
-    } else if (*model == "windowed") {
-      a.model = AttenuationModel::windowed;
-      if (auto f = required(v, at, "radius"))
-        assign(a.radius, number(*f->value, f->at, Bound::positive));
-      if (auto f = field(v, at, "exponent"))
-        assign(a.exponent, number(*f->value, f->at, Bound::positive));
-    } else {
-      a.model = AttenuationModel::pov_fade;
-      if (auto f = required(v, at, "distance"))
-        assign(a.distance, number(*f->value, f->at, Bound::positive));
-      if (auto f = field(v, at, "power"))
-        assign(a.power, number(*f->value, f->at, Bound::non_negative));
-    }
-    return a;
+  // Declared here, defined after the tables they read (kAttenuationModels, kObjectKinds).
+  Attenuation attenuation(const Json& v, const At& at);
+  void objects(const Json& v, const At& at);
+  void object(const Json& v, const At& at);
+
+ public:
+  // ----- the rows' parse functions: each reads its own keys of `v` (the whole JSON object at
+  // `at`) into its shape or model, defaults being scene.h's -----
+
+  void no_attenuation(const Json&, const At&, NoAttenuation&) {}
+
+  void inverse_square(const Json& v, const At& at, InverseSquare& m) {
+    if (auto f = field(v, at, "min_distance"))
+      assign(m.min_distance, number(*f->value, f->at, Bound::positive));
   }
 
-  // ----- objects -----
-
-  void objects(const Json& v, const At& at) {
-    if (!is_array(v, at, "an array of objects")) return;
-    for (std::size_t i = 0; i < v.size() && !out_.saturated(); ++i) object(v[i], at.element(i), i);
+  void windowed(const Json& v, const At& at, Windowed& m) {
+    if (auto f = required(v, at, "radius"))
+      assign(m.radius, number(*f->value, f->at, Bound::positive));
+    if (auto f = field(v, at, "exponent"))
+      assign(m.exponent, number(*f->value, f->at, Bound::positive));
   }
 
-  void object(const Json& v, const At& at, std::size_t index) {
-    if (!is_object(v, at, "an object (a sphere, plane, box, triangle or mesh)")) return;
-    static const Keys kinds{"sphere", "plane", "box", "triangle", "mesh"};
-    static const std::map<std::string, Keys, std::less<>> own_keys{
-        {"sphere", {"center", "radius"}},
-        {"plane", {"point", "normal"}},
-        {"box", {"min", "max"}},
-        {"triangle", {"vertices"}},
-        {"mesh", {"file", "positions", "indices", "normals"}}};
-    static const Keys every_own_key{"center",   "radius", "point",     "normal",  "min",    "max",
-                                    "vertices", "file",   "positions", "indices", "normals"};
-    auto type_field = required(v, at, "type");
-    if (!type_field) return;
-    const auto kind = choice(*type_field->value, type_field->at, "object type", kinds);
-    if (!kind) return;
+  void pov_fade(const Json& v, const At& at, PovFade& m) {
+    if (auto f = required(v, at, "distance"))
+      assign(m.distance, number(*f->value, f->at, Bound::positive));
+    if (auto f = field(v, at, "power"))
+      assign(m.power, number(*f->value, f->at, Bound::non_negative));
+  }
 
-    const Keys& own = own_keys.at(*kind);
-    Keys allowed{"type", "name", "material", "transform"};
-    allowed.insert(allowed.end(), own.begin(), own.end());
-    check_keys(v, at, allowed, every_own_key, [&](std::string_view key) {
-      return quote(key) + " does not apply to a " + *kind + " (a " + *kind + " takes " +
-             quoted_list(own, " and ") + ")";
-    });
+  void sphere(const Json& v, const At& at, const Object&, Sphere& s) {
+    if (auto f = field(v, at, "center")) assign(s.center, vec3(*f->value, f->at));
+    if (auto f = required(v, at, "radius"))
+      assign(s.radius, number(*f->value, f->at, Bound::positive));
+  }
 
-    ObjectCommon common;
-    common.object = static_cast<int>(index);
-    ObjectRef ref;
-    if (auto f = field(v, at, "name")) assign(ref.name, string_value(*f->value, f->at));
-    if (auto f = required(v, at, "material"))
-      assign(common.material, material_reference(*f->value, f->at));
-    if (auto f = field(v, at, "transform")) assign(common.transform, transform(*f->value, f->at));
+  void plane(const Json& v, const At& at, const Object&, Plane& p) {
+    if (auto f = field(v, at, "point")) assign(p.point, vec3(*f->value, f->at));
+    if (auto f = required(v, at, "normal")) assign(p.normal, direction(*f->value, f->at));
+  }
 
-    if (*kind == "sphere") {
-      Sphere s;
-      static_cast<ObjectCommon&>(s) = common;
-      if (auto f = field(v, at, "center")) assign(s.center, vec3(*f->value, f->at));
-      if (auto f = required(v, at, "radius"))
-        assign(s.radius, number(*f->value, f->at, Bound::positive));
-      ref.kind = ObjectKind::sphere;
-      ref.index = static_cast<int>(scene_.spheres.size());
-      scene_.spheres.push_back(s);
-    } else if (*kind == "plane") {
-      Plane p;
-      static_cast<ObjectCommon&>(p) = common;
-      if (auto f = field(v, at, "point")) assign(p.point, vec3(*f->value, f->at));
-      if (auto f = required(v, at, "normal")) assign(p.normal, direction(*f->value, f->at));
-      ref.kind = ObjectKind::plane;
-      ref.index = static_cast<int>(scene_.planes.size());
-      scene_.planes.push_back(p);
-    } else if (*kind == "box") {
-      Box b;
-      static_cast<ObjectCommon&>(b) = common;
-      auto min = required(v, at, "min");
-      auto max = required(v, at, "max");
-      const bool ok_min = min && read(b.min, vec3(*min->value, min->at));
-      const bool ok_max = max && read(b.max, vec3(*max->value, max->at));
-      if (ok_min && ok_max) {
-        for (int axis = 0; axis < 3; ++axis) {
-          if (!(b.min[axis] < b.max[axis])) {
-            static constexpr const char* names[] = {"x", "y", "z"};
-            out_.error(max->at, "expected max > min on every axis, but on " +
-                                    std::string(names[axis]) + " max is " +
-                                    format_number(b.max[axis]) + " and min is " +
-                                    format_number(b.min[axis]));
-            break;
-          }
+  void box(const Json& v, const At& at, const Object&, Box& b) {
+    auto min = required(v, at, "min");
+    auto max = required(v, at, "max");
+    const bool ok_min = min && read(b.min, vec3(*min->value, min->at));
+    const bool ok_max = max && read(b.max, vec3(*max->value, max->at));
+    if (ok_min && ok_max) {
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!(b.min[axis] < b.max[axis])) {
+          static constexpr const char* names[] = {"x", "y", "z"};
+          out_.error(max->at, "expected max > min on every axis, but on " +
+                                  std::string(names[axis]) + " max is " +
+                                  format_number(b.max[axis]) + " and min is " +
+                                  format_number(b.min[axis]));
+          break;
         }
       }
-      ref.kind = ObjectKind::box;
-      ref.index = static_cast<int>(scene_.boxes.size());
-      scene_.boxes.push_back(b);
-    } else if (*kind == "triangle") {
-      Triangle t;
-      static_cast<ObjectCommon&>(t) = common;
-      if (auto f = required(v, at, "vertices")) triangle_vertices(*f->value, f->at, ref.name, t);
-      ref.kind = ObjectKind::triangle;
-      ref.index = static_cast<int>(scene_.triangles.size());
-      scene_.triangles.push_back(t);
-    } else {
-      Mesh m;
-      static_cast<ObjectCommon&>(m) = common;
-      mesh(v, at, m);
-      ref.kind = ObjectKind::mesh;
-      ref.index = static_cast<int>(scene_.meshes.size());
-      scene_.meshes.push_back(std::move(m));
     }
-    scene_.objects.push_back(ref);
+  }
+
+  void triangle(const Json& v, const At& at, const Object& object, Triangle& t) {
+    if (auto f = required(v, at, "vertices")) triangle_vertices(*f->value, f->at, object.name, t);
+  }
+
+  void cylinder(const Json& v, const At& at, const Object&, Cylinder& c) {
+    const auto base = required(v, at, "base");
+    const auto cap = required(v, at, "cap");
+    const bool ok_base = base && read(c.base, vec3(*base->value, base->at));
+    const bool ok_cap = cap && read(c.cap, vec3(*cap->value, cap->at));
+    if (auto f = required(v, at, "radius"))
+      assign(c.radius, number(*f->value, f->at, Bound::positive));
+    if (auto f = field(v, at, "open")) assign(c.open, boolean(*f->value, f->at));
+    if (ok_base && ok_cap) axis(c.base, c.cap, cap->at);
+  }
+
+  void cone(const Json& v, const At& at, const Object&, Cone& c) {
+    const auto base = required(v, at, "base");
+    const auto base_radius = required(v, at, "base_radius");
+    const auto cap = required(v, at, "cap");
+    const auto cap_radius = required(v, at, "cap_radius");
+    const bool ok_base = base && read(c.base, vec3(*base->value, base->at));
+    const bool ok_base_radius =
+        base_radius && read(c.base_radius, number(*base_radius->value, base_radius->at, Bound::non_negative));
+    const bool ok_cap = cap && read(c.cap, vec3(*cap->value, cap->at));
+    const bool ok_cap_radius =
+        cap_radius && read(c.cap_radius, number(*cap_radius->value, cap_radius->at, Bound::non_negative));
+    if (auto f = field(v, at, "open")) assign(c.open, boolean(*f->value, f->at));
+    if (ok_base_radius && ok_cap_radius && c.base_radius == 0 && c.cap_radius == 0)
+      out_.error(cap_radius->at,
+                 "base_radius and cap_radius are both 0, so the cone is a line and has no "
+                 "surface; give one of them a radius > 0");
+    if (ok_base && ok_cap) axis(c.base, c.cap, cap->at);
+  }
+
+  void disc(const Json& v, const At& at, const Object&, Disc& d) {
+    if (auto f = field(v, at, "center")) assign(d.center, vec3(*f->value, f->at));
+    if (auto f = required(v, at, "normal")) assign(d.normal, direction(*f->value, f->at));
+    const auto radius = required(v, at, "radius");
+    const auto hole = field(v, at, "hole_radius");
+    const bool ok_radius = radius && read(d.radius, number(*radius->value, radius->at, Bound::positive));
+    const bool ok_hole = hole && read(d.hole_radius, number(*hole->value, hole->at, Bound::non_negative));
+    if (ok_radius && ok_hole && !(d.hole_radius < d.radius))
+      out_.error(hole->at, "hole_radius " + format_number(d.hole_radius) + " is not below radius " +
+                               format_number(d.radius) +
+                               ", so nothing of the disc is left; give a hole_radius below the radius");
+  }
+
+ private:
+  // The axis of a cylinder or cone runs from base to cap: it needs a direction, and the
+  // renderer and the exporter need its length as a finite double.
+  void axis(const Vec3& base, const Vec3& cap, const At& cap_at) {
+    if (cap == base) {
+      out_.error(cap_at, "cap equals base " + format_vec(base) +
+                             ", so the axis is undefined; give a cap apart from the base");
+    } else if (!std::isfinite(safe_length(cap - base))) {
+      out_.error(cap_at, "the axis from base to cap overflows (its length exceeds the largest "
+                         "double); bring base and cap closer");
+    }
   }
 
   void triangle_vertices(const Json& v, const At& at, const std::string& name, Triangle& t) {
@@ -1095,7 +493,8 @@ class Loader {
     }
   }
 
-  void mesh(const Json& v, const At& at, Mesh& m) {
+ public:
+  void mesh(const Json& v, const At& at, const Object&, Mesh& m) {
     const auto file = field(v, at, "file");
     const auto positions = field(v, at, "positions");
     const auto indices = field(v, at, "indices");
@@ -1165,6 +564,7 @@ class Loader {
     }
   }
 
+ private:
   void mesh_file(const Json& v, const At& at, Mesh& m) {
     auto name = string_value(v, at);
     if (!name) return;
@@ -1207,8 +607,10 @@ class Loader {
   // mesh using a file takes the loaded arrays, earlier ones (the same file twice) copy them.
   // A 1.3 M-triangle mesh is 70 MB, and copying it cost 0.12–0.16 s.
   void attach_mesh_files() {
-    for (Mesh& m : scene_.meshes) {
-      if (m.file.empty()) continue;
+    for (Object& object : scene_.objects) {
+      auto* mesh = std::get_if<Mesh>(&object.shape);
+      if (mesh == nullptr || mesh->file.empty()) continue;
+      Mesh& m = *mesh;
       const std::string key = m.file.string();  // only mesh_file() sets it, counting the use
       Mesh& loaded = meshes_.at(key).mesh;
       if (--mesh_uses_.at(key) == 0) {
@@ -1416,7 +818,6 @@ class Loader {
     return m;
   }
 
-  Reporter& out_;
   Scene& scene_;
   std::vector<std::string> material_names_;
   std::unordered_map<std::string, int> material_index_;
@@ -1424,7 +825,205 @@ class Loader {
   std::unordered_map<std::string, int> mesh_uses_;          // meshes still to take each one
 };
 
+// ---------------------------------------------------------------------------------------------
+// The tables: one row per attenuation model and per kind of object, in scene.h's order. Each
+// row's name is its type's kName; the compiler holds each table to its variant (a row per
+// alternative, in the variant's order), so a new model or kind does not compile until it has
+// its row here.
+
+// One attenuation model: its "model" name, its parameters, and how to read them.
+struct AttenuationRow {
+  const char* name;
+  KeyList parameters;
+  Attenuation (*parse)(Loader&, const Json&, const At&);
+  std::size_t alternative;  // of Attenuation
+};
+
+template <class Model, void (Loader::*Parse)(const Json&, const At&, Model&)>
+Attenuation parse_model(Loader& loader, const Json& v, const At& at) {
+  Model model;
+  (loader.*Parse)(v, at, model);
+  return model;
+}
+
+template <class Model, void (Loader::*Parse)(const Json&, const At&, Model&)>
+constexpr AttenuationRow model_row(KeyList parameters) {
+  return {Model::kName, parameters, &parse_model<Model, Parse>,
+          alternative_index<Model, Attenuation>()};
+}
+
+constexpr AttenuationRow kAttenuationModels[] = {
+    model_row<NoAttenuation, &Loader::no_attenuation>({}),
+    model_row<InverseSquare, &Loader::inverse_square>({"min_distance"}),
+    model_row<Windowed, &Loader::windowed>({"radius", "exponent"}),
+    model_row<PovFade, &Loader::pov_fade>({"distance", "power"}),
+};
+static_assert(std::size(kAttenuationModels) == std::variant_size_v<Attenuation>,
+              "every Attenuation model needs its row in kAttenuationModels");
+static_assert(rows_in_variant_order(kAttenuationModels),
+              "kAttenuationModels lists each Attenuation model once, in the variant's order");
+
+// One kind of object: its "type", its own keys (besides kCommonObjectKeys), and how to read
+// them into Object::shape.
+struct ObjectKindRow {
+  const char* name;
+  KeyList keys;
+  void (*parse)(Loader&, const Json&, const At&, Object&);
+  std::size_t alternative;  // of Shape
+};
+
+template <class Kind, void (Loader::*Parse)(const Json&, const At&, const Object&, Kind&)>
+void parse_shape(Loader& loader, const Json& v, const At& at, Object& object) {
+  Kind shape;
+  (loader.*Parse)(v, at, object, shape);
+  object.shape = std::move(shape);
+}
+
+template <class Kind, void (Loader::*Parse)(const Json&, const At&, const Object&, Kind&)>
+constexpr ObjectKindRow kind_row(KeyList keys) {
+  return {Kind::kName, keys, &parse_shape<Kind, Parse>, alternative_index<Kind, Shape>()};
+}
+
+constexpr ObjectKindRow kObjectKinds[] = {
+    kind_row<Sphere, &Loader::sphere>({"center", "radius"}),
+    kind_row<Plane, &Loader::plane>({"point", "normal"}),
+    kind_row<Box, &Loader::box>({"min", "max"}),
+    kind_row<Triangle, &Loader::triangle>({"vertices"}),
+    kind_row<Mesh, &Loader::mesh>({"file", "positions", "indices", "normals"}),
+    kind_row<Cylinder, &Loader::cylinder>({"base", "cap", "radius", "open"}),
+    kind_row<Cone, &Loader::cone>({"base", "base_radius", "cap", "cap_radius", "open"}),
+    kind_row<Disc, &Loader::disc>({"center", "normal", "radius", "hole_radius"}),
+};
+static_assert(std::size(kObjectKinds) == std::variant_size_v<Shape>,
+              "every Shape kind needs its row in kObjectKinds");
+static_assert(rows_in_variant_order(kObjectKinds),
+              "kObjectKinds lists each Shape kind once, in the variant's order");
+
+// The keys every object takes, whatever its kind.
+constexpr KeyList kCommonObjectKeys{"type", "name", "material", "transform"};
+
+// What the loader derives from a table: the names, and every row's keys (in row order, each
+// once), for the choice of a name and for "this key belongs to another row".
+template <class Row, std::size_t N>
+Keys names_of(const Row (&rows)[N]) {
+  Keys names;
+  for (const Row& row : rows) names.emplace_back(row.name);
+  return names;
+}
+
+template <class Row, std::size_t N, class RowKeys>
+Keys every_key_of(const Row (&rows)[N], RowKeys keys_of) {
+  Keys every;
+  for (const Row& row : rows)
+    for (std::string_view key : keys_of(row).keys())
+      if (std::find(every.begin(), every.end(), key) == every.end()) every.push_back(key);
+  return every;
+}
+
+const KeyList& parameters_of(const AttenuationRow& row) { return row.parameters; }
+const KeyList& keys_of(const ObjectKindRow& row) { return row.keys; }
+
+const Keys& model_names() {
+  static const Keys names = names_of(kAttenuationModels);
+  return names;
+}
+const Keys& every_parameter() {
+  static const Keys every = every_key_of(kAttenuationModels, parameters_of);
+  return every;
+}
+const Keys& kind_names() {
+  static const Keys names = names_of(kObjectKinds);
+  return names;
+}
+const Keys& every_own_key() {
+  static const Keys every = every_key_of(kObjectKinds, keys_of);
+  return every;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Loader's functions that read the tables
+
+Attenuation Loader::attenuation(const Json& v, const At& at) {
+  Attenuation a;
+  if (!is_object(v, at, "an attenuation object")) return a;
+  std::optional<std::string> model = NoAttenuation::kName;
+  if (auto f = field(v, at, "model"))
+    model = choice(*f->value, f->at, "attenuation model", model_names());
+  if (!model) {
+    Keys allowed{"model"};
+    allowed.insert(allowed.end(), every_parameter().begin(), every_parameter().end());
+    check_keys(v, at, allowed);
+    return a;
+  }
+  const AttenuationRow& row = *std::find_if(std::begin(kAttenuationModels), std::end(kAttenuationModels),
+                                            [&](const AttenuationRow& r) { return *model == r.name; });
+  const Keys own = row.parameters.keys();
+  Keys allowed{"model"};
+  allowed.insert(allowed.end(), own.begin(), own.end());
+  const std::string takes =
+      own.empty() ? "which takes no parameters" : "which takes " + quoted_list(own, " and ");
+  check_keys(v, at, allowed, every_parameter(), [&](std::string_view key) {
+    return "key " + quote(key) + " does not belong to attenuation model " + quote(*model) + " (" +
+           takes + ")";
+  });
+  return row.parse(*this, v, at);
+}
+
+void Loader::objects(const Json& v, const At& at) {
+  if (!is_array(v, at, "an array of objects")) return;
+  for (std::size_t i = 0; i < v.size() && !out_.saturated(); ++i) object(v[i], at.element(i));
+}
+
+void Loader::object(const Json& v, const At& at) {
+  static const std::string what = "an object (a " + plain_list(kind_names(), " or ") + ")";
+  if (!is_object(v, at, what)) return;
+  auto type_field = required(v, at, "type");
+  if (!type_field) return;
+  const auto kind = choice(*type_field->value, type_field->at, "object type", kind_names());
+  if (!kind) return;
+
+  const ObjectKindRow& row = *std::find_if(std::begin(kObjectKinds), std::end(kObjectKinds),
+                                           [&](const ObjectKindRow& r) { return *kind == r.name; });
+  const Keys own = row.keys.keys();
+  Keys allowed = kCommonObjectKeys.keys();
+  allowed.insert(allowed.end(), own.begin(), own.end());
+  check_keys(v, at, allowed, every_own_key(), [&](std::string_view key) {
+    return quote(key) + " does not apply to a " + *kind + " (a " + *kind + " takes " +
+           quoted_list(own, " and ") + ")";
+  });
+
+  Object object;
+  if (auto f = field(v, at, "name")) assign(object.name, string_value(*f->value, f->at));
+  if (auto f = required(v, at, "material"))
+    assign(object.material, material_reference(*f->value, f->at));
+  if (auto f = field(v, at, "transform")) assign(object.transform, transform(*f->value, f->at));
+  row.parse(*this, v, at, object);
+  scene_.objects.push_back(std::move(object));
+}
+
+template <class Row, std::size_t N, class RowKeys>
+std::vector<FormatVariant> variants_of(const Row (&rows)[N], RowKeys keys_of) {
+  std::vector<FormatVariant> out;
+  for (const Row& row : rows) {
+    FormatVariant variant{row.name, {}};
+    for (std::string_view key : keys_of(row).keys()) variant.keys.emplace_back(key);
+    out.push_back(std::move(variant));
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<FormatVariant> object_kinds() { return variants_of(kObjectKinds, keys_of); }
+
+std::vector<std::string> common_object_keys() {
+  const Keys keys = kCommonObjectKeys.keys();
+  return {keys.begin(), keys.end()};
+}
+
+std::vector<FormatVariant> attenuation_models() {
+  return variants_of(kAttenuationModels, parameters_of);
+}
 
 LoadResult load_scene_text(std::string_view text, const std::filesystem::path& path) {
   LoadResult result;
@@ -1432,11 +1031,8 @@ LoadResult load_scene_text(std::string_view text, const std::filesystem::path& p
   Reporter reporter(path.string());
 
   Json root;
-  DomBuilder builder(root, reporter);
-  const bool parsed = Json::sax_parse(text, &builder, nlohmann::detail::input_format_t::json,
-                                      /*strict=*/true, /*ignore_comments=*/false);
-  if (!parsed) {
-    result.errors.push_back(syntax_diagnostic(text, path.string(), builder));
+  if (auto syntax_error = json::parse(text, path.string(), root, reporter)) {
+    result.errors.push_back(std::move(*syntax_error));  // (alone: the document is unusable)
     return result;
   }
   Loader(reporter, result.scene).load(root);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "scene/diagnostics.h"
 #include "scene/scene.h"
@@ -31,5 +32,15 @@ LoadResult load_scene_file(const std::filesystem::path& path);
 
 // Parses text as if it were the file `path` (which names it in messages and anchors mesh paths).
 LoadResult load_scene_text(std::string_view text, const std::filesystem::path& path);
+
+// The format's variants as the loader's tables define them (scene/loader.cpp), in scene.h's
+// order: for the test that holds the JSON Schema and the format page to the loader.
+struct FormatVariant {
+  std::string name;               // an object's "type" or an attenuation "model": the kName
+  std::vector<std::string> keys;  // its own keys (an object's besides common_object_keys())
+};
+std::vector<FormatVariant> object_kinds();
+std::vector<std::string> common_object_keys();  // "type", "name", "material", "transform"
+std::vector<FormatVariant> attenuation_models();  // keys: the parameters, besides "model"
 
 }  // namespace phong

@@ -18,15 +18,16 @@
 namespace phong {
 
 struct ObjLoadResult {
-  // positions, normals (empty or one unit normal per position), indices and file; the
-  // ObjectCommon fields are left at their defaults. Meaningful only when errors is empty.
+  // positions, normals (empty or one unit normal per position), indices and file.
+  // Meaningful only when errors is empty.
   Mesh mesh;
   Diagnostics errors;
   bool ok() const { return errors.empty(); }
 };
 
-// At most this many errors are reported for one file, then one "too many errors; stopping".
-inline constexpr int max_obj_errors = 20;
+// At most this many errors are reported for one file, then one "too many errors; stopping"
+// (the one cap of scene/diagnostics.h).
+inline constexpr int max_obj_errors = static_cast<int>(kMaxReportedErrors);
 
 // Reads and parses the file; Mesh::file is set to `path`.
 ObjLoadResult load_obj_file(const std::filesystem::path& path);

@@ -1,18 +1,18 @@
-// The scene description: plain data, in per-kind arrays, referred to by index.
-// This is what the loader produces and what the renderer and the exporter consume; it knows
-// nothing of JSON, OpenImageIO or POV-Ray. All geometry is double precision, in scene units,
-// right-handed with y up; colours are linear RGB.
+// The scene description: plain data, what the loader produces and what the renderer and the
+// exporter consume; it knows nothing of JSON, OpenImageIO or POV-Ray. All geometry is double
+// precision, in scene units, right-handed with y up; colours are linear RGB.
 //
-// To add a primitive kind:
-//   1. add its struct below and a vector of it in Scene, and an ObjectKind value;
-//   2. parse it in scene/loader.cpp, document it in scenes/README.md and the JSON Schema;
-//   3. intersect it in renderer/ (the exhaustive switch on ObjectKind will not compile until
-//      you do, under -Werror=switch);
-//   4. export it in povexport/, and add a validation scene.
+// The kinds of object and of attenuation are each one std::variant below (Shape, Attenuation):
+// the type list every layer visits, so a kind that a layer forgets is a compile error there.
+// docs/adding-a-kind.md is the recipe for a new one.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -53,16 +53,45 @@ struct Material {
   double n = 40;        // specular exponent
 };
 
-enum class AttenuationModel { none, inverse_square, windowed, pov_fade };
-
-struct Attenuation {
-  AttenuationModel model = AttenuationModel::none;
-  double radius = 1;          // windowed: r0, > 0
-  double exponent = 2;        // windowed: n, > 0
-  double distance = 1;        // pov_fade: D, > 0
-  double power = 2;           // pov_fade: p, >= 0
-  double min_distance = 1e-6; // inverse_square: d is clamped to at least this (guard), > 0
+// Attenuation models: f_att(d) for a point light at distance d, each model with its JSON name
+// (kName) and parameters. `factor` is the one definition of f_att (docs/model.md, "Attenuation").
+struct NoAttenuation {
+  static constexpr const char* kName = "none";
+  double factor(double) const { return 1.0; }
 };
+
+struct InverseSquare {
+  static constexpr const char* kName = "inverse_square";
+  double min_distance = 1e-6;  // d is clamped to at least this (guard), > 0
+  double factor(double d) const {
+    const double dd = std::max(d, min_distance);
+    return 1.0 / (dd * dd);
+  }
+};
+
+struct Windowed {
+  static constexpr const char* kName = "windowed";
+  double radius = 1;    // r0, > 0
+  double exponent = 2;  // n, > 0
+  double factor(double d) const {
+    if (d >= radius) return 0.0;
+    return std::max(1.0 - std::pow(d / radius, exponent), 0.0);
+  }
+};
+
+struct PovFade {
+  static constexpr const char* kName = "pov_fade";
+  double distance = 1;  // D, > 0
+  double power = 2;     // p, >= 0
+  double factor(double d) const { return 2.0 / (1.0 + std::pow(d / distance, power)); }
+};
+
+using Attenuation = std::variant<NoAttenuation, InverseSquare, Windowed, PovFade>;
+
+inline double attenuation_factor(const Attenuation& a, double d) {
+  return std::visit([d](const auto& model) { return model.factor(d); }, a);
+}
+inline bool attenuates(const Attenuation& a) { return !std::holds_alternative<NoAttenuation>(a); }
 
 enum class LightType { point, directional };
 
@@ -76,51 +105,89 @@ struct Light {
   std::string name;           // optional "name" key, for reports; may be empty
 };
 
-// Objects. Every object carries the composite of its "transform" list (object to world) and
-// its index in the JSON "objects" array (the object id of the id layer and of reports).
-struct ObjectCommon {
-  Mat4 transform{1.0};
-  int material = 0;  // index into Scene::materials
-  int object = 0;    // index into Scene::objects
-};
-
-struct Sphere : ObjectCommon {
+// Object shapes, in object space; Object adds what every kind has. kName is the kind's JSON
+// "type".
+struct Sphere {
+  static constexpr const char* kName = "sphere";
   Vec3 center{0, 0, 0};
-  double radius = 1;
+  double radius = 1;  // > 0
 };
 
-struct Plane : ObjectCommon {
+struct Plane {
+  static constexpr const char* kName = "plane";
   Vec3 point{0, 0, 0};
   Vec3 normal{0, 1, 0};  // unit
 };
 
-struct Box : ObjectCommon {
+struct Box {
+  static constexpr const char* kName = "box";
   Vec3 min{-1, -1, -1};
-  Vec3 max{1, 1, 1};
+  Vec3 max{1, 1, 1};  // > min on every axis
 };
 
-struct Triangle : ObjectCommon {
+struct Triangle {
+  static constexpr const char* kName = "triangle";
   Vec3 vertices[3]{};
 };
 
 // A triangle mesh, from an OBJ file or inline arrays. With normals (one per position) it is
 // smooth-shaded by barycentric interpolation of the unit vertex normals in object space, the
 // blend then mapped by the inverse transpose of the transform (POV-Ray's mesh2 rule).
-struct Mesh : ObjectCommon {
+struct Mesh {
+  static constexpr const char* kName = "mesh";
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;        // empty, or one unit normal per position
   std::vector<glm::ivec3> indices;  // triangles, indices into positions
   std::filesystem::path file;       // the OBJ file it came from, if any (for reports)
 };
 
-enum class ObjectKind { sphere, plane, box, triangle, mesh };
-
-// One entry per element of the JSON "objects" array, in document order.
-struct ObjectRef {
-  ObjectKind kind = ObjectKind::sphere;
-  int index = 0;      // into the vector of that kind
-  std::string name;   // optional "name" key, for reports; may be empty
+// A right circular cylinder from the centre of its base disc to the centre of its cap disc;
+// open: the lateral surface only, else closed by both discs.
+struct Cylinder {
+  static constexpr const char* kName = "cylinder";
+  Vec3 base{0, 0, 0};
+  Vec3 cap{0, 1, 0};  // != base
+  double radius = 1;  // > 0
+  bool open = false;
 };
+
+// A right circular cone, or a frustum: the disc of base_radius at base to the disc of
+// cap_radius at cap (one of them may be 0, a point); open: no end discs.
+struct Cone {
+  static constexpr const char* kName = "cone";
+  Vec3 base{0, 0, 0};
+  double base_radius = 1;  // >= 0, not both 0
+  Vec3 cap{0, 1, 0};       // != base
+  double cap_radius = 0;   // >= 0
+  bool open = false;
+};
+
+// A flat annulus: the points of the plane through center with the given normal whose distance
+// from center is in [hole_radius, radius].
+struct Disc {
+  static constexpr const char* kName = "disc";
+  Vec3 center{0, 0, 0};
+  Vec3 normal{0, 0, 1};     // unit
+  double radius = 1;        // > 0
+  double hole_radius = 0;   // >= 0, < radius
+};
+
+// The kinds of object, in the order of the docs' format page.
+using Shape = std::variant<Sphere, Plane, Box, Triangle, Mesh, Cylinder, Cone, Disc>;
+
+// One element of the JSON "objects" array; its index in Scene::objects is its object id (the
+// id layer's value and the reports' object number).
+struct Object {
+  Shape shape;
+  Mat4 transform{1.0};  // the composite of its "transform" list, object to world
+  int material = 0;     // index into Scene::materials
+  std::string name;     // optional "name" key, for reports; may be empty
+};
+
+// The JSON "type" of an object's kind.
+inline const char* kind_name(const Shape& shape) {
+  return std::visit([](const auto& s) { return std::decay_t<decltype(s)>::kName; }, shape);
+}
 
 // How `phong validate` judges this scene against POV-Ray: by default the tolerance derives
 // from the output format's error floor; a scene may declare a larger one, with its reason.
@@ -139,17 +206,9 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Light> lights;
 
-  std::vector<ObjectRef> objects;
-  std::vector<Sphere> spheres;
-  std::vector<Plane> planes;
-  std::vector<Box> boxes;
-  std::vector<Triangle> triangles;
-  std::vector<Mesh> meshes;
+  std::vector<Object> objects;
 
   ValidationSettings validation;
 };
-
-const char* to_string(ObjectKind kind);
-const char* to_string(AttenuationModel model);
 
 }  // namespace phong

@@ -225,11 +225,11 @@ class SceneValidation {
 
   void name_everything() {
     for (std::size_t k = 0; k < scene_.objects.size(); ++k) {
-      const ObjectRef& ref = scene_.objects[k];
-      report_.object_names.push_back(ref.name);
-      report_.object_kinds.push_back(to_string(ref.kind));
-      object_labels_.push_back(ref.name.empty() ? "objects/" + std::to_string(k) + " (" + to_string(ref.kind) + ")"
-                                                : ref.name);
+      const Object& object = scene_.objects[k];
+      const char* kind = kind_name(object.shape);
+      report_.object_names.push_back(object.name);
+      report_.object_kinds.push_back(kind);
+      object_labels_.push_back(object.name.empty() ? "objects/" + std::to_string(k) + " (" + kind + ")" : object.name);
     }
     for (const Material& m : scene_.materials) report_.material_names.push_back(m.name);
     for (const Light& l : scene_.lights) report_.light_names.push_back(l.name);

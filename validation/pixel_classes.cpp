@@ -109,9 +109,9 @@ class Classifier {
       }
       const double NdotL = glm::dot(N, L);
       std::uint8_t bits = 0;
-      const double skip = hit.kind == PrimKind::triangle ? kMeshLightSkip : light_skip_;
+      const double skip = hit.kind == kind_of<TrianglePrim> ? kMeshLightSkip : light_skip_;
       if (NdotL > -skip && NdotL < skip) bits |= class_bit(PixelClass::terminator);
-      if (NdotL > 0 && light.shadows && (!point || attenuation(light.attenuation, d) != 0)) {
+      if (NdotL > 0 && light.shadows && (!point || attenuation_factor(light.attenuation, d) != 0)) {
         const ShadowOrigin origin = shadow_origin(hit, s, L);
         const double end = point ? d - plan_.epsilon : d, core_end = point ? d - band_ : d;
         const ShadowVerdicts v = shadow_verdicts({P, L}, end, core_end, origin);
@@ -164,10 +164,10 @@ class Classifier {
       if (origin.skip && h.kind == origin.kind && h.prim == origin.prim) continue;
       v.phong = true;
       const bool core = h.t > band_ && h.t < core_end;
-      if (h.kind != PrimKind::triangle) {
+      if (h.kind != kind_of<TrianglePrim>) {
         if (core) v.pov = true;
       } else {
-        const int object = plan_.triangles[static_cast<std::size_t>(h.prim)].object;
+        const int object = plan_.of<TrianglePrim>()[static_cast<std::size_t>(h.prim)].object;
         if (std::find(seen.begin(), seen.end(), object) == seen.end()) {
           seen.push_back(object);
           if (!core && h.t <= band_) hidden.push_back(object);

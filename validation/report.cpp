@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene/file_io.h"
 #include "validation/harness.h"
 
 namespace phong {
@@ -890,18 +891,7 @@ std::string index_html(const std::vector<Loaded>& reports) {
   return h.str();
 }
 
-Diagnostics write_text(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << content;
-    if (!out) return {{path.string(), "cannot write"}};
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) return {{path.string(), "cannot write: " + ec.message()}};
-  return {};
-}
+Diagnostics write_text(const fs::path& path, const std::string& content) { return replace_file(text_file(path, content)); }
 
 Diagnostics write_index(const fs::path& report_dir) {
   const std::vector<Loaded> reports = load_reports(report_dir);

@@ -3,6 +3,8 @@
 # time; skipped if absent, a failure under CI=true).
 add_executable(povexport_tests
   pov_model_test.cpp
+  kinds_test.cpp
+  kinds_render_test.cpp
   sdl_writer_test.cpp
   exporter_test.cpp
   povray_render_test.cpp

@@ -2,6 +2,7 @@
 // names, diagnostics, the report, and write_export's files. No POV-Ray needed.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <fstream>
 #include <limits>
@@ -37,7 +38,7 @@ TEST(Exporter, OneScenePassWhenASingleRenderExpressesTheScene) {
 
 TEST(Exporter, WindowedLightSplitsIntoAmbientAndOnePassPerLight) {
   Scene s = test::e0_scene();
-  s.lights[0].attenuation.model = AttenuationModel::windowed;
+  s.lights[0].attenuation = Windowed{};
   test::add_point_light(s, {0, 3, -3}, {1, 1, 1});
   const Export e = export_scene(s, {});
   ASSERT_TRUE(e.errors.empty());
@@ -98,7 +99,7 @@ TEST(Exporter, IdPassIsAppendedAtSampleResolutionWithFlatIdColours) {
   EXPECT_NE(id.sdl.find("ambient_light rgb <1, 1, 1>"), std::string::npos);
   EXPECT_NE(id.sdl.find("background { color rgb <0, 0, 0> }"), std::string::npos);
   // Object 1 is k = 2: rgb <2/65535, 0, 0>.
-  EXPECT_NE(id.sdl.find("pigment { color rgb <" + format_number(2.0 / 65535.0) + ", 0, 0> }"), std::string::npos) << id.sdl;
+  EXPECT_NE(id.sdl.find("pigment { color rgb <" + sdl_number(2.0 / 65535.0) + ", 0, 0> }"), std::string::npos) << id.sdl;
   EXPECT_NE(id.sdl.find("finish { ambient 1 diffuse 0 brilliance 1 phong 0 "), std::string::npos);
 }
 
@@ -196,7 +197,7 @@ TEST(Exporter, InvalidOptionsAreDiagnostics) {
 
 TEST(Exporter, ReportListsScalePassesAndWhatIsExactAndApproximated) {
   Scene s = test::e0_scene();
-  s.lights[0].attenuation.model = AttenuationModel::inverse_square;
+  s.lights[0].attenuation = InverseSquare{};
   const Export e = export_scene(s, {});
   ASSERT_TRUE(e.errors.empty());
   bool inverse_square = false;
@@ -220,8 +221,7 @@ TEST(Exporter, HorizonInViewIsReportedForPlanes) {
   Scene s = test::e0_scene();
   s.output = {8, 6, 1};
   s.camera = Camera{};  // perspective from (0,0,5) to the origin
-  s.planes[0].normal = {0, 1, 0};
-  s.planes[0].point = {0, -1, 0};
+  std::get<Plane>(s.objects[0].shape) = Plane{{0, -1, 0}, {0, 1, 0}};
   bool horizon = false;
   for (const Approximation& a : export_scene(s, {}).approximations) horizon = horizon || a.bound.find("horizon") != std::string::npos;
   EXPECT_TRUE(horizon);
@@ -241,12 +241,17 @@ TEST(Exporter, MeshTrianglesPovRayFlatShadesAreReportedOnlyWhenTheirNormalsLeanO
   };
   EXPECT_EQ(flat_reports(export_scene(s, {})), 0);
   // Equal vertex normals tilted by 0.1 rad: POV-Ray uses the face normal, ours the tilted one.
-  for (Vec3& n : s.meshes[0].normals) n = {std::sin(0.1), 0, -std::cos(0.1)};
+  for (Vec3& n : std::get<Mesh>(s.objects[1].shape).normals) n = {std::sin(0.1), 0, -std::cos(0.1)};
   const Export e = export_scene(s, {});
   ASSERT_EQ(flat_reports(e), 1);
   for (const Approximation& a : e.approximations)
     if (a.what.find("face normal") != std::string::npos) {
-      EXPECT_NE(a.bound.find("0.1 rad"), std::string::npos) << a.bound;
+      // The bound is the tilt, 0.1 rad, printed to the last bit (atan2 of sin 0.1 and cos 0.1
+      // rounds to within a few ulps of 0.1).
+      const std::string prefix = "shading normal differs by <= ";
+      ASSERT_EQ(a.bound.rfind(prefix, 0), 0u) << a.bound;
+      EXPECT_NE(a.bound.find(" rad", prefix.size()), std::string::npos) << a.bound;
+      EXPECT_NEAR(std::strtod(a.bound.c_str() + prefix.size(), nullptr), 0.1, 1e-15) << a.bound;
     }
 }
 
@@ -381,7 +386,7 @@ TEST(Exporter, IncludeNamesDependOnTheMeshNotOnThePassesOrOptions) {
     EXPECT_EQ(a.includes[i].text, b.includes[i].text);
   }
   Scene moved = s;
-  moved.meshes[2].positions[2].y = 2.6;
+  std::get<Mesh>(moved.objects[4].shape).positions[2].y = 2.6;  // the third mesh
   const Export c = export_scene(moved, {});
   ASSERT_EQ(c.includes.size(), 2u);
   EXPECT_EQ(c.includes[0].name, a.includes[0].name);
@@ -393,7 +398,7 @@ TEST(Exporter, OutPovIsTheSceneForOnePassAndADriverOfEveryPassForSeveral) {
   const TempDir dir("outpov");
   Scene single = test::multipass_mesh_scene();
   single.lights.pop_back();
-  single.lights[0].attenuation.model = AttenuationModel::none;  // one pass, still with meshes
+  single.lights[0].attenuation = NoAttenuation{};  // one pass, still with meshes
   const Export one = export_scene(single, {});
   ASSERT_EQ(names(one), std::vector<std::string>{"scene"});
   ASSERT_TRUE(write_export(one, dir.path / "one.pov").empty());

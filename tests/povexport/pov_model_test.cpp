@@ -151,7 +151,7 @@ TEST(PovModel, ZeroExponentSpecularIsBlinnWithExponentThatPowMakesOne) {
 
 TEST(PovModel, InverseSquareFadeCompensationGivesInverseSquareWithinEpsilonBound) {
   Scene s = test::e0_scene();
-  s.lights[0].attenuation.model = AttenuationModel::inverse_square;
+  s.lights[0].attenuation = InverseSquare{};
   s.lights[0].intensity = {3, 3, 3};
   const ScenePlan plan = plan_scene(s);
   const PovLight l = convert_light(s, plan, 0, 1.0);
@@ -201,18 +201,16 @@ TEST(PovModel, RescaleMapsLengthsAndInverseSquareIntensityAsDerived) {
   s.output = {4, 4, 1};
   s.camera = test::orthographic_camera({0, 0, -2e-3}, {0, 0, 0}, 1e-3);
   add_material(s, {1, 1, 1}, 0.1, 0.6, 0, 10);
-  Sphere& sph = test::add_sphere(s, {1e-4, 0, 0}, 2e-4, 0);
-  sph.transform[3] = glm::dvec4(1e-4, 2e-4, 0, 1);  // a translation
-  sph.transform[0][1] = 0.5;                         // and a shear
-  test::add_point_light(s, {0, 1e-3, -1e-3}, {2, 2, 2}).attenuation.model = AttenuationModel::inverse_square;
+  const Sphere sph = test::add_sphere(s, {1e-4, 0, 0}, 2e-4, 0);
+  test::last_object(s).transform[3] = glm::dvec4(1e-4, 2e-4, 0, 1);  // a translation
+  test::last_object(s).transform[0][1] = 0.5;                         // and a shear
+  test::add_point_light(s, {0, 1e-3, -1e-3}, {2, 2, 2}).attenuation = InverseSquare{};
   test::add_point_light(s, {0, 0, -1e-3}, {1, 1, 1});
   test::add_point_light(s, {0, 0, -1e-3}, {1, 1, 1});
   Light& win = s.lights[1];  // references taken after the last push_back
-  win.attenuation.model = AttenuationModel::windowed;
-  win.attenuation.radius = 3e-3;
+  win.attenuation = Windowed{3e-3, 2};
   Light& fade = s.lights[2];
-  fade.attenuation.model = AttenuationModel::pov_fade;
-  fade.attenuation.distance = 1e-3;
+  fade.attenuation = PovFade{1e-3, 2};
 
   const ScenePlan plan = plan_scene(s);
   ASSERT_TRUE(plan.errors.empty());
@@ -252,7 +250,7 @@ TEST(PovModel, DirectionalLightPointsAlongDirectionFromBeyondTheScene) {
   const Vec3 L = glm::normalize(l.location - l.point_at);
   EXPECT_NEAR(glm::length(L + dir), 0, 1e-15);
   // Every bounded point is in front of the light plane by more than POV-Ray's 1e7 limit.
-  const Bounds& b = plan.bounds;
+  const Aabb& b = plan.bounds;
   for (int i = 0; i < 8; ++i) {
     const Vec3 corner((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z);
     EXPECT_GT(glm::dot(l.location - corner * plan.scale, L), 1e7);
@@ -279,26 +277,26 @@ TEST(PovModel, DistanceLowerBoundIsExactForPlainShapesAndConservativeUnderTransf
   test::add_sphere(s, {0, 0, 0}, 1, 0);
   test::add_box(s, {-1, -1, -1}, {1, 1, 1}, 0);
   test::add_triangle(s, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0);
-  Sphere& t = test::add_sphere(s, {0, 0, 0}, 1, 0);
-  t.transform[0][0] = 2;  // ellipsoid with semi-axes 2, 1, 1
+  test::add_sphere(s, {0, 0, 0}, 1, 0);
+  test::last_object(s).transform[0][0] = 2;  // ellipsoid with semi-axes 2, 1, 1
   const Vec3 p(0, 0, 3);
-  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[0], p), 2);
-  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[1], p), 2);
-  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[1], Vec3(0.5, 0, 0)), 0.5) << "inside the box";
-  EXPECT_DOUBLE_EQ(distance_lower_bound(s, s.objects[2], p), 3);
-  const double d = distance_lower_bound(s, s.objects[3], p);
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s.objects[0], p), 2);
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s.objects[1], p), 2);
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s.objects[1], Vec3(0.5, 0, 0)), 0.5) << "inside the box";
+  EXPECT_DOUBLE_EQ(distance_lower_bound(s.objects[2], p), 3);
+  const double d = distance_lower_bound(s.objects[3], p);
   EXPECT_GT(d, 0);
   EXPECT_LE(d, 2) << "true distance from (0,0,3) to the ellipsoid is 2";
 }
 
 TEST(PovModel, PlanReportsInvalidIndicesAndTransforms) {
   Scene s = test::e0_scene();
-  s.planes[0].material = 7;
-  Sphere& sph = test::add_sphere(s, {0, 0, 1}, 1, 0);
-  sph.transform[0][0] = 0;  // singular
-  sph.transform[1][1] = 0;
-  Sphere& proj = test::add_sphere(s, {0, 0, 1}, 1, 0);
-  proj.transform[0][3] = 0.5;  // projective row
+  s.objects[0].material = 7;
+  test::add_sphere(s, {0, 0, 1}, 1, 0);
+  test::last_object(s).transform[0][0] = 0;  // singular
+  test::last_object(s).transform[1][1] = 0;
+  test::add_sphere(s, {0, 0, 1}, 1, 0);
+  test::last_object(s).transform[0][3] = 0.5;  // projective row
   const ScenePlan plan = plan_scene(s);
   ASSERT_EQ(plan.errors.size(), 3u);
   EXPECT_EQ(plan.errors[0].location, "e0.json#/objects/0/material");

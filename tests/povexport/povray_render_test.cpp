@@ -55,9 +55,7 @@ TEST(PovrayRender, PovFadeMatchesClosedForm) {
   PHONG_REQUIRE_POVRAY();
   // f = 2/(1 + (d/D)^p) = 2/(1 + (5/2.5)²) = 0.4: I = 0.05 + 0.4·(0.24 + 0.0536870912).
   Scene s = test::e0_scene();
-  s.lights[0].attenuation.model = AttenuationModel::pov_fade;
-  s.lights[0].attenuation.distance = 2.5;
-  s.lights[0].attenuation.power = 2;
+  s.lights[0].attenuation = PovFade{2.5, 2};
   Export e;
   const auto r = export_and_render(s, {}, e);
   EXPECT_NEAR(beauty_value(e, r), quantize16(0.05 + 0.4 * (test::e0_diffuse + test::e0_specular)), kOneLsb16);
@@ -68,7 +66,7 @@ TEST(PovrayRender, InverseSquareOnATinySceneMatchesClosedForm) {
   // E0 at 1e-3 size (d = 5e-3) with Ip = 25e-6: f·Ip = Ip/d² = 1, so I is E0's 0.3436870912.
   // Unscaled, POV-Ray's 1e-3 shadow tolerance would be a fifth of the light distance.
   Scene s = test::e0_scene(1e-3);
-  s.lights[0].attenuation.model = AttenuationModel::inverse_square;
+  s.lights[0].attenuation = InverseSquare{};
   s.lights[0].intensity = Color(25e-6);
   Export e;
   const auto r = export_and_render(s, {}, e);
@@ -81,9 +79,7 @@ TEST(PovrayRender, WindowedLightPassesSumToClosedForm) {
   // f = max(1 − (d/r0)^n, 0) = 1 − (5/10)³ = 0.875: ambient pass 0.05, light pass
   // 0.875·(0.24 + 0.0536870912) = 0.2569762048. Each pass rounds once: the sum is within 1 LSB.
   Scene s = test::e0_scene();
-  s.lights[0].attenuation.model = AttenuationModel::windowed;
-  s.lights[0].attenuation.radius = 10;
-  s.lights[0].attenuation.exponent = 3;
+  s.lights[0].attenuation = Windowed{10, 3};
   Export e;
   const auto r = export_and_render(s, {}, e);
   ASSERT_EQ(e.passes.size(), 2u);
@@ -135,9 +131,9 @@ TEST(PovrayRender, TransformedSphereUsesOurMatrixLayout) {
   s.camera = test::orthographic_camera({0, 0, -10}, {0, 0, 0}, 1);
   s.ambient = Color(1);
   test::add_material(s, Color(1), 0, 1, 0, 1);
-  Sphere& sph = test::add_sphere(s, {0, 0, 0}, 1, 0);
-  sph.transform[0][2] = 0.5;  // column x, row z
-  sph.transform[3] = glm::dvec4(0.6, 0, 3, 1);
+  test::add_sphere(s, {0, 0, 0}, 1, 0);
+  test::last_object(s).transform[0][2] = 0.5;  // column x, row z
+  test::last_object(s).transform[3] = glm::dvec4(0.6, 0, 3, 1);
   test::add_directional_light(s, {0, 0, 1}, Color(1));
   Export e;
   const auto r = export_and_render(s, {}, e);
@@ -153,13 +149,11 @@ TEST(PovrayRender, WindowedAttenuationUsesWorldDistanceOnTransformedObjects) {
   s.output = {1, 1, 1};
   s.camera = test::orthographic_camera({0, 0, -12}, {0, 0, 0}, 1);
   test::add_material(s, Color(1), 0, 1, 0, 1);
-  Sphere& sph = test::add_sphere(s, {0, 0, 0}, 1, 0);
-  sph.transform[0][2] = 0.5;
-  sph.transform[3] = glm::dvec4(0.6, 0, 3, 1);
+  test::add_sphere(s, {0, 0, 0}, 1, 0);
+  test::last_object(s).transform[0][2] = 0.5;
+  test::last_object(s).transform[3] = glm::dvec4(0.6, 0, 3, 1);
   Light& l = test::add_point_light(s, {0, 0, -10}, Color(1));
-  l.attenuation.model = AttenuationModel::windowed;
-  l.attenuation.radius = 20;
-  l.attenuation.exponent = 1;
+  l.attenuation = Windowed{20, 1};
   Export e;
   const auto r = export_and_render(s, {}, e);
   ASSERT_EQ(e.passes.size(), 2u);
@@ -222,7 +216,6 @@ TEST(PovrayRender, BackgroundIsDividedByRange) {
   // (0.2, 0.4, 0.6), written as background/range with range 2: (0.1, 0.2, 0.3).
   Scene s = test::e0_scene();
   s.objects.clear();
-  s.planes.clear();
   s.background = {0.2, 0.4, 0.6};
   ExportOptions o;
   o.range = 2;
@@ -266,11 +259,12 @@ TEST(PovrayRender, SamplesAreThePixelCentresOfALargerRender) {
 int nearest_object(const Scene& s, const Vec3& o, const Vec3& d) {
   double best = std::numeric_limits<double>::infinity();
   int id = -1;
-  const Sphere& sp = s.spheres[0];
+  // Objects 0, 1, 2 are the sphere, the box and the triangle.
+  const Sphere& sp = std::get<Sphere>(s.objects[0].shape);
   const Vec3 oc = o - sp.center;
   const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - sp.radius * sp.radius, disc = b * b - c;
-  if (disc > 0 && -b - std::sqrt(disc) > 0 && -b - std::sqrt(disc) < best) best = -b - std::sqrt(disc), id = sp.object;
-  const Box& bx = s.boxes[0];
+  if (disc > 0 && -b - std::sqrt(disc) > 0 && -b - std::sqrt(disc) < best) best = -b - std::sqrt(disc), id = 0;
+  const Box& bx = std::get<Box>(s.objects[1].shape);
   double t0 = 0, t1 = best;
   for (int a = 0; a < 3; ++a) {
     double lo = (bx.min[a] - o[a]) / d[a], hi = (bx.max[a] - o[a]) / d[a];
@@ -278,15 +272,15 @@ int nearest_object(const Scene& s, const Vec3& o, const Vec3& d) {
     t0 = std::max(t0, lo);
     t1 = std::min(t1, hi);
   }
-  if (t0 < t1) best = t0, id = bx.object;
-  const Triangle& tr = s.triangles[0];
+  if (t0 < t1) best = t0, id = 1;
+  const Triangle& tr = std::get<Triangle>(s.objects[2].shape);
   const Vec3 e1 = tr.vertices[1] - tr.vertices[0], e2 = tr.vertices[2] - tr.vertices[0], p = glm::cross(d, e2);
   const double det = glm::dot(e1, p);
   if (std::abs(det) > 1e-12) {
     const Vec3 q = o - tr.vertices[0];
     const double u = glm::dot(q, p) / det, v = glm::dot(d, glm::cross(q, e1)) / det;
     const double t = glm::dot(e2, glm::cross(q, e1)) / det;
-    if (u >= 0 && v >= 0 && u + v <= 1 && t > 0 && t < best) id = tr.object;
+    if (u >= 0 && v >= 0 && u + v <= 1 && t > 0 && t < best) id = 2;
   }
   return id;
 }

@@ -12,13 +12,13 @@ namespace phong::pov {
 namespace {
 
 TEST(SdlWriter, NumbersHaveSeventeenSignificantDigitsAndRoundTrip) {
-  EXPECT_EQ(format_number(0.1), "0.10000000000000001");
-  EXPECT_EQ(format_number(1), "1");
-  EXPECT_EQ(format_number(-2.5), "-2.5");
-  EXPECT_EQ(format_number(-0.0), "0");
-  EXPECT_EQ(format_number(1e30), "1e+30");
+  EXPECT_EQ(sdl_number(0.1), "0.10000000000000001");
+  EXPECT_EQ(sdl_number(1), "1");
+  EXPECT_EQ(sdl_number(-2.5), "-2.5");
+  EXPECT_EQ(sdl_number(-0.0), "0");
+  EXPECT_EQ(sdl_number(1e30), "1e+30");
   for (double v : {0.1, 1.0 / 3.0, 1e-300, 123456789.123456789, -2.5, 6.02214076e23, 4.9e-324})
-    EXPECT_EQ(std::strtod(format_number(v).c_str(), nullptr), v) << v;
+    EXPECT_EQ(std::strtod(sdl_number(v).c_str(), nullptr), v) << v;
 }
 
 TEST(SdlWriter, CommentsKeepOnlySafeCharacters) {
@@ -135,6 +135,53 @@ TEST(SdlWriter, MeshWritesVerticesNormalsAndFaces) {
             std::string::npos)
       << t.text;
   EXPECT_NE(t.text.find("  face_indices {\n    1,\n    <0, 1, 2>\n  }\n"), std::string::npos);
+}
+
+// The text of the one object of a pass (which has no comment): all that follows the last
+// texture declaration.
+std::string object_text(const PovScene& s) {
+  const SdlText t = write_sdl(s);
+  EXPECT_TRUE(t.errors.empty()) << format(t.errors);
+  const std::size_t end = t.text.find("\n}\n", t.text.rfind("#declare M"));
+  return end == std::string::npos ? std::string() : t.text.substr(end + 3);
+}
+
+TEST(SdlWriter, CylinderIsBaseCapRadiusAndOpenOnItsOwnLine) {
+  PovScene s = one_sphere();
+  s.objects[0].shape = PovCylinder{{1, 2, 3}, {4, 5, 6}, 0.5, false};
+  EXPECT_EQ(object_text(s), "cylinder {\n  <1, 2, 3>, <4, 5, 6>, 0.5\n  texture { M0 }\n}\n");
+  s.objects[0].shape = PovCylinder{{1, 2, 3}, {4, 5, 6}, 0.5, true};
+  s.objects[0].no_shadow = true;
+  EXPECT_EQ(object_text(s), "cylinder {\n  <1, 2, 3>, <4, 5, 6>, 0.5\n  open\n  texture { M0 }\n  no_shadow\n}\n");
+}
+
+TEST(SdlWriter, ConeIsBaseBaseRadiusCapCapRadius) {
+  PovScene s = one_sphere();
+  s.objects[0].shape = PovCone{{0, 0, 0}, 0, {0, 2, 0}, 1.5, true};
+  Mat4 m(1.0);
+  m[3] = glm::dvec4(7, 8, 9, 1);
+  s.objects[0].matrix = m;
+  EXPECT_EQ(object_text(s), "cone {\n  <0, 0, 0>, 0, <0, 2, 0>, 1.5\n  open\n  matrix <1, 0, 0, 0, 1, 0, 0, 0, 1, 7, 8, 9>\n"
+                            "  texture { M0 }\n}\n");
+  s.objects[0].shape = PovCone{{0, 0, 0}, 2, {0, 1, 0}, 0.25, false};
+  s.objects[0].matrix.reset();
+  EXPECT_EQ(object_text(s), "cone {\n  <0, 0, 0>, 2, <0, 1, 0>, 0.25\n  texture { M0 }\n}\n");
+}
+
+TEST(SdlWriter, DiscWritesItsHoleRadiusOnlyWhenThereIsAHole) {
+  PovScene s = one_sphere();
+  s.objects[0].shape = PovDisc{{0, 0, 1}, {0, 1, 0}, 2, 0.5};
+  EXPECT_EQ(object_text(s), "disc {\n  <0, 0, 1>, <0, 1, 0>, 2, 0.5\n  texture { M0 }\n}\n");
+  s.objects[0].shape = PovDisc{{0, 0, 1}, {0, 1, 0}, 2, 0};
+  EXPECT_EQ(object_text(s), "disc {\n  <0, 0, 1>, <0, 1, 0>, 2\n  texture { M0 }\n}\n");
+}
+
+TEST(SdlWriter, NewKindsReportNonFiniteNumbers) {
+  PovScene s = one_sphere();
+  s.objects[0].shape = PovCone{{0, 0, 0}, std::numeric_limits<double>::infinity(), {0, 1, 0}, 0, false};
+  const SdlText t = write_sdl(s);
+  ASSERT_EQ(t.errors.size(), 1u);
+  EXPECT_NE(t.errors[0].message.find("base radius is not finite (inf)"), std::string::npos) << t.errors[0].message;
 }
 
 TEST(SdlWriter, NonFiniteNumberIsADiagnosticNamingWhere) {

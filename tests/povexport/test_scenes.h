@@ -57,16 +57,14 @@ inline Scene multipass_mesh_scene() {
   add_sphere(s, {-1.3, -0.3, 0}, 0.7, red);
   const std::vector<Vec3> octa = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   const std::vector<glm::ivec3> faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  Mesh& a = add_mesh(s, octa, octa, faces, red);
-  a.transform[3] = glm::dvec4(0.6, 0, 0.3, 1);
-  Mesh& b = add_mesh(s, octa, octa, faces, grey);
-  b.transform[0][0] = b.transform[1][1] = b.transform[2][2] = 0.5;
-  b.transform[3] = glm::dvec4(1.6, 0.2, -1, 1);
+  add_mesh(s, octa, octa, faces, red);
+  last_object(s).transform[3] = glm::dvec4(0.6, 0, 0.3, 1);
+  add_mesh(s, octa, octa, faces, grey);
+  Mat4& b = last_object(s).transform;
+  b[0][0] = b[1][1] = b[2][2] = 0.5;
+  b[3] = glm::dvec4(1.6, 0.2, -1, 1);
   add_mesh(s, {{-2, 1, -2}, {2, 1, -2}, {0, 2.5, -2}}, {}, {{0, 1, 2}}, grey);
-  Light& w = add_point_light(s, {1.5, 2.5, 2}, {1.8, 1.6, 1.5});
-  w.attenuation.model = AttenuationModel::windowed;
-  w.attenuation.radius = 6;
-  w.attenuation.exponent = 2;
+  add_point_light(s, {1.5, 2.5, 2}, {1.8, 1.6, 1.5}).attenuation = Windowed{6, 2};
   add_point_light(s, {-3, 4, 3}, {0.5, 0.5, 0.6});
   return s;
 }

@@ -6,6 +6,7 @@ add_executable(renderer_tests
   mesh_test.cpp
   mesh_normal_test.cpp
   specialisation_test.cpp
+  round_kinds_test.cpp
   large_buffer_test.cpp
 )
 target_link_libraries(renderer_tests PRIVATE phong_renderer phong_scene GTest::gtest_main phong_warnings)

@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include "renderer/trace.h"
@@ -19,39 +20,55 @@
 namespace phong {
 namespace {
 
+// Every primitive of every kind tested in turn, kinds in list order (no BVH).
 Hit brute_force(const RenderPlan& plan, const Ray& ray, double t_min) {
   Hit best;
-  for (std::size_t i = 0; i < plan.spheres.size(); ++i) {
-    Hit h = best;
-    if (intersect(plan.spheres[i], ray, t_min, h)) { best = h; best.kind = PrimKind::sphere; best.prim = static_cast<int>(i); }
-  }
-  for (std::size_t i = 0; i < plan.boxes.size(); ++i) {
-    Hit h = best;
-    if (intersect(plan.boxes[i], ray, t_min, h)) { best = h; best.kind = PrimKind::box; best.prim = static_cast<int>(i); }
-  }
-  for (std::size_t i = 0; i < plan.triangles.size(); ++i) {
-    Hit h = best;
-    if (intersect(geometry_of(plan, plan.triangles[i]), ray, t_min, h)) { best = h; best.kind = PrimKind::triangle; best.prim = static_cast<int>(i); }
-  }
+  Kinds::for_each([&]<class P>(std::type_identity<P>) {
+    const std::vector<P>& prims = plan.of<P>();
+    for (std::size_t i = 0; i < prims.size(); ++i) {
+      Hit h = best;
+      bool found;
+      if constexpr (std::is_same_v<P, TrianglePrim>) found = intersect(geometry_of(plan, prims[i]), ray, t_min, h);
+      else found = intersect(prims[i], ray, t_min, h);
+      if (found) {
+        best = h;
+        best.kind = kind_of<P>;
+        best.prim = static_cast<int>(i);
+      }
+    }
+  });
   return best;
 }
 
+// A random unit vector.
+Vec3 random_direction(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0, 1);
+  return glm::normalize(Vec3(n(rng), n(rng), n(rng)));
+}
+
 Scene random_scene(std::mt19937_64& rng, int count) {
-  std::uniform_real_distribution<double> pos(-10, 10), size(0.05, 1.5);
+  std::uniform_real_distribution<double> pos(-10, 10), size(0.05, 1.5), angle(0, 6.28);
   Scene s;
   const int m = test::add_material(s, Color(1), 0.1, 0.6, 0, 1);
   for (int i = 0; i < count; ++i) {
     const Vec3 c(pos(rng), pos(rng), pos(rng));
-    switch (i % 3) {
+    switch (i % 6) {
       case 0: test::add_sphere(s, c, size(rng), m); break;
       case 1: test::add_box(s, c, c + Vec3(size(rng), size(rng), size(rng)), m); break;
+      case 2: test::add_triangle(s, c, c + Vec3(size(rng), 0, size(rng)), c + Vec3(0, size(rng), size(rng)), m); break;
+      case 3: test::add_object(s, Cylinder{c, c + size(rng) * random_direction(rng), size(rng), i % 4 == 0}, m); break;
+      case 4: test::add_object(s, Cone{c, size(rng), c + size(rng) * random_direction(rng), i % 5 == 0 ? 0 : size(rng), i % 4 == 0}, m); break;
       default: {
-        Triangle& t = test::add_object(s, s.triangles, ObjectKind::triangle, m);
-        t.vertices[0] = c;
-        t.vertices[1] = c + Vec3(size(rng), 0, size(rng));
-        t.vertices[2] = c + Vec3(0, size(rng), size(rng));
+        const double r = size(rng);
+        test::add_object(s, Disc{c, random_direction(rng), r, i % 4 == 0 ? 0.5 * r : 0}, m);
       }
     }
+    // Every fourth round object also under a rotation and a non-uniform scale about its place.
+    if (i % 6 >= 3 && i % 8 < 2)
+      test::last_object(s).transform = glm::translate(Mat4(1.0), c) *
+                                       glm::rotate(Mat4(1.0), angle(rng), random_direction(rng)) *
+                                       glm::scale(Mat4(1.0), Vec3(0.5 + size(rng), 0.5 + size(rng), 0.5 + size(rng))) *
+                                       glm::translate(Mat4(1.0), -c);
   }
   return s;
 }
@@ -79,20 +96,21 @@ TEST(Bvh, ClosestHitEqualsBruteForceOnRandomScenes) {
 
 TEST(Bvh, LeafOrderGeometryIsTheTrianglesOwn) {
   // compile() lists bvh_prims in leaf order (items[k] == k) and copies each triangle's p0,
-  // e1, e2 to triangle_geometry[k]: the copy must be the triangle's, bit for bit.
+  // e1, e2 to its store's geometry[k]: the copy must be the triangle's, bit for bit.
   std::mt19937_64 rng(777);
   const Scene s = random_scene(rng, 600);
   const RenderPlan plan = compile(s, s.output);
   ASSERT_EQ(plan.bvh.items.size(), plan.bvh_prims.size());
-  ASSERT_EQ(plan.triangle_geometry.size(), plan.bvh_prims.size());
+  const TriangleStore& triangles = plan.store<TrianglePrim>();
+  ASSERT_EQ(triangles.geometry.size(), plan.bvh_prims.size());
   for (std::size_t k = 0; k < plan.bvh.items.size(); ++k) {
     ASSERT_EQ(plan.bvh.items[k], static_cast<std::int32_t>(k));
     const PrimRef& ref = plan.bvh_prims[k];
-    if (ref.kind != PrimKind::triangle) continue;
-    const TriangleGeom t = geometry_of(plan, plan.triangles[static_cast<std::size_t>(ref.index)]);
-    EXPECT_EQ(plan.triangle_geometry[k].p0, t.p0);
-    EXPECT_EQ(plan.triangle_geometry[k].e1, t.e1);
-    EXPECT_EQ(plan.triangle_geometry[k].e2, t.e2);
+    if (ref.kind != kind_of<TrianglePrim>) continue;
+    const TriangleGeom t = geometry_of(plan, triangles.prims[static_cast<std::size_t>(ref.index)]);
+    EXPECT_EQ(triangles.geometry[k].p0, t.p0);
+    EXPECT_EQ(triangles.geometry[k].e1, t.e1);
+    EXPECT_EQ(triangles.geometry[k].e2, t.e2);
   }
 }
 
@@ -194,7 +212,7 @@ struct ReferenceBuilder {
 
 ReferenceBuilder reference_bvh(std::span<const Aabb> bounds) {
   ReferenceBuilder r{bounds, {}, {}, {}};
-  for (const Aabb& b : bounds) r.centroids.push_back(b.centroid());
+  for (const Aabb& b : bounds) r.centroids.push_back(b.center());
   r.items.resize(bounds.size());
   std::iota(r.items.begin(), r.items.end(), 0);
   Aabb nb, cb;
@@ -319,7 +337,7 @@ void expect_valid_tree(const Bvh& bvh, const std::vector<Aabb>& boxes, const std
         const Aabb& b = boxes[static_cast<std::size_t>(item)];
         EXPECT_TRUE(contains(node.bounds, b)) << what << ": item " << item << " sticks out of leaf " << f.node;
         items_box.grow(b);
-        centroids.grow(b.centroid());
+        centroids.grow(b.center());
       }
       EXPECT_TRUE(items_box.lo == node.bounds.lo && items_box.hi == node.bounds.hi)
           << what << ": leaf " << f.node << "'s box is not the union of its items' boxes";

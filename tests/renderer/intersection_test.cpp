@@ -5,7 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
-#include "renderer/primitives.h"
+#include "renderer/kinds.h"
 #include "renderer/render_plan.h"
 #include "renderer/trace.h"
 #include "scene_builder.h"
@@ -156,10 +156,10 @@ TEST(Triangle, RayOutsideAndParallelMiss) {
 TEST(Transform, NonUniformScaleMakesAnEllipsoid) {
   Scene s;
   const int m = test::add_material(s, Color(1), 0.1, 0.6, 0, 1);
-  Sphere& sp = test::add_sphere(s, {0, 0, 0}, 1, m);
-  sp.transform = glm::scale(Mat4(1.0), Vec3(1, 3, 1));  // semi-axes 1, 3, 1
+  test::add_sphere(s, {0, 0, 0}, 1, m);
+  test::last_object(s).transform = glm::scale(Mat4(1.0), Vec3(1, 3, 1));  // semi-axes 1, 3, 1
   const RenderPlan plan = compile(s, s.output);
-  ASSERT_EQ(plan.ellipsoids.size(), 1u);
+  ASSERT_EQ(plan.of<EllipsoidPrim>().size(), 1u);
   // Along −y from y = 10 the surface is at y = 3: t = 7.
   const Hit hit = closest_hit(plan, ray({0, 10, 0}, {0, -1, 0}), 0);
   ASSERT_TRUE(hit.found());
@@ -177,12 +177,12 @@ TEST(Transform, NonUniformScaleMakesAnEllipsoid) {
 TEST(Transform, RotatedTranslatedBoxIsHitWhereDerived) {
   Scene s;
   const int m = test::add_material(s, Color(1), 0.1, 0.6, 0, 1);
-  Box& b = test::add_box(s, {-1, -1, -1}, {1, 1, 1}, m);
+  test::add_box(s, {-1, -1, -1}, {1, 1, 1}, m);
   // Rotate 45° about z, then translate by (5, 0, 0): M = T·R. A ray along −x at y = 0
   // meets the rotated square's corner at x = 5 + √2.
-  b.transform = glm::translate(Mat4(1.0), Vec3(5, 0, 0)) * glm::rotate(Mat4(1.0), glm::radians(45.0), Vec3(0, 0, 1));
+  test::last_object(s).transform = glm::translate(Mat4(1.0), Vec3(5, 0, 0)) * glm::rotate(Mat4(1.0), glm::radians(45.0), Vec3(0, 0, 1));
   const RenderPlan plan = compile(s, s.output);
-  ASSERT_EQ(plan.oriented_boxes.size(), 1u);
+  ASSERT_EQ(plan.of<OrientedBoxPrim>().size(), 1u);
   const Hit hit = closest_hit(plan, ray({20, 0, 0.5}, {-1, 0, 0}), 0);
   ASSERT_TRUE(hit.found());
   EXPECT_NEAR(hit.t, 20 - (5 + std::sqrt(2.0)), kExact);
@@ -198,28 +198,28 @@ TEST(Transform, RotatedTranslatedBoxIsHitWhereDerived) {
 TEST(Transform, SimilarityKeepsSphereExact) {
   Scene s;
   const int m = test::add_material(s, Color(1), 0.1, 0.6, 0, 1);
-  Sphere& sp = test::add_sphere(s, {1, 0, 0}, 1, m);
+  test::add_sphere(s, {1, 0, 0}, 1, m);
   // Scale 2 then rotate 90° about y then translate (0, 0, -3): centre (1,0,0) → (2,0,0) →
   // (0,0,-2) → (0,0,-5); radius 2.
-  sp.transform = glm::translate(Mat4(1.0), Vec3(0, 0, -3)) * glm::rotate(Mat4(1.0), glm::radians(90.0), Vec3(0, 1, 0)) *
+  test::last_object(s).transform = glm::translate(Mat4(1.0), Vec3(0, 0, -3)) * glm::rotate(Mat4(1.0), glm::radians(90.0), Vec3(0, 1, 0)) *
                  glm::scale(Mat4(1.0), Vec3(2));
   const RenderPlan plan = compile(s, s.output);
-  ASSERT_EQ(plan.spheres.size(), 1u);
-  EXPECT_NEAR(plan.spheres[0].center.z, -5, 1e-12);
-  EXPECT_NEAR(plan.spheres[0].radius, 2, 1e-12);
+  ASSERT_EQ(plan.of<SpherePrim>().size(), 1u);
+  EXPECT_NEAR(plan.of<SpherePrim>()[0].center.z, -5, 1e-12);
+  EXPECT_NEAR(plan.of<SpherePrim>()[0].radius, 2, 1e-12);
 }
 
 TEST(Transform, TransformedPlaneKeepsUnitNormal) {
   Scene s;
   const int m = test::add_material(s, Color(1), 0.1, 0.6, 0, 1);
-  Plane& p = test::add_plane(s, {0, 0, 0}, {0, 1, 0}, m);
+  test::add_plane(s, {0, 0, 0}, {0, 1, 0}, m);
   // Non-uniform scale (1, 2, 1) then translate up by 1: the plane y = 0 becomes y = 1.
-  p.transform = glm::translate(Mat4(1.0), Vec3(0, 1, 0)) * glm::scale(Mat4(1.0), Vec3(1, 2, 1));
+  test::last_object(s).transform = glm::translate(Mat4(1.0), Vec3(0, 1, 0)) * glm::scale(Mat4(1.0), Vec3(1, 2, 1));
   const RenderPlan plan = compile(s, s.output);
   const Hit hit = closest_hit(plan, ray({0, 5, 0}, {0, -1, 0}), 0);
   ASSERT_TRUE(hit.found());
   EXPECT_NEAR(hit.t, 4.0, kExact);
-  EXPECT_NEAR(glm::length(plan.planes[0].normal), 1.0, kExact);
+  EXPECT_NEAR(glm::length(plan.of<PlanePrim>()[0].normal), 1.0, kExact);
 }
 
 }  // namespace

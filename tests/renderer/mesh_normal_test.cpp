@@ -45,8 +45,8 @@ struct OctantMesh {
   OctantMesh(const Mat4& to_world, std::vector<Vec3> normals = {}) : transform(to_world) {
     const int m = test::add_material(scene, Color(1), 0, 1, 0, 1);
     if (normals.empty()) normals.assign(std::begin(n), std::end(n));
-    Mesh& mesh = test::add_mesh(scene, {p[0], p[1], p[2]}, normals, {{0, 1, 2}}, m);
-    mesh.transform = to_world;
+    test::add_mesh(scene, {p[0], p[1], p[2]}, normals, {{0, 1, 2}}, m);
+    test::last_object(scene).transform = to_world;
   }
   Vec3 world(const Vec3& q) const { return Vec3(transform * glm::dvec4(q, 1.0)); }
   // The world point at barycentrics (u, v): (1−u−v)·W0 + u·W1 + v·W2, Wi = A·Pi + offset.
@@ -86,7 +86,7 @@ void expect_object_space_blend(const glm::dmat3& A, const glm::dmat3& M, const V
     for (int r = 0; r < 3; ++r) ASSERT_NEAR(check[c][r], c == r ? 1.0 : 0.0, 1e-15);
 
   const RenderPlan plan = compile(o.scene, o.scene.output);
-  ASSERT_EQ(plan.triangles.size(), 1u);
+  ASSERT_EQ(plan.of<TrianglePrim>().size(), 1u);
   const double u = 0.25, v = 0.35;
   const Ray ray = o.ray_onto(u, v);
   const Hit hit = closest_hit(plan, ray, 0);
@@ -172,8 +172,8 @@ TEST(MeshNormals, IdentityAndTranslationGiveTheObjectSpaceBlendBitForBit) {
   for (const Vec3& offset : {Vec3(0, 0, 0), Vec3(0.5, -1.25, 3)}) {
     OctantMesh o(affine(glm::dmat3(1.0), offset));
     const RenderPlan plan = compile(o.scene, o.scene.output);
-    ASSERT_EQ(plan.triangles.size(), 1u);
-    EXPECT_EQ(plan.triangles[0].normal_matrix, kUntransformedNormals);
+    ASSERT_EQ(plan.of<TrianglePrim>().size(), 1u);
+    EXPECT_EQ(plan.of<TrianglePrim>()[0].normal_matrix, kUntransformedNormals);
     const Ray ray = o.ray_onto(0.25, 0.35);
     const Hit hit = closest_hit(plan, ray, 0);
     ASSERT_TRUE(hit.found());
@@ -189,8 +189,8 @@ TEST(MeshNormals, EqualObjectSpaceNormalsMakeAFlatTriangleUnderAnyTransform) {
   const glm::dmat3 A(1, 0, 0, 0, 4, 0, 0, 0, 0.5);
   OctantMesh flat(affine(A, {0, 0, 0}), {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}});
   const RenderPlan plan = compile(flat.scene, flat.scene.output);
-  ASSERT_EQ(plan.triangles.size(), 1u);
-  EXPECT_EQ(plan.triangles[0].normal_matrix, kFlatTriangle);
+  ASSERT_EQ(plan.of<TrianglePrim>().size(), 1u);
+  EXPECT_EQ(plan.of<TrianglePrim>()[0].normal_matrix, kFlatTriangle);
   const Ray ray = flat.ray_onto(0.25, 0.35);
   const Hit hit = closest_hit(plan, ray, 0);
   ASSERT_TRUE(hit.found());
@@ -198,8 +198,8 @@ TEST(MeshNormals, EqualObjectSpaceNormalsMakeAFlatTriangleUnderAnyTransform) {
 
   OctantMesh smooth(affine(A, {0, 0, 0}));
   const RenderPlan smooth_plan = compile(smooth.scene, smooth.scene.output);
-  ASSERT_EQ(smooth_plan.triangles.size(), 1u);
-  EXPECT_GT(smooth_plan.triangles[0].normal_matrix, kUntransformedNormals);
+  ASSERT_EQ(smooth_plan.of<TrianglePrim>().size(), 1u);
+  EXPECT_GT(smooth_plan.of<TrianglePrim>()[0].normal_matrix, kUntransformedNormals);
 }
 
 }  // namespace

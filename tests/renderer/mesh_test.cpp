@@ -100,7 +100,8 @@ class RealModel : public ::testing::Test {
     LoadResult loaded = load_scene_text(text, "spider-test.json");
     ASSERT_TRUE(loaded.ok()) << format(loaded.errors);
     scene_ = std::move(loaded.scene);
-    ASSERT_EQ(scene_.meshes.size(), 1u);
+    ASSERT_EQ(scene_.objects.size(), 1u);
+    ASSERT_NE(std::get_if<Mesh>(&scene_.objects[0].shape), nullptr);
     plan_ = compile(scene_, scene_.output);
   }
   Scene scene_;
@@ -108,11 +109,11 @@ class RealModel : public ::testing::Test {
 };
 
 TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
-  const Mesh& mesh = scene_.meshes[0];
+  const Mesh& mesh = std::get<Mesh>(scene_.objects[0].shape);
   ASSERT_FALSE(mesh.normals.empty());
   Aabb box;
   for (const Vec3& p : mesh.positions) box.grow(p);
-  const Vec3 centre = box.centroid();
+  const Vec3 centre = box.center();
   const double size = glm::length(box.hi - box.lo);
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -124,9 +125,10 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
     const Hit h = closest_hit(plan_, r, 0);
     // Brute force over every triangle of the compiled mesh.
     Hit best;
-    for (std::size_t i = 0; i < plan_.triangles.size(); ++i) {
+    const std::vector<TrianglePrim>& triangles = plan_.of<TrianglePrim>();
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
       Hit t = best;
-      if (intersect(geometry_of(plan_, plan_.triangles[i]), r, 0, t)) {
+      if (intersect(geometry_of(plan_, triangles[i]), r, 0, t)) {
         best = t;
         best.prim = static_cast<int>(i);
       }
@@ -137,7 +139,7 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
     ASSERT_EQ(h.t, best.t);
     // The mesh's face for this triangle: compiled triangles keep the mesh's face order when
     // no face is degenerate, so find the face by its vertices instead of by index.
-    const TriangleGeom tri = geometry_of(plan_, plan_.triangles[static_cast<std::size_t>(h.prim)]);
+    const TriangleGeom tri = geometry_of(plan_, triangles[static_cast<std::size_t>(h.prim)]);
     const Surface surf = surface_at(plan_, r, h);
     bool face_found = false;
     for (const glm::ivec3& f : mesh.indices) {

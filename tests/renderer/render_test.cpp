@@ -79,10 +79,7 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
 TEST(Render, IdNormalAndDepthLayersDescribeTheCentreRay) {
   Scene s = two_band_scene(1, 2, 1);
   s.background = {0.5, 0.5, 0.5};
-  s.planes.clear();
-  s.objects.erase(s.objects.begin());
-  s.boxes[0].object = 0;
-  s.objects[0].index = 0;
+  s.objects.erase(s.objects.begin());  // the plane: the box is object 0 now
   const ImageLayers im = test::render_layers(s);
   // Top pixel (centre y = 0.5): the box face z = 1, 4 units from the camera at z = 5.
   EXPECT_EQ(im.id[0], 0.0f);

@@ -75,7 +75,7 @@ TEST(Phong, AllTermsAddUp) {
 
 TEST(Phong, InverseSquareAttenuation) {
   E0 e(0, 0.6, 0.5, 10);
-  e.light().attenuation.model = AttenuationModel::inverse_square;
+  e.light().attenuation = InverseSquare{};
   // f = 1/d² = 1/25: (0.24 + 0.0536870912)/25 = 0.011747483648.
   EXPECT_NEAR(e.image().color[0], 0.011747483648, kFloat);
 }
@@ -83,8 +83,7 @@ TEST(Phong, InverseSquareAttenuation) {
 TEST(Phong, InverseSquareGuardKeepsALightOnTheSurfaceFinite) {
   E0 e(0, 0.6, 0, 1);
   Light& l = e.light({0, 0, 1e-9});
-  l.attenuation.model = AttenuationModel::inverse_square;
-  l.attenuation.min_distance = 1e-3;
+  l.attenuation = InverseSquare{.min_distance = 1e-3};
   // d = 1e-9 < min_distance: f = 1/(1e-3)² = 1e6; L = N, L·N = 1: 1e6·0.6·0.5 = 3e5.
   const float v = e.image().color[0];
   EXPECT_TRUE(std::isfinite(v));
@@ -94,9 +93,7 @@ TEST(Phong, InverseSquareGuardKeepsALightOnTheSurfaceFinite) {
 TEST(Phong, WindowedAttenuation) {
   E0 e(0, 0.6, 0.5, 10);
   Light& l = e.light();
-  l.attenuation.model = AttenuationModel::windowed;
-  l.attenuation.radius = 10;
-  l.attenuation.exponent = 2;
+  l.attenuation = Windowed{.radius = 10, .exponent = 2};
   // f = max(1 − (5/10)², 0) = 0.75: 0.75·0.2936870912 = 0.2202653184.
   EXPECT_NEAR(e.image().color[0], 0.2202653184, kFloat);
 }
@@ -104,38 +101,28 @@ TEST(Phong, WindowedAttenuation) {
 TEST(Phong, WindowedLightIsExactlyZeroAtAndBeyondItsRadius) {
   E0 e(0, 0.6, 0.5, 10);
   Light& l = e.light();
-  l.attenuation.model = AttenuationModel::windowed;
-  l.attenuation.radius = 5;  // d = r0 exactly: f = 1 − 1 = 0
-  l.attenuation.exponent = 3;
+  l.attenuation = Windowed{.radius = 5, .exponent = 3};  // d = r0 exactly: f = 1 − 1 = 0
   EXPECT_EQ(e.image().color[0], 0.0f);
-  l.attenuation.radius = 4.999;
+  std::get<Windowed>(l.attenuation).radius = 4.999;
   EXPECT_EQ(e.image().color[0], 0.0f);
 }
 
 TEST(Phong, PovFadeAttenuation) {
   E0 e(0, 0.6, 0.5, 10);
   Light& l = e.light();
-  l.attenuation.model = AttenuationModel::pov_fade;
-  l.attenuation.distance = 2.5;
-  l.attenuation.power = 2;
+  l.attenuation = PovFade{.distance = 2.5, .power = 2};
   // f = 2/(1 + (5/2.5)²) = 0.4: 0.4·0.2936870912 = 0.11747483648.
   EXPECT_NEAR(e.image().color[0], 0.11747483648, kFloat);
 }
 
 TEST(Phong, AttenuationFunctionsMatchTheirFormulas) {
-  Attenuation a;
-  EXPECT_EQ(attenuation(a, 123.0), 1.0);  // none
-  a.model = AttenuationModel::inverse_square;
-  EXPECT_DOUBLE_EQ(attenuation(a, 4.0), 1.0 / 16);
-  a.model = AttenuationModel::windowed;
-  a.radius = 8;
-  a.exponent = 1;
-  EXPECT_DOUBLE_EQ(attenuation(a, 2.0), 0.75);  // 1 − 2/8
-  a.model = AttenuationModel::pov_fade;
-  a.distance = 3;
-  a.power = 1;
-  EXPECT_DOUBLE_EQ(attenuation(a, 3.0), 1.0);  // 2/(1 + 1)
-  EXPECT_DOUBLE_EQ(attenuation(a, 0.0), 2.0);  // 2/(1 + 0): up to twice the light at d = 0
+  // The shading's f_att is the scene's attenuation_factor (scene/scene.h).
+  EXPECT_EQ(attenuation_factor(Attenuation{}, 123.0), 1.0);  // none
+  EXPECT_DOUBLE_EQ(attenuation_factor(InverseSquare{}, 4.0), 1.0 / 16);
+  EXPECT_DOUBLE_EQ(attenuation_factor(Windowed{.radius = 8, .exponent = 1}, 2.0), 0.75);  // 1 − 2/8
+  const Attenuation fade = PovFade{.distance = 3, .power = 1};
+  EXPECT_DOUBLE_EQ(attenuation_factor(fade, 3.0), 1.0);  // 2/(1 + 1)
+  EXPECT_DOUBLE_EQ(attenuation_factor(fade, 0.0), 2.0);  // 2/(1 + 0): up to twice the light at d = 0
 }
 
 TEST(Phong, LightBehindTheSurfaceGivesAmbientOnly) {
@@ -164,7 +151,7 @@ TEST(Phong, SpecularAbsentWhereLightIsBelowEvenIfMirrorDirectionSeesIt) {
 
 TEST(Phong, FaceForwardLightsAPlaneWhoseNormalPointsAway) {
   E0 e(0.1, 0.6, 0.5, 10);
-  e.scene.planes[0].normal = {0, 0, -1};  // pointing away from the camera
+  std::get<Plane>(e.scene.objects[0].shape).normal = {0, 0, -1};  // pointing away from the camera
   e.light();
   // Face-forwarding turns N to (0,0,1): the same 0.3436870912 as AllTermsAddUp.
   EXPECT_NEAR(e.image().color[0], 0.3436870912, kFloat);

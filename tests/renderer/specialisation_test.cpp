@@ -85,8 +85,9 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
 }
 
 // A field of spheres on a plane, seen from above at an angle; `offset` moves the whole scene
-// (camera and lights too) to large coordinates, where rounding of |P − c| is coarsest.
-Scene field(int lights, AttenuationModel model, bool shadows, double ks, Vec3 offset = Vec3(0), double radius = 1.2) {
+// (camera and lights too) to large coordinates, where rounding of |P − c| is coarsest. Every
+// light has `model`'s attenuation; windowed ones get `radius` and a random exponent.
+Scene field(int lights, const Attenuation& model, bool shadows, double ks, Vec3 offset = Vec3(0), double radius = 1.2) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(-4, 4), c(0.2, 1);
   Scene s;
@@ -101,92 +102,92 @@ Scene field(int lights, AttenuationModel model, bool shadows, double ks, Vec3 of
   for (int i = 0; i < lights; ++i) {
     Light& l = test::add_point_light(s, offset + Vec3(u(rng), 0.2 + 0.2 * c(rng), u(rng)), Color(c(rng), c(rng), c(rng)));
     l.shadows = shadows && i % 3 != 2;
-    l.attenuation.model = model;
-    l.attenuation.radius = radius;
-    l.attenuation.exponent = 1 + 2 * c(rng);
+    l.attenuation = model;
+    const double exponent = 1 + 2 * c(rng);
+    if (Windowed* w = std::get_if<Windowed>(&l.attenuation)) *w = {.radius = radius, .exponent = exponent};
   }
   return s;
 }
 
 TEST(Specialisation, NoSpecularAnywhereGivesTheGenericImage) {
   // Every ks = 0: the specular code is dropped; attenuation none: so is the attenuation code.
-  expect_identical_to_generic(field(3, AttenuationModel::none, true, 0.0),
+  expect_identical_to_generic(field(3, NoAttenuation{}, true, 0.0),
                               {.specular = false, .attenuation = false, .shadows = true});
 }
 
 TEST(Specialisation, NoSpecularWithAttenuationGivesTheGenericImage) {
   // Only the specular code dropped (pov_fade keeps the attenuation code).
-  expect_identical_to_generic(field(3, AttenuationModel::pov_fade, true, 0.0),
+  expect_identical_to_generic(field(3, PovFade{}, true, 0.0),
                               {.specular = false, .attenuation = true, .shadows = true});
 }
 
 TEST(Specialisation, NoAttenuationGivesTheGenericImage) {
-  expect_identical_to_generic(field(3, AttenuationModel::none, true, 0.5),
+  expect_identical_to_generic(field(3, NoAttenuation{}, true, 0.5),
                               {.specular = true, .attenuation = false, .shadows = true});
 }
 
 TEST(Specialisation, NoShadowsGiveTheGenericImage) {
   // No light casts shadows: the shadow code is dropped; inverse-square keeps attenuation.
-  expect_identical_to_generic(field(3, AttenuationModel::inverse_square, false, 0.5),
+  expect_identical_to_generic(field(3, InverseSquare{}, false, 0.5),
                               {.specular = true, .attenuation = true, .shadows = false});
 }
 
 TEST(Specialisation, NoAttenuationAndNoShadowsGiveTheGenericImage) {
-  expect_identical_to_generic(field(3, AttenuationModel::none, false, 0.5),
+  expect_identical_to_generic(field(3, NoAttenuation{}, false, 0.5),
                               {.specular = true, .attenuation = false, .shadows = false});
 }
 
 TEST(Specialisation, NothingButDiffuseGivesTheGenericImage) {
   // Every skip at once: no specular, no attenuation, no shadows.
-  expect_identical_to_generic(field(3, AttenuationModel::none, false, 0.0),
+  expect_identical_to_generic(field(3, NoAttenuation{}, false, 0.0),
                               {.specular = false, .attenuation = false, .shadows = false});
 }
 
 TEST(Specialisation, EveryAttenuationModelGivesTheGenericImage) {
   // Each model through the path without specular code (with specular, a scene that uses every
   // feature takes the generic path itself); windowed lights are culled too.
-  for (AttenuationModel m : {AttenuationModel::inverse_square, AttenuationModel::windowed, AttenuationModel::pov_fade})
+  for (const Attenuation& m : {Attenuation{InverseSquare{}}, Attenuation{Windowed{}}, Attenuation{PovFade{}}})
     expect_identical_to_generic(field(4, m, true, 0.0),
-                                {.specular = false, .cull_lights = m == AttenuationModel::windowed});
+                                {.specular = false, .cull_lights = std::holds_alternative<Windowed>(m)});
 }
 
 TEST(Specialisation, CulledWindowedLightsGiveTheGenericImage) {
   // Many small windowed lights mixed with unbounded ones (a directional and an
   // inverse-square light): culling must keep the sum's order and drop only zeros.
-  Scene s = field(200, AttenuationModel::windowed, true, 0.3);
+  Scene s = field(200, Windowed{}, true, 0.3);
   test::add_directional_light(s, {-1, -2, -1}, Color(0.2));
   Light& l = test::add_point_light(s, {0, 6, 0}, Color(3));
-  l.attenuation.model = AttenuationModel::inverse_square;
+  l.attenuation = InverseSquare{};
   std::swap(s.lights.front(), s.lights.back());  // an unbounded light first, one last
   expect_identical_to_generic(s, {.cull_lights = true});
 }
 
 TEST(Specialisation, CulledWindowedLightsWithoutSpecularOrShadowsGiveTheGenericImage) {
   // Culling together with the other skips.
-  expect_identical_to_generic(field(150, AttenuationModel::windowed, false, 0.0),
+  expect_identical_to_generic(field(150, Windowed{}, false, 0.0),
                               {.specular = false, .attenuation = true, .shadows = false, .cull_lights = true});
 }
 
 TEST(Specialisation, CulledWindowedLightsAtLargeCoordinatesGiveTheGenericImage) {
   // Far from the origin |P − c| rounds coarsest relative to a small radius: the culling box's
   // padding must cover it.
-  expect_identical_to_generic(field(120, AttenuationModel::windowed, true, 0.3, Vec3(3e4, -2e4, 5e4), 0.9),
+  expect_identical_to_generic(field(120, Windowed{}, true, 0.3, Vec3(3e4, -2e4, 5e4), 0.9),
                               {.cull_lights = true});
 }
 
 TEST(Specialisation, CullingRendersBitIdenticalForAnyThreadCount) {
-  const Scene s = field(150, AttenuationModel::windowed, true, 0.3);
+  const Scene s = field(150, Windowed{}, true, 0.3);
   const ImageLayers one = render_with(s, {}, 1);
   EXPECT_EQ(one.color, render_with(s, {}, 3).color);
 }
 
 TEST(Specialisation, FeaturesReflectTheScene) {
-  const RenderPlan a = compile(field(2, AttenuationModel::none, false, 0.0), {8, 8, 1});
+  const RenderPlan a = compile(field(2, NoAttenuation{}, false, 0.0), {8, 8, 1});
   EXPECT_FALSE(a.features.specular);
   EXPECT_FALSE(a.features.attenuation);
   EXPECT_FALSE(a.features.shadows);
   EXPECT_FALSE(a.cull_lights);
-  const RenderPlan b = compile(field(2, AttenuationModel::windowed, true, 0.2), {8, 8, 1});
+  const RenderPlan b = compile(field(2, Windowed{}, true, 0.2), {8, 8, 1});
   EXPECT_TRUE(b.features.specular);
   EXPECT_TRUE(b.features.attenuation);
   EXPECT_TRUE(b.features.shadows);

@@ -1,19 +1,25 @@
 # Scene loader tests: the invalid-scene catalogue (one file per error, exact expected text), the
 # example scene, the OBJ loader (and its fast parser against its general one), the fuzzing
-# regression inputs (regression/), and the JSON Schema check of every bundled scene.
+# regression inputs (regression/), the JSON Schema against the loader's tables, and the JSON
+# Schema check of every bundled scene.
 if(NOT TARGET GTest::gtest_main)
   find_package(GTest CONFIG REQUIRED)
 endif()
 include(GoogleTest)
 
 add_executable(scene_tests
+  diagnostics_test.cpp
   loader_test.cpp
   invalid_scenes_test.cpp
   obj_loader_test.cpp
   obj_fast_parser_test.cpp
   regression_test.cpp
+  schema_rows_test.cpp
+  text_test.cpp
 )
-target_link_libraries(scene_tests PRIVATE phong_scene GTest::gtest_main phong_warnings)
+# nlohmann-json only for schema_rows_test.cpp, which reads the JSON Schema.
+target_link_libraries(scene_tests PRIVATE phong_scene GTest::gtest_main phong_warnings
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(scene_tests PRIVATE
   PHONG_SCENE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PHONG_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <glm/geometric.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <variant>
 
 namespace phong {
 namespace {
@@ -40,6 +42,17 @@ std::string errors_of(const std::string& body) {
 }
 
 const Mat4 identity{1.0};
+
+// The shape of object i, which must be a Kind (the test stops where it is not).
+template <class Kind>
+const Kind& shape(const Scene& scene, std::size_t i) {
+  if (i >= scene.objects.size()) throw std::out_of_range("no object " + std::to_string(i));
+  const Kind* kind = std::get_if<Kind>(&scene.objects[i].shape);
+  if (kind == nullptr)
+    throw std::runtime_error("object " + std::to_string(i) + " is a " + kind_name(scene.objects[i].shape) +
+                             ", not a " + Kind::kName);
+  return *kind;
+}
 
 class ExampleScene : public testing::Test {
  protected:
@@ -77,8 +90,8 @@ TEST_F(ExampleScene, EveryObjectUsesTheOneNamedMaterial) {
   EXPECT_EQ(red.kd, 0.7);
   EXPECT_EQ(red.ks, 0.5);
   EXPECT_EQ(red.n, 40.0);
-  for (const Sphere& s : scene().spheres) EXPECT_EQ(s.material, 0);
-  for (const Mesh& m : scene().meshes) EXPECT_EQ(m.material, 0);
+  ASSERT_EQ(scene().objects.size(), 6u);
+  for (const Object& o : scene().objects) EXPECT_EQ(o.material, 0) << kind_name(o.shape);
 }
 
 TEST_F(ExampleScene, LightsAreAsWrittenWithTheDirectionNormalised) {
@@ -87,9 +100,9 @@ TEST_F(ExampleScene, LightsAreAsWrittenWithTheDirectionNormalised) {
   EXPECT_EQ(point.type, LightType::point);
   EXPECT_EQ(point.position, Vec3(5, 5, 5));
   EXPECT_EQ(point.intensity, Color(1, 1, 1));
-  EXPECT_EQ(point.attenuation.model, AttenuationModel::windowed);
-  EXPECT_EQ(point.attenuation.radius, 20.0);
-  EXPECT_EQ(point.attenuation.exponent, 2.0);
+  ASSERT_TRUE(std::holds_alternative<Windowed>(point.attenuation));
+  EXPECT_EQ(std::get<Windowed>(point.attenuation).radius, 20.0);
+  EXPECT_EQ(std::get<Windowed>(point.attenuation).exponent, 2.0);
   EXPECT_TRUE(point.shadows);
 
   const Light& sun = scene().lights[1];
@@ -99,43 +112,39 @@ TEST_F(ExampleScene, LightsAreAsWrittenWithTheDirectionNormalised) {
   expect_near(sun.direction, Vec3(-c, -c, -c));
   EXPECT_EQ(sun.intensity, Color(0.3, 0.3, 0.3));
   EXPECT_TRUE(sun.shadows);  // default
-  EXPECT_EQ(sun.attenuation.model, AttenuationModel::none);
+  EXPECT_TRUE(std::holds_alternative<NoAttenuation>(sun.attenuation));
 }
 
-TEST_F(ExampleScene, ObjectRefsFollowDocumentOrderAndPointBack) {
-  const ObjectKind kinds[] = {ObjectKind::sphere,   ObjectKind::plane, ObjectKind::box,
-                              ObjectKind::triangle, ObjectKind::mesh,  ObjectKind::mesh};
-  const int indices[] = {0, 0, 0, 0, 0, 1};
+TEST_F(ExampleScene, ObjectsFollowDocumentOrder) {
+  // The example's "objects" array, in order: its index is the object id.
+  const std::string kinds[] = {"sphere", "plane", "box", "triangle", "mesh", "mesh"};
   ASSERT_EQ(scene().objects.size(), 6u);
-  for (int i = 0; i < 6; ++i) {
-    const ObjectRef& ref = scene().objects[static_cast<std::size_t>(i)];
-    EXPECT_EQ(ref.kind, kinds[i]) << "object " << i;
-    EXPECT_EQ(ref.index, indices[i]) << "object " << i;
-    EXPECT_EQ(ref.name, "");
+  for (std::size_t i = 0; i < 6; ++i) {
+    const Object& object = scene().objects[i];
+    EXPECT_EQ(kind_name(object.shape), kinds[i]) << "object " << i;
+    EXPECT_EQ(object.name, "");
   }
-  EXPECT_EQ(scene().spheres[0].object, 0);
-  EXPECT_EQ(scene().planes[0].object, 1);
-  EXPECT_EQ(scene().boxes[0].object, 2);
-  EXPECT_EQ(scene().triangles[0].object, 3);
-  EXPECT_EQ(scene().meshes[0].object, 4);
-  EXPECT_EQ(scene().meshes[1].object, 5);
 }
 
 TEST_F(ExampleScene, PrimitivesHaveTheirValues) {
-  EXPECT_EQ(scene().spheres[0].center, Vec3(0, 0, 0));
-  EXPECT_EQ(scene().spheres[0].radius, 1.0);
-  EXPECT_EQ(scene().spheres[0].transform, identity);
-  EXPECT_EQ(scene().planes[0].point, Vec3(0, -1, 0));
-  EXPECT_EQ(scene().planes[0].normal, Vec3(0, 1, 0));
-  EXPECT_EQ(scene().boxes[0].min, Vec3(-1, -1, -1));
-  EXPECT_EQ(scene().boxes[0].max, Vec3(1, 1, 1));
-  EXPECT_EQ(scene().triangles[0].vertices[0], Vec3(0, 0, 0));
-  EXPECT_EQ(scene().triangles[0].vertices[1], Vec3(1, 0, 0));
-  EXPECT_EQ(scene().triangles[0].vertices[2], Vec3(0, 1, 0));
+  const Sphere& sphere = shape<Sphere>(scene(), 0);
+  EXPECT_EQ(sphere.center, Vec3(0, 0, 0));
+  EXPECT_EQ(sphere.radius, 1.0);
+  EXPECT_EQ(scene().objects[0].transform, identity);
+  const Plane& plane = shape<Plane>(scene(), 1);
+  EXPECT_EQ(plane.point, Vec3(0, -1, 0));
+  EXPECT_EQ(plane.normal, Vec3(0, 1, 0));
+  const Box& box = shape<Box>(scene(), 2);
+  EXPECT_EQ(box.min, Vec3(-1, -1, -1));
+  EXPECT_EQ(box.max, Vec3(1, 1, 1));
+  const Triangle& triangle = shape<Triangle>(scene(), 3);
+  EXPECT_EQ(triangle.vertices[0], Vec3(0, 0, 0));
+  EXPECT_EQ(triangle.vertices[1], Vec3(1, 0, 0));
+  EXPECT_EQ(triangle.vertices[2], Vec3(0, 1, 0));
 }
 
 TEST_F(ExampleScene, BoxTransformAppliesTranslateThenRotateThenScale) {
-  const Mat4& m = scene().boxes[0].transform;
+  const Mat4& m = scene().objects[2].transform;  // the box
   // Origin: translate [2,0,0] → (2,0,0); rotate 30° about +y, (x,y,z) → (x·c + z·s, y,
   // −x·s + z·c) with c = cos 30° = √3/2, s = 1/2 → (√3, 0, −1); scale [1,2,1] → (√3, 0, −1).
   const double r3 = std::sqrt(3.0);
@@ -147,7 +156,7 @@ TEST_F(ExampleScene, BoxTransformAppliesTranslateThenRotateThenScale) {
 }
 
 TEST_F(ExampleScene, MeshFileIsTriangulatedWithUnitNormals) {
-  const Mesh& bunny = scene().meshes[0];
+  const Mesh& bunny = shape<Mesh>(scene(), 4);
   // data/models/bunny.obj: a square pyramid; the base quad → 2 triangles, plus 4 sides.
   EXPECT_EQ(bunny.indices.size(), 6u);
   // Unified (v, vn) pairs: the 4 base corners with vn 1, and 5 corners with vn 2.
@@ -160,7 +169,7 @@ TEST_F(ExampleScene, MeshFileIsTriangulatedWithUnitNormals) {
 }
 
 TEST_F(ExampleScene, InlineMeshKeepsItsArrays) {
-  const Mesh& m = scene().meshes[1];
+  const Mesh& m = shape<Mesh>(scene(), 5);
   ASSERT_EQ(m.positions.size(), 3u);
   EXPECT_EQ(m.positions[1], Vec3(1, 0, 0));
   ASSERT_EQ(m.indices.size(), 1u);
@@ -179,17 +188,17 @@ TEST(Loader, OneMeshFileUsedThriceGivesEveryMeshItsGeometry) {
   const LoadResult r =
       load(", \"objects\": [" + file + ", " + inline_mesh + ", " + file + ", " + file + "]", test_dir / "data" / "t.json");
   ASSERT_TRUE(r.ok()) << format(r.errors);
-  ASSERT_EQ(r.scene.meshes.size(), 4u);
-  const Mesh& first = r.scene.meshes[0];
+  ASSERT_EQ(r.scene.objects.size(), 4u);
+  const Mesh& first = shape<Mesh>(r.scene, 0);
   EXPECT_EQ(first.indices.size(), 6u);  // data/models/bunny.obj, as in MeshFileIsTriangulatedWithUnitNormals
   EXPECT_EQ(first.positions.size(), 9u);
   for (std::size_t i : {2u, 3u}) {
-    EXPECT_EQ(r.scene.meshes[i].positions, first.positions) << i;
-    EXPECT_EQ(r.scene.meshes[i].normals, first.normals) << i;
-    EXPECT_EQ(r.scene.meshes[i].indices, first.indices) << i;
+    EXPECT_EQ(shape<Mesh>(r.scene, i).positions, first.positions) << i;
+    EXPECT_EQ(shape<Mesh>(r.scene, i).normals, first.normals) << i;
+    EXPECT_EQ(shape<Mesh>(r.scene, i).indices, first.indices) << i;
   }
-  EXPECT_EQ(r.scene.meshes[1].positions.size(), 3u);
-  EXPECT_TRUE(r.scene.meshes[1].file.empty());
+  EXPECT_EQ(shape<Mesh>(r.scene, 1).positions.size(), 3u);
+  EXPECT_TRUE(shape<Mesh>(r.scene, 1).file.empty());
 }
 
 TEST(Loader, MinimalDocumentGetsEverySceneDefault) {
@@ -227,8 +236,8 @@ TEST(Loader, OmittedKeysTakeSceneDefaults) {
   const Light& l = result.scene.lights[0];
   EXPECT_EQ(l.intensity, Color(1, 1, 1));
   EXPECT_TRUE(l.shadows);
-  EXPECT_EQ(l.attenuation.model, AttenuationModel::none);
-  EXPECT_EQ(result.scene.spheres[0].center, Vec3(0, 0, 0));
+  EXPECT_TRUE(std::holds_alternative<NoAttenuation>(l.attenuation));
+  EXPECT_EQ(shape<Sphere>(result.scene, 0).center, Vec3(0, 0, 0));
 }
 
 TEST(Loader, NamedMaterialsComeFirstThenInlineOnesInObjectOrder) {
@@ -249,11 +258,11 @@ TEST(Loader, NamedMaterialsComeFirstThenInlineOnesInObjectOrder) {
   EXPECT_EQ(mats[2].kd, 0.25);
   EXPECT_EQ(mats[3].name, "");
   EXPECT_EQ(mats[3].kd, 0.75);
-  const auto& spheres = result.scene.spheres;
-  EXPECT_EQ(spheres[0].material, 2);
-  EXPECT_EQ(spheres[1].material, 0);
-  EXPECT_EQ(spheres[2].material, 3);
-  EXPECT_EQ(spheres[3].material, 1);
+  const auto& objects = result.scene.objects;
+  EXPECT_EQ(objects[0].material, 2);
+  EXPECT_EQ(objects[1].material, 0);
+  EXPECT_EQ(objects[2].material, 3);
+  EXPECT_EQ(objects[3].material, 1);
 }
 
 TEST(Loader, NamesAndOrthographicHeightAreRead) {
@@ -264,7 +273,7 @@ TEST(Loader, NamesAndOrthographicHeightAreRead) {
   EXPECT_EQ(result.scene.camera.type, CameraType::orthographic);
   EXPECT_EQ(result.scene.camera.height, 7.0);
   EXPECT_EQ(result.scene.objects[0].name, "floor");
-  EXPECT_EQ(result.scene.planes[0].normal, Vec3(0, 0, 1));  // [0,0,3] / 3
+  EXPECT_EQ(shape<Plane>(result.scene, 0).normal, Vec3(0, 0, 1));  // [0,0,3] / 3
 }
 
 TEST(Loader, InlineMeshNormalsAreNormalised) {
@@ -272,7 +281,7 @@ TEST(Loader, InlineMeshNormalsAreNormalised) {
       "positions": [[0,0,0], [1,0,0], [0,1,0]], "indices": [[0,1,2]],
       "normals": [[0,0,2], [3,0,4], [0,-0.5,0]], "material": "m"}])");
   ASSERT_TRUE(result.ok()) << format(result.errors);
-  const auto& n = result.scene.meshes[0].normals;
+  const auto& n = shape<Mesh>(result.scene, 0).normals;
   expect_near(n[0], Vec3(0, 0, 1));
   expect_near(n[1], Vec3(0.6, 0, 0.8));  // [3,0,4] / 5
   expect_near(n[2], Vec3(0, -1, 0));
@@ -286,15 +295,15 @@ TEST(Loader, AttenuationModelsReadTheirParameters) {
       {"type": "point", "position": [0,0,0], "attenuation": {}, "shadows": false}])");
   ASSERT_TRUE(result.ok()) << format(result.errors);
   const auto& l = result.scene.lights;
-  EXPECT_EQ(l[0].attenuation.model, AttenuationModel::inverse_square);
-  EXPECT_EQ(l[0].attenuation.min_distance, 0.5);
-  EXPECT_EQ(l[1].attenuation.model, AttenuationModel::pov_fade);
-  EXPECT_EQ(l[1].attenuation.distance, 3.0);
-  EXPECT_EQ(l[1].attenuation.power, 0.0);
-  EXPECT_EQ(l[2].attenuation.model, AttenuationModel::windowed);
-  EXPECT_EQ(l[2].attenuation.radius, 4.0);
-  EXPECT_EQ(l[2].attenuation.exponent, 2.0);  // default
-  EXPECT_EQ(l[3].attenuation.model, AttenuationModel::none);
+  ASSERT_TRUE(std::holds_alternative<InverseSquare>(l[0].attenuation));
+  EXPECT_EQ(std::get<InverseSquare>(l[0].attenuation).min_distance, 0.5);
+  ASSERT_TRUE(std::holds_alternative<PovFade>(l[1].attenuation));
+  EXPECT_EQ(std::get<PovFade>(l[1].attenuation).distance, 3.0);
+  EXPECT_EQ(std::get<PovFade>(l[1].attenuation).power, 0.0);
+  ASSERT_TRUE(std::holds_alternative<Windowed>(l[2].attenuation));
+  EXPECT_EQ(std::get<Windowed>(l[2].attenuation).radius, 4.0);
+  EXPECT_EQ(std::get<Windowed>(l[2].attenuation).exponent, 2.0);  // default
+  EXPECT_TRUE(std::holds_alternative<NoAttenuation>(l[3].attenuation));
   EXPECT_FALSE(l[3].shadows);
 }
 
@@ -306,6 +315,178 @@ TEST(Loader, SchemaDescriptionAndIntegralFloatsAreAccepted) {
   EXPECT_EQ(result.scene.output.height, 200);
 }
 
+// Cylinder, cone and disc (data/cylinder_cone_disc.json): values as written, scene.h's defaults
+// where a key is left out, the disc's normal normalised.
+
+class NewKinds : public testing::Test {
+ protected:
+  void SetUp() override {
+    result = load_scene_file(test_dir / "data" / "cylinder_cone_disc.json");
+    ASSERT_TRUE(result.ok()) << format(result.errors);
+    ASSERT_EQ(result.scene.objects.size(), 6u);
+  }
+  LoadResult result;
+  const Scene& scene() const { return result.scene; }
+};
+
+TEST_F(NewKinds, CylindersAreAsWrittenAndClosedByDefault) {
+  const Cylinder& closed = shape<Cylinder>(scene(), 0);
+  EXPECT_EQ(closed.base, Vec3(1, 2, 3));
+  EXPECT_EQ(closed.cap, Vec3(1, 5, 3));
+  EXPECT_EQ(closed.radius, 0.5);
+  EXPECT_FALSE(closed.open);  // not given: capped, as POV-Ray's cylinder without "open"
+  const Cylinder& tube = shape<Cylinder>(scene(), 1);
+  EXPECT_EQ(tube.base, Vec3(0, 0, 0));
+  EXPECT_EQ(tube.cap, Vec3(0, 0, -2));  // the axis may point any way; it is stored as given
+  EXPECT_EQ(tube.radius, 2.0);
+  EXPECT_TRUE(tube.open);
+  EXPECT_EQ(scene().objects[1].name, "tube");
+  // translate [0, 1, 0]: the origin goes to (0, 1, 0).
+  EXPECT_EQ(apply(scene().objects[1].transform, Vec3(0, 0, 0)), Vec3(0, 1, 0));
+}
+
+TEST_F(NewKinds, ConesAreAsWrittenWithEitherRadiusZero) {
+  const Cone& cone = shape<Cone>(scene(), 2);
+  EXPECT_EQ(cone.base, Vec3(0, 0, 0));
+  EXPECT_EQ(cone.base_radius, 1.0);
+  EXPECT_EQ(cone.cap, Vec3(0, 2, 0));
+  EXPECT_EQ(cone.cap_radius, 0.0);  // a point at the cap
+  EXPECT_FALSE(cone.open);
+  const Cone& flipped = shape<Cone>(scene(), 3);
+  EXPECT_EQ(flipped.base_radius, 0.0);  // a point at the base
+  EXPECT_EQ(flipped.cap, Vec3(3, 0, 0));
+  EXPECT_EQ(flipped.cap_radius, 0.25);
+  EXPECT_TRUE(flipped.open);
+}
+
+TEST_F(NewKinds, DiscsHaveUnitNormalsAndDefaultCentreAndHole) {
+  const Disc& plain = shape<Disc>(scene(), 4);
+  EXPECT_EQ(plain.center, Vec3(0, 0, 0));  // not given: scene.h's default
+  EXPECT_EQ(plain.normal, Vec3(0, 0, 1));  // [0, 0, 2] / 2
+  EXPECT_EQ(plain.radius, 1.5);
+  EXPECT_EQ(plain.hole_radius, 0.0);       // not given: no hole
+  const Disc& ring = shape<Disc>(scene(), 5);
+  EXPECT_EQ(ring.center, Vec3(1, 1, 1));
+  expect_near(ring.normal, Vec3(0, -0.6, 0.8));  // [0, -3, 4] / 5
+  EXPECT_EQ(ring.radius, 2.0);
+  EXPECT_EQ(ring.hole_radius, 1.999);  // just below the radius: allowed
+}
+
+// The errors of one object of the kinds, each at its key, with what to do.
+std::string object_errors(const std::string& object) {
+  return errors_of(R"(, "materials": {"m": {}}, "objects": [)" + object + "]");
+}
+
+TEST(NewKindErrors, AZeroLengthAxisIsAnErrorAtTheCap) {
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "base": [1, 2, 3], "cap": [1, 2, 3], "radius": 1, "material": "m"})"),
+            "test.json#/objects/0/cap: error: cap equals base [1, 2, 3], so the axis is undefined; give a cap "
+            "apart from the base\n");
+  EXPECT_EQ(object_errors(R"({"type": "cone", "base": [0, 0, 0], "base_radius": 1, "cap": [0, 0, 0], "cap_radius": 0, "material": "m"})"),
+            "test.json#/objects/0/cap: error: cap equals base [0, 0, 0], so the axis is undefined; give a cap "
+            "apart from the base\n");
+  // -0 equals 0: the same point.
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "base": [0, 0, 0], "cap": [-0.0, 0, 0], "radius": 1, "material": "m"})"),
+            "test.json#/objects/0/cap: error: cap equals base [0, 0, 0], so the axis is undefined; give a cap "
+            "apart from the base\n");
+}
+
+TEST(NewKindErrors, AnAxisTooLongForADoubleIsAnError) {
+  // 1e308 − (−1e308) = 2e308 > DBL_MAX ≈ 1.8e308: the axis vector itself overflows.
+  EXPECT_EQ(object_errors(R"({"type": "cone", "base": [-1e308, 0, 0], "base_radius": 1, "cap": [1e308, 0, 0], "cap_radius": 1, "material": "m"})"),
+            "test.json#/objects/0/cap: error: the axis from base to cap overflows (its length exceeds the "
+            "largest double); bring base and cap closer\n");
+  // Each coordinate 1e308 is fine, and the difference 1e308 too: no error.
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "base": [0, 0, 0], "cap": [1e308, 0, 0], "radius": 1, "material": "m"})"), "");
+  // The smallest axis there is (one subnormal step) still has a direction.
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "base": [0, 0, 0], "cap": [0, 5e-324, 0], "radius": 1, "material": "m"})"), "");
+}
+
+TEST(NewKindErrors, RadiiOutOfRangeAreErrorsAtTheirKeys) {
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "base": [0, 0, 0], "cap": [0, 1, 0], "radius": 0, "material": "m"})"),
+            "test.json#/objects/0/radius: error: expected a number > 0, got 0\n");
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "base": [0, 0, 0], "cap": [0, 1, 0], "radius": -1, "material": "m"})"),
+            "test.json#/objects/0/radius: error: expected a number > 0, got -1\n");
+  EXPECT_EQ(object_errors(R"({"type": "cone", "base": [0, 0, 0], "base_radius": -1, "cap": [0, 1, 0], "cap_radius": -2, "material": "m"})"),
+            "test.json#/objects/0/base_radius: error: expected a number >= 0, got -1\n"
+            "test.json#/objects/0/cap_radius: error: expected a number >= 0, got -2\n");
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 1, 0], "radius": 0, "material": "m"})"),
+            "test.json#/objects/0/radius: error: expected a number > 0, got 0\n");
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 1, 0], "radius": 1, "hole_radius": -0.25, "material": "m"})"),
+            "test.json#/objects/0/hole_radius: error: expected a number >= 0, got -0.25\n");
+}
+
+TEST(NewKindErrors, AConeNeedsOneRadiusAboveZero) {
+  EXPECT_EQ(object_errors(R"({"type": "cone", "base": [0, 0, 0], "base_radius": 0, "cap": [0, 1, 0], "cap_radius": 0.0, "material": "m"})"),
+            "test.json#/objects/0/cap_radius: error: base_radius and cap_radius are both 0, so the cone is a "
+            "line and has no surface; give one of them a radius > 0\n");
+  // The smallest positive radius is enough.
+  EXPECT_EQ(object_errors(R"({"type": "cone", "base": [0, 0, 0], "base_radius": 5e-324, "cap": [0, 1, 0], "cap_radius": 0, "material": "m"})"), "");
+}
+
+TEST(NewKindErrors, AHoleAsLargeAsTheDiscIsAnError) {
+  const std::string message =
+      " is not below radius 1, so nothing of the disc is left; give a hole_radius below the radius\n";
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 1, 0], "radius": 1, "hole_radius": 1, "material": "m"})"),
+            "test.json#/objects/0/hole_radius: error: hole_radius 1" + message);
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 1, 0], "radius": 1, "hole_radius": 3.5, "material": "m"})"),
+            "test.json#/objects/0/hole_radius: error: hole_radius 3.5" + message);
+  // With the radius itself wrong, only the radius is reported.
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 1, 0], "radius": -1, "hole_radius": 3.5, "material": "m"})"),
+            "test.json#/objects/0/radius: error: expected a number > 0, got -1\n");
+}
+
+TEST(NewKindErrors, ADiscNeedsANonZeroNormal) {
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 0, 0], "radius": 1, "material": "m"})"),
+            "test.json#/objects/0/normal: error: expected a non-zero vector, got [0, 0, 0]\n");
+}
+
+TEST(NewKindErrors, RequiredKeysAreRequiredAndTheOthersDefault) {
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "material": "m"})"),
+            "test.json#/objects/0: error: missing required key \"base\"\n"
+            "test.json#/objects/0: error: missing required key \"cap\"\n"
+            "test.json#/objects/0: error: missing required key \"radius\"\n");
+  EXPECT_EQ(object_errors(R"({"type": "cone", "material": "m"})"),
+            "test.json#/objects/0: error: missing required key \"base\"\n"
+            "test.json#/objects/0: error: missing required key \"base_radius\"\n"
+            "test.json#/objects/0: error: missing required key \"cap\"\n"
+            "test.json#/objects/0: error: missing required key \"cap_radius\"\n");
+  EXPECT_EQ(object_errors(R"({"type": "disc", "material": "m"})"),
+            "test.json#/objects/0: error: missing required key \"normal\"\n"
+            "test.json#/objects/0: error: missing required key \"radius\"\n");
+}
+
+TEST(NewKindErrors, KeysOfOtherKindsAndMisspeltKeysAreNamed) {
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 1, 0], "radius": 1, "open": true, "material": "m"})"),
+            "test.json#/objects/0/open: error: \"open\" does not apply to a disc (a disc takes \"center\", "
+            "\"normal\", \"radius\" and \"hole_radius\")\n");
+  EXPECT_EQ(object_errors(R"({"type": "disc", "normal": [0, 1, 0], "radius": 1, "hole_raduis": 0.5, "material": "m"})"),
+            "test.json#/objects/0: error: unknown key \"hole_raduis\" (did you mean \"hole_radius\"?)\n");
+  // A misspelt required key is reported once, as unknown with its hint, not also as missing.
+  EXPECT_EQ(object_errors(R"({"type": "cone", "base": [0, 0, 0], "base_radius": 1, "cap": [0, 1, 0], "cap_raduis": 0, "material": "m"})"),
+            "test.json#/objects/0: error: unknown key \"cap_raduis\" (did you mean \"cap_radius\"?)\n");
+  EXPECT_EQ(object_errors(R"({"type": "cylinder", "base": [0, 0, 0], "cap": [0, 1, 0], "radius": 1, "open": 1, "material": "m"})"),
+            "test.json#/objects/0/open: error: expected true or false, got 1\n");
+}
+
+TEST(NewKindErrors, TheKindListInMessagesComesFromTheRows) {
+  // Every kind of object_kinds(), in order, appears in the messages for a non-object and an
+  // unknown type.
+  std::string kinds_or;  // "a sphere, plane, …, cone or disc"
+  std::string quoted_or;
+  const std::vector<FormatVariant> kinds = object_kinds();
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    const std::string join = i == 0 ? "" : i + 1 == kinds.size() ? " or " : ", ";
+    kinds_or += join + kinds[i].name;
+    quoted_or += join + "\"" + kinds[i].name + "\"";
+  }
+  EXPECT_EQ(object_errors("42"),
+            "test.json#/objects/0: error: expected an object (a " + kinds_or + "), got 42\n");
+  EXPECT_EQ(object_errors(R"({"type": "torus", "material": "m"})"),
+            "test.json#/objects/0/type: error: unknown object type \"torus\" (expected " + quoted_or + ")\n");
+  EXPECT_EQ(object_errors(R"({"type": "cilinder", "material": "m"})"),
+            "test.json#/objects/0/type: error: unknown object type \"cilinder\" (did you mean \"cylinder\"?)\n");
+}
+
 // Transforms: the first step is applied first, M = step_k · … · step_1.
 
 Mat4 transform_of(const std::string& steps) {
@@ -313,7 +494,7 @@ Mat4 transform_of(const std::string& steps) {
       "radius": 1, "material": "m", "transform": )" +
                                  steps + "}]");
   EXPECT_TRUE(result.ok()) << format(result.errors);
-  return result.ok() ? result.scene.spheres[0].transform : Mat4{0.0};
+  return result.ok() ? result.scene.objects[0].transform : Mat4{0.0};
 }
 
 TEST(Transform, TranslateThenRotateMovesTheTranslatedPoint) {
@@ -447,9 +628,9 @@ TEST(Loader, MeshPathsAreRelativeToTheSceneFile) {
                   {"type": "mesh", "file": "../models/bunny.obj", "material": "m"}])",
                                  test_dir / "data" / "inner" / "s.json");
   ASSERT_TRUE(result.ok()) << format(result.errors);
-  ASSERT_EQ(result.scene.meshes.size(), 2u);
-  EXPECT_EQ(result.scene.meshes[0].indices.size(), 6u);
-  EXPECT_EQ(result.scene.meshes[1].positions, result.scene.meshes[0].positions);  // loaded once
+  ASSERT_EQ(result.scene.objects.size(), 2u);
+  EXPECT_EQ(shape<Mesh>(result.scene, 0).indices.size(), 6u);
+  EXPECT_EQ(shape<Mesh>(result.scene, 1).positions, shape<Mesh>(result.scene, 0).positions);  // loaded once
 }
 
 // The bundled scenes (the tutorial steps, the showcase and the validation suite): the folder
@@ -466,6 +647,7 @@ const char* const kBundledScenes[] = {
     "06-attenuation-pov-fade.json",
     "06-attenuation-windowed.json",
     "07-several-lights.json",
+    "08-cylinder-cone-disc.json",
     "showcase.json",
     "validation/01-sphere-plane.json",
     "validation/02-boxes-transforms.json",

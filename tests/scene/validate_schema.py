@@ -32,6 +32,10 @@ LOADER_ONLY = {
     "unknown_material_no_hint",
     "box_min_not_below_max",
     "zero_area_triangle",
+    "cylinder_base_equals_cap",        # base != cap: a schema cannot compare two values
+    "cone_base_equals_cap",
+    "cylinder_axis_overflows",         # |cap - base| must be a finite double
+    "disc_hole_not_below_radius",      # hole_radius < radius
     "mesh_index_out_of_range",         # indices < len(positions)
     "mesh_normals_count_mismatch",     # len(normals) == len(positions)
     "singular_matrix",

@@ -94,6 +94,16 @@ const double kScales[] = {1e-4, 1e-3, 1e-2, 1e-1, 1, 1e1, 1e2, 1e3, 1e4, 1e5};
 
 // ---- 1. scale --------------------------------------------------------------------------------
 
+// An inverse-square, a windowed and a directional light for a scene of size s (inverse-square
+// intensity × s²).
+void add_scaled_lights(Scene& sc, double s) {
+  Light& a = test::add_point_light(sc, Vec3(3, 5, 4) * s, Color(30 * s * s));
+  a.attenuation = InverseSquare{.min_distance = 1e-6 * s};
+  Light& b = test::add_point_light(sc, Vec3(-3, 3.5, 2) * s, Color(0.5, 0.5, 0.7));
+  b.attenuation = Windowed{.radius = 9 * s};
+  test::add_directional_light(sc, glm::normalize(Vec3(1, -0.3, -0.5)), Color(0.2));
+}
+
 // A sphere resting on a plane, a box touching the plane, a triangle; an inverse-square, a
 // windowed and a directional light; all lengths × s, inverse-square intensities × s².
 Scene scaled_scene(double s) {
@@ -109,33 +119,26 @@ Scene scaled_scene(double s) {
   test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, grey);
   test::add_sphere(sc, Vec3(0, 1, 0) * s, 1 * s, red);
   test::add_box(sc, Vec3(1.3, 0, -1.2) * s, Vec3(2.3, 0.8, -0.2) * s, blue);
-  Triangle& t = test::add_object(sc, sc.triangles, ObjectKind::triangle, blue);
-  t.vertices[0] = Vec3(-2.5, 0, -1) * s;
-  t.vertices[1] = Vec3(-1.2, 0, 0.5) * s;
-  t.vertices[2] = Vec3(-1.8, 1.6, -0.4) * s;
-  Light& a = test::add_point_light(sc, Vec3(3, 5, 4) * s, Color(30 * s * s));
-  a.attenuation.model = AttenuationModel::inverse_square;
-  a.attenuation.min_distance = 1e-6 * s;
-  Light& b = test::add_point_light(sc, Vec3(-3, 3.5, 2) * s, Color(0.5, 0.5, 0.7));
-  b.attenuation.model = AttenuationModel::windowed;
-  b.attenuation.radius = 9 * s;
+  test::add_triangle(sc, Vec3(-2.5, 0, -1) * s, Vec3(-1.2, 0, 0.5) * s, Vec3(-1.8, 1.6, -0.4) * s, blue);
+  add_scaled_lights(sc, s);
   test::add_directional_light(sc, glm::normalize(Vec3(1, -0.3, -0.5)), Color(0.2));
   return sc;
 }
 
-TEST(StressScale, SameImageFromTenToTheMinusFourToTenToTheFiveWithinOneLsb) {
-  // Every pixel against the long-double reference at its own scale, and against the image at
-  // s = 1. Pixels whose reference value jumps within 10^-6 pixel of the centre (silhouettes and
-  // shadow edges, where the answer depends on the last bit) are left out of the comparison.
-  const ImageLayers base = test::render_layers(scaled_scene(1));
-  for (const float id : {0.f, 1.f, 2.f, 3.f})
-    EXPECT_NE(std::find(base.id.begin(), base.id.end(), id), base.id.end()) << "object " << id << " not in view";
+// Every pixel of make(s) for each s of kScales against the long-double reference at its own
+// scale, and against the image at s = 1. Pixels whose reference value jumps within 10^-6 pixel
+// of the centre (silhouettes and shadow edges, where the answer depends on the last bit) are
+// left out of the comparison. `objects` objects must all be in view at s = 1.
+void expect_scale_invariant(Scene (*make)(double), int objects, const std::string& name) {
+  const ImageLayers base = test::render_layers(make(1));
+  for (int id = 0; id < objects; ++id)
+    EXPECT_NE(std::find(base.id.begin(), base.id.end(), static_cast<float>(id)), base.id.end()) << "object " << id << " not in view";
   double worst_ref = 0, worst_base = 0;
   long long edges = 0, compared = 0;
   for (const double s : kScales) {
-    const Scene sc = scaled_scene(s);
+    const Scene sc = make(s);
     const ImageLayers im = test::render_layers(sc);
-    expect_finite(im, "scale " + std::to_string(s));
+    expect_finite(im, name + " scale " + std::to_string(s));
     stress::Reference ref(sc);
     ref.set_scale(s);
     for (int j = 0; j < sc.output.height; ++j) {
@@ -168,10 +171,39 @@ TEST(StressScale, SameImageFromTenToTheMinusFourToTenToTheFiveWithinOneLsb) {
       }
     }
   }
-  record("scale: vs long-double reference", worst_ref, "LSB16", compared);
-  record("scale: vs the image at s=1", worst_base, "LSB16", compared);
-  record("scale: edge pixels left out", static_cast<double>(edges), "pixels", compared + edges);
+  record(name + ": vs long-double reference", worst_ref, "LSB16", compared);
+  record(name + ": vs the image at s=1", worst_base, "LSB16", compared);
+  record(name + ": edge pixels left out", static_cast<double>(edges), "pixels", compared + edges);
   EXPECT_LT(edges, compared / 20) << "too many ambiguous pixels for the comparison to mean anything";
+}
+
+TEST(StressScale, SameImageFromTenToTheMinusFourToTenToTheFiveWithinOneLsb) {
+  expect_scale_invariant(scaled_scene, 4, "scale");
+}
+
+// On a plane, a closed cylinder on a tilted axis, a frustum and a cone with its apex up, and a
+// disc with a hole, tilted: the round kinds, all lengths × s.
+Scene scaled_round_scene(double s) {
+  Scene sc;
+  sc.output = {40, 30, 1};
+  sc.camera.position = Vec3(0.5, 2.5, 6) * s;
+  sc.camera.look_at = Vec3(0, 0.6, 0) * s;
+  sc.camera.fov = 50;
+  sc.ambient = Color(0.2);
+  const int red = test::add_material(sc, {0.9, 0.2, 0.1}, 0.2, 0.6, 0.4, 30);
+  const int grey = test::add_material(sc, {0.6, 0.6, 0.6}, 0.3, 0.7, 0.0, 1);
+  const int blue = test::add_material(sc, {0.1, 0.3, 0.9}, 0.1, 0.5, 0.8, 200);
+  test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, grey);
+  test::add_object(sc, Cylinder{Vec3(-0.4, 0, 0.2) * s, Vec3(0.3, 1.6, -0.3) * s, 0.6 * s, false}, red);
+  test::add_object(sc, Cone{Vec3(1.8, 0, -0.6) * s, 0.7 * s, Vec3(1.7, 1.2, -0.7) * s, 0.25 * s, false}, blue);
+  test::add_object(sc, Cone{Vec3(-2, 0, -0.5) * s, 0.6 * s, Vec3(-1.9, 1.5, -0.6) * s, 0, false}, blue);
+  test::add_object(sc, Disc{Vec3(0.4, 0.3, 1.6) * s, glm::normalize(Vec3(0.2, 1, 0.6)), 0.6 * s, 0.2 * s}, red);
+  add_scaled_lights(sc, s);
+  return sc;
+}
+
+TEST(StressScale, RoundKindsGiveTheSameImageAtEveryScaleWithinOneLsb) {
+  expect_scale_invariant(scaled_round_scene, 5, "scale (round kinds)");
 }
 
 // ---- 2. self-intersection (acne) and leaks -----------------------------------------------------
@@ -207,7 +239,7 @@ Mesh grid_mesh(double h, int k) {
   return m;
 }
 
-enum class Shape { sphere, plane, box, mesh_sphere, mesh_grid };
+enum class Shape { sphere, plane, box, mesh_sphere, mesh_grid, cylinder, cone, disc };
 const char* name_of(Shape s) {
   switch (s) {
     case Shape::sphere: return "sphere";
@@ -215,6 +247,9 @@ const char* name_of(Shape s) {
     case Shape::box: return "box";
     case Shape::mesh_sphere: return "dense mesh sphere";
     case Shape::mesh_grid: return "dense mesh grid";
+    case Shape::cylinder: return "cylinder";
+    case Shape::cone: return "cone";
+    case Shape::disc: return "disc";
   }
   return "";
 }
@@ -234,10 +269,13 @@ Scene single_object_scene(Shape shape, double s, double elevation_deg) {
     case Shape::sphere: test::add_sphere(sc, {0, 0, 0}, 1.2 * s, m); break;
     case Shape::plane: test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, m); break;
     case Shape::box: test::add_box(sc, Vec3(-1, -2, -1) * s, Vec3(1, 0, 1) * s, m); break;
-    case Shape::mesh_sphere: test::add_object(sc, sc.meshes, ObjectKind::mesh, m) = uv_sphere_mesh({0, 0, 0}, 1.2 * s, 64); break;
-    case Shape::mesh_grid: test::add_object(sc, sc.meshes, ObjectKind::mesh, m) = grid_mesh(3 * s, 100); break;
+    case Shape::mesh_sphere: test::add_object(sc, uv_sphere_mesh({0, 0, 0}, 1.2 * s, 64), m); break;
+    case Shape::mesh_grid: test::add_object(sc, grid_mesh(3 * s, 100), m); break;
+    // The round kinds with their top end (or face) up, where the light grazes it.
+    case Shape::cylinder: test::add_object(sc, Cylinder{Vec3(0, -2, 0) * s, Vec3(0, 0, 0), 1.2 * s, false}, m); break;
+    case Shape::cone: test::add_object(sc, Cone{Vec3(0, -2, 0) * s, 1.2 * s, Vec3(0, 0, 0), 0.5 * s, false}, m); break;
+    case Shape::disc: test::add_object(sc, Disc{Vec3(0, 0, 0), Vec3(0, 1, 0), 2 * s, 0.5 * s}, m); break;
   }
-  sc.meshes.empty() ? void() : void(sc.meshes.back().material = m);
   const double e = elevation_deg * M_PI / 180;
   test::add_directional_light(sc, -Vec3(std::cos(e), std::sin(e), 0.2 * std::cos(e)), Color(0.5));
   test::add_point_light(sc, Vec3(-3 * std::cos(e), 3 * std::sin(e) + 1e-3, 1) * s, Color(0.5));
@@ -245,7 +283,8 @@ Scene single_object_scene(Shape shape, double s, double elevation_deg) {
 }
 
 TEST(StressSelfIntersection, NoLitPointIsShadowedByItsOwnSurfaceAtAnyScaleOrGrazingAngle) {
-  for (const Shape shape : {Shape::sphere, Shape::plane, Shape::box, Shape::mesh_sphere, Shape::mesh_grid}) {
+  for (const Shape shape : {Shape::sphere, Shape::plane, Shape::box, Shape::mesh_sphere, Shape::mesh_grid, Shape::cylinder,
+                            Shape::cone, Shape::disc}) {
     double worst = 0;
     long long lit = 0, acne = 0;
     for (const double s : kScales) {
@@ -284,6 +323,84 @@ TEST(StressSelfIntersection, NoLitPointIsShadowedByItsOwnSurfaceAtAnyScaleOrGraz
     record(std::string("acne: ") + name_of(shape), worst, "relative", lit);
     record(std::string("acne: ") + name_of(shape) + " (darkened pixels)", static_cast<double>(acne), "pixels", lit);
   }
+}
+
+// Points within δ·size of the top rim of a closed cylinder and of a closed frustum (on the top
+// disc and on the side), and of an open cylinder (on the inner wall), each seen by a camera ray
+// aimed at it and lit by a directional light: from outside at a grazing angle e (N·L = sin e),
+// the point must receive the unshadowed Kd·(N·L), the edge casting nothing on it; inside the
+// open one the light crosses the tube through the axis (L = cos e·(−radial) + sin e·up), so
+// the point is lit exactly when that ray passes above the far rim, y + 2r·tan e > h (the closed
+// form), and its own wall, which the shadow ray leaves inwards, must not shadow it.
+TEST(StressSelfIntersection, NoAcneAtTheRimsOfCylindersAndCones) {
+  constexpr double kDeg = M_PI / 180;
+  double worst = 0;
+  long long checked = 0, wrong = 0, shadowed = 0;
+  std::string first;
+  for (const double s : kScales)
+    for (const double delta : {1e-3, 1e-6, 1e-9, 1e-12})
+      for (const double elevation : {30.0, 1.0, 0.01, 0.0001})
+        for (const double theta : {0.3, 2.0, 4.4}) {
+          const double r = s, h = 2 * s, e = elevation * kDeg;
+          const Vec3 radial(std::cos(theta), 0, std::sin(theta)), up(0, 1, 0);
+          struct Case {
+            const char* what;
+            Shape shape;  // sphere: unused; the object is given below
+            bool open;
+            double top_radius;
+            Vec3 point, camera;  // the aimed-at point and the camera ray's origin
+            Vec3 L;
+            bool lit;
+          };
+          const double k = (0.5 * r - r) / h;  // the frustum's slope: radius r → r/2 over h
+          const Vec3 n_cone = glm::normalize(radial - k * up), g_cone = glm::normalize(up - glm::dot(up, n_cone) * n_cone);
+          const Vec3 inner = radial * r + up * (h * (1 - delta));
+          const double crossing = inner.y + 2 * r * std::tan(e);
+          const std::vector<Case> cases = {
+              {"cylinder top disc", Shape::cylinder, false, r, radial * (r * (1 - delta)) + up * h,
+               radial * (r * (1 - delta)) + up * (h + 2 * s), std::cos(e) * radial + std::sin(e) * up, true},
+              {"cylinder side", Shape::cylinder, false, r, radial * r + up * (h * (1 - delta)),
+               radial * (3 * r) + up * (h * (1 - delta)), std::cos(e) * up + std::sin(e) * radial, true},
+              {"frustum top disc", Shape::cone, false, 0.5 * r, radial * (0.5 * r * (1 - delta)) + up * h,
+               radial * (0.5 * r * (1 - delta)) + up * (h + 2 * s), std::cos(e) * radial + std::sin(e) * up, true},
+              {"frustum side", Shape::cone, false, 0.5 * r, radial * (r + k * h * (1 - delta)) + up * (h * (1 - delta)),
+               radial * (3 * r) + up * (h * (1 - delta)), std::cos(e) * g_cone + std::sin(e) * n_cone, true},
+              {"open cylinder inner wall", Shape::cylinder, true, r, inner, up * (h + s),
+               std::cos(e) * -radial + std::sin(e) * up, crossing > h},
+          };
+          for (const Case& c : cases) {
+            if (c.open && std::abs(crossing - h) < 1e-6 * s) continue;  // at the far rim: either answer
+            Scene sc;
+            sc.ambient = Color(0);
+            test::add_material(sc, Color(1), 0, 1, 0, 1);
+            if (c.shape == Shape::cylinder) test::add_object(sc, Cylinder{{0, 0, 0}, up * h, r, c.open}, 0);
+            else test::add_object(sc, Cone{{0, 0, 0}, r, up * h, c.top_radius, c.open}, 0);
+            test::add_directional_light(sc, -glm::normalize(c.L));
+            const RenderPlan plan = compile(sc, sc.output);
+            const Ray ray{c.camera, glm::normalize(c.point - c.camera)};
+            const Hit hit = closest_hit(plan, ray, plan.epsilon);
+            ASSERT_TRUE(hit.found()) << c.what;
+            const Surface surf = surface_at(plan, ray, hit);
+            ASSERT_LT(glm::distance(surf.point, c.point), 1e-9 * s) << c.what << ": the camera ray missed its point";
+            const Real n_dot_l = stress::dot(V3(surf.normal), V3(plan.lights[0].to_light));
+            const Real expected = c.lit && n_dot_l > 0 ? n_dot_l : 0;
+            const Terms t = shade(plan, ray, hit, surf);
+            const double err = expected > 0 ? rel_error(t.diffuse.x, expected) : std::abs(t.diffuse.x);
+            ++checked;
+            shadowed += c.lit ? 0 : 1;
+            if (err > 1e-9) {
+              ++wrong;
+              if (first.empty())
+                first = std::string(c.what) + " s=" + fmt(s) + " δ=" + fmt(delta) + " e=" + fmt(elevation) +
+                        "°: diffuse " + fmt(t.diffuse.x) + ", closed form " + fmt(static_cast<double>(expected));
+            }
+            worst = std::max(worst, err);
+          }
+        }
+  record("acne: round kinds' rims", worst, "relative", checked);
+  record("acne: round kinds' rims (wrong points)", static_cast<double>(wrong), "points", checked);
+  EXPECT_EQ(wrong, 0) << first;
+  EXPECT_GT(shadowed, 0) << "no inner-wall point was in the far wall's shadow: the case tests nothing";
 }
 
 // One camera ray straight down onto the plane y = 0 at (x, 0, z), from height h above it.
@@ -325,9 +442,8 @@ TEST(StressLeaks, OccludersAcrossThinGapsSeamsAndContactsCastTheirShadows) {
       }
       {  // a two-triangle quad, the shadow ray through its diagonal edge
         Scene sc = base();
-        Mesh& q = test::add_object(sc, sc.meshes, ObjectKind::mesh, 0);
-        q.positions = {Vec3(-1, g, -1) * s, Vec3(1, g, -1) * s, Vec3(1, g, 1) * s, Vec3(-1, g, 1) * s};
-        q.indices = {{0, 1, 2}, {0, 2, 3}};
+        test::add_mesh(sc, {Vec3(-1, g, -1) * s, Vec3(1, g, -1) * s, Vec3(1, g, 1) * s, Vec3(-1, g, 1) * s}, {},
+                       {{0, 1, 2}, {0, 2, 3}}, 0);
         ray_down(sc, {0, 0, 0}, g * s / 2);
         cases_here.push_back({"diagonal seam of a mesh", sc});
       }
@@ -514,7 +630,7 @@ TEST(StressDistance, InverseSquareLightsAtAndNearTheSurfaceUseTheGuard) {
     test::add_material(sc, Color(1), 0, 0.5, 0.5, 10);
     test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
     Light& l = test::add_point_light(sc, P + Vec3(0, d, 0), Color(1));
-    l.attenuation.model = AttenuationModel::inverse_square;  // min_distance: default 1e-6
+    l.attenuation = InverseSquare{};  // min_distance: default 1e-6
     ray_down(sc, P, 1);
     const ImageLayers im = test::render_layers(sc);
     expect_finite(im, "inverse square");
@@ -538,7 +654,7 @@ TEST(StressDistance, InverseSquareLightsCloserThanTheSquareRootOfTheSmallestDoub
     test::add_material(sc, Color(1), 0, 0.5, 0.5, 10);
     test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
     Light& l = test::add_point_light(sc, Vec3(0.5, d, 0.5), Color(1));
-    l.attenuation.model = AttenuationModel::inverse_square;
+    l.attenuation = InverseSquare{};
     ray_down(sc, {0.5, 0, 0.5}, 1);
     const ImageLayers im = test::render_layers(sc);
     expect_finite(im, "inverse square, subnormal distance");
@@ -560,9 +676,7 @@ TEST(StressDistance, WindowedLightsAtTheRadiusAndJustInsideIt) {
       test::add_material(sc, Color(1), 0, 1, 0, 1);
       test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, 0);
       Light& l = test::add_point_light(sc, P + Vec3(0, d, 0), Color(1));
-      l.attenuation.model = AttenuationModel::windowed;
-      l.attenuation.radius = r0;
-      l.attenuation.exponent = exponent;
+      l.attenuation = Windowed{.radius = r0, .exponent = exponent};
       ray_down(sc, P, 1);
       const ImageLayers im = test::render_layers(sc);
       expect_finite(im, "windowed");
@@ -687,7 +801,7 @@ TEST(StressDegenerateMesh, OnlyZeroAreaFacesLoadsAndRendersTheBackground) {
       "objects": [{"type": "mesh", "material": "m", "positions": [[0,0,0],[1,1,1],[2,2,2]], "indices": [[0,1,2]]}]})",
                                        "zero-area-mesh.json");
   ASSERT_TRUE(r.ok()) << format(r.errors);
-  EXPECT_TRUE(compile(r.scene, r.scene.output).triangles.empty());
+  EXPECT_TRUE(compile(r.scene, r.scene.output).of<TrianglePrim>().empty());
   const ImageLayers im = test::render_layers(r.scene);
   ASSERT_EQ(im.id.size(), 48u);
   for (std::size_t p = 0; p < im.id.size(); ++p) {

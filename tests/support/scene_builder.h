@@ -21,53 +21,40 @@ inline int add_material(Scene& s, Color color, double ka, double kd, double ks, 
   return static_cast<int>(s.materials.size()) - 1;
 }
 
-template <typename T>
-T& add_object(Scene& s, std::vector<T>& kind_vector, ObjectKind kind, int material, std::string name = "") {
-  T obj;
-  obj.material = material;
-  obj.object = static_cast<int>(s.objects.size());
-  s.objects.push_back({kind, static_cast<int>(kind_vector.size()), std::move(name)});
-  kind_vector.push_back(obj);
-  return kind_vector.back();
+// Appends an object of shape S and returns its shape (valid until the next object is added).
+template <typename S>
+S& add_object(Scene& s, S shape, int material, std::string name = "") {
+  s.objects.push_back({std::move(shape), Mat4(1.0), material, std::move(name)});
+  return std::get<S>(s.objects.back().shape);
 }
 
 inline Sphere& add_sphere(Scene& s, Vec3 c, double r, int material) {
-  Sphere& o = add_object(s, s.spheres, ObjectKind::sphere, material);
-  o.center = c;
-  o.radius = r;
-  return o;
+  return add_object(s, Sphere{c, r}, material);
 }
 
 inline Plane& add_plane(Scene& s, Vec3 point, Vec3 normal, int material) {
-  Plane& o = add_object(s, s.planes, ObjectKind::plane, material);
-  o.point = point;
-  o.normal = normal;
-  return o;
+  return add_object(s, Plane{point, normal}, material);
 }
 
 inline Box& add_box(Scene& s, Vec3 lo, Vec3 hi, int material) {
-  Box& o = add_object(s, s.boxes, ObjectKind::box, material);
-  o.min = lo;
-  o.max = hi;
-  return o;
+  return add_object(s, Box{lo, hi}, material);
 }
 
 inline Triangle& add_triangle(Scene& s, Vec3 a, Vec3 b, Vec3 c, int material) {
-  Triangle& o = add_object(s, s.triangles, ObjectKind::triangle, material);
-  o.vertices[0] = a;
-  o.vertices[1] = b;
-  o.vertices[2] = c;
-  return o;
+  return add_object(s, Triangle{{a, b, c}}, material);
 }
 
 inline Mesh& add_mesh(Scene& s, std::vector<Vec3> positions, std::vector<Vec3> normals, std::vector<glm::ivec3> indices,
                       int material) {
-  Mesh& o = add_object(s, s.meshes, ObjectKind::mesh, material);
-  o.positions = std::move(positions);
-  o.normals = std::move(normals);
-  o.indices = std::move(indices);
-  return o;
+  Mesh m;
+  m.positions = std::move(positions);
+  m.normals = std::move(normals);
+  m.indices = std::move(indices);
+  return add_object(s, std::move(m), material);
 }
+
+// The last object added: its transform, material and name.
+inline Object& last_object(Scene& s) { return s.objects.back(); }
 
 inline Light& add_point_light(Scene& s, Vec3 position, Color intensity = Color(1), bool shadows = true) {
   Light l;

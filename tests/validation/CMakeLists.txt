@@ -19,11 +19,14 @@ foreach(scene ${validation_scenes})
            COMMAND phong validate ${scene} --report ${CMAKE_BINARY_DIR}/validation-report --threads 1)
   set_tests_properties(validation.${name} PROPERTIES LABELS validation PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
 endforeach()
-# The bundled showcase (a smooth torus that shadows itself near its terminator) is validated too.
-add_test(NAME validation.showcase
-         COMMAND phong validate ${PROJECT_SOURCE_DIR}/scenes/showcase.json --report ${CMAKE_BINARY_DIR}/validation-report
-                 --threads 1)
-set_tests_properties(validation.showcase PROPERTIES LABELS validation PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+# The bundled showcase (a smooth torus that shadows itself near its terminator) and the scene
+# that shows the cylinder, cone and disc are validated too.
+foreach(bundled showcase 08-cylinder-cone-disc)
+  add_test(NAME validation.${bundled}
+           COMMAND phong validate ${PROJECT_SOURCE_DIR}/scenes/${bundled}.json --report ${CMAKE_BINARY_DIR}/validation-report
+                   --threads 1)
+  set_tests_properties(validation.${bundled} PROPERTIES LABELS validation PASS_REGULAR_EXPRESSION "1 passed, 0 failed")
+endforeach()
 
 # The reports people read (report.md, index.md, index.html) and report.json, and the heatmap's
 # legend, on a synthetic report folder written without POV-Ray (report_fixture.h); then that

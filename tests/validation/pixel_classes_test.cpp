@@ -151,7 +151,7 @@ TEST(PixelClasses, LargestSampleIsTheBrightestSampleNotThePixelAverage) {
   s.ambient = Color(0);
   add_plane(s, {0, 0, 0}, {1, 0, 0}, add_material(s, Color(1), 0, 1, 0, 1));
   Light& l = add_point_light(s, {0.1, 0.25, 0.25}, Color(0.0105));
-  l.attenuation.model = AttenuationModel::inverse_square;
+  l.attenuation = InverseSquare{};
   const SampleClasses c = classify_samples(s, kPov, 1);
   EXPECT_NEAR(c.max_sample, 1.05, 1e-12);
 }

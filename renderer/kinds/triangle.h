@@ -1,0 +1,166 @@
+// The triangle kind: lone triangles and mesh faces, baked into world space. A triangle holds
+// indices into its store's vertex arrays (a mesh's shared vertices are stored once); the
+// traversal reads a TriangleGeom per BVH item instead, kept in leaf order (store.geometry), so
+// a leaf's triangles sit side by side in memory. A mesh's vertex normals stay in its object
+// space (smooth_normal maps the blend). Flat.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "renderer/kinds/common.h"
+#include "scene/huge_pages.h"
+#include "scene/vector_math.h"
+
+namespace phong {
+
+// How a triangle's shading normal is made (TrianglePrim::normal_matrix).
+inline constexpr std::int32_t kFlatTriangle = -1;  // the face normal
+inline constexpr std::int32_t kUntransformedNormals = 0;  // smooth, object space is world space
+
+// A triangle as the shading reads it (24 bytes): its corners are indices into the store's
+// vertex arrays (KindStore<TrianglePrim>::vertices, world space, and ::vertex_normals, the
+// mesh's object space, read when smooth). What the intersection test reads is a TriangleGeom,
+// made from the corners.
+struct TrianglePrim : PrimInfo {
+  static constexpr bool kBounded = true;
+  static constexpr ShadowRule kShadowRule = ShadowRule::flat;
+  std::int32_t corner[3] = {0, 0, 0};
+  // kFlatTriangle, or smooth: the index in the store's normal_matrices of the matrix that maps
+  // the blend of the corners' object-space normals to world space (kUntransformedNormals: the
+  // identity, which is never multiplied; see smooth_normal).
+  std::int32_t normal_matrix = kFlatTriangle;
+};
+static_assert(sizeof(TrianglePrim) == 24, "TrianglePrim is read per hit and stored per triangle: keep it small");
+
+// Vertex 0 and the edges p1 − p0, p2 − p0 (72 bytes).
+struct TriangleGeom {
+  Vec3 p0{0, 0, 0}, e1{0, 0, 0}, e2{0, 0, 0};
+};
+
+template <>
+struct KindStore<TrianglePrim> {
+  std::vector<TrianglePrim> prims;
+  // World-space corners of the triangles (each mesh's vertices once, a lone triangle's three),
+  // and beside them the mesh's unit vertex normals as the scene gives them, in the mesh's
+  // object space (zero for vertices without one).
+  std::vector<Vec3> vertices;
+  std::vector<Vec3> vertex_normals;
+  // The normal matrices of the smooth triangles (TrianglePrim::normal_matrix): entry
+  // kUntransformedNormals is the identity, for every mesh whose transform's linear part is
+  // exactly the identity (applied as nothing); then one (A⁻¹)ᵀ per other mesh with normals.
+  std::vector<glm::dmat3> normal_matrices{glm::dmat3(1.0)};
+  // p0, e1, e2 of the triangle at BVH item k (in leaf order): what the traversal reads,
+  // contiguous per leaf; zero at items of other kinds. Empty when there are no triangles.
+  std::vector<TriangleGeom> geometry;
+  // While compiling: the lone triangles, which go before every mesh's (the plan's triangle
+  // order, and so its BVH, is lone triangles in object order, then meshes in object order).
+  std::vector<TrianglePrim> lone;
+};
+using TriangleStore = KindStore<TrianglePrim>;
+
+// Inline, for the traversal.
+inline bool intersect(const TriangleGeom& tri, const Ray& ray, double t_min, Hit& hit) {
+  // Möller–Trumbore with inclusive edge tests, so a ray through a shared edge hits both
+  // neighbours rather than neither.
+  const Vec3 pvec = glm::cross(ray.direction, tri.e2);
+  const double det = glm::dot(tri.e1, pvec);
+  if (det == 0) return false;  // parallel to the triangle's plane
+  const double inv_det = 1.0 / det;
+  const Vec3 tvec = ray.origin - tri.p0;
+  const double u = glm::dot(tvec, pvec) * inv_det;
+  if (u < 0 || u > 1) return false;
+  const Vec3 qvec = glm::cross(tvec, tri.e1);
+  const double v = glm::dot(ray.direction, qvec) * inv_det;
+  if (v < 0 || u + v > 1) return false;
+  const double t = glm::dot(tri.e2, qvec) * inv_det;
+  if (!(t > t_min && t < hit.t)) return false;
+  hit.t = t;
+  hit.u = u;
+  hit.v = v;
+  return true;
+}
+
+Vec3 geometric_normal(const TriangleGeom& tri);
+// The shading normal of a smooth mesh triangle at barycentrics (u, v), POV-Ray's mesh2 rule:
+// the blend of the corners' object-space unit normals n[0..2] is normalised,
+//   ŝ = Σ / |Σ|,  Σ = (1 − u − v)·n[0] + u·n[1] + v·n[2],
+// then mapped to world space by the mesh's normal matrix M = (A⁻¹)ᵀ (A the linear part of the
+// mesh's transform) and normalised again: normalize(M·ŝ). to_world == nullptr stands for
+// A = I (exactly): the result is ŝ itself, which normalize(I·ŝ) equals in exact arithmetic.
+// Where the normals cancel (Σ = 0) they define no direction, and tri's (world) face normal
+// is used.
+Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double v, const glm::dmat3* to_world);
+
+Aabb bounds_of(const TriangleGeom& tri);
+
+// The triangle's vertex 0 and edges, computed from its corners.
+inline TriangleGeom geometry_of(const TriangleStore& s, const TrianglePrim& t) {
+  const Vec3& p0 = s.vertices[static_cast<std::size_t>(t.corner[0])];
+  return {p0, s.vertices[static_cast<std::size_t>(t.corner[1])] - p0,
+          s.vertices[static_cast<std::size_t>(t.corner[2])] - p0};
+}
+
+// ---- the per-item routines, on the store -------------------------------------------------------
+
+// The per-triangle and per-vertex arrays are big for big meshes (1.3 M triangles: 31 MB of
+// TrianglePrim, 16 MB each of vertices and normals): reserved once and advised as huge pages
+// before anything is written (scene/huge_pages.h).
+inline void reserve(TriangleStore& s, const Budget& b) {
+  reserve_huge(s.prims, b.triangles);
+  reserve_huge(s.vertices, b.vertices);
+  reserve_huge(s.vertex_normals, b.vertices);
+}
+inline void finish(TriangleStore& s) {
+  s.prims.insert(s.prims.begin(), s.lone.begin(), s.lone.end());
+  s.lone = {};
+}
+inline bool intersect_item(const TriangleStore& s, int, std::int32_t item, const Ray& ray, double t_min, Hit& hit) {
+  return intersect(s.geometry[static_cast<std::size_t>(item)], ray, t_min, hit);
+}
+inline Aabb bounds_item(const TriangleStore& s, int index) {
+  return bounds_of(geometry_of(s, s.prims[static_cast<std::size_t>(index)]));
+}
+Normals normals_item(const TriangleStore& s, int index, const Vec3& point, const Hit& hit);
+inline void begin_leaf_order(TriangleStore& s, std::size_t items) {
+  if (!s.prims.empty()) reserve_huge(s.geometry, items);
+}
+inline void add_leaf_item(TriangleStore& s, bool mine, int index) {
+  if (s.prims.empty()) return;
+  TriangleGeom g;  // zero for the other kinds, which never read it
+  if (mine) g = geometry_of(s, s.prims[static_cast<std::size_t>(index)]);
+  s.geometry.push_back(g);
+}
+// The BVH items visit the triangles out of order: the leaf-order copy fetches a few ahead.
+inline void prefetch_item(const TriangleStore& s, int index) { __builtin_prefetch(&s.prims[static_cast<std::size_t>(index)]); }
+
+// ---- compile -----------------------------------------------------------------------------------
+
+inline Budget budget_of(const Triangle&) { return {.bounded = 1, .triangles = 1, .vertices = 3}; }
+inline Budget budget_of(const Mesh& m) {
+  return {.bounded = m.indices.size(), .triangles = m.indices.size(), .vertices = m.positions.size()};
+}
+
+// The triangle with corners c0, c1, c2 of s.vertices, or false if it has zero area. With
+// normal_matrix ≠ kFlatTriangle (the mesh has normals) it is smooth where the corners'
+// object-space normals differ (as POV-Ray's mesh2 decides, on the object's own data); flat
+// where they are equal, and always for lone triangles.
+bool make_triangle(const TriangleStore& s, std::int32_t c0, std::int32_t c1, std::int32_t c2,
+                   std::int32_t normal_matrix, int material, int object, TrianglePrim& t);
+
+void compile_triangle(const Triangle& t, const Object& object, int id, TriangleStore& s);
+void compile_mesh(const Mesh& m, const Object& object, int id, TriangleStore& s);
+
+template <class Stores>
+void compile(const Triangle& t, const Object& object, int id, Stores& stores) {
+  compile_triangle(t, object, id, std::get<TriangleStore>(stores));
+}
+template <class Stores>
+void compile(const Mesh& m, const Object& object, int id, Stores& stores) {
+  compile_mesh(m, object, id, std::get<TriangleStore>(stores));
+}
+
+}  // namespace phong

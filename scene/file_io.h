@@ -1,0 +1,34 @@
+// The one way this project replaces files: each is written under a temporary name beside its
+// target (so the rename stays on one file system), then all are renamed into place. A reader
+// sees every file either as it was or complete; on any failure no file is new, none is changed
+// and no temporary is left. Used by the image writer, the exporter and the validation report.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scene/diagnostics.h"
+
+namespace phong {
+
+struct FileWrite {
+  std::filesystem::path path;
+  // Writes the whole content to `temporary` (a fresh name beside `path` with the same
+  // extension, which some image plugins check); returns what went wrong, if anything.
+  std::function<Diagnostics(const std::filesystem::path& temporary)> write;
+  bool executable = false;
+};
+
+// All or nothing: the files are renamed into place only once every one is written. A target
+// that existed is first kept under a backup name, so that a failed rename can put every file
+// back.
+Diagnostics replace_files(const std::vector<FileWrite>& files);
+
+// One file whose content is `text`, which must outlive the replace_files call.
+FileWrite text_file(std::filesystem::path path, const std::string& text, bool executable = false);
+
+inline Diagnostics replace_file(FileWrite file) { return replace_files({std::move(file)}); }
+
+}  // namespace phong
