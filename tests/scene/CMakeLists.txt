@@ -9,6 +9,7 @@ include(GoogleTest)
 
 add_executable(scene_tests
   diagnostics_test.cpp
+  file_io_test.cpp
   loader_test.cpp
   invalid_scenes_test.cpp
   obj_loader_test.cpp

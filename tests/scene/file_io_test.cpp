@@ -1,0 +1,98 @@
+// replace_files: all or nothing. Each test writes into a fresh folder and then lists it, so a
+// leftover temporary or backup (hidden names beside the targets) is seen.
+#include "scene/file_io.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+namespace phong {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("phong-file-io-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+TEST(ReplaceFiles, WritesEveryFileAndLeavesNothingElse) {
+  const fs::path dir = fresh_dir("ok");
+  std::ofstream(dir / "a.txt") << "old a";
+  const std::string a = "new a", b = "new b";
+  EXPECT_TRUE(replace_files({text_file(dir / "a.txt", a), text_file(dir / "b.sh", b, true)}).empty());
+  EXPECT_EQ(read(dir / "a.txt"), "new a");
+  EXPECT_EQ(read(dir / "b.sh"), "new b");
+  EXPECT_NE(fs::status(dir / "b.sh").permissions() & fs::perms::owner_exec, fs::perms::none);
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt", "b.sh"}));
+  fs::remove_all(dir);
+}
+
+TEST(ReplaceFiles, AFailedWriteChangesNoFileAndLeavesNoTemporary) {
+  const fs::path dir = fresh_dir("write-fails");
+  std::ofstream(dir / "a.txt") << "old a";
+  const std::string a = "new a";
+  FileWrite failing{dir / "b.txt", [&](const fs::path& temporary) -> Diagnostics {
+                      std::ofstream(temporary) << "half of b";  // a partial file, then the error
+                      return {{"b.txt", "disk full"}};
+                    }};
+  const Diagnostics errors = replace_files({text_file(dir / "a.txt", a), failing});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].message, "disk full");
+  EXPECT_EQ(read(dir / "a.txt"), "old a");
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt"}));
+  fs::remove_all(dir);
+}
+
+TEST(ReplaceFiles, ATargetThatIsAFolderChangesNoFile) {
+  // The second target is a directory, which a file cannot replace: the first file, whose new
+  // content is already written under its temporary name, must keep its old content.
+  const fs::path dir = fresh_dir("rename-fails");
+  std::ofstream(dir / "a.txt") << "old a";
+  fs::create_directory(dir / "b.txt");
+  const std::string a = "new a", b = "new b";
+  const Diagnostics errors = replace_files({text_file(dir / "a.txt", a), text_file(dir / "b.txt", b)});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("directory"), std::string::npos) << errors[0].message;
+  EXPECT_EQ(read(dir / "a.txt"), "old a");
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt", "b.txt"}));
+  fs::remove_all(dir);
+}
+
+TEST(ReplaceFiles, TheTemporaryKeepsTheTargetsExtensionAndFolder) {
+  const fs::path dir = fresh_dir("name");
+  fs::path seen;
+  EXPECT_TRUE(replace_file({dir / "image.exr", [&](const fs::path& temporary) -> Diagnostics {
+                              seen = temporary;
+                              std::ofstream(temporary) << "x";
+                              return {};
+                            }})
+                  .empty());
+  EXPECT_EQ(seen.parent_path(), dir);
+  EXPECT_EQ(seen.extension(), ".exr");
+  EXPECT_NE(seen.filename(), "image.exr");
+  EXPECT_EQ(read(dir / "image.exr"), "x");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace phong
