@@ -3,6 +3,8 @@
 //                                     [--threads T] [--bits B] [--layers] [--stats]
 //   phong export-pov SCENE.json -o OUT.pov [--per-light] [--width W] [--height H] [--samples N]
 //   phong validate SCENE.json... [--report DIR] [--threads T] [--jobs J] [--povray-jobs P]
+//   phong explain SCENE.json X Y [--sample K] [--json] [--width W] [--height H] [--samples N]
+//   phong compare SCENE.json IMAGE [--encoding linear|srgb] [--fail LSB] [--warn LSB] [--fail-percent P] [--report DIR]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -20,6 +22,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/compare.h"
+#include "app/explain.h"
 #include "app/render_jobs.h"
 #include "image/image_io.h"
 #include "image/image_library.h"
@@ -281,9 +285,9 @@ int run_validate(ValidateArgs& args) {
         for (const phong::PixelFinding& f : r.findings)
           if (f.pixel_class == "unexplained")
             std::fprintf(stderr, "  %s: %s: unexplained pixel (%d, %d) channel %d: phong %.6g, POV-Ray %.6g, %.3f LSB "
-                                 "(inspect: phong explain %s %d %d)\n",
+                                 "(inspect: phong explain %s %d %d%s)\n",
                          r.name.c_str(), f.comparison.c_str(), f.x, f.y, f.channel, f.phong, f.povray, f.error_lsb,
-                         r.scene.c_str(), f.x, f.y);
+                         r.scene.c_str(), f.x, f.y, r.explain_options.c_str());
         std::int64_t excluded = 0;
         for (const phong::ClassCount& c : r.classes) excluded += c.pixels;
         std::printf("%s %s: image max %.3f LSB, %lld of %lld pixels explained by a class (silhouette %lld)\n",
@@ -356,15 +360,20 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
   val.overrides.add_to(validate_cmd);
 
+  const phong::ExplainCommand explain(app);
+  const auto compare = phong::add_compare_command(app);
+
   CLI11_PARSE(app, argc, argv);
   // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced; the
   // render threads are made first, as no thread can start while it loads (worker_pool.h).
   std::optional<phong::WorkerPool> pool;
   if (cmd->parsed())
     pool.emplace(render.threads);
-  if (cmd->parsed() || validate_cmd->parsed()) phong::start_loading_image_library();
+  if (cmd->parsed() || validate_cmd->parsed() || phong::parsed(*compare)) phong::start_loading_image_library();
   if (cmd->parsed()) return run_render(render, *pool);
   if (export_cmd->parsed()) return run_export(exp);
   if (validate_cmd->parsed()) return run_validate(val);
+  if (explain.parsed()) return explain.run();
+  if (phong::parsed(*compare)) return phong::run_compare(*compare);
   return 2;
 }

@@ -137,6 +137,9 @@ bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {
     return false;
   }
   out = to_image_data(buf);
+  out.file_format = std::string(buf.file_format_name());
+  out.data_type = buf.nativespec().format.c_str();
+  out.color_space = buf.spec().get_string_attribute("oiio:ColorSpace");
   return true;
 }
 

@@ -29,6 +29,12 @@ struct ImageData {
   int width = 0, height = 0, channels = 0;
   std::vector<std::string> channel_names;
   std::vector<float> pixels;  // interleaved
+  // Set by read_image only: the file's format as OIIO names it ("png", "openexr", "jpeg", …)
+  // and its stored sample type ("uint8", "uint16", "half", "float", …).
+  std::string file_format, data_type;
+  // The colour space the file declares, as OIIO reads it ("linear" for a PNG with gAMA 1, as
+  // phong writes 16-bit PNGs; "sRGB"; …), or "" when it declares none.
+  std::string color_space;
 };
 
 // Reads the whole image, or returns false with a diagnostic.

@@ -15,6 +15,7 @@ add_library(phong_renderer
   trace.cpp
   shading.cpp
   render.cpp
+  explain.cpp
   worker_pool.cpp
 )
 target_link_libraries(phong_renderer PUBLIC phong_scene phong_warnings PRIVATE Threads::Threads)

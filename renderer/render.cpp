@@ -16,14 +16,11 @@ namespace {
 
 constexpr int kTileSize = 16;
 
-struct PixelResult {
-  Color color{0}, ambient{0}, diffuse{0}, specular{0};
-};
-
 void store(FloatBuffer& buffer, std::size_t pixel, const Vec3& v) {
-  buffer[pixel * 3 + 0] = static_cast<float>(v.x);
-  buffer[pixel * 3 + 1] = static_cast<float>(v.y);
-  buffer[pixel * 3 + 2] = static_cast<float>(v.z);
+  const std::array<float, 3> f = as_stored(v);
+  buffer[pixel * 3 + 0] = f[0];
+  buffer[pixel * 3 + 1] = f[1];
+  buffer[pixel * 3 + 2] = f[2];
 }
 
 class Renderer {
@@ -41,34 +38,15 @@ class Renderer {
 
  private:
   void render_pixel(int i, int j) {
-    const int n = plan_.samples;
-    const double nw = static_cast<double>(n) * plan_.width, nh = static_cast<double>(n) * plan_.height;
-    PixelResult sum;
-    // Sample (k, l) of pixel (i, j) sits at (i + (k+0.5)/N, j + (l+0.5)/N): written as the
-    // pixel centre of an N× larger image, which is how POV-Ray computes it at N·W × N·H.
-    for (int l = 0; l < n; ++l) {
-      for (int k = 0; k < n; ++k) {
-        const Ray ray = camera_ray(plan_.camera, (static_cast<double>(n) * i + k + 0.5) / nw,
-                                   (static_cast<double>(n) * j + l + 0.5) / nh);
-        const Hit hit = closest_hit(plan_, ray, plan_.epsilon);
-        if (!hit.found()) {
-          sum.color += plan_.background;
-          continue;
-        }
-        const Terms t = shade_(plan_, ray, hit, surface_at(plan_, ray, hit));
-        sum.color += t.ambient + t.diffuse + t.specular;
-        sum.ambient += t.ambient;
-        sum.diffuse += t.diffuse;
-        sum.specular += t.specular;
-      }
-    }
-    const double w = 1.0 / (static_cast<double>(n) * n);
+    const PixelSums sum = sum_samples(
+        plan_, i, j, [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_(plan_, ray, hit, s); },
+        [](int, int, const Ray&, const Hit&, const Surface*, const Terms*, const Color&) {});
     const auto pixel = static_cast<std::size_t>(j) * static_cast<std::size_t>(plan_.width) + static_cast<std::size_t>(i);
-    store(out_.color, pixel, sum.color * w);
+    store(out_.color, pixel, pixel_mean(plan_, sum.color));
     if (!settings_.layers) return;
-    store(out_.ambient, pixel, sum.ambient * w);
-    store(out_.diffuse, pixel, sum.diffuse * w);
-    store(out_.specular, pixel, sum.specular * w);
+    store(out_.ambient, pixel, pixel_mean(plan_, sum.ambient));
+    store(out_.diffuse, pixel, pixel_mean(plan_, sum.diffuse));
+    store(out_.specular, pixel, pixel_mean(plan_, sum.specular));
     const Ray centre = camera_ray(plan_.camera, (i + 0.5) / plan_.width, (j + 0.5) / plan_.height);
     const Hit hit = closest_hit(plan_, centre, plan_.epsilon);
     if (hit.found()) {

@@ -3,10 +3,13 @@
 // thread count. Knows nothing of files (image/ writes them).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "renderer/large_buffer.h"
 #include "renderer/render_plan.h"
+#include "renderer/shading.h"
+#include "renderer/trace.h"
 
 namespace phong {
 
@@ -41,5 +44,67 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings);
 // The camera ray through continuous image position (px, py) ∈ [0, W] × [0, H], given as the
 // fractions px/W and py/H.
 Ray camera_ray(const CameraFrame& camera, double fx, double fy);
+
+// ---- one pixel, as render() forms it (shared with explain_pixel, renderer/explain.h) ----------
+
+// Sample (k, l) of pixel (i, j), k the column and l the row of the N×N grid, sits at
+// (i + (k+0.5)/N, j + (l+0.5)/N): written as the pixel centre of an N× larger image, which is
+// how POV-Ray computes it at N·W × N·H. These are the fractions camera_ray() takes.
+struct SamplePosition {
+  double fx = 0, fy = 0;
+};
+inline SamplePosition sample_position(const RenderPlan& plan, int i, int j, int k, int l) {
+  const int n = plan.samples;
+  const double nw = static_cast<double>(n) * plan.width, nh = static_cast<double>(n) * plan.height;
+  return {(static_cast<double>(n) * i + k + 0.5) / nw, (static_cast<double>(n) * j + l + 0.5) / nh};
+}
+
+struct PixelSums {
+  Color color{0}, ambient{0}, diffuse{0}, specular{0};
+};
+
+// Every sample of pixel (i, j), rows l then columns k, summed in that order: a sample that hits
+// has the value ambient + diffuse + specular of shade_fn(ray, hit, surface) (which returns
+// Terms), one that misses the background. observe(k, l, ray, hit, surface, terms, value)
+// follows each sample, with null surface and terms where it missed.
+template <class ShadeFn, class Observe>
+inline PixelSums sum_samples(const RenderPlan& plan, int i, int j, ShadeFn&& shade_fn, Observe&& observe) {
+  const int n = plan.samples;
+  PixelSums sum;
+  for (int l = 0; l < n; ++l) {
+    for (int k = 0; k < n; ++k) {
+      const SamplePosition p = sample_position(plan, i, j, k, l);
+      const Ray ray = camera_ray(plan.camera, p.fx, p.fy);
+      const Hit hit = closest_hit(plan, ray, plan.epsilon);
+      if (!hit.found()) {
+        sum.color += plan.background;
+        observe(k, l, ray, hit, static_cast<const Surface*>(nullptr), static_cast<const Terms*>(nullptr),
+                plan.background);
+        continue;
+      }
+      const Surface surface = surface_at(plan, ray, hit);
+      const Terms t = shade_fn(ray, hit, surface);
+      const Color value = t.ambient + t.diffuse + t.specular;
+      sum.color += value;
+      sum.ambient += t.ambient;
+      sum.diffuse += t.diffuse;
+      sum.specular += t.specular;
+      observe(k, l, ray, hit, &surface, &t, value);
+    }
+  }
+  return sum;
+}
+
+// The mean of N×N sample sums with equal weights, as render() forms it.
+inline Color pixel_mean(const RenderPlan& plan, const Color& sum) {
+  const int n = plan.samples;
+  const double w = 1.0 / (static_cast<double>(n) * n);
+  return sum * w;
+}
+
+// A double RGB (or XYZ) as render() stores it in a float layer.
+inline std::array<float, 3> as_stored(const Vec3& v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
 
 }  // namespace phong

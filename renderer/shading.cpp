@@ -24,41 +24,86 @@ namespace {
 // with every flag true this is the generic path. Each dropped branch is one whose result is
 // fixed for the scene: ks = 0 skips the specular term anyway, f_att = 1 multiplies exactly,
 // and a light without shadows never traces one.
-template <bool kSpecular, bool kAttenuation, bool kShadows>
+//
+// kRecord (the generic path only, for explain_pixel): also writes every decision and each
+// contribution to *rec. Each recorded value is the very one the shading uses; without kRecord
+// the code is exactly the unrecorded form.
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kRecord = false>
 inline void add_light(const RenderPlan& plan, const LightPlan& light, const Material& m, const Vec3& P,
-                      const Vec3& N, const Vec3& V, const Hit& hit, const Surface& surface, Terms& terms) {
+                      const Vec3& N, const Vec3& V, const Hit& hit, const Surface& surface, Terms& terms,
+                      [[maybe_unused]] LightRecord* rec = nullptr) {
   const Color& O = m.color;
   Vec3 L;
   double d;
   if (light.type == LightType::point) {
     const Vec3 to_light = light.position - P;
     d = safe_length(to_light);
-    if (d == 0) return;  // the light sits on the surface: no direction to it
+    if constexpr (kRecord) rec->d = d;
+    if (d == 0) {  // the light sits on the surface: no direction to it
+      if constexpr (kRecord) rec->outcome = LightOutcome::on_surface;
+      return;
+    }
     L = to_light / d;
   } else {
     L = light.to_light;
     d = std::numeric_limits<double>::infinity();
   }
   const double NdotL = std::min(glm::dot(N, L), 1.0);
-  if (NdotL <= 0) return;  // light behind the surface: no diffuse, no specular, no shadow ray
+  if constexpr (kRecord) {
+    rec->L = L;
+    rec->d = d;
+    rec->n_dot_l = NdotL;
+    const Vec3 R = 2.0 * NdotL * N - L;  // as below, for the record even where unused
+    rec->v_dot_r = std::clamp(glm::dot(V, R), 0.0, 1.0);
+  }
+  if (NdotL <= 0) {  // light behind the surface: no diffuse, no specular, no shadow ray
+    if constexpr (kRecord) rec->outcome = LightOutcome::behind;
+    return;
+  }
   double f_att = 1.0;
   if constexpr (kAttenuation) {
     f_att = light.type == LightType::point ? attenuation_factor(light.attenuation, d) : 1.0;
-    if (f_att == 0) return;  // beyond a windowed light's radius: no shadow ray either
+    if constexpr (kRecord) {
+      rec->f_att = f_att;
+      rec->f_att_known = true;
+    }
+    if (f_att == 0) {  // beyond a windowed light's radius: no shadow ray either
+      if constexpr (kRecord) rec->outcome = LightOutcome::out_of_range;
+      return;
+    }
   }
   if constexpr (kShadows) {
     if (light.shadows) {
       const double t_max = light.type == LightType::point ? d - plan.epsilon : d;
-      if (occluded(plan, {P, L}, plan.epsilon, t_max, shadow_origin(hit, surface, L))) return;  // S_i = 0
+      const ShadowOrigin origin = shadow_origin(hit, surface, L);
+      if constexpr (kRecord) {
+        rec->shadow_traced = true;
+        rec->shadow_t_max = t_max;
+        rec->shadow_origin = origin;
+      }
+      if (occluded(plan, {P, L}, plan.epsilon, t_max, origin)) {  // S_i = 0
+        if constexpr (kRecord) rec->outcome = LightOutcome::shadowed;
+        return;
+      }
     }
   }
   const Color Ip = kAttenuation ? light.intensity * f_att : light.intensity;
-  terms.diffuse += Ip * (m.kd * NdotL) * O;  // Ip·f_att·Kd·O·(L·N)
+  const Color diffuse = Ip * (m.kd * NdotL) * O;  // Ip·f_att·Kd·O·(L·N)
+  terms.diffuse += diffuse;
+  if constexpr (kRecord) {
+    rec->outcome = LightOutcome::lit;
+    rec->diffuse = diffuse;
+  }
   if constexpr (kSpecular) {
     if (m.ks > 0) {
       const Vec3 R = 2.0 * NdotL * N - L;                          // L mirrored about N
       const double VdotR = std::clamp(glm::dot(V, R), 0.0, 1.0);  // clamped before pow
-      terms.specular += Ip * (m.ks * std::pow(VdotR, m.n));       // Ip·f_att·Ks·max(V·R,0)^n
+      const Color specular = Ip * (m.ks * std::pow(VdotR, m.n));  // Ip·f_att·Ks·max(V·R,0)^n
+      terms.specular += specular;
+      if constexpr (kRecord) {
+        rec->v_dot_r = VdotR;
+        rec->specular = specular;
+      }
     }
   }
 }
@@ -79,8 +124,9 @@ const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P) {
   return lights;
 }
 
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull>
-Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord>
+inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
+                        [[maybe_unused]] std::vector<LightRecord>* records) {
   const Material& m = plan.materials[static_cast<std::size_t>(surface.material)];
   const Vec3& N = surface.normal;
   const Vec3 V = -ray.direction;
@@ -92,11 +138,25 @@ Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const S
     for (int i : lights_in_range(plan, P))
       add_light<kSpecular, kAttenuation, kShadows>(plan, plan.lights[static_cast<std::size_t>(i)], m, P, N, V, hit,
                                                    surface, terms);
+  } else if constexpr (kRecord) {
+    static_assert(kSpecular && kAttenuation && kShadows, "only the generic path records");
+    records->assign(plan.lights.size(), LightRecord{});
+    for (std::size_t i = 0; i < plan.lights.size(); ++i) {
+      LightRecord& rec = (*records)[i];
+      rec.index = static_cast<int>(i);
+      add_light<true, true, true, true>(plan, plan.lights[i], m, P, N, V, hit, surface, terms, &rec);
+    }
   } else {
     for (const LightPlan& light : plan.lights)
       add_light<kSpecular, kAttenuation, kShadows>(plan, light, m, P, N, V, hit, surface, terms);
   }
   return terms;
+}
+
+// The ShadeFunction of each path (no recording).
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull>
+Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
+  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false>(plan, ray, hit, surface, nullptr);
 }
 
 template <bool kSpecular, bool kAttenuation, bool kShadows>
@@ -119,6 +179,22 @@ ShadeFunction pick(bool attenuation, bool shadows, bool cull) {
 
 Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
   return shade_with<true, true, true, false>(plan, ray, hit, surface);
+}
+
+Terms shade_recorded(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
+                     std::vector<LightRecord>& lights) {
+  return shade_impl<true, true, true, false, true>(plan, ray, hit, surface, &lights);
+}
+
+const char* to_string(LightOutcome outcome) {
+  switch (outcome) {
+    case LightOutcome::lit: return "lit";
+    case LightOutcome::on_surface: return "on_surface";
+    case LightOutcome::behind: return "behind";
+    case LightOutcome::out_of_range: return "out_of_range";
+    case LightOutcome::shadowed: return "shadowed";
+  }
+  return "?";
 }
 
 ShadeFunction shade_function(const RenderPlan& plan) {

@@ -4,6 +4,8 @@
 // the renderer can write each as its own layer.
 #pragma once
 
+#include <vector>
+
 #include "renderer/trace.h"
 
 namespace phong {
@@ -24,6 +26,41 @@ ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L
 // Shades the surface seen by `ray` (V = −ray.direction), with shadow rays as lights require.
 // The generic path: every light, every term (the reference the specialised paths must equal).
 Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface);
+
+// What the generic path decided for one light at one sample, in the order of docs/model.md's
+// tests (`phong explain`, renderer/explain.h). Recorded by the very code that shades.
+enum class LightOutcome : unsigned char {
+  lit,         // contributes `diffuse` + `specular` (either may still be 0: kd = 0, ks = 0, black light)
+  on_surface,  // d = 0: no direction to the light
+  behind,      // N·L ≤ 0: no diffuse, no specular, no shadow ray
+  out_of_range,  // f_att = 0 (at or beyond a windowed light's radius): no shadow ray either
+  shadowed,    // the shadow ray met an object: S = 0
+};
+const char* to_string(LightOutcome outcome);
+
+struct LightRecord {
+  int index = -1;            // in RenderPlan::lights (= the scene's "lights")
+  LightOutcome outcome = LightOutcome::lit;
+  Vec3 L{0, 0, 0};           // unit, towards the light (0 for on_surface)
+  double d = 0;              // distance to a point light; +∞ for a directional light
+  double n_dot_l = 0;        // min(N·L, 1), as the diffuse term uses it
+  double v_dot_r = 0;        // clamp(V·R, 0, 1), the base of the highlight's power (computed
+                             // wherever L is defined, even where the term is not used)
+  double f_att = 1;          // f_att(d); 1 for directional lights and where never reached
+  bool f_att_known = false;  // false when a test before the attenuation ended the light
+  bool shadow_traced = false;  // a shadow ray was traced (light casts shadows, lit so far)
+  double shadow_t_max = 0;   // the shadow ray's range (ε, shadow_t_max)
+  ShadowOrigin shadow_origin;  // the primitive the shadow ray leaves from, and whether it is skipped
+  Color diffuse{0, 0, 0};    // exactly what was added to Terms::diffuse, in light order
+  Color specular{0, 0, 0};   // exactly what was added to Terms::specular
+};
+
+// shade() with every light's decisions appended to `lights` (cleared first): the generic
+// path's template with its recording switch on, so the same expressions in the same order, each
+// light's contribution computed once and both added and recorded; the terms are bit for bit
+// those shade() returns (tests/renderer/explain_test.cpp). The fast paths never record.
+Terms shade_recorded(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
+                     std::vector<LightRecord>& lights);
 
 // The shading path for this plan, chosen once per render: specialised to plan.features
 // (no specular, attenuation or shadow code where the scene has none) and visiting only the

@@ -123,7 +123,9 @@ class SceneValidation {
     LoadResult loaded = load_scene_file(report_.scene);
     if (!loaded.ok()) throw Failure(format(loaded.errors));
     scene_ = std::move(loaded.scene);
+    const Output own = scene_.output;
     if (adjust_) adjust_(scene_);
+    report_.explain_options = explain_options(own, scene_.output);
     name_everything();
     povray_ = find_povray();
     if (povray_.empty()) throw Failure("POV-Ray not found on PATH (install the Debian package povray, or set PHONG_POVRAY)");
@@ -463,6 +465,14 @@ class SceneValidation {
 };
 
 }  // namespace
+
+std::string explain_options(const Output& own, const Output& used) {
+  std::string s;
+  if (used.width != own.width || used.height != own.height)
+    s += " --width " + std::to_string(used.width) + " --height " + std::to_string(used.height);
+  if (used.samples != own.samples) s += " --samples " + std::to_string(used.samples);
+  return s;
+}
 
 const char* to_string(PixelClass c) {
   switch (c) {

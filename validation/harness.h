@@ -77,6 +77,9 @@ const char* to_string(ValidationStatus s);  // "PASS", "FAIL", "ERROR"
 
 struct SceneReport {
   std::filesystem::path scene;
+  // What `phong explain SCENE X Y` needs to see the pixels compared: the --width, --height
+  // and --samples that replaced the scene file's (explain_options), or "".
+  std::string explain_options;
   std::string name;
   ValidationStatus status = ValidationStatus::error;
   bool passed = false;       // status == passed
@@ -108,6 +111,10 @@ std::span<const HeatmapClass> heatmap_classes();
 
 // The largest share of the image where the renderers may see different objects.
 inline constexpr double kMaxSilhouetteFraction = 0.001;
+
+// " --width W --height H --samples N", each only where `used` differs from the scene file's own
+// output, so that a printed `phong explain` command shows the pixel the comparison saw.
+std::string explain_options(const Output& own, const Output& used);
 
 // `adjust` may change the loaded scene before anything is rendered (e.g. the output size).
 SceneReport validate_scene(const std::filesystem::path& scene_file, const ValidateOptions& options,

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/file_io.h"
+#include "validation/compare_image.h"
 #include "validation/harness.h"
 
 namespace phong {
@@ -73,7 +74,8 @@ std::string shell_word(const std::string& s) {
 }
 
 std::string explain_command(const SceneReport& r, int x, int y) {
-  return "phong explain " + shell_word(r.scene.string()) + " " + std::to_string(x) + " " + std::to_string(y);
+  return "phong explain " + shell_word(r.scene.string()) + " " + std::to_string(x) + " " + std::to_string(y) +
+         r.explain_options;
 }
 
 std::string name_at(const std::vector<std::string>& names, int k) {
@@ -185,6 +187,23 @@ bool listed(const json& r, const std::string& file) {
   for (const json& f : array(r, "files"))
     if (f.is_string() && f.get<std::string>() == file) return true;
   return false;
+}
+
+// One Markdown table row of the listed images (file, title), titles as the header; "" if none.
+template <class Images>
+std::string md_image_row(const json& r, const Images& all) {
+  std::vector<std::pair<std::string, std::string>> images;
+  for (const auto& [file, title] : all)
+    if (listed(r, file)) images.emplace_back(file, title);
+  if (images.empty()) return {};
+  std::ostringstream md;
+  for (const auto& im : images) md << "| " << im.second << " ";
+  md << "|\n";
+  for (std::size_t i = 0; i < images.size(); ++i) md << "|---";
+  md << "|\n";
+  for (const auto& im : images) md << "| ![" << im.second << "](" << im.first << ") ";
+  md << "|\n\n";
+  return md.str();
 }
 
 // "light 1 diffuse" → "light 1 (key) diffuse" where the scene names light 1 "key".
@@ -415,17 +434,7 @@ std::string markdown(const json& r, const fs::path& dir) {
           "its limit.\n\n";
   }
 
-  std::vector<std::pair<std::string, std::string>> images;
-  for (const auto& [file, title] : kImages)
-    if (listed(r, file)) images.emplace_back(file, title);
-  if (!images.empty()) {
-    for (const auto& im : images) md << "| " << im.second << " ";
-    md << "|\n";
-    for (std::size_t i = 0; i < images.size(); ++i) md << "|---";
-    md << "|\n";
-    for (const auto& im : images) md << "| ![" << im.second << "](" << im.first << ") ";
-    md << "|\n\n";
-  }
+  md << md_image_row(r, kImages);
   if (listed(r, "heatmap.png")) md << md_heatmap_legend(heatmap_of(r)) << "\n";
   if (status == "ERROR") {
     const json& files = array(r, "files");
@@ -913,6 +922,240 @@ Diagnostics write_reports(const std::vector<SceneReport>& reports, const Validat
     for (const Diagnostic& d : write_text(dir / "report.md", markdown(j, dir))) errors.push_back(d);
   }
   for (const Diagnostic& d : write_index(options.report_dir)) errors.push_back(d);
+  return errors;
+}
+
+// ---- phong compare's report (validation/compare_image.h) ----------------------------------------
+// One folder per comparison: report.json (everything), report.md and a self-contained
+// report.html, sharing validate's formatting helpers, styles and colour ramp.
+
+namespace {
+
+constexpr const char* kCompareFormat = "phong-compare-report";
+constexpr int kCompareVersion = 1;
+const char* const kCompareImages[][2] = {{"phong.png", "phong"}, {"image.png", "the image"}, {"heatmap.png", "error"}};
+constexpr const char* kEdgeRule =
+    "an edge pixel is one where phong's samples in the pixel or in one of its 8 neighbours see different objects "
+    "(or the background): other renderers antialias and filter edges their own way, so edge pixels are counted "
+    "and left out; every other (interior) pixel is held to the thresholds";
+
+json compare_heatmap_json(const CompareReport& r) {
+  return {{"file", "heatmap.png"},
+          {"value", "the largest channel error of each pixel, in LSB of the image's format"},
+          {"colour_map", "inferno"},
+          {"full_scale_lsb", 4 * std::max(r.fail_lsb, 0.25)},
+          {"classes", json::array({{{"pixel_class", "edge"}, {"colour", "#808080"}, {"meaning", kEdgeRule}}})}};
+}
+
+json compare_json(const CompareReport& r) {
+  static const char* const channel_names[] = {"R", "G", "B"};
+  json worst = json::array();
+  for (const ComparePixel& f : r.worst)
+    worst.push_back({{"x", f.x}, {"y", f.y}, {"channel", f.channel},
+                     {"channel_name", f.channel >= 0 && f.channel < 3 ? channel_names[f.channel] : ""},
+                     {"phong", f.phong}, {"image", f.image}, {"error_lsb", f.error_lsb}, {"over_fail", f.over_fail},
+                     {"objects", f.objects}, {"explain", compare_explain_command(r, f.x, f.y)}});
+  json diagnosis = json::array();
+  for (const DiagnosisFinding& d : r.diagnosis)
+    diagnosis.push_back({{"code", d.code}, {"message", d.message}, {"light", d.light},
+                         {"light_name", name_at(r.light_names, d.light)}, {"residual_before", d.residual_before},
+                         {"residual_after", d.residual_after}, {"parameter", d.parameter}});
+  std::vector<std::string> files = r.files;
+  for (const char* own : {"report.json", "report.md", "report.html"})
+    if (std::find(files.begin(), files.end(), own) == files.end()) files.push_back(own);
+  json stats = to_json(r.stats);
+  stats["max_linear"] = r.max_linear;
+  stats["pixels_over_warn"] = r.over_warn;
+  stats["pixels_over_fail"] = r.over_fail;
+  return {{"format", kCompareFormat}, {"version", kCompareVersion}, {"status", to_string(r.status)},
+          {"exit_status", static_cast<int>(r.status)}, {"scene", r.scene.string()}, {"image", r.image.string()},
+          {"width", r.width}, {"height", r.height}, {"samples", r.samples}, {"scene_width", r.scene_width},
+          {"scene_height", r.scene_height},
+          {"image_format", {{"file_format", r.file_format}, {"data_type", r.data_type}, {"bits", r.bits},
+                            {"float", r.float_format}}},
+          {"encoding", {{"decoded_as", to_string(r.encoding)}, {"reason", r.encoding_reason}}},
+          {"thresholds", {{"lsb", r.lsb}, {"lsb_floor", r.lsb_floor}, {"lsb_meaning", r.lsb_meaning},
+                          {"fail_lsb", r.fail_lsb}, {"warn_lsb", r.warn_lsb}, {"fail_percent", r.fail_percent},
+                          {"reason", r.threshold_reason}}},
+          {"pixel_origin", kPixelOrigin}, {"pixels", r.pixels}, {"edge_pixels", r.edge_pixels},
+          {"interior_pixels", r.interior_pixels}, {"edge_rule", kEdgeRule}, {"stats", stats}, {"worst", worst},
+          {"explain", r.worst.empty() ? std::string() : compare_explain_command(r, r.worst.front().x, r.worst.front().y)},
+          {"diagnosis", diagnosis}, {"names", {{"objects", r.object_names}, {"lights", r.light_names}}},
+          {"files", files}, {"heatmap", compare_heatmap_json(r)}, {"phong_seconds", r.phong_seconds},
+          {"diagnose_seconds", r.diagnose_seconds}};
+}
+
+std::string compare_verdict(const json& j) {
+  const json& t = j["thresholds"];
+  const json& s = j["stats"];
+  std::ostringstream o;
+  o << integer(s, "pixels_over_fail") << " of " << integer(j, "interior_pixels") << " interior pixels over --fail "
+    << fixed(number(t, "fail_lsb"), 2) << " LSB (allowed: " << fixed(number(t, "fail_percent"), 3) << " %), "
+    << integer(s, "pixels_over_warn") << " over --warn " << fixed(number(t, "warn_lsb"), 2) << " LSB; max "
+    << fixed(number(s, "max_lsb"), 3) << " LSB at " << max_at(s) << "; " << integer(j, "edge_pixels")
+    << " edge pixels excluded";
+  return o.str();
+}
+
+std::string compare_markdown(const json& j, const fs::path& dir) {
+  std::ostringstream md;
+  const json& t = j["thresholds"];
+  const json& s = j["stats"];
+  const json& f = j["image_format"];
+  md << "# " << text(j, "image") << " against phong: " << text(j, "status") << "\n\n"
+     << "Scene `" << text(j, "scene") << "` rendered by phong at the image's size, " << integer(j, "width") << "×"
+     << integer(j, "height") << " pixels, " << integer(j, "samples") << "×" << integer(j, "samples")
+     << " samples per pixel. " << compare_verdict(j) << ".\n\n";
+  md << md_image_row(j, kCompareImages);
+  if (listed(j, "heatmap.png"))
+    md << "Heatmap: " << text(j["heatmap"], "value") << ", black (0) to yellow (≥ "
+       << fixed(number(j["heatmap"], "full_scale_lsb"), 2) << " LSB); edge pixels grey.\n\n";
+  md << "## Thresholds\n\n"
+     << "* image: " << text(f, "file_format") << ", " << text(f, "data_type") << "; decoded as "
+     << text(j["encoding"], "decoded_as") << " (" << cell(text(j["encoding"], "reason")) << ")\n"
+     << "* " << cell(text(t, "lsb_meaning")) << "\n"
+     << "* --fail " << fixed(number(t, "fail_lsb"), 2) << " LSB, --warn " << fixed(number(t, "warn_lsb"), 2)
+     << " LSB, --fail-percent " << fixed(number(t, "fail_percent"), 3) << ": " << cell(text(t, "reason")) << "\n"
+     << "* edges: " << kEdgeRule << "\n\n";
+  md << "## Statistics\n\nInterior pixels only; errors in LSB. " << kPixelOriginSentence << "\n\n"
+     << "| pixels | interior | edge | max (LSB) | at (x, y) | mean | RMS | PSNR dB | > warn | > fail | > 0.5 | > 1 | > 2 | > 4 |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const json over = s.value("pixels_over_lsb", json::object());
+  md << "| " << integer(j, "pixels") << " | " << integer(j, "interior_pixels") << " | " << integer(j, "edge_pixels")
+     << " | " << fixed(number(s, "max_lsb"), 3) << " | " << max_at(s) << " | " << fixed(number(s, "mean_lsb"), 4)
+     << " | " << fixed(number(s, "rms_lsb"), 4) << " | "
+     << (s.value("psnr_db", json()).is_number() ? fixed(number(s, "psnr_db"), 1) : "∞") << " | "
+     << integer(s, "pixels_over_warn") << " | " << integer(s, "pixels_over_fail");
+  for (const char* th : {"0.5", "1", "2", "4"}) md << " | " << integer(over, th);
+  md << " |\n\nLargest interior difference in linear values: " << value_text(number(s, "max_linear")) << ".\n";
+
+  const json& worst = array(j, "worst");
+  if (!worst.empty()) {
+    md << "\n## Worst pixels\n\nOver --warn, the worst first; values linear (the image decoded). Inspect a pixel "
+          "with the command beside it.\n\n"
+       << "| pixel (x, y) | channel | phong | image | error (LSB) | over --fail | objects | inspect |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (const json& w : worst)
+      md << "| (" << integer(w, "x") << ", " << integer(w, "y") << ") | " << text(w, "channel_name") << " | "
+         << value_text(number(w, "phong")) << " | " << value_text(number(w, "image")) << " | "
+         << fixed(number(w, "error_lsb"), 3) << " | " << (flag(w, "over_fail") ? "yes" : "no") << " | "
+         << cell(joined(array(w, "objects"), ", ")) << " | `" << text(w, "explain") << "` |\n";
+  }
+  const json& diagnosis = array(j, "diagnosis");
+  if (!diagnosis.empty()) {
+    md << "\n## Diagnosis\n\nHypotheses that explain the difference, the most explaining first (RMS over the "
+          "interior, linear, before and after applying each).\n\n"
+       << "| code | finding | light | parameter | residual before | after |\n|---|---|---|---|---|---|\n";
+    for (const json& d : diagnosis)
+      md << "| `" << text(d, "code") << "` | " << cell(text(d, "message")) << " | " << cell(light_label(d)) << " | "
+         << cell(text(d, "parameter")) << " | " << value_text(number(d, "residual_before")) << " | "
+         << value_text(number(d, "residual_after")) << " |\n";
+  } else if (text(j, "status") != "PASS") {
+    md << "\n## Diagnosis\n\nNo hypothesis explains the difference.\n";
+  }
+  md << "\n## Files\n\n";
+  for (const json& file : array(j, "files")) {
+    if (!file.is_string()) continue;
+    const std::string name = file.get<std::string>();
+    const bool own = name.rfind("report.", 0) == 0;
+    md << "[" << name << "](" << url(name) << ")" << (own || fs::exists(dir / name) ? "" : " (missing)") << " ";
+  }
+  md << "\n\nphong " << fixed(number(j, "phong_seconds"), 2) << " s, diagnosis " << fixed(number(j, "diagnose_seconds"), 2)
+     << " s.\n";
+  return md.str();
+}
+
+std::string compare_html(const json& j, const fs::path& dir) {
+  std::ostringstream h;
+  const json& t = j["thresholds"];
+  const json& s = j["stats"];
+  const json& f = j["image_format"];
+  const std::string status = text(j, "status");
+  const std::string badge_class = status == "PASS" ? "PASS" : status == "WARNING" ? "ERROR" : "FAIL";
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" << esc(text(j, "image"))
+    << " against phong: " << esc(status) << "</title>\n<style>" << kCss << "</style>\n</head>\n<body>\n<h1>"
+    << esc(text(j, "image")) << " against phong <span class=\"badge " << badge_class << "\">" << esc(status)
+    << "</span></h1>\n<p class=\"note\">Scene <code>" << esc(text(j, "scene")) << "</code> rendered by phong at "
+    << integer(j, "width") << "×" << integer(j, "height") << " pixels, " << integer(j, "samples") << "×"
+    << integer(j, "samples") << " samples per pixel.</p>\n<p class=\"totals\">" << esc(compare_verdict(j)) << "</p>\n";
+  const long long w = integer(j, "width");
+  const long long zoom = w > 0 ? std::clamp<long long>(360 / w, 1, 16) : 1;
+  h << "<div class=\"images\">";
+  for (const auto& [file, title] : kCompareImages) {
+    if (!listed(j, file)) continue;
+    h << "<figure>";
+    if (fs::exists(dir / file))
+      h << "<a href=\"" << file << "\"><img src=\"" << file << "\" alt=\"" << title << "\" width=\"" << w * zoom
+        << "\"></a>";
+    else
+      h << "<div class=\"missing\">" << file << " is listed in report.json but missing</div>";
+    h << "<figcaption>" << title << (zoom > 1 ? " (×" + std::to_string(zoom) + ")" : "") << "</figcaption></figure>";
+  }
+  h << "</div>\n";
+  if (listed(j, "heatmap.png"))
+    h << "<div class=\"legend\">" << html_ramp(j["heatmap"]) << "<ul class=\"classes\"><li><span class=\"swatch\" "
+      << "style=\"background: #808080\"></span><b>edge</b>: excluded</li></ul></div>\n";
+  h << "<h3>Thresholds</h3><ul><li>image: " << esc(text(f, "file_format")) << ", " << esc(text(f, "data_type"))
+    << "; decoded as " << esc(text(j["encoding"], "decoded_as")) << " (" << esc(text(j["encoding"], "reason"))
+    << ")</li><li>" << esc(text(t, "lsb_meaning")) << "</li><li>--fail " << fixed(number(t, "fail_lsb"), 2)
+    << " LSB, --warn " << fixed(number(t, "warn_lsb"), 2) << " LSB, --fail-percent " << fixed(number(t, "fail_percent"), 3)
+    << ": " << esc(text(t, "reason")) << "</li><li>edges: " << esc(kEdgeRule) << "</li></ul>\n";
+  h << "<h3>Statistics</h3><p class=\"note\">Interior pixels only; errors in LSB. " << kPixelOriginSentence
+    << "</p><div class=\"scroll\"><table><tr><th>pixels</th><th>interior</th><th>edge</th><th>max</th><th>at (x, y)</th>"
+    << "<th>mean</th><th>RMS</th><th>PSNR dB</th><th>&gt; warn</th><th>&gt; fail</th><th>&gt; 0.5</th><th>&gt; 1</th>"
+    << "<th>&gt; 2</th><th>&gt; 4</th></tr>\n<tr>";
+  const json over = s.value("pixels_over_lsb", json::object());
+  h << td(std::to_string(integer(j, "pixels")), true) << td(std::to_string(integer(j, "interior_pixels")), true)
+    << td(std::to_string(integer(j, "edge_pixels")), true) << td(fixed(number(s, "max_lsb"), 3), true)
+    << td(max_at(s), true) << td(fixed(number(s, "mean_lsb"), 4), true) << td(fixed(number(s, "rms_lsb"), 4), true)
+    << td(s.value("psnr_db", json()).is_number() ? fixed(number(s, "psnr_db"), 1) : "∞", true)
+    << td(std::to_string(integer(s, "pixels_over_warn")), true) << td(std::to_string(integer(s, "pixels_over_fail")), true);
+  for (const char* th : {"0.5", "1", "2", "4"}) h << td(std::to_string(integer(over, th)), true);
+  h << "</tr></table></div>\n";
+  const json& worst = array(j, "worst");
+  if (!worst.empty()) {
+    h << "<h3>Worst pixels</h3><p class=\"note\">Over --warn, the worst first; values linear.</p><div class=\"scroll\">"
+      << "<table><tr><th>pixel (x, y)</th><th>channel</th><th>phong</th><th>image</th><th>error (LSB)</th>"
+      << "<th>over --fail</th><th>objects</th><th>inspect</th></tr>\n";
+    for (const json& p : worst)
+      h << "<tr" << (flag(p, "over_fail") ? " class=\"bad\"" : "") << ">"
+        << td("(" + std::to_string(integer(p, "x")) + ", " + std::to_string(integer(p, "y")) + ")", true)
+        << td(esc(text(p, "channel_name"))) << td(value_text(number(p, "phong")), true)
+        << td(value_text(number(p, "image")), true) << td(fixed(number(p, "error_lsb"), 3), true)
+        << td(flag(p, "over_fail") ? "yes" : "no") << td(esc(joined(array(p, "objects"), ", ")))
+        << "<td class=\"cmd\"><code>" << esc(text(p, "explain")) << "</code></td></tr>\n";
+    h << "</table></div>\n";
+  }
+  const json& diagnosis = array(j, "diagnosis");
+  if (!diagnosis.empty()) {
+    h << "<h3>Diagnosis</h3><div class=\"scroll\"><table><tr><th>code</th><th>finding</th><th>light</th>"
+      << "<th>parameter</th><th>residual before</th><th>after</th></tr>\n";
+    for (const json& d : diagnosis)
+      h << "<tr><td class=\"nw\"><code>" << esc(text(d, "code")) << "</code></td>" << td(esc(text(d, "message")))
+        << "<td class=\"nw\">" << esc(light_label(d)) << "</td>" << td(esc(text(d, "parameter")))
+        << td(value_text(number(d, "residual_before")), true) << td(value_text(number(d, "residual_after")), true)
+        << "</tr>\n";
+    h << "</table></div>\n";
+  } else if (status != "PASS") {
+    h << "<h3>Diagnosis</h3><p>No hypothesis explains the difference.</p>\n";
+  }
+  h << "<p class=\"note\">Files:";
+  for (const json& file : array(j, "files"))
+    if (file.is_string()) h << " <a href=\"" << url(file.get<std::string>()) << "\">" << esc(file.get<std::string>()) << "</a>";
+  h << ".</p>\n</body>\n</html>\n";
+  return h.str();
+}
+
+}  // namespace
+
+Diagnostics write_compare_report(CompareReport& report, const fs::path& dir) {
+  for (const char* own : {"report.json", "report.md", "report.html"})
+    if (std::find(report.files.begin(), report.files.end(), own) == report.files.end()) report.files.push_back(own);
+  const json j = compare_json(report);
+  Diagnostics errors = write_text(dir / "report.json", j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  for (const Diagnostic& d : write_text(dir / "report.md", compare_markdown(j, dir))) errors.push_back(d);
+  for (const Diagnostic& d : write_text(dir / "report.html", compare_html(j, dir))) errors.push_back(d);
   return errors;
 }
 

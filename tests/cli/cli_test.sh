@@ -186,6 +186,194 @@ case $case in
     "$phong" validate "$scene" --report "$work/r" --width 16 --height 12 > "$work/pipe" 2>&1 || fail "piped: exit $?"
     grep -q "POV-Ray passes" "$work/pipe" && fail "progress when not on a terminal: $(cat "$work/pipe")"
     ;;
+  compare_exit_status_0_to_4)
+    # idiff's exit status: 0 pass, 1 warning, 2 failure, 3 sizes differ, 4 a file cannot be read.
+    scene="$src/scenes/05-all-terms.json"
+    "$phong" render "$scene" -o "$work/a.png" --width 64 --height 48 || fail "render"
+    "$phong" compare "$scene" "$work/a.png" > "$work/out" 2>&1
+    code=$?
+    [ $code -eq 0 ] || fail "phong's own image: exit $code: $(cat "$work/out")"
+    [ "$(tail -n 1 "$work/out")" = PASS ] || fail "last line: $(tail -n 1 "$work/out")"
+    grep -q "decoded as srgb" "$work/out" || fail "8-bit PNG not decoded as sRGB: $(cat "$work/out")"
+    # Read as linear, every interior pixel is far off: a failure; allowed on 100 % of them, a warning.
+    "$phong" compare "$scene" "$work/a.png" --encoding linear > "$work/out" 2>&1
+    code=$?
+    [ $code -eq 2 ] || fail "--encoding linear: exit $code: $(cat "$work/out")"
+    [ "$(tail -n 1 "$work/out")" = FAILURE ] || fail "last line: $(tail -n 1 "$work/out")"
+    grep -q "inspect: phong explain .*05-all-terms.json [0-9]* [0-9]* --width 64 --height 48" "$work/out" ||
+      fail "no explain hint: $(cat "$work/out")"
+    "$phong" compare "$scene" "$work/a.png" --encoding linear --fail-percent 100 > "$work/out" 2>&1
+    code=$?
+    [ $code -eq 1 ] || fail "--fail-percent 100: exit $code: $(cat "$work/out")"
+    [ "$(tail -n 1 "$work/out")" = WARNING ] || fail "last line: $(tail -n 1 "$work/out")"
+    # Another aspect ratio than the scene's 4:3.
+    "$phong" render "$scene" -o "$work/wide.png" --width 64 --height 20 || fail "render wide"
+    "$phong" compare "$scene" "$work/wide.png" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 3 ] || fail "another aspect: exit $code: $(cat "$work/out" "$work/err")"
+    grep -qF "wide.png: error: the image is 64x20, but the scene's output is 480x360" "$work/err" || fail "message: $(cat "$work/err")"
+    # An image that is not one, and a scene that does not exist or does not parse.
+    echo junk > "$work/junk.png"
+    "$phong" compare "$scene" "$work/junk.png" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 4 ] || fail "unreadable image: exit $code: $(cat "$work/err")"
+    grep -q "junk.png: error: cannot read image" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" compare "$work/none.json" "$work/a.png" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 4 ] || fail "missing scene: exit $code: $(cat "$work/err")"
+    grep -q "none.json: error:" "$work/err" || fail "message: $(cat "$work/err")"
+    printf '{\n  "format": "phong-scene",\n  "version": 1,,\n}\n' > "$work/s.json"
+    "$phong" compare "$work/s.json" "$work/a.png" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 4 ] || fail "bad scene: exit $code: $(cat "$work/err")"
+    grep -q "s.json:3:16: error: syntax error" "$work/err" || fail "not located: $(cat "$work/err")"
+    ;;
+  compare_writes_its_reports)
+    scene="$src/scenes/05-all-terms.json"
+    "$phong" render "$scene" -o "$work/a.png" --width 64 --height 48 || fail "render"
+    # A renderer that encodes twice (sRGB on sRGB): oiiotool's --powc 0.4545 on the display values.
+    oiiotool "$work/a.png" --powc 0.4545 -d uint8 -o "$work/bad.png" || fail "oiiotool"
+    "$phong" compare "$scene" "$work/bad.png" --report "$work/r" > "$work/out" 2>&1
+    code=$?
+    [ $code -eq 2 ] || fail "exit $code: $(cat "$work/out")"
+    for f in report.json report.md report.html heatmap.png phong.png image.png; do
+      [ -f "$work/r/$f" ] || fail "no $f: $(ls "$work/r")"
+    done
+    python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r["status"]=="FAILURE" and r["exit_status"]==2 and isinstance(r["diagnosis"], list) and r["thresholds"]["fail_lsb"]==1 and r["worst"][0]["explain"].startswith("phong explain"), r' "$work/r/report.json" ||
+      fail "report.json"
+    grep -q "^report: $work/r/report.html" "$work/out" || fail "no report line: $(cat "$work/out")"
+    ;;
+  explain_text_names_the_object_and_lights)
+    scene="$src/scenes/08-cylinder-cone-disc.json"
+    "$phong" explain "$scene" 200 240 --sample 4 > "$work/out" 2> "$work/err" || fail "exit $?: $(cat "$work/err")"
+    grep -qF "pixel (200, 240) of 640x480, 3×3 samples" "$work/out" || fail "no pixel line: $(cat "$work/out")"
+    grep -qE "^value  [0-9.e-]+ [0-9.e-]+ [0-9.e-]+" "$work/out" || fail "no value line: $(cat "$work/out")"
+    grep -qF "sample 4 (column 1, row 1) at (200.5, 240.5)" "$work/out" || fail "not sample 4: $(cat "$work/out")"
+    [ "$(grep -c "^sample " "$work/out")" -eq 1 ] || fail "--sample 4 shows other samples: $(cat "$work/out")"
+    grep -qF 'hit      object 1 "pillar" (cylinder) at t' "$work/out" || fail "object not named: $(cat "$work/out")"
+    grep -qF 'light 0 "key" (point, none): lit' "$work/out" || fail "light 0 not named: $(cat "$work/out")"
+    grep -qF 'light 1 "rim" (point, pov_fade): contributes nothing: behind the surface (N·L = -' "$work/out" ||
+      fail "light 1 not explained: $(cat "$work/out")"
+    grep -qE "^  ambient +[0-9.e-]+ +[0-9.e-]+ +[0-9.e-]+$" "$work/out" || fail "no ambient row: $(cat "$work/out")"
+    # Every sample without --sample; a shadowed light names its occluder.
+    "$phong" explain "$src/scenes/showcase.json" 330 300 > "$work/all" || fail "showcase: exit $?"
+    [ "$(grep -c "^sample " "$work/all")" -eq 4 ] || fail "not 4 samples: $(cat "$work/all")"
+    grep -qF 'contributes nothing: shadowed' "$work/all" || fail "no shadow: $(cat "$work/all")"
+    grep -qF 'blocked, nearest occluder object 1 "ball" (sphere) at t' "$work/all" || fail "occluder not named: $(cat "$work/all")"
+    grep -qE "^pixel +[0-9.e-]+ +[0-9.e-]+ +[0-9.e-]+  \(Σ / 4, as float\)" "$work/all" || fail "no pixel row: $(cat "$work/all")"
+    ;;
+  explain_json_value_is_the_rendered_pixel)
+    # The JSON value equals, bit for bit, what `phong render` writes to a 32-bit EXR at that
+    # pixel (read through oiiotool: the pixel cut out into an uncompressed float TIFF). Also:
+    # each sample's terms add up to its value in the order shade forms them, and the mean of
+    # the samples, rounded to float, is the value.
+    command -v oiiotool > /dev/null || { echo "SKIP: oiiotool is needed"; exit 77; }
+    for spec in "showcase.json 330 300" "showcase.json 0 0" "showcase.json 400 330" "08-cylinder-cone-disc.json 200 240" \
+                "validation/07-antialias-3x3.json 60 45" "validation/04-attenuation.json 30 100"; do
+      set -- $spec
+      name=$(basename "$1" .json)
+      [ -f "$work/$name.exr" ] || "$phong" render "$src/scenes/$1" -o "$work/$name.exr" --bits 32 || fail "render $1"
+      "$phong" explain "$src/scenes/$1" "$2" "$3" --json > "$work/e.json" || fail "explain $spec: exit $?"
+      oiiotool "$work/$name.exr" --cut "1x1+$2+$3" -d float --compression none -o "$work/p.tif" || fail "oiiotool $spec"
+      /usr/bin/python3 - "$work/e.json" "$work/p.tif" "$2" "$3" <<'PY' || fail "$spec: $(cat "$work/e.json" | head -40)"
+import json, struct, sys
+e = json.load(open(sys.argv[1]))
+assert e["x"] == int(sys.argv[3]) and e["y"] == int(sys.argv[4]), (e["x"], e["y"])
+b = open(sys.argv[2], "rb").read()
+en = {b"II": "<", b"MM": ">"}[b[:2]]
+ifd = struct.unpack(en + "I", b[4:8])[0]
+tags = {}
+for i in range(struct.unpack(en + "H", b[ifd:ifd + 2])[0]):
+    tag, typ, cnt = struct.unpack(en + "HHI", b[ifd + 2 + 12 * i:ifd + 10 + 12 * i])
+    raw = b[ifd + 10 + 12 * i:ifd + 14 + 12 * i]
+    tags[tag] = struct.unpack(en + "H", raw[:2])[0] if typ == 3 else struct.unpack(en + "I", raw)[0]
+assert tags[256] == 1 and tags[257] == 1 and tags[277] == 3 and tags[259] == 1 and tags.get(284, 1) == 1, tags
+assert tags[279] == 12, tags  # three float32
+rendered = list(struct.unpack(en + "3f", b[tags[273]:tags[273] + 12]))
+assert e["value"] == rendered, ("explain", e["value"], "render", rendered)
+n = e["samples_per_side"]
+assert len(e["samples"]) == n * n
+total = [0.0, 0.0, 0.0]
+for s in e["samples"]:
+    if s["hit"]["object"] >= 0:
+        d = [0.0, 0.0, 0.0]
+        sp = [0.0, 0.0, 0.0]
+        for l in s["lights"]:
+            d = [d[c] + l["diffuse"][c] for c in range(3)]
+            sp = [sp[c] + l["specular"][c] for c in range(3)]
+            assert l["shadowed"] == (l["occluder"] >= 0), l
+        assert d == s["diffuse"] and sp == s["specular"], (d, s["diffuse"], sp, s["specular"])
+        v = [s["ambient"][c] + d[c] + sp[c] for c in range(3)]
+        assert v == s["value"], (v, s["value"])
+    total = [total[c] + s["value"][c] for c in range(3)]
+mean = [struct.unpack("f", struct.pack("f", t * (1.0 / (n * n))))[0] for t in total]
+assert mean == e["value"], (mean, e["value"])
+PY
+    done
+    # --sample K: one sample, the pixel's value still the whole pixel's.
+    "$phong" explain "$src/scenes/showcase.json" 330 300 --json > "$work/all.json" || fail "all samples"
+    "$phong" explain "$src/scenes/showcase.json" 330 300 --json --sample 3 > "$work/k.json" || fail "--sample 3"
+    /usr/bin/python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); assert len(a["samples"])==1 and a["samples"][0]["index"]==3 and a["samples"][0]==b["samples"][3] and a["value"]==b["value"]' \
+      "$work/k.json" "$work/all.json" || fail "--sample 3 is not sample 3 of the whole"
+    ;;
+  explain_errors_exit_1)
+    scene="$src/scenes/showcase.json"
+    "$phong" explain "$scene" 640 0 > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 1 ] || fail "x outside: exit $code"
+    grep -qF "showcase.json: error: pixel (640, 0) is outside the 640x400 image: x must be in 0…639 and y in 0…399" "$work/err" ||
+      fail "message: $(cat "$work/err")"
+    [ -s "$work/out" ] && fail "output beside the error: $(cat "$work/out")"
+    "$phong" explain "$scene" 3 -1 2> "$work/err" > /dev/null
+    [ $? -eq 1 ] || fail "y outside: exit code"
+    grep -qF "pixel (3, -1) is outside the 640x400 image" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" explain "$scene" 3 4 --width 3 2> "$work/err" > /dev/null
+    [ $? -eq 1 ] || fail "x outside the --width: exit code"
+    grep -qF "pixel (3, 4) is outside the 3x400 image" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" explain "$scene" 3 4 --sample 4 2> "$work/err" > /dev/null
+    [ $? -eq 1 ] || fail "sample outside: exit code"
+    grep -qF -- "--sample 4: error: the pixel has 2×2 = 4 samples: K must be in 0…3" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" explain "$scene" 3 4 --samples 3 --sample 8 > /dev/null || fail "--samples 3 has a sample 8"
+    printf '{ "format": "phong-scene", "version": 1, "objects": [ { "type": "sphere", "radius": -1, "material": {} } ] }' > "$work/bad.json"
+    "$phong" explain "$work/bad.json" 0 0 2> "$work/err" > /dev/null
+    [ $? -eq 1 ] || fail "bad scene: exit code"
+    grep -qF "$work/bad.json#/objects/0/radius: error: expected a number > 0, got -1" "$work/err" || fail "message: $(cat "$work/err")"
+    printf '{\n  "format": "phong-scene",\n  "version": 1,,\n}\n' > "$work/s.json"
+    "$phong" explain "$work/s.json" 0 0 2> "$work/err" > /dev/null
+    [ $? -eq 1 ] || fail "syntax error: exit code"
+    grep -q "s.json:3:16: error: syntax error" "$work/err" || fail "message: $(cat "$work/err")"
+    ;;
+  explain_command_printed_by_validate_works)
+    # validate names an unexplained pixel with "phong explain SCENE X Y" (on stderr and in
+    # report.json): that command, run as printed, explains that pixel. At the scene's own size,
+    # since the printed command carries no --width/--height.
+    command -v povray > /dev/null || { echo "SKIP: povray is needed"; exit 77; }
+    scene="$src/scenes/validation/01-sphere-plane.json"
+    real=$(command -v povray)
+    printf '#!/bin/sh\nset -e\nfor a in "$@"; do case "$a" in +O*) out="${a#+O}";; esac; done\n"%s" "$@"\ncase "$out" in *-id.png) ;; *) oiiotool "$out" --fill:color=1,1,1 1x1+3+2 -d uint16 -o "$out";; esac\n' "$real" > "$work/povray"
+    chmod +x "$work/povray"
+    PHONG_POVRAY="$work/povray" "$phong" validate "$scene" --report "$work/r" > "$work/out" 2>&1
+    [ $? -eq 1 ] || fail "the scene did not fail: $(cat "$work/out")"
+    printed=$(sed -n 's/.*(inspect: \(phong explain [^)]*\)).*/\1/p' "$work/out" | head -n 1)
+    [ -n "$printed" ] || fail "no explain command: $(cat "$work/out")"
+    in_report=$(/usr/bin/python3 -c '
+import json, sys
+def walk(v):
+    if isinstance(v, dict):
+        for k, x in v.items():
+            if k == "explain" and isinstance(x, str) and x: yield x
+            else: yield from walk(x)
+    elif isinstance(v, list):
+        for x in v: yield from walk(x)
+print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.json | head -n 1)" 2>/dev/null || true)
+    for cmd in "$printed" "$in_report"; do
+      [ -n "$cmd" ] || continue
+      case "$cmd" in "phong explain "*) ;; *) fail "not a phong explain command: $cmd" ;; esac
+      (cd "$src" && eval "\"\$phong\" ${cmd#phong }") > "$work/ex" 2> "$work/err" || fail "'$cmd' failed: $(cat "$work/err")"
+      grep -qF "pixel (3, 2) of" "$work/ex" || fail "'$cmd' does not explain pixel (3, 2): $(head -3 "$work/ex")"
+    done
+    [ -n "$in_report" ] || echo "note: no explain command in report.json"
+    ;;
   *) fail "unknown case $case" ;;
 esac
 echo "PASS $case"

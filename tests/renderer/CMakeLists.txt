@@ -8,6 +8,8 @@ add_executable(renderer_tests
   specialisation_test.cpp
   round_kinds_test.cpp
   large_buffer_test.cpp
+  explain_test.cpp
 )
 target_link_libraries(renderer_tests PRIVATE phong_renderer phong_scene GTest::gtest_main phong_warnings)
+target_compile_definitions(renderer_tests PRIVATE PHONG_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(renderer_tests PROPERTIES LABELS unit)

@@ -24,8 +24,11 @@ inline int add_material(Scene& s, Color color, double ka, double kd, double ks, 
 // Appends an object of shape S and returns its shape (valid until the next object is added).
 template <typename S>
 S& add_object(Scene& s, S shape, int material, std::string name = "") {
-  s.objects.push_back({std::move(shape), Mat4(1.0), material, std::move(name)});
-  return std::get<S>(s.objects.back().shape);
+  Object& o = s.objects.emplace_back();
+  o.shape.template emplace<S>(std::move(shape));
+  o.material = material;
+  o.name = std::move(name);
+  return std::get<S>(o.shape);
 }
 
 inline Sphere& add_sphere(Scene& s, Vec3 c, double r, int material) {

@@ -12,6 +12,19 @@ target_link_libraries(pixel_classes_tests PRIVATE phong_validation phong_rendere
 target_include_directories(pixel_classes_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(pixel_classes_tests PROPERTIES LABELS unit)
 
+# diagnose() on images from deliberately wrong renderers written in the test (label unit).
+add_executable(diagnose_tests diagnose_test.cpp)
+target_link_libraries(diagnose_tests PRIVATE phong_validation phong_renderer phong_scene GTest::gtest_main phong_warnings)
+target_include_directories(diagnose_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+gtest_discover_tests(diagnose_tests PROPERTIES LABELS unit)
+
+# phong compare's core (compare_image.h): phong's own images in each format compared back, one
+# pixel changed inside or on an edge, encodings, sizes and unreadable files; no POV-Ray (unit).
+add_executable(compare_image_tests compare_image_test.cpp)
+target_link_libraries(compare_image_tests PRIVATE phong_validation phong_image phong_renderer phong_scene
+                      nlohmann_json::nlohmann_json GTest::gtest_main phong_warnings)
+gtest_discover_tests(compare_image_tests PROPERTIES LABELS unit)
+
 file(GLOB validation_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/validation/*.json)
 foreach(scene ${validation_scenes})
   get_filename_component(name ${scene} NAME_WE)

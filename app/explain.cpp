@@ -1,0 +1,370 @@
+// `phong explain`: the text and JSON forms of renderer/explain.h's PixelExplanation.
+#include "app/explain.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "renderer/explain.h"
+#include "renderer/render.h"
+#include "renderer/render_plan.h"
+#include "scene/loader.h"
+
+namespace phong {
+
+namespace {
+
+// ---- JSON: a small tree, numbers written as the shortest text that reads back as the same
+// double (std::to_chars), non-finite numbers as null ------------------------------------------
+
+struct Json {
+  using Array = std::vector<Json>;
+  using Object = std::vector<std::pair<std::string, Json>>;
+  std::variant<std::nullptr_t, bool, long long, double, std::string, Array, Object> v;
+
+  Json() : v(nullptr) {}
+  Json(std::nullptr_t) : v(nullptr) {}
+  Json(bool b) : v(b) {}
+  Json(int i) : v(static_cast<long long>(i)) {}
+  Json(double d) : v(d) {}
+  Json(float f) : v(static_cast<double>(f)) {}
+  Json(const char* s) : v(std::string(s)) {}
+  Json(std::string s) : v(std::move(s)) {}
+  Json(Array a) : v(std::move(a)) {}
+  Json(Object o) : v(std::move(o)) {}
+};
+
+Json vec(const Vec3& p) { return Json::Array{p.x, p.y, p.z}; }
+Json rgb(const std::array<float, 3>& c) { return Json::Array{c[0], c[1], c[2]}; }
+
+void write_string(std::string& out, const std::string& s) {
+  out += '"';
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += '"';
+}
+
+bool is_scalar(const Json& j) {
+  return !std::holds_alternative<Json::Array>(j.v) && !std::holds_alternative<Json::Object>(j.v);
+}
+
+void write(std::string& out, const Json& j, int indent) {
+  const std::string pad(static_cast<std::size_t>(indent) + 2, ' '), end_pad(static_cast<std::size_t>(indent), ' ');
+  if (std::holds_alternative<std::nullptr_t>(j.v)) {
+    out += "null";
+  } else if (const bool* b = std::get_if<bool>(&j.v)) {
+    out += *b ? "true" : "false";
+  } else if (const long long* i = std::get_if<long long>(&j.v)) {
+    out += std::to_string(*i);
+  } else if (const double* d = std::get_if<double>(&j.v)) {
+    if (!std::isfinite(*d)) {
+      out += "null";
+    } else {
+      char buf[64];
+      const auto r = std::to_chars(buf, buf + sizeof buf, *d);  // shortest round-trip form
+      out.append(buf, r.ptr);
+    }
+  } else if (const std::string* s = std::get_if<std::string>(&j.v)) {
+    write_string(out, *s);
+  } else if (const Json::Array* a = std::get_if<Json::Array>(&j.v)) {
+    bool flat = true;
+    for (const Json& e : *a) flat = flat && is_scalar(e);
+    out += '[';
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      if (k > 0) out += flat ? ", " : ",";
+      if (!flat) out += "\n" + pad;
+      write(out, (*a)[k], indent + 2);
+    }
+    if (!flat && !a->empty()) out += "\n" + end_pad;
+    out += ']';
+  } else if (const Json::Object* o = std::get_if<Json::Object>(&j.v)) {
+    out += '{';
+    for (std::size_t k = 0; k < o->size(); ++k) {
+      out += k > 0 ? ",\n" : "\n";
+      out += pad;
+      write_string(out, (*o)[k].first);
+      out += ": ";
+      write(out, (*o)[k].second, indent + 2);
+    }
+    if (!o->empty()) out += "\n" + end_pad;
+    out += '}';
+  }
+}
+
+// ---- what both forms say about a light ---------------------------------------------------------
+
+const char* light_type(const Light& l) { return l.type == LightType::point ? "point" : "directional"; }
+
+const char* attenuation_name(const Light& l) {
+  return std::visit([](const auto& a) { return std::decay_t<decltype(a)>::kName; }, l.attenuation);
+}
+
+Json light_json(const LightExplanation& le, const Light& light) {
+  const LightRecord& r = le.record;
+  const bool has_direction = r.outcome != LightOutcome::on_surface;
+  const bool shadowed = r.outcome == LightOutcome::shadowed;
+  return Json::Object{
+      {"index", r.index},
+      {"name", le.name},
+      {"type", light_type(light)},
+      {"attenuation", light.type == LightType::point ? Json(attenuation_name(light)) : Json(nullptr)},
+      {"outcome", to_string(r.outcome)},
+      {"L", has_direction ? vec(r.L) : Json(nullptr)},
+      {"d", light.type == LightType::point ? Json(r.d) : Json(nullptr)},
+      {"n_dot_l", has_direction ? Json(r.n_dot_l) : Json(nullptr)},
+      {"v_dot_r", has_direction ? Json(r.v_dot_r) : Json(nullptr)},
+      {"f_att", r.f_att_known ? Json(r.f_att) : Json(nullptr)},
+      {"shadow_ray", r.shadow_traced},
+      {"shadow_t_max", r.shadow_traced ? Json(r.shadow_t_max) : Json(nullptr)},
+      {"shadowed", shadowed},
+      {"occluder", le.occluder},
+      {"occluder_name", le.occluder_name},
+      {"occluder_t", le.occluder >= 0 ? Json(le.occluder_t) : Json(nullptr)},
+      {"diffuse", vec(r.diffuse)},
+      {"specular", vec(r.specular)},
+  };
+}
+
+Json sample_json(const SampleExplanation& s, int n, const Scene& scene) {
+  Json::Object hit{{"object", s.object}, {"name", s.name}, {"kind", s.kind}};
+  if (s.hit) {
+    hit.emplace_back("t", s.t);
+    hit.emplace_back("point", vec(s.point));
+    hit.emplace_back("normal_before_face_forwarding", vec(s.normal_before));
+    hit.emplace_back("normal", vec(s.normal));
+    hit.emplace_back("face_forwarded", s.flipped);
+  } else {
+    hit.emplace_back("t", nullptr);
+  }
+  Json::Array lights;
+  for (const LightExplanation& le : s.lights)
+    lights.push_back(light_json(le, scene.lights[static_cast<std::size_t>(le.record.index)]));
+  return Json::Object{
+      {"index", s.l * n + s.k},
+      {"k", s.k},
+      {"l", s.l},
+      {"position", Json::Array{s.px, s.py}},
+      {"ray", Json::Object{{"origin", vec(s.ray.origin)}, {"direction", vec(s.ray.direction)}}},
+      {"hit", Json(std::move(hit))},
+      {"ambient", vec(s.terms.ambient)},
+      {"diffuse", vec(s.terms.diffuse)},
+      {"specular", vec(s.terms.specular)},
+      {"value", vec(s.value)},
+      {"lights", Json(std::move(lights))},
+  };
+}
+
+std::string to_json(const PixelExplanation& e, const std::vector<const SampleExplanation*>& shown,
+                    const std::string& scene_file, const Scene& scene, int width, int height) {
+  Json::Array samples;
+  for (const SampleExplanation* s : shown) samples.push_back(sample_json(*s, e.n, scene));
+  const Json root = Json::Object{
+      {"scene", scene_file},
+      {"x", e.x},
+      {"y", e.y},
+      {"width", width},
+      {"height", height},
+      {"samples_per_side", e.n},
+      {"value", rgb(e.value)},
+      {"mean", vec(e.mean)},
+      {"samples", Json(std::move(samples))},
+  };
+  std::string out;
+  write(out, root, 0);
+  return out + "\n";
+}
+
+// ---- text: aligned, 5 significant digits, the pixel's value with 9 ----------------------------
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+std::string num(double v) { return std::isinf(v) ? (v > 0 ? "inf" : "-inf") : fmt("%.5g", v); }
+std::string vec_text(const Vec3& v) { return "(" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + ")"; }
+std::string quoted(const std::string& name) { return name.empty() ? std::string() : " \"" + name + "\""; }
+
+// `label` padded to `width` characters (UTF-8: "Σ" is one character of two bytes).
+std::string padded(const std::string& label, std::size_t width) {
+  std::size_t chars = 0;
+  for (const char c : label) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return label + std::string(chars < width ? width - chars : 0, ' ');
+}
+
+void rgb_row(std::string& out, const char* indent, const std::string& label, const Vec3& c) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " %12.5g %12.5g %12.5g\n", c.x, c.y, c.z);
+  out += indent + padded(label, 10) + buf;
+}
+
+
+std::string object_text(int object, const std::string& name, const Scene& scene) {
+  if (object < 0) return "nothing";
+  return "object " + std::to_string(object) + quoted(name) + " (" +
+         kind_name(scene.objects[static_cast<std::size_t>(object)].shape) + ")";
+}
+
+void light_text(std::string& out, const LightExplanation& le, const Light& light, const Scene& scene) {
+  const LightRecord& r = le.record;
+  std::string head = "  light " + std::to_string(r.index) + quoted(le.name) + " (" + light_type(light);
+  if (light.type == LightType::point) head += std::string(", ") + attenuation_name(light);
+  head += light.shadows ? ")" : ", no shadows)";
+  std::string verdict;
+  switch (r.outcome) {
+    case LightOutcome::lit: verdict = "lit"; break;
+    case LightOutcome::on_surface: verdict = "contributes nothing: the light is on the surface (d = 0)"; break;
+    case LightOutcome::behind:
+      verdict = "contributes nothing: behind the surface (N·L = " + num(r.n_dot_l) + " ≤ 0), no shadow ray";
+      break;
+    case LightOutcome::out_of_range:
+      verdict = "contributes nothing: at or beyond the windowed light's radius (f_att = 0), no shadow ray";
+      break;
+    case LightOutcome::shadowed: verdict = "contributes nothing: shadowed"; break;
+  }
+  out += head + ": " + verdict + "\n";
+  if (r.outcome != LightOutcome::on_surface) {
+    out += "           L " + vec_text(r.L) + "  d " + num(r.d) + "  N·L " + num(r.n_dot_l) + "  V·R " +
+           num(r.v_dot_r) + "  f_att " + (r.f_att_known ? num(r.f_att) : std::string("(not reached)")) + "\n";
+  }
+  if (r.shadow_traced) {
+    out += "           shadow ray over (ε, " + num(r.shadow_t_max) + "): ";
+    if (r.outcome == LightOutcome::shadowed)
+      out += le.occluder >= 0 ? "blocked, nearest occluder " + object_text(le.occluder, le.occluder_name, scene) +
+                                    " at t " + num(le.occluder_t) + "\n"
+                              : "blocked\n";
+    else
+      out += "reaches the light\n";
+  } else if (r.outcome == LightOutcome::lit) {
+    out += std::string("           no shadow ray (") + (light.shadows ? "not needed" : "the light casts no shadows") +
+           ")\n";
+  }
+  if (r.outcome == LightOutcome::lit) {
+    rgb_row(out, "           ", "diffuse", r.diffuse);
+    rgb_row(out, "           ", "specular", r.specular);
+  }
+}
+
+std::string to_text(const PixelExplanation& e, const std::vector<const SampleExplanation*>& shown,
+                    const std::string& scene_file, const Scene& scene, int width, int height) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s: pixel (%d, %d) of %dx%d, %d×%d sample%s\n", scene_file.c_str(), e.x, e.y, width,
+                height, e.n, e.n, e.n * e.n == 1 ? "" : "s");
+  out += buf;
+  std::snprintf(buf, sizeof buf, "value  %.9g %.9g %.9g  (RGB as rendered: the mean of the %d sample%s)\n",
+                static_cast<double>(e.value[0]), static_cast<double>(e.value[1]), static_cast<double>(e.value[2]),
+                e.n * e.n, e.n * e.n == 1 ? "" : "s");
+  out += buf;
+  for (const SampleExplanation* sp : shown) {
+    const SampleExplanation& s = *sp;
+    out += "\nsample " + std::to_string(s.l * e.n + s.k) + " (column " + std::to_string(s.k) + ", row " +
+           std::to_string(s.l) + ") at (" + fmt("%.6g", s.px) + ", " + fmt("%.6g", s.py) + ")\n";
+    out += "  ray      origin " + vec_text(s.ray.origin) + "  direction " + vec_text(s.ray.direction) + "\n";
+    if (!s.hit) {
+      out += "  hit      nothing: the background\n";
+      rgb_row(out, "  ", "value", s.value);
+      continue;
+    }
+    out += "  hit      " + object_text(s.object, s.name, scene) + " at t " + num(s.t) + "\n";
+    out += "           point " + vec_text(s.point) + "\n";
+    out += "           normal " + vec_text(s.normal) +
+           (s.flipped ? "  (face-forwarded from " + vec_text(s.normal_before) + ")" : std::string("  (faces the viewer as is)")) +
+           "\n";
+    for (const LightExplanation& le : s.lights) light_text(out, le, scene.lights[static_cast<std::size_t>(le.record.index)], scene);
+    out += "  " + std::string(10, ' ') + "            R            G            B\n";
+    rgb_row(out, "  ", "ambient", s.terms.ambient);
+    rgb_row(out, "  ", "Σ diffuse", s.terms.diffuse);
+    rgb_row(out, "  ", "Σ specular", s.terms.specular);
+    rgb_row(out, "  ", "value", s.value);
+  }
+  if (shown.size() > 1) {
+    out += "\n";
+    rgb_row(out, "", "Σ samples", e.sum);
+    std::snprintf(buf, sizeof buf, "%-10s %12.9g %12.9g %12.9g  (Σ / %d, as float)\n", "pixel",
+                  static_cast<double>(e.value[0]), static_cast<double>(e.value[1]), static_cast<double>(e.value[2]),
+                  e.n * e.n);
+    out += buf;
+  }
+  return out;
+}
+
+int report(const Diagnostics& errors) {
+  std::fputs(format(errors).c_str(), stderr);
+  return errors.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+ExplainCommand::ExplainCommand(CLI::App& app) {
+  cmd_ = app.add_subcommand("explain", "everything phong computed for one pixel: samples, rays, hits, lights, terms");
+  cmd_->add_option("scene", scene_, "scene file (JSON)")->required();
+  cmd_->add_option("x", x_, "pixel column, 0 at the left")->required();
+  cmd_->add_option("y", y_, "pixel row, 0 at the top")->required();
+  cmd_->add_option("--sample", sample_, "only sample K (0-based, row-major in the N×N grid)");
+  cmd_->add_flag("--json", json_, "write JSON (numbers round-trip exactly)");
+  cmd_->add_option("--width", width_, "override output.width")->check(CLI::Range(1, kMaxImageSide));
+  cmd_->add_option("--height", height_, "override output.height")->check(CLI::Range(1, kMaxImageSide));
+  cmd_->add_option("--samples", samples_, "override output.samples (N×N per pixel)")->check(CLI::Range(1, kMaxSamples));
+}
+
+int ExplainCommand::run() const {
+  LoadResult loaded = load_scene_file(scene_);
+  if (!loaded.ok()) return report(loaded.errors);
+  Scene& scene = loaded.scene;
+  if (width_) scene.output.width = *width_;
+  if (height_) scene.output.height = *height_;
+  if (samples_) scene.output.samples = *samples_;
+  const Output& o = scene.output;
+  if (x_ < 0 || x_ >= o.width || y_ < 0 || y_ >= o.height)
+    return report({{scene_, "pixel (" + std::to_string(x_) + ", " + std::to_string(y_) + ") is outside the " +
+                                std::to_string(o.width) + "x" + std::to_string(o.height) + " image: x must be in 0…" +
+                                std::to_string(o.width - 1) + " and y in 0…" + std::to_string(o.height - 1)}});
+  const int count = o.samples * o.samples;
+  if (sample_ && (*sample_ < 0 || *sample_ >= count))
+    return report({{"--sample " + std::to_string(*sample_),
+                    "the pixel has " + std::to_string(o.samples) + "×" + std::to_string(o.samples) + " = " +
+                        std::to_string(count) + " sample" + (count == 1 ? "" : "s") + ": K must be in 0…" +
+                        std::to_string(count - 1)}});
+  PixelExplanation e;
+  try {
+    const RenderPlan plan = compile(scene, scene.output);
+    e = explain_pixel(plan, x_, y_);
+  } catch (const std::bad_alloc&) {
+    return report({{scene_, "out of memory compiling it: explain it on a machine with more memory"}});
+  } catch (const std::length_error& err) {
+    return report({{scene_, err.what()}});
+  }
+  add_names(e, scene);
+  std::vector<const SampleExplanation*> shown;
+  for (const SampleExplanation& s : e.samples)
+    if (!sample_ || s.l * e.n + s.k == *sample_) shown.push_back(&s);
+  const std::string text =
+      json_ ? to_json(e, shown, scene_, scene, o.width, o.height) : to_text(e, shown, scene_, scene, o.width, o.height);
+  std::fputs(text.c_str(), stdout);
+  return std::fflush(stdout) == 0 ? 0 : 1;
+}
+
+}  // namespace phong

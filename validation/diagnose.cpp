@@ -1,0 +1,854 @@
+// Diagnosis of an image that differs from phong's (diagnose.h). Method:
+//
+// 1. phong renders the scene (the reference) and this file traces its own per-sample geometry
+//    with the renderer's ray queries: hit point, face-forwarded normal, whether face-forwarding
+//    turned it, V, and for every light the shadow verdict (traced for every light at every hit,
+//    also where L·N ≤ 0, so that variants which light the back of a surface have one).
+// 2. From that geometry it recomputes phong's terms per light (ambient, and each light's diffuse
+//    and specular) exactly as renderer/shading.cpp does, and any named variant of them (the
+//    half vector, no shadows, another falloff, the raw normal, …). A variant image is phong's
+//    render plus (variant − recomputed): the recomputation's rounding cancels.
+// 3. Camera hypotheses (pixel corners, the horizontal fov) are phong's own shading of the
+//    variant camera's rays; the flipped row order is the reference image flipped.
+// 4. Each hypothesis gives an RMS residual over the interior pixels; it is accepted only when it
+//    leaves less than kExplains of the residual before it. Findings are the best hypothesis of
+//    each accepted code, best first, keeping only those close to the best one.
+#include "validation/diagnose.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "renderer/render.h"
+#include "renderer/render_plan.h"
+#include "renderer/shading.h"
+#include "renderer/trace.h"
+#include "renderer/worker_pool.h"
+#include "scene/camera.h"
+#include "scene/vector_math.h"
+
+namespace phong {
+namespace {
+
+// Below this RMS difference (linear; ~1.3 LSB of 16-bit) there is nothing to explain: a correct
+// image through 16-bit rounding differs by ~0.29 LSB RMS.
+constexpr double kSignificant = 2e-5;
+// A hypothesis explains the image when it leaves less than this fraction of the residual.
+constexpr double kExplains = 0.25;
+
+using Layer = std::vector<double>;  // 3 values per pixel of the interior list, linear
+
+// Calls body(k) for k in [0, count), shared out in chunks to the pool's threads.
+void parallel_for(WorkerPool& pool, std::size_t count, const std::function<void(std::size_t)>& body) {
+  constexpr std::size_t kChunk = 256;
+  std::atomic<std::size_t> next{0};
+  pool.run([&] {
+    for (std::size_t start = next.fetch_add(kChunk); start < count; start = next.fetch_add(kChunk))
+      for (std::size_t k = start; k < std::min(count, start + kChunk); ++k) body(k);
+  });
+}
+
+// Per-sample geometry of one set of camera rays, for the pixels of a list (the interior):
+// sample s of list entry q is q·n² + s.
+struct Geometry {
+  int n = 1;
+  std::size_t pixels = 0;
+  std::vector<Vec3> P, N, V;
+  std::vector<int> material;              // −1: the ray hit nothing
+  std::vector<unsigned char> flipped;     // 1: face-forwarding turned the normal
+  std::vector<unsigned char> lit;         // [s·lights + i]: 1 unless an occluder blocks light i
+  std::size_t lights = 0;
+  std::size_t samples_per_pixel() const { return static_cast<std::size_t>(n) * static_cast<std::size_t>(n); }
+};
+
+// Sample (k, l) of pixel (i, j) at (i + (k + ox)/n, j + (l + oy)/n): ox = oy = 0.5 is phong's.
+Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, double ox, double oy,
+                        const std::vector<std::size_t>& pixels, WorkerPool& pool) {
+  Geometry g;
+  g.n = plan.samples;
+  g.pixels = pixels.size();
+  g.lights = plan.lights.size();
+  const std::size_t count = pixels.size() * g.samples_per_pixel();
+  g.P.assign(count, Vec3(0));
+  g.N.assign(count, Vec3(0));
+  g.V.assign(count, Vec3(0));
+  g.material.assign(count, -1);
+  g.flipped.assign(count, 0);
+  g.lit.assign(count * g.lights, 0);
+  const int n = g.n;
+  const std::size_t W = static_cast<std::size_t>(plan.width);
+  const double nw = static_cast<double>(n) * plan.width, nh = static_cast<double>(n) * plan.height;
+  parallel_for(pool, pixels.size(), [&](std::size_t q) {
+    const double i = static_cast<double>(pixels[q] % W), j = static_cast<double>(pixels[q] / W);
+    for (int l = 0; l < n; ++l) {
+      for (int k = 0; k < n; ++k) {
+        const std::size_t s = q * g.samples_per_pixel() + static_cast<std::size_t>(l * n + k);
+        const Ray ray = camera_ray(camera, (n * i + k + ox) / nw, (n * j + l + oy) / nh);
+        const Hit hit = closest_hit(plan, ray, plan.epsilon);
+        if (!hit.found()) continue;
+        const Surface surface = surface_at(plan, ray, hit);
+        g.P[s] = surface.point;
+        g.N[s] = surface.normal;
+        g.V[s] = -ray.direction;
+        g.material[s] = surface.material;
+        g.flipped[s] = glm::dot(surface.normal, surface.outward) < 0 ? 1 : 0;
+        for (std::size_t li = 0; li < g.lights; ++li) {
+          const LightPlan& light = plan.lights[li];
+          unsigned char lit = 1;
+          if (light.shadows) {
+            Vec3 L;
+            double t_max;
+            if (light.type == LightType::point) {
+              const Vec3 to_light = light.position - surface.point;
+              const double d = safe_length(to_light);
+              if (d == 0) {
+                g.lit[s * g.lights + li] = 0;
+                continue;
+              }
+              L = to_light / d;
+              t_max = d - plan.epsilon;
+            } else {
+              L = light.to_light;
+              t_max = std::numeric_limits<double>::infinity();
+            }
+            lit = occluded(plan, {surface.point, L}, plan.epsilon, t_max, shadow_origin(hit, surface, L)) ? 0 : 1;
+          }
+          g.lit[s * g.lights + li] = lit;
+        }
+      }
+    }
+  });
+  return g;
+}
+
+enum class Falloff { scene, none, inverse, inverse_square };
+
+// One light's terms, phong's (the defaults) or a variant.
+struct LightOpts {
+  bool diffuse = true, specular = true;
+  Falloff falloff = Falloff::scene;
+  bool shadows = true;             // false: S = 1 everywhere
+  bool blinn = false;              // max(N·H, 0)^(n·blinn_mult) instead of max(V·R, 0)^n
+  double blinn_mult = 1;
+  bool spec_without_light = false;  // the specular term also where L·N ≤ 0
+  bool shadow_unlit = true;         // … and then shadowed by the verdict there too
+  bool no_ff = false;               // the normal as the surface gives it, never turned
+};
+
+// Light li's contribution at sample s, following renderer/shading.cpp's add_light.
+Color light_sample(const RenderPlan& plan, const Geometry& g, std::size_t s, std::size_t li, const LightOpts& o) {
+  const int mi = g.material[s];
+  if (mi < 0) return Color(0);
+  const LightPlan& light = plan.lights[li];
+  const Material& m = plan.materials[static_cast<std::size_t>(mi)];
+  const Vec3 N = o.no_ff && g.flipped[s] ? -g.N[s] : g.N[s];
+  const Vec3& P = g.P[s];
+  const Vec3& V = g.V[s];
+  Vec3 L;
+  double d;
+  if (light.type == LightType::point) {
+    const Vec3 to_light = light.position - P;
+    d = safe_length(to_light);
+    if (d == 0) return Color(0);
+    L = to_light / d;
+  } else {
+    L = light.to_light;
+    d = std::numeric_limits<double>::infinity();
+  }
+  const double NdotL = std::min(glm::dot(N, L), 1.0);
+  const bool active = NdotL > 0;
+  if (!active && !o.spec_without_light) return Color(0);
+  double f = 1.0;
+  bool attenuated = false;
+  if (light.type == LightType::point) {
+    switch (o.falloff) {
+      case Falloff::scene:
+        attenuated = attenuates(light.attenuation);
+        if (attenuated) f = attenuation_factor(light.attenuation, d);
+        break;
+      case Falloff::none: break;
+      case Falloff::inverse:
+        attenuated = true;
+        f = 1.0 / std::max(d, 1e-6);
+        break;
+      case Falloff::inverse_square:
+        attenuated = true;
+        f = 1.0 / (std::max(d, 1e-6) * std::max(d, 1e-6));
+        break;
+    }
+  }
+  if (f == 0) return Color(0);
+  if (o.shadows && (active || o.shadow_unlit) && !g.lit[s * g.lights + li]) return Color(0);
+  const Color Ip = attenuated ? light.intensity * f : light.intensity;
+  Color c(0);
+  if (active && o.diffuse) c += Ip * (m.kd * NdotL) * m.color;
+  if (o.specular && m.ks > 0) {
+    double cosine = 0, exponent = m.n;
+    if (o.blinn) {
+      if (const auto H = unit(L + V)) cosine = std::clamp(glm::dot(N, *H), 0.0, 1.0);
+      exponent = m.n * o.blinn_mult;
+    } else {
+      const Vec3 R = 2.0 * NdotL * N - L;
+      cosine = std::clamp(glm::dot(V, R), 0.0, 1.0);
+    }
+    c += Ip * (m.ks * std::pow(cosine, exponent));
+  }
+  return c;
+}
+
+// Σ over `lights` of their contribution with `o`, averaged per pixel, into `out`.
+void light_layer(const RenderPlan& plan, const Geometry& g, const std::vector<std::size_t>& lights, const LightOpts& o,
+                 WorkerPool& pool, Layer& out) {
+  out.resize(g.pixels * 3);
+  const std::size_t spp = g.samples_per_pixel();
+  const double w = 1.0 / static_cast<double>(spp);
+  parallel_for(pool, g.pixels, [&](std::size_t q) {
+    Color sum(0);
+    for (std::size_t s = q * spp; s < (q + 1) * spp; ++s)
+      for (std::size_t li : lights) sum += light_sample(plan, g, s, li, o);
+    for (int c = 0; c < 3; ++c) out[q * 3 + static_cast<std::size_t>(c)] = sum[c] * w;
+  });
+}
+Layer light_layer(const RenderPlan& plan, const Geometry& g, const std::vector<std::size_t>& lights, const LightOpts& o,
+                  WorkerPool& pool) {
+  Layer out;
+  light_layer(plan, g, lights, o, pool, out);
+  return out;
+}
+
+// The ambient term where a sample hits, plus (with_background) the background where it misses.
+Layer ambient_layer(const RenderPlan& plan, const Geometry& g, bool with_background) {
+  Layer out(g.pixels * 3, 0.0);
+  const std::size_t spp = g.samples_per_pixel();
+  for (std::size_t q = 0; q < g.pixels; ++q) {
+    Color sum(0);
+    for (std::size_t s = q * spp; s < (q + 1) * spp; ++s) {
+      const int mi = g.material[s];
+      if (mi < 0) {
+        if (with_background) sum += plan.background;
+      } else {
+        const Material& m = plan.materials[static_cast<std::size_t>(mi)];
+        sum += plan.ambient * m.ka * m.color;
+      }
+    }
+    for (int c = 0; c < 3; ++c) out[q * 3 + static_cast<std::size_t>(c)] = sum[c] / static_cast<double>(spp);
+  }
+  return out;
+}
+
+// Per list entry: 1 where every sample hits, has light li active (L·N > 0, f > 0) and
+// unshadowed; 2 where some sample has it active but shadowed; else 0.
+std::vector<unsigned char> light_state(const RenderPlan& plan, const Geometry& g, std::size_t li) {
+  std::vector<unsigned char> out(g.pixels, 0);
+  const std::size_t spp = g.samples_per_pixel();
+  LightOpts unshadowed;
+  unshadowed.shadows = false;
+  for (std::size_t q = 0; q < g.pixels; ++q) {
+    bool all = true, shadowed = false;
+    for (std::size_t s = q * spp; s < (q + 1) * spp; ++s) {
+      if (g.material[s] < 0) {
+        all = false;
+        continue;
+      }
+      const Color c = light_sample(plan, g, s, li, unshadowed);
+      const bool active = c.x > 0 || c.y > 0 || c.z > 0;
+      if (!active) all = false;
+      if (active && !g.lit[s * g.lights + li]) shadowed = true;
+    }
+    out[q] = shadowed ? 2 : all ? 1 : 0;
+  }
+  return out;
+}
+
+double srgb_encode(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+}
+double srgb_decode(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+struct Hypothesis {
+  std::string code;
+  std::string message;
+  int light = -1;
+  double after = std::numeric_limits<double>::infinity();
+  std::string parameter;
+  double value = 0;
+};
+
+class Diagnoser {
+ public:
+  Diagnoser(const Scene& scene, const ImageUnderTest& image, int threads)
+      : scene_(scene), image_(image), pool_(threads) {}
+
+  std::vector<DiagnosisFinding> run();
+
+ private:
+  // RMS over the interior pixels of image − cand(k), k = 3·q + channel (cand clipped to
+  // [0, 1] when the image is).
+  template <class F>
+  double rms_of(F&& cand) const {
+    double sum = 0;
+    for (std::size_t k = 0; k < img_.size(); ++k) {
+      double v = cand(k);
+      if (clip_) v = std::clamp(v, 0.0, 1.0);
+      v = quantize(v);
+      const double e = img_[k] - v;
+      sum += e * e;
+    }
+    return std::sqrt(sum / static_cast<double>(img_.size()));
+  }
+  // The candidate through the image's own integer format, when it has one: a hypothesis that
+  // is right then matches the image to its rounding.
+  double quantize(double v) const {
+    switch (grid_) {
+      case Grid::none: return v;
+      case Grid::linear16: return std::round(v * 65535.0) / 65535.0;
+      case Grid::linear8: return std::round(v * 255.0) / 255.0;
+      case Grid::srgb8: return srgb_decode(std::round(srgb_encode(v) * 255.0) / 255.0);
+    }
+    return v;
+  }
+  double rms(const Layer& cand) const {
+    return rms_of([&](std::size_t k) { return cand[k]; });
+  }
+  // phong's image with `original` replaced by `variant`
+  double rms_shifted(const Layer& variant, const Layer& original) const {
+    return rms_of([&](std::size_t k) { return ref_[k] + (variant[k] - original[k]); });
+  }
+  void consider(Hypothesis h) {
+    if (!(h.after < best_[h.code].after)) return;
+    best_[h.code] = std::move(h);
+  }
+  std::vector<std::size_t> all_lights() const {
+    std::vector<std::size_t> v(plan_.lights.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = i;
+    return v;
+  }
+  std::string light_name(std::size_t i) const {
+    const std::string& name = scene_.lights[i].name;
+    return "light " + std::to_string(i) + (name.empty() ? "" : " (\"" + name + "\")");
+  }
+
+  void encoding();
+  void term_gain();
+  void missing_shadows();
+  void shadow_acne();
+  void blinn_phong();
+  void specular_without_light();
+  void no_face_forward();
+  void attenuation_model();
+  void camera_hypotheses();
+
+  const Scene& scene_;
+  const ImageUnderTest& image_;
+  WorkerPool pool_;
+  RenderPlan plan_;
+  std::vector<std::size_t> mask_;    // the interior pixels; every Layer is over this list
+  Layer img_, ref_;
+  std::vector<float> ref_full_;      // phong's whole image
+  bool clip_ = false;
+  enum class Grid { none, linear16, linear8, srgb8 } grid_ = Grid::none;  // the image's integer format
+  double before_ = 0;
+  Geometry g_;
+  std::vector<Layer> light_;         // per light, recomputed
+  std::vector<Layer> diffuse_;       // per light, diffuse only
+  std::map<std::string, Hypothesis> best_;
+};
+
+void Diagnoser::encoding() {
+  Layer enc(ref_.size()), dec(ref_.size());
+  for (std::size_t k = 0; k < ref_.size(); ++k) {
+    enc[k] = srgb_encode(ref_[k]);
+    dec[k] = srgb_decode(ref_[k]);
+  }
+  consider({"encoding",
+            "the image is phong's with the sRGB curve applied once more: it was sRGB-encoded twice, or sRGB values "
+            "were read as linear; encode exactly once, only when writing an 8-bit sRGB file, and decode when reading one",
+            -1, rms(enc), "sRGB encoded once too often", 0});
+  consider({"encoding",
+            "the image is phong's with the inverse sRGB curve applied: linear values were stored or read as sRGB and "
+            "decoded; write linear data to linear formats and encode before writing an sRGB file",
+            -1, rms(dec), "sRGB decoded once too often", 0});
+}
+
+void Diagnoser::term_gain() {
+  struct Candidate {
+    Layer term;
+    std::string what;
+    int light;
+  };
+  std::vector<Candidate> cands;
+  const std::size_t nl = plan_.lights.size();
+  for (std::size_t i = 0; i < nl; ++i) cands.push_back({light_[i], light_name(i), static_cast<int>(i)});
+  cands.push_back({ambient_layer(plan_, g_, false), "the ambient term", -1});
+  Layer all(ref_.size(), 0.0), alld(ref_.size(), 0.0), alls(ref_.size(), 0.0);
+  for (std::size_t i = 0; i < nl; ++i)
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      all[k] += light_[i][k];
+      alld[k] += diffuse_[i][k];
+      alls[k] += light_[i][k] - diffuse_[i][k];
+    }
+  if (nl > 1) cands.push_back({all, "every light", -1});
+  cands.push_back({alld, "the diffuse term (every light)", -1});
+  cands.push_back({alls, "the specular term (every light)", -1});
+  if (nl > 1) {
+    for (std::size_t i = 0; i < nl; ++i) {
+      cands.push_back({diffuse_[i], "the diffuse term of " + light_name(i), static_cast<int>(i)});
+      Layer spec(ref_.size());
+      for (std::size_t k = 0; k < spec.size(); ++k) spec[k] = light_[i][k] - diffuse_[i][k];
+      cands.push_back({spec, "the specular term of " + light_name(i), static_cast<int>(i)});
+    }
+  }
+  Hypothesis best;
+  for (const Candidate& c : cands) {
+    // The least-squares factor k of image − phong ≈ (k − 1)·term.
+    double rt = 0, tt = 0;
+    for (std::size_t k = 0; k < img_.size(); ++k) {
+      rt += (img_[k] - ref_[k]) * c.term[k];
+      tt += c.term[k] * c.term[k];
+    }
+    if (!(tt > 0)) continue;
+    const double gain = 1.0 + rt / tt;
+    const double after = rms_of([&](std::size_t k) { return ref_[k] + (gain - 1.0) * c.term[k]; });
+    // An earlier (simpler) candidate wins ties: a light before its terms.
+    if (after < best.after * 0.99) {
+      best = {"term_gain",
+              c.what + " is scaled by " + fmt("%.4g", gain) +
+                  " relative to phong: check that term's coefficient, the light's intensity and any extra factor "
+                  "(π, 2, a normalisation) applied to it",
+              c.light, after, c.what + " × " + fmt("%.4g", gain), gain};
+    }
+  }
+  if (best.after < std::numeric_limits<double>::infinity()) consider(best);
+}
+
+void Diagnoser::missing_shadows() {
+  std::vector<std::size_t> shadowing;
+  std::vector<Layer> unshadow(plan_.lights.size());
+  LightOpts o;
+  o.shadows = false;
+  for (std::size_t i = 0; i < plan_.lights.size(); ++i) {
+    if (!plan_.lights[i].shadows) continue;
+    Layer u = light_layer(plan_, g_, {i}, o, pool_);
+    double diff = 0;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      u[k] -= light_[i][k];
+      diff += std::abs(u[k]);
+    }
+    if (diff > 0) {
+      shadowing.push_back(i);
+      unshadow[i] = std::move(u);
+    }
+  }
+  if (shadowing.empty()) return;
+  std::vector<std::vector<std::size_t>> subsets;
+  if (shadowing.size() <= 4) {
+    for (unsigned bits = 1; bits < (1u << shadowing.size()); ++bits) {
+      std::vector<std::size_t> sub;
+      for (std::size_t b = 0; b < shadowing.size(); ++b)
+        if (bits & (1u << b)) sub.push_back(shadowing[b]);
+      subsets.push_back(sub);
+    }
+  } else {
+    for (std::size_t i : shadowing) subsets.push_back({i});
+    subsets.push_back(shadowing);
+  }
+  for (const auto& sub : subsets) {
+    const double after = rms_of([&](std::size_t k) {
+      double v = ref_[k];
+      for (std::size_t i : sub) v += unshadow[i][k];
+      return v;
+    });
+    std::string which;
+    for (std::size_t i : sub) which += (which.empty() ? "" : ", ") + light_name(i);
+    const bool every = sub.size() == shadowing.size() && sub.size() > 1;
+    consider({"missing_shadows",
+              std::string("the image has no shadows from ") + (every ? "any light (" + which + ")" : which) +
+                  ": check that a shadow ray is traced toward every light (L·N > 0) and that an occluder between the "
+                  "point and the light zeroes its diffuse and specular terms",
+              sub.size() == 1 ? static_cast<int>(sub[0]) : -1, after, "no shadows from " + which, 0});
+  }
+}
+
+void Diagnoser::shadow_acne() {
+  const std::size_t nl = plan_.lights.size();
+  std::vector<std::size_t> shadowing;
+  for (std::size_t i = 0; i < nl && shadowing.size() < 6; ++i)
+    if (plan_.lights[i].shadows) shadowing.push_back(i);
+  if (shadowing.empty()) return;
+  const std::size_t W = static_cast<std::size_t>(image_.width), H = static_cast<std::size_t>(image_.height);
+  // Interior list entry of each pixel, or −1.
+  std::vector<std::ptrdiff_t> entry(W * H, -1);
+  for (std::size_t q = 0; q < mask_.size(); ++q) entry[mask_[q]] = static_cast<std::ptrdiff_t>(q);
+  // Eligible: the pixel fully lit by the light in phong, and none of its 4 neighbours in phong's
+  // shadow of it (away from shadow edges, where renderers may legitimately differ).
+  std::vector<std::vector<unsigned char>> eligible;
+  for (std::size_t i : shadowing) {
+    const auto state = light_state(plan_, g_, i);
+    std::vector<unsigned char> e(mask_.size(), 0);
+    const auto shadowed_at = [&](std::size_t x, std::size_t y) {
+      const std::ptrdiff_t k = entry[y * W + x];
+      return k >= 0 && state[static_cast<std::size_t>(k)] == 2;
+    };
+    for (std::size_t q = 0; q < mask_.size(); ++q) {
+      const std::size_t x = mask_[q] % W, y = mask_[q] / W;
+      if (state[q] != 1 || x == 0 || y == 0 || x + 1 == W || y + 1 == H) continue;
+      e[q] = !shadowed_at(x - 1, y) && !shadowed_at(x + 1, y) && !shadowed_at(x, y - 1) && !shadowed_at(x, y + 1);
+    }
+    eligible.push_back(std::move(e));
+  }
+  std::vector<std::size_t> flagged(shadowing.size(), 0), eligible_count(shadowing.size(), 0);
+  Layer cand = ref_;
+  for (std::size_t q = 0; q < mask_.size(); ++q) {
+    const auto err = [&](unsigned drop) {
+      double e = 0;
+      for (std::size_t c = 0; c < 3; ++c) {
+        double v = ref_[q * 3 + c];
+        for (std::size_t b = 0; b < shadowing.size(); ++b)
+          if (drop & (1u << b)) v -= light_[shadowing[b]][q * 3 + c];
+        if (clip_) v = std::clamp(v, 0.0, 1.0);
+        e = std::max(e, std::abs(img_[q * 3 + c] - v));
+      }
+      return e;
+    };
+    // The lights that may be dropped: any that lights the pixel, as long as one of those dropped
+    // is eligible there.
+    unsigned can = 0, elig = 0;
+    double size = 0;
+    for (std::size_t b = 0; b < shadowing.size(); ++b) {
+      double c_max = 0;
+      for (std::size_t c = 0; c < 3; ++c) c_max = std::max(c_max, light_[shadowing[b]][q * 3 + c]);
+      if (eligible[b][q]) {
+        elig |= 1u << b;
+        ++eligible_count[b];
+        size = std::max(size, c_max);
+      }
+      if (c_max > 0) can |= 1u << b;
+    }
+    if (elig == 0) continue;
+    const double with = err(0);
+    unsigned best = 0;
+    double best_err = with;
+    for (unsigned drop = can; drop > 0; drop = (drop - 1) & can) {
+      if ((drop & elig) == 0) continue;
+      const double e = err(drop);
+      if (e < best_err) {
+        best_err = e;
+        best = drop;
+      }
+    }
+    // The pixel looks exactly like phong's with those lights shadowed.
+    if (best == 0 || !(best_err < 0.5 * with) || !(best_err < std::max(2e-3, 0.05 * size))) continue;
+    for (std::size_t b = 0; b < shadowing.size(); ++b)
+      if (best & (1u << b)) {
+        ++flagged[b];
+        for (std::size_t c = 0; c < 3; ++c) cand[q * 3 + c] -= light_[shadowing[b]][q * 3 + c];
+      }
+  }
+  std::size_t top = 0;
+  for (std::size_t b = 1; b < shadowing.size(); ++b)
+    if (flagged[b] > flagged[top]) top = b;
+  const std::size_t total = flagged[top];
+  // Speckles: enough of them, and not the whole lit surface (that is a missing light).
+  if (total < 10 || static_cast<double>(total) > 0.97 * static_cast<double>(eligible_count[top])) return;
+  std::string which;
+  int light = -1, lights = 0;
+  for (std::size_t b = 0; b < shadowing.size(); ++b)
+    if (flagged[b] * 10 >= total) {
+      which += (which.empty() ? "" : ", ") + light_name(shadowing[b]);
+      light = static_cast<int>(shadowing[b]);
+      ++lights;
+    }
+  const double fraction = static_cast<double>(total) / static_cast<double>(std::max<std::size_t>(eligible_count[top], 1));
+  consider({"shadow_acne",
+            "lit surfaces are speckled with shadow from " + which + " (" + fmt("%.0f", 100 * fraction) +
+                " % of the pixels it lights fully): the shadow ray hits the surface it leaves; skip that primitive (a "
+                "plane, or a convex one left outwards) or start the ray at a distance relative to the scene's size",
+            lights == 1 ? light : -1, rms(cand), "acne on " + fmt("%.0f", 100 * fraction) + " % of lit pixels", fraction});
+}
+
+void Diagnoser::blinn_phong() {
+  bool any = false;
+  double n_main = 0;
+  for (const Material& m : plan_.materials)
+    if (m.ks > 0 && m.n > 0) {
+      if (!any) n_main = m.n;
+      any = true;
+    }
+  if (!any) return;
+  const auto lights = all_lights();
+  LightOpts spec;
+  spec.diffuse = false;
+  const Layer phong_spec = light_layer(plan_, g_, lights, spec, pool_);
+  Layer buffer;
+  const auto eval = [&](double log2_mult) {
+    LightOpts b = spec;
+    b.blinn = true;
+    b.blinn_mult = std::exp2(log2_mult);
+    light_layer(plan_, g_, lights, b, pool_, buffer);
+    return rms_shifted(buffer, phong_spec);
+  };
+  // log2 of the multiplier on a grid from 1/4 to 32, then golden-section refinement.
+  double best_x = 0, best_r = std::numeric_limits<double>::infinity();
+  for (int k = -4; k <= 10; ++k) {
+    const double r = eval(k / 2.0);
+    if (r < best_r) {
+      best_r = r;
+      best_x = k / 2.0;
+    }
+  }
+  double a = best_x - 0.5, b = best_x + 0.5;
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+  double r1 = eval(x1), r2 = eval(x2);
+  for (int it = 0; it < 14; ++it) {
+    if (r1 < r2) {
+      b = x2;
+      x2 = x1;
+      r2 = r1;
+      x1 = b - phi * (b - a);
+      r1 = eval(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      r1 = r2;
+      x2 = a + phi * (b - a);
+      r2 = eval(x2);
+    }
+  }
+  if (r1 < best_r) {
+    best_r = r1;
+    best_x = x1;
+  }
+  if (r2 < best_r) {
+    best_r = r2;
+    best_x = x2;
+  }
+  const double mult = std::exp2(best_x);
+  const double exponent = n_main * mult;
+  consider({"blinn_phong",
+            "the highlights are Blinn–Phong's, max(N·H, 0)^" + fmt("%.3g", exponent) +
+                " with H = normalize(L + V), not Phong's max(V·R, 0)^n with R = 2(L·N)N − L: compute the mirrored "
+                "light vector R and use the material's exponent n",
+            -1, best_r, "exponent " + fmt("%.3g", exponent) + " (" + fmt("%.3g", mult) + " × n)", exponent});
+}
+
+void Diagnoser::specular_without_light() {
+  const auto lights = all_lights();
+  LightOpts spec;
+  spec.diffuse = false;
+  const Layer phong_spec = light_layer(plan_, g_, lights, spec, pool_);
+  for (const bool shadowed : {true, false}) {
+    LightOpts o = spec;
+    o.spec_without_light = true;
+    o.shadow_unlit = shadowed;
+    const Layer v = light_layer(plan_, g_, lights, o, pool_);
+    consider({"specular_without_light",
+              "highlights appear where the light is behind the surface (L·N ≤ 0): a light with L·N ≤ 0 must add no "
+              "specular term (and no diffuse term, no shadow ray)",
+              -1, rms_shifted(v, phong_spec), shadowed ? "shadow ray traced there" : "no shadow ray there", 0});
+  }
+}
+
+void Diagnoser::no_face_forward() {
+  bool any = false;
+  for (unsigned char f : g_.flipped) any = any || f;
+  if (!any) return;
+  LightOpts o;
+  o.no_ff = true;
+  Layer phong_lights(ref_.size(), 0.0);
+  for (const Layer& l : light_)
+    for (std::size_t k = 0; k < l.size(); ++k) phong_lights[k] += l[k];
+  consider({"no_face_forward",
+            "surfaces whose normal points away from the camera are shaded with that normal: turn N toward the viewer "
+            "(N := −N where N·D > 0) before any lighting, for every primitive and interpolated normal",
+            -1, rms_shifted(light_layer(plan_, g_, all_lights(), o, pool_), phong_lights), "", 0});
+}
+
+void Diagnoser::attenuation_model() {
+  struct Model {
+    Falloff f;
+    const char* name;
+  };
+  const Model models[] = {{Falloff::none, "none"}, {Falloff::inverse, "1/d"}, {Falloff::inverse_square, "1/d²"}};
+  for (std::size_t i = 0; i < plan_.lights.size(); ++i) {
+    const LightPlan& light = plan_.lights[i];
+    if (light.type != LightType::point) continue;
+    const char* scene_model = std::visit([](const auto& x) { return std::decay_t<decltype(x)>::kName; }, light.attenuation);
+    for (const Model& m : models) {
+      if (m.f == Falloff::none && !attenuates(light.attenuation)) continue;
+      if (m.f == Falloff::inverse_square && std::holds_alternative<InverseSquare>(light.attenuation)) continue;
+      LightOpts o;
+      o.falloff = m.f;
+      consider({"attenuation_model",
+                light_name(i) + " falls off as " + m.name + " instead of by its " + scene_model +
+                    " model: check which attenuation model the renderer applies to that light and its parameters",
+                static_cast<int>(i), rms_shifted(light_layer(plan_, g_, {i}, o, pool_), light_[i]), m.name, 0});
+    }
+  }
+}
+
+void Diagnoser::camera_hypotheses() {
+  // phong's own shading of the variant camera rays, summed over the samples as render() does.
+  const std::size_t W = static_cast<std::size_t>(image_.width);
+  Layer buffer(mask_.size() * 3);
+  const auto rms_with = [&](const CameraFrame& frame, double ox, double oy) {
+    const int n = plan_.samples;
+    const double nw = static_cast<double>(n) * plan_.width, nh = static_cast<double>(n) * plan_.height;
+    parallel_for(pool_, mask_.size(), [&](std::size_t q) {
+      const double i = static_cast<double>(mask_[q] % W), j = static_cast<double>(mask_[q] / W);
+      Color sum(0);
+      for (int l = 0; l < n; ++l)
+        for (int k = 0; k < n; ++k) {
+          const Ray ray = camera_ray(frame, (n * i + k + ox) / nw, (n * j + l + oy) / nh);
+          const Hit hit = closest_hit(plan_, ray, plan_.epsilon);
+          if (!hit.found()) {
+            sum += plan_.background;
+            continue;
+          }
+          const Terms t = shade(plan_, ray, hit, surface_at(plan_, ray, hit));
+          sum += t.ambient + t.diffuse + t.specular;
+        }
+      const Color c = sum * (1.0 / (static_cast<double>(n) * n));
+      for (std::size_t ch = 0; ch < 3; ++ch) buffer[q * 3 + ch] = c[static_cast<int>(ch)];
+    });
+    return rms(buffer);
+  };
+  // Pixel corners (the sample grid shifted by half a sample cell), then the rows flipped.
+  const std::array<std::array<double, 2>, 4> corners{{{0, 0}, {1, 1}, {1, 0}, {0, 1}}};
+  for (const auto& c : corners) {
+    const std::string where = "(i + " + fmt("%g", c[0]) + ", j + " + fmt("%g", c[1]) + ")";
+    consider({"pixel_offset",
+              "the camera rays go through the pixel corner " + where +
+                  " instead of the centre (i + 0.5, j + 0.5): add half a pixel (half a sample cell with several "
+                  "samples) before mapping to the image plane",
+              -1, rms_with(plan_.camera, c[0], c[1]), "rays through " + where, 0});
+  }
+  {
+    const std::size_t H = static_cast<std::size_t>(image_.height);
+    consider({"pixel_offset", "the image is upside down: row 0 must be the top of the image (y0 = 0.5 − (j + 0.5)/H)",
+              -1, rms_of([&](std::size_t k) {
+                const std::size_t p = mask_[k / 3], x = p % W, y = p / W;
+                return static_cast<double>(ref_full_[((H - 1 - y) * W + x) * 3 + k % 3]);
+              }),
+              "rows flipped", 0});
+  }
+  if (image_.width != image_.height) {
+    Camera cam = scene_.camera;
+    const double ratio = static_cast<double>(image_.height) / static_cast<double>(image_.width);
+    if (cam.type == CameraType::perspective) {
+      cam.fov = glm::degrees(2.0 * std::atan(std::tan(glm::radians(cam.fov) * 0.5) * ratio));
+    } else {
+      cam.height *= ratio;
+    }
+    const CameraFrame frame = make_camera_frame(cam, image_.width, image_.height);
+    consider({"fov_axis",
+              std::string("the ") + (cam.type == CameraType::perspective ? "field of view" : "orthographic height") +
+                  " was taken across the image's width instead of its height: in phong it spans the vertical "
+                  "direction (|U| = 1, |D| = 1/(2·tan(fov/2)), |R| = W/H)",
+              -1, rms_with(frame, 0.5, 0.5), "horizontal", 0});
+  }
+}
+
+std::vector<DiagnosisFinding> Diagnoser::run() {
+  Output output = scene_.output;
+  output.width = image_.width;
+  output.height = image_.height;
+  const std::size_t pixels = static_cast<std::size_t>(image_.width) * static_cast<std::size_t>(image_.height);
+  if (image_.width <= 0 || image_.height <= 0 || image_.rgb.size() != pixels * 3 || image_.interior.size() != pixels)
+    throw std::invalid_argument("diagnose: the image's size, rgb and interior arrays do not agree");
+  for (std::size_t p = 0; p < pixels; ++p)
+    if (image_.interior[p]) mask_.push_back(p);
+  if (mask_.empty()) return {};
+  plan_ = compile(scene_, output);
+  RenderSettings settings;
+  settings.pool = &pool_;
+  const ImageLayers reference = render(plan_, settings);
+  ref_full_.assign(reference.color.begin(), reference.color.end());
+  img_.resize(mask_.size() * 3);
+  ref_.resize(mask_.size() * 3);
+  double top = 0;
+  for (std::size_t q = 0; q < mask_.size(); ++q)
+    for (std::size_t c = 0; c < 3; ++c) {
+      img_[q * 3 + c] = image_.rgb[mask_[q] * 3 + c];
+      ref_[q * 3 + c] = ref_full_[mask_[q] * 3 + c];
+      top = std::max(top, img_[q * 3 + c]);
+    }
+  clip_ = top <= 1.0 + 1e-6;
+  if (clip_) {
+    // Every interior value on one integer format's grid: 8-bit sRGB, 8-bit or 16-bit linear.
+    const auto on_grid = [&](auto&& steps) {
+      for (double v : img_) {
+        const double x = steps(v);
+        if (std::abs(x - std::round(x)) > 1e-2) return false;
+      }
+      return true;
+    };
+    if (on_grid([](double v) { return v * 255.0; })) {
+      grid_ = Grid::linear8;
+    } else if (on_grid([](double v) { return srgb_encode(v) * 255.0; })) {
+      grid_ = Grid::srgb8;
+    } else if (on_grid([](double v) { return v * 65535.0; })) {
+      grid_ = Grid::linear16;
+    }
+  }
+  before_ = rms(ref_);
+  if (!(before_ > kSignificant)) return {};
+
+  g_ = trace_geometry(plan_, plan_.camera, 0.5, 0.5, mask_, pool_);
+  LightOpts diffuse_only;
+  diffuse_only.specular = false;
+  for (std::size_t i = 0; i < plan_.lights.size(); ++i) {
+    light_.push_back(light_layer(plan_, g_, {i}, LightOpts{}, pool_));
+    diffuse_.push_back(light_layer(plan_, g_, {i}, diffuse_only, pool_));
+  }
+
+  encoding();
+  term_gain();
+  missing_shadows();
+  shadow_acne();
+  blinn_phong();
+  specular_without_light();
+  no_face_forward();
+  attenuation_model();
+  camera_hypotheses();
+
+  std::vector<Hypothesis> accepted;
+  for (auto& [code, h] : best_)
+    if (h.after < kExplains * before_) accepted.push_back(h);
+  std::sort(accepted.begin(), accepted.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.after < b.after; });
+  std::vector<DiagnosisFinding> out;
+  for (const Hypothesis& h : accepted) {
+    // Only the hypotheses about as good as the best one: the others explain less of it.
+    if (!out.empty() && h.after > std::max(4 * accepted.front().after, 2 * kSignificant)) break;
+    out.push_back({h.code, h.message, h.light, before_, h.after, h.parameter, h.value});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<DiagnosisFinding> diagnose(const Scene& scene, const ImageUnderTest& image, int threads) {
+  return Diagnoser(scene, image, threads).run();
+}
+
+}  // namespace phong
