@@ -131,12 +131,13 @@ Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, doubl
   return g;
 }
 
-enum class Falloff { scene, none, inverse, inverse_square };
+enum class Falloff { scene, none, inverse, inverse_square, window };
 
 // One light's terms, phong's (the defaults) or a variant.
 struct LightOpts {
   bool diffuse = true, specular = true;
   Falloff falloff = Falloff::scene;
+  double window_radius = 1;        // Falloff::window: max(1 − (d/r)², 0)
   bool shadows = true;             // false: S = 1 everywhere
   bool blinn = false;              // max(N·H, 0)^(n·blinn_mult) instead of max(V·R, 0)^n
   double blinn_mult = 1;
@@ -184,6 +185,10 @@ Color light_sample(const RenderPlan& plan, const Geometry& g, std::size_t s, std
       case Falloff::inverse_square:
         attenuated = true;
         f = 1.0 / (std::max(d, 1e-6) * std::max(d, 1e-6));
+        break;
+      case Falloff::window:
+        attenuated = true;
+        f = Windowed{o.window_radius, 2}.factor(d);
         break;
     }
   }
@@ -293,6 +298,36 @@ struct Hypothesis {
   std::string parameter;
   double value = 0;
 };
+
+// The x in [lo, hi] that minimises f: the best of `steps` + 1 equally spaced points, then
+// golden-section search within one step of it. Returns {x, f(x)}.
+template <class F>
+std::pair<double, double> minimise(F&& f, double lo, double hi, int steps) {
+  const double step = (hi - lo) / steps;
+  double best_x = lo, best_r = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= steps; ++k) {
+    const double x = lo + k * step, r = f(x);
+    if (r < best_r) best_x = x, best_r = r;
+  }
+  double a = best_x - step, b = best_x + step;
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+  double r1 = f(x1), r2 = f(x2);
+  for (int it = 0; it < 14; ++it) {
+    if (r1 < r2) {
+      b = x2, x2 = x1, r2 = r1;
+      x1 = b - phi * (b - a);
+      r1 = f(x1);
+    } else {
+      a = x1, x1 = x2, r1 = r2;
+      x2 = a + phi * (b - a);
+      r2 = f(x2);
+    }
+  }
+  if (r1 < best_r) best_x = x1, best_r = r1;
+  if (r2 < best_r) best_x = x2, best_r = r2;
+  return {best_x, best_r};
+}
 
 class Diagnoser {
  public:
@@ -607,42 +642,8 @@ void Diagnoser::blinn_phong() {
     light_layer(plan_, g_, lights, b, pool_, buffer);
     return rms_shifted(buffer, phong_spec);
   };
-  // log2 of the multiplier on a grid from 1/4 to 32, then golden-section refinement.
-  double best_x = 0, best_r = std::numeric_limits<double>::infinity();
-  for (int k = -4; k <= 10; ++k) {
-    const double r = eval(k / 2.0);
-    if (r < best_r) {
-      best_r = r;
-      best_x = k / 2.0;
-    }
-  }
-  double a = best_x - 0.5, b = best_x + 0.5;
-  const double phi = (std::sqrt(5.0) - 1) / 2;
-  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-  double r1 = eval(x1), r2 = eval(x2);
-  for (int it = 0; it < 14; ++it) {
-    if (r1 < r2) {
-      b = x2;
-      x2 = x1;
-      r2 = r1;
-      x1 = b - phi * (b - a);
-      r1 = eval(x1);
-    } else {
-      a = x1;
-      x1 = x2;
-      r1 = r2;
-      x2 = a + phi * (b - a);
-      r2 = eval(x2);
-    }
-  }
-  if (r1 < best_r) {
-    best_r = r1;
-    best_x = x1;
-  }
-  if (r2 < best_r) {
-    best_r = r2;
-    best_x = x2;
-  }
+  // log2 of the multiplier on a grid from 1/4 to 32 in half steps, then golden-section refinement.
+  const auto [best_x, best_r] = minimise(eval, -2, 5, 14);
   const double mult = std::exp2(best_x);
   const double exponent = n_main * mult;
   consider({"blinn_phong",
@@ -704,6 +705,30 @@ void Diagnoser::attenuation_model() {
                     " model: check which attenuation model the renderer applies to that light and its parameters",
                 static_cast<int>(i), rms_shifted(light_layer(plan_, g_, {i}, o, pool_), light_[i]), m.name, 0});
     }
+    // A window the scene does not have, max(1 − (d/r)², 0): r fitted on a log grid from the
+    // nearest surface point's distance to four times the farthest's.
+    if (std::holds_alternative<Windowed>(light.attenuation)) continue;
+    double d_lo = std::numeric_limits<double>::infinity(), d_hi = 0;
+    for (std::size_t k = 0; k < g_.P.size(); ++k) {
+      if (g_.material[k] < 0) continue;
+      const double d = safe_length(light.position - g_.P[k]);
+      if (d > 0) d_lo = std::min(d_lo, d), d_hi = std::max(d_hi, d);
+    }
+    if (!(d_hi > 0)) continue;
+    LightOpts o;
+    o.falloff = Falloff::window;
+    Layer buffer;
+    const auto eval = [&](double log_r) {
+      o.window_radius = std::exp(log_r);
+      light_layer(plan_, g_, {i}, o, pool_, buffer);
+      return rms_shifted(buffer, light_[i]);
+    };
+    const auto [log_r, residual] = minimise(eval, std::log(d_lo), std::log(4 * d_hi), 16);
+    const double r = std::exp(log_r);
+    consider({"attenuation_model",
+              light_name(i) + " falls off as a window max(1 − (d/r)², 0) with r ≈ " + fmt("%.4g", r) + " instead of by its " +
+                  scene_model + " model: check which attenuation model the renderer applies to that light",
+              static_cast<int>(i), residual, "window radius " + fmt("%.4g", r), r});
   }
 }
 
