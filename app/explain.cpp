@@ -117,9 +117,7 @@ void write(std::string& out, const Json& j, int indent) {
 
 const char* light_type(const Light& l) { return l.type == LightType::point ? "point" : "directional"; }
 
-const char* attenuation_name(const Light& l) {
-  return std::visit([](const auto& a) { return std::decay_t<decltype(a)>::kName; }, l.attenuation);
-}
+const char* attenuation_name(const Light& l) { return kind_name(l.attenuation); }
 
 Json light_json(const LightExplanation& le, const Light& light) {
   const LightRecord& r = le.record;

@@ -184,9 +184,11 @@ struct Object {
   std::string name;     // optional "name" key, for reports; may be empty
 };
 
-// The JSON "type" of an object's kind.
-inline const char* kind_name(const Shape& shape) {
-  return std::visit([](const auto& s) { return std::decay_t<decltype(s)>::kName; }, shape);
+// The JSON name (kName) of the alternative a Shape or an Attenuation holds: an object's "type",
+// an attenuation "model".
+template <class... Kinds>
+const char* kind_name(const std::variant<Kinds...>& v) {
+  return std::visit([](const auto& k) { return std::decay_t<decltype(k)>::kName; }, v);
 }
 
 // How `phong validate` judges this scene against POV-Ray: by default the tolerance derives

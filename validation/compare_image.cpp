@@ -209,10 +209,7 @@ CompareReport compare_image(const fs::path& scene_file, const fs::path& image_fi
   if (options.samples) scene.output.samples = *options.samples;
   r.samples = scene.output.samples;
   r.explain_suffix = explain_options(own, scene.output);
-  for (std::size_t k = 0; k < scene.objects.size(); ++k)
-    r.object_names.push_back(scene.objects[k].name.empty()
-                                 ? "objects/" + std::to_string(k) + " (" + kind_name(scene.objects[k].shape) + ")"
-                                 : scene.objects[k].name);
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) r.object_names.push_back(object_label(scene, k));
   for (const Light& l : scene.lights) r.light_names.push_back(l.name);
 
   // Encoding and format.

@@ -694,7 +694,7 @@ void Diagnoser::attenuation_model() {
   for (std::size_t i = 0; i < plan_.lights.size(); ++i) {
     const LightPlan& light = plan_.lights[i];
     if (light.type != LightType::point) continue;
-    const char* scene_model = std::visit([](const auto& x) { return std::decay_t<decltype(x)>::kName; }, light.attenuation);
+    const char* scene_model = kind_name(light.attenuation);
     for (const Model& m : models) {
       if (m.f == Falloff::none && !attenuates(light.attenuation)) continue;
       if (m.f == Falloff::inverse_square && std::holds_alternative<InverseSquare>(light.attenuation)) continue;

@@ -227,11 +227,9 @@ class SceneValidation {
 
   void name_everything() {
     for (std::size_t k = 0; k < scene_.objects.size(); ++k) {
-      const Object& object = scene_.objects[k];
-      const char* kind = kind_name(object.shape);
-      report_.object_names.push_back(object.name);
-      report_.object_kinds.push_back(kind);
-      object_labels_.push_back(object.name.empty() ? "objects/" + std::to_string(k) + " (" + kind + ")" : object.name);
+      report_.object_names.push_back(scene_.objects[k].name);
+      report_.object_kinds.push_back(kind_name(scene_.objects[k].shape));
+      object_labels_.push_back(object_label(scene_, k));
     }
     for (const Material& m : scene_.materials) report_.material_names.push_back(m.name);
     for (const Light& l : scene_.lights) report_.light_names.push_back(l.name);
@@ -465,6 +463,11 @@ class SceneValidation {
 };
 
 }  // namespace
+
+std::string object_label(const Scene& scene, std::size_t k) {
+  const Object& object = scene.objects[k];
+  return object.name.empty() ? "objects/" + std::to_string(k) + " (" + kind_name(object.shape) + ")" : object.name;
+}
 
 std::string explain_options(const Output& own, const Output& used) {
   std::string s;

@@ -112,6 +112,9 @@ std::span<const HeatmapClass> heatmap_classes();
 // The largest share of the image where the renderers may see different objects.
 inline constexpr double kMaxSilhouetteFraction = 0.001;
 
+// How reports name object k: its "name", or "objects/k (kind)" when it has none.
+std::string object_label(const Scene& scene, std::size_t k);
+
 // " --width W --height H --samples N", each only where `used` differs from the scene file's own
 // output, so that a printed `phong explain` command shows the pixel the comparison saw.
 std::string explain_options(const Output& own, const Output& used);

@@ -104,24 +104,35 @@ void add_scaled_lights(Scene& sc, double s) {
   test::add_directional_light(sc, glm::normalize(Vec3(1, -0.3, -0.5)), Color(0.2));
 }
 
-// A sphere resting on a plane, a box touching the plane, a triangle; an inverse-square, a
-// windowed and a directional light; all lengths × s, inverse-square intensities × s².
-Scene scaled_scene(double s) {
+// What both scaled scenes stand on: a 40×30 view of the plane y = 0, its camera × s, and
+// three materials.
+struct ScaledStage {
   Scene sc;
+  int red = 0, blue = 0;
+};
+ScaledStage scaled_stage(double s) {
+  ScaledStage st;
+  Scene& sc = st.sc;
   sc.output = {40, 30, 1};
   sc.camera.position = Vec3(0.5, 2.5, 6) * s;
   sc.camera.look_at = Vec3(0, 0.6, 0) * s;
   sc.camera.fov = 50;
   sc.ambient = Color(0.2);
-  const int red = test::add_material(sc, {0.9, 0.2, 0.1}, 0.2, 0.6, 0.4, 30);
+  st.red = test::add_material(sc, {0.9, 0.2, 0.1}, 0.2, 0.6, 0.4, 30);
   const int grey = test::add_material(sc, {0.6, 0.6, 0.6}, 0.3, 0.7, 0.0, 1);
-  const int blue = test::add_material(sc, {0.1, 0.3, 0.9}, 0.1, 0.5, 0.8, 200);
+  st.blue = test::add_material(sc, {0.1, 0.3, 0.9}, 0.1, 0.5, 0.8, 200);
   test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, grey);
+  return st;
+}
+
+// A sphere resting on a plane, a box touching the plane, a triangle; an inverse-square, a
+// windowed and a directional light; all lengths × s, inverse-square intensities × s².
+Scene scaled_scene(double s) {
+  auto [sc, red, blue] = scaled_stage(s);
   test::add_sphere(sc, Vec3(0, 1, 0) * s, 1 * s, red);
   test::add_box(sc, Vec3(1.3, 0, -1.2) * s, Vec3(2.3, 0.8, -0.2) * s, blue);
   test::add_triangle(sc, Vec3(-2.5, 0, -1) * s, Vec3(-1.2, 0, 0.5) * s, Vec3(-1.8, 1.6, -0.4) * s, blue);
   add_scaled_lights(sc, s);
-  test::add_directional_light(sc, glm::normalize(Vec3(1, -0.3, -0.5)), Color(0.2));
   return sc;
 }
 
@@ -184,16 +195,7 @@ TEST(StressScale, SameImageFromTenToTheMinusFourToTenToTheFiveWithinOneLsb) {
 // On a plane, a closed cylinder on a tilted axis, a frustum and a cone with its apex up, and a
 // disc with a hole, tilted: the round kinds, all lengths × s.
 Scene scaled_round_scene(double s) {
-  Scene sc;
-  sc.output = {40, 30, 1};
-  sc.camera.position = Vec3(0.5, 2.5, 6) * s;
-  sc.camera.look_at = Vec3(0, 0.6, 0) * s;
-  sc.camera.fov = 50;
-  sc.ambient = Color(0.2);
-  const int red = test::add_material(sc, {0.9, 0.2, 0.1}, 0.2, 0.6, 0.4, 30);
-  const int grey = test::add_material(sc, {0.6, 0.6, 0.6}, 0.3, 0.7, 0.0, 1);
-  const int blue = test::add_material(sc, {0.1, 0.3, 0.9}, 0.1, 0.5, 0.8, 200);
-  test::add_plane(sc, {0, 0, 0}, {0, 1, 0}, grey);
+  auto [sc, red, blue] = scaled_stage(s);
   test::add_object(sc, Cylinder{Vec3(-0.4, 0, 0.2) * s, Vec3(0.3, 1.6, -0.3) * s, 0.6 * s, false}, red);
   test::add_object(sc, Cone{Vec3(1.8, 0, -0.6) * s, 0.7 * s, Vec3(1.7, 1.2, -0.7) * s, 0.25 * s, false}, blue);
   test::add_object(sc, Cone{Vec3(-2, 0, -0.5) * s, 0.6 * s, Vec3(-1.9, 1.5, -0.6) * s, 0, false}, blue);
