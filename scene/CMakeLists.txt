@@ -1,12 +1,15 @@
 # The scene description, its camera frame, and the JSON/OBJ loaders: the generic JSON reader
 # (json_reader) under the phong format (loader), and the OBJ loader in its parts (obj_*). nlohmann-json and
 # tinyobjloader stay private to this library: nothing downstream sees the file formats.
+# assimp (PLY, STL, OFF, glTF: mesh_file.h) is private too.
 # tinyobjloader_double is the same library built with double coordinates (geometry is double).
 add_library(phong_scene
   camera.cpp
   file_io.cpp
   json_reader.cpp
   loader.cpp
+  assimp_loader.cpp
+  mesh_normals.cpp
   obj_fast_parser.cpp
   obj_general_parser.cpp
   obj_loader.cpp
@@ -18,6 +21,6 @@ add_library(phong_scene
 target_include_directories(phong_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(phong_scene
   PUBLIC glm::glm phong_warnings
-  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader_double)
+  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader_double assimp::assimp)
 # Position-independent: the OIIO module (image/) links file_io.cpp's writer into a shared object.
 set_target_properties(phong_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "scene/json_reader.h"
+#include "scene/mesh_file.h"
+#include "scene/mesh_normals.h"
 #include "scene/obj_loader.h"
 #include "scene/text.h"
 #include "scene/vector_math.h"
@@ -499,6 +501,10 @@ class Loader : public json::Reader {
     const auto positions = field(v, at, "positions");
     const auto indices = field(v, at, "indices");
     const auto normals = field(v, at, "normals");
+    const auto picked = field(v, at, "mesh");
+    std::optional<std::string> shading = "file";
+    if (auto f = field(v, at, "shading"))
+      shading = choice(*f->value, f->at, "shading", {"file", "flat", "smooth"});
     if (file && (positions || indices || normals)) {
       out_.error(at,
                  "a mesh takes either \"file\" or inline \"positions\" and \"indices\" "
@@ -509,8 +515,22 @@ class Loader : public json::Reader {
       out_.error(at, "a mesh needs either \"file\" or \"positions\" and \"indices\"");
       return;
     }
+    if (picked && !file) {
+      out_.error(picked->at, "\"mesh\" picks a mesh of a glTF file by its name, so it needs "
+                             "\"file\"; an inline mesh is one mesh already");
+      return;
+    }
     if (file) {
-      mesh_file(*file->value, file->at, m);
+      std::optional<std::string> name;
+      if (picked) {
+        name = string_value(*picked->value, picked->at);
+        if (!name) return;
+        if (name->empty()) {
+          out_.error(picked->at, "expected the name of a mesh of the glTF file, got an empty string");
+          return;
+        }
+      }
+      if (shading) mesh_file(*file->value, file->at, m, picked ? &*picked : nullptr, name.value_or(""), *shading);
       return;
     }
     if (!positions) out_.error(at, "missing required key \"positions\"");
@@ -562,10 +582,23 @@ class Loader : public json::Reader {
       for (std::size_t i = 0; i < n.size() && !out_.saturated(); ++i)
         read(m.normals[i], direction(n[i], normals->at.element(i)));
     }
+    if (shading) apply_shading(m, *shading);
   }
 
  private:
-  void mesh_file(const Json& v, const At& at, Mesh& m) {
+  // "shading": "file" keeps the normals the mesh carries (the file's, or inline "normals"; none:
+  // flat), "flat" drops them, "smooth" replaces them by angle-weighted vertex normals.
+  static void apply_shading(Mesh& m, const std::string& shading) {
+    if (shading == "flat") {
+      m.normals.clear();
+      m.normals.shrink_to_fit();
+    } else if (shading == "smooth" && !m.indices.empty()) {
+      smooth_normals(m);
+    }
+  }
+
+  void mesh_file(const Json& v, const At& at, Mesh& m, const Field* picked,
+                 const std::string& mesh_name, const std::string& shading) {
     auto name = string_value(v, at);
     if (!name) return;
     if (name->empty()) {
@@ -578,21 +611,44 @@ class Loader : public json::Reader {
     std::filesystem::path absolute = std::filesystem::absolute(resolved, status);
     if (status) absolute = resolved;
     absolute = absolute.lexically_normal();
-    const std::string key = absolute.string();
+    const std::optional<MeshFormat> format = mesh_format_of(absolute);
+    if (!format) {
+      const std::string ext = absolute.extension().string();
+      out_.error(at, "mesh file " + quote(*name) + (ext.empty() ? " has no extension" : " has the extension " + quote(ext)) +
+                         ", which names no format phong reads; mesh files are " +
+                         std::string(mesh_file_extensions()) + " (by extension, in any case)");
+      return;
+    }
+    if (picked != nullptr && *format != MeshFormat::gltf && *format != MeshFormat::glb) {
+      out_.error(picked->at, "\"mesh\" picks a mesh of a glTF file (.gltf, .glb); " + quote(*name) +
+                                 " is a " + std::string(mesh_format_name(*format)) +
+                                 " file, whose triangles are all one mesh");
+      return;
+    }
+    const std::string key = absolute.string() + (mesh_name.empty() ? "" : std::string(1, '\0') + mesh_name);
 
     auto cached = meshes_.find(key);
     if (cached == meshes_.end()) {
       std::string text, reason;
-      ObjLoadResult loaded;
-      if (read_text_file(absolute, text, reason)) {
-        loaded = load_obj_text(text, absolute);
+      MeshLoadResult loaded;
+      const auto cannot_read = [&](const std::string& why) {
+        return Diagnostic{"", "cannot read mesh file " + quote(*name) + " (resolved to " +
+                                  absolute.string() + "): " + why};
+      };
+      if (*format == MeshFormat::obj) {
+        if (read_text_file(absolute, text, reason))
+          loaded = load_obj_text(text, absolute);
+        else
+          loaded.errors.push_back(cannot_read(reason));
       } else {
-        loaded.errors.push_back({"", "cannot read mesh file " + quote(*name) + " (resolved to " +
-                                         key + "): " + reason});
+        loaded = load_mesh_file(absolute, *format, mesh_name);
+        const std::string prefix = "cannot read file: ";
+        if (loaded.errors.size() == 1 && loaded.errors[0].message.rfind(prefix, 0) == 0)
+          loaded.errors[0] = cannot_read(loaded.errors[0].message.substr(prefix.size()));
       }
       cached = meshes_.emplace(key, std::move(loaded)).first;
     }
-    const ObjLoadResult& loaded = cached->second;
+    const MeshLoadResult& loaded = cached->second;
     for (const Diagnostic& d : loaded.errors) {
       out_.error(at, d.location.empty()
                          ? d.message
@@ -601,17 +657,20 @@ class Loader : public json::Reader {
     if (!loaded.ok()) return;
     m.file = absolute;  // its arrays arrive in attach_mesh_files()
     ++mesh_uses_[key];
+    file_meshes_.push_back({key, shading});
   }
 
   // Gives each mesh read from a file its geometry once the whole scene is read: the last
   // mesh using a file takes the loaded arrays, earlier ones (the same file twice) copy them.
-  // A 1.3 M-triangle mesh is 70 MB, and copying it cost 0.12–0.16 s.
+  // A 1.3 M-triangle mesh is 70 MB, and copying it cost 0.12–0.16 s. Then its shading.
   void attach_mesh_files() {
+    std::size_t next = 0;
     for (Object& object : scene_.objects) {
       auto* mesh = std::get_if<Mesh>(&object.shape);
       if (mesh == nullptr || mesh->file.empty()) continue;
       Mesh& m = *mesh;
-      const std::string key = m.file.string();  // only mesh_file() sets it, counting the use
+      // Only mesh_file() sets m.file, recording its key and shading, in the objects' order.
+      const auto& [key, shading] = file_meshes_.at(next++);
       Mesh& loaded = meshes_.at(key).mesh;
       if (--mesh_uses_.at(key) == 0) {
         m.positions = std::move(loaded.positions);
@@ -622,6 +681,7 @@ class Loader : public json::Reader {
         m.normals = loaded.normals;
         m.indices = loaded.indices;
       }
+      apply_shading(m, shading);
     }
   }
 
@@ -821,8 +881,9 @@ class Loader : public json::Reader {
   Scene& scene_;
   std::vector<std::string> material_names_;
   std::unordered_map<std::string, int> material_index_;
-  std::unordered_map<std::string, ObjLoadResult> meshes_;  // by absolute path
-  std::unordered_map<std::string, int> mesh_uses_;          // meshes still to take each one
+  std::unordered_map<std::string, MeshLoadResult> meshes_;  // by absolute path (+ "\0" mesh name)
+  std::unordered_map<std::string, int> mesh_uses_;           // meshes still to take each one
+  std::vector<std::pair<std::string, std::string>> file_meshes_;  // key, shading; object order
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -889,7 +950,7 @@ constexpr ObjectKindRow kObjectKinds[] = {
     kind_row<Plane, &Loader::plane>({"point", "normal"}),
     kind_row<Box, &Loader::box>({"min", "max"}),
     kind_row<Triangle, &Loader::triangle>({"vertices"}),
-    kind_row<Mesh, &Loader::mesh>({"file", "positions", "indices", "normals"}),
+    kind_row<Mesh, &Loader::mesh>({"file", "mesh", "shading", "positions", "indices", "normals"}),
     kind_row<Cylinder, &Loader::cylinder>({"base", "cap", "radius", "open"}),
     kind_row<Cone, &Loader::cone>({"base", "base_radius", "cap", "cap_radius", "open"}),
     kind_row<Disc, &Loader::disc>({"center", "normal", "radius", "hole_radius"}),
