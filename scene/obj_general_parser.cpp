@@ -271,7 +271,7 @@ ObjLoadResult load_obj_text_general(std::string_view text, const std::filesystem
     }
   }
   if (errors.empty() && faces.empty())
-    errors.add(0, "the file has no faces (a mesh needs at least one triangle)");
+    errors.add(0, "the OBJ file has no triangles: it has no faces (\"f\" lines), and phong renders faces only (its points \"p\" and lines \"l\" are ignored)");
   if (!errors.empty()) {
     result.errors = errors.take();
     return result;

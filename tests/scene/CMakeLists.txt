@@ -12,6 +12,7 @@ add_executable(scene_tests
   file_io_test.cpp
   loader_test.cpp
   invalid_scenes_test.cpp
+  mesh_file_test.cpp
   obj_loader_test.cpp
   obj_fast_parser_test.cpp
   regression_test.cpp

@@ -172,7 +172,7 @@ TEST_F(ObjFile, ErrorsNameTheFileAndLine) {
             "DIR/test.obj:1: error: \"inf\" is not a finite number\n"
             "DIR/test.obj:2: error: \"1e400\" is not a finite number\n");
   EXPECT_EQ(errors(load("")),
-            "DIR/test.obj: error: the file has no faces (a mesh needs at least one triangle)\n");
+            "DIR/test.obj: error: the OBJ file has no triangles: it has no faces (\"f\" lines), and phong renders faces only (its points \"p\" and lines \"l\" are ignored)\n");
 }
 
 TEST_F(ObjFile, TinyobjloaderParseErrorKeepsItsText) {
@@ -284,7 +284,7 @@ TEST(DebianModels, EmptyFileHasNoFaces) {
   REQUIRE_DEBIAN_MODEL(path);
   const ObjLoadResult r = load_obj_file(path);
   ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_EQ(r.errors[0].message, "the file has no faces (a mesh needs at least one triangle)");
+  EXPECT_EQ(r.errors[0].message, "the OBJ file has no triangles: it has no faces (\"f\" lines), and phong renders faces only (its points \"p\" and lines \"l\" are ignored)");
 }
 
 }  // namespace

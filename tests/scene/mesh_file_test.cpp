@@ -1,0 +1,441 @@
+// Mesh files by extension (scene/mesh_file.h): the assimp path against our OBJ parser on the
+// same file (no post-processing may change a triangle), the Wuson model of Debian's
+// assimp-testmodels in OBJ, PLY, OFF and STL (the same triangles), PLY in its three encodings and
+// STL in both (small files written here), glTF 2.0 samples of the package (binary, embedded,
+// external buffers, node transforms, broken files, Draco, morph targets, points and lines), a
+// generated glTF with a node transform, smooth normals against their formula, and the loader's
+// "mesh" and "shading" keys. Debian files are skipped without the package, except under CI=true.
+#include "scene/mesh_file.h"
+
+#include "../support/requirements.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scene/loader.h"
+#include "scene/mesh_normals.h"
+
+namespace phong {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path models = "/usr/share/assimp/models";
+#define REQUIRE_DEBIAN_MODEL(path) PHONG_REQUIRE(fs::exists(path), (path) << " (Debian package assimp-testmodels)")
+
+// A triangle as its three corners, rotated so that the smallest corner comes first (winding
+// kept), coordinates rounded to float: the formats store float32 or short decimals.
+using Corner = std::array<float, 3>;
+using Tri = std::array<Corner, 3>;
+
+std::vector<Tri> triangles(const Mesh& m) {
+  std::vector<Tri> out;
+  for (const glm::ivec3& t : m.indices) {
+    Tri tri;
+    for (int c = 0; c < 3; ++c) {
+      const Vec3& p = m.positions[static_cast<std::size_t>(t[c])];
+      tri[static_cast<std::size_t>(c)] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+    }
+    const auto first = std::min_element(tri.begin(), tri.end()) - tri.begin();
+    std::rotate(tri.begin(), tri.begin() + first, tri.end());
+    out.push_back(tri);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Whether two meshes have the same triangles, with the same winding, up to vertex order and
+// duplication, every coordinate within `tolerance`.
+::testing::AssertionResult same_triangles(const Mesh& a, const Mesh& b, float tolerance) {
+  const std::vector<Tri> ta = triangles(a), tb = triangles(b);
+  if (ta.size() != tb.size())
+    return ::testing::AssertionFailure() << ta.size() << " triangles against " << tb.size();
+  for (std::size_t i = 0; i < ta.size(); ++i)
+    for (std::size_t c = 0; c < 3; ++c)
+      for (std::size_t k = 0; k < 3; ++k)
+        if (!(std::abs(ta[i][c][k] - tb[i][c][k]) <= tolerance))
+          return ::testing::AssertionFailure() << "triangle " << i << " corner " << c << " axis " << k << ": "
+                                               << ta[i][c][k] << " against " << tb[i][c][k];
+  return ::testing::AssertionSuccess();
+}
+
+MeshLoadResult load(const fs::path& path, const std::string& mesh_name = {}) {
+  return load_mesh_file(path, *mesh_format_of(path), mesh_name);
+}
+
+std::string errors_of(const MeshLoadResult& r) { return format(r.errors); }
+
+class TempDir : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("phong_mesh_test_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path write(const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return dir / name;
+  }
+  fs::path dir;
+};
+
+template <class T>
+std::string bytes_of(T value, bool big_endian) {
+  std::string b(sizeof value, '\0');
+  std::memcpy(b.data(), &value, sizeof value);
+  if (big_endian) std::reverse(b.begin(), b.end());
+  return b;
+}
+
+TEST(MeshFormat, ChosenByExtensionInAnyCase) {
+  EXPECT_EQ(mesh_format_of("a/b.OBJ"), MeshFormat::obj);
+  EXPECT_EQ(mesh_format_of("b.Ply"), MeshFormat::ply);
+  EXPECT_EQ(mesh_format_of("b.stl"), MeshFormat::stl);
+  EXPECT_EQ(mesh_format_of("b.off"), MeshFormat::off);
+  EXPECT_EQ(mesh_format_of("b.gltf"), MeshFormat::gltf);
+  EXPECT_EQ(mesh_format_of("b.GLB"), MeshFormat::glb);
+  EXPECT_EQ(mesh_format_of("b.fbx"), std::nullopt);
+  EXPECT_EQ(mesh_format_of("b"), std::nullopt);
+}
+
+// assimp with no post-processing gives exactly our OBJ parser's triangles (and winding) on a
+// real file: nothing joined, reordered, dropped or added.
+TEST(AssimpPath, WusonObjThroughAssimpHasOurObjParsersTriangles) {
+  const fs::path path = models / "OBJ" / "WusonOBJ.obj";
+  REQUIRE_DEBIAN_MODEL(path);
+  const MeshLoadResult ours = load_obj_file(path);
+  const MeshLoadResult theirs = mesh_detail::load_with_assimp(path, MeshFormat::obj, "");
+  ASSERT_TRUE(ours.ok()) << errors_of(ours);
+  ASSERT_TRUE(theirs.ok()) << errors_of(theirs);
+  EXPECT_EQ(theirs.mesh.indices.size(), 3732u);
+  EXPECT_TRUE(same_triangles(ours.mesh, theirs.mesh, 0));
+  // assimp's reader makes a vertex per face corner and keeps them in face order.
+  EXPECT_EQ(theirs.mesh.positions.size(), 3 * 3732u);
+}
+
+TEST(AssimpPath, WusonInObjPlyOffAndStlIsTheSameTriangles) {
+  const fs::path obj = models / "OBJ" / "WusonOBJ.obj";
+  REQUIRE_DEBIAN_MODEL(obj);
+  const MeshLoadResult reference = load(obj);
+  ASSERT_TRUE(reference.ok()) << errors_of(reference);
+  ASSERT_EQ(reference.mesh.indices.size(), 3732u);
+  for (const fs::path file : {models / "PLY" / "Wuson.ply", models / "OFF" / "Wuson.off", models / "STL" / "Wuson.stl"}) {
+    SCOPED_TRACE(file.string());
+    REQUIRE_DEBIAN_MODEL(file);
+    const MeshLoadResult r = load(file);
+    ASSERT_TRUE(r.ok()) << errors_of(r);
+    // The files print 6 decimals (PLY, OFF) or hold float32 (STL): within 1e-6 of the model's size.
+    EXPECT_TRUE(same_triangles(reference.mesh, r.mesh, 2e-6f));
+    EXPECT_EQ(r.mesh.file, file);
+  }
+}
+
+TEST(AssimpPath, PlyNormalsAreKeptStlFacetNormalsAreNot) {
+  const fs::path ply = models / "PLY" / "Wuson.ply", stl = models / "STL" / "Wuson.stl";
+  REQUIRE_DEBIAN_MODEL(ply);
+  REQUIRE_DEBIAN_MODEL(stl);
+  const MeshLoadResult p = load(ply), s = load(stl);
+  ASSERT_TRUE(p.ok() && s.ok());
+  ASSERT_EQ(p.mesh.normals.size(), p.mesh.positions.size());
+  for (const Vec3& n : p.mesh.normals) ASSERT_NEAR(glm::length(n), 1.0, 1e-12);
+  EXPECT_TRUE(s.mesh.normals.empty());
+}
+
+TEST(AssimpPath, SpiderStlAsciiAndBinaryAreTheSameTriangles) {
+  const fs::path ascii = models / "STL" / "Spider_ascii.stl", binary = models / "STL" / "Spider_binary.stl";
+  REQUIRE_DEBIAN_MODEL(ascii);
+  REQUIRE_DEBIAN_MODEL(binary);
+  const MeshLoadResult a = load(ascii), b = load(binary);
+  ASSERT_TRUE(a.ok()) << errors_of(a);
+  ASSERT_TRUE(b.ok()) << errors_of(b);
+  EXPECT_GT(a.mesh.indices.size(), 1000u);
+  EXPECT_TRUE(same_triangles(a.mesh, b.mesh, 1e-4f));
+}
+
+TEST(AssimpPath, PlyPointCloudIsAnErrorThatSaysSo) {
+  const fs::path path = models / "PLY" / "points.ply";
+  REQUIRE_DEBIAN_MODEL(path);
+  const MeshLoadResult r = load(path);
+  ASSERT_EQ(r.errors.size(), 1u) << errors_of(r);
+  EXPECT_EQ(r.errors[0].location, path.string());
+  EXPECT_NE(r.errors[0].message.find("the PLY file has no triangles"), std::string::npos) << r.errors[0].message;
+}
+
+// A unit square as one quad (and a triangle) in PLY's three encodings: the same two + one
+// triangles, the quad as the fan from its first corner, as the OBJ loader makes it.
+TEST_F(TempDir, PlyAsciiAndBinaryOfBothEndiannessesGiveTheSameTriangles) {
+  const float v[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}};
+  const std::string header_end =
+      "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string ascii = "ply\nformat ascii 1.0\n" + header_end;
+  for (const auto& p : v) ascii += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  ascii += "4 0 1 2 3\n3 0 1 4\n";
+  std::vector<MeshLoadResult> results = {load(write("a.ply", ascii))};
+  for (bool big : {false, true}) {
+    std::string b = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") + " 1.0\n" + header_end;
+    for (const auto& p : v)
+      for (float c : p) b += bytes_of(c, big);
+    b += bytes_of(std::uint8_t{4}, big);
+    for (int i : {0, 1, 2, 3}) b += bytes_of(std::int32_t{i}, big);
+    b += bytes_of(std::uint8_t{3}, big);
+    for (int i : {0, 1, 4}) b += bytes_of(std::int32_t{i}, big);
+    results.push_back(load(write(big ? "big.ply" : "little.ply", b)));
+  }
+  for (const MeshLoadResult& r : results) {
+    ASSERT_TRUE(r.ok()) << errors_of(r);
+    ASSERT_EQ(r.mesh.indices.size(), 3u);
+    EXPECT_EQ(r.mesh.indices[0], glm::ivec3(0, 1, 2));
+    EXPECT_EQ(r.mesh.indices[1], glm::ivec3(0, 2, 3));
+    EXPECT_EQ(r.mesh.indices[2], glm::ivec3(0, 1, 4));
+    EXPECT_EQ(r.mesh.positions[2], Vec3(1, 1, 0));
+    EXPECT_TRUE(r.mesh.normals.empty());
+  }
+}
+
+TEST_F(TempDir, StlAsciiAndBinaryGiveTheSameTriangle) {
+  const fs::path ascii = write("a.stl",
+                               "solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                               "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
+  std::string b(80, ' ');
+  b += bytes_of(std::uint32_t{1}, false);
+  for (float c : {0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) b += bytes_of(c, false);
+  b += std::string(2, '\0');
+  const MeshLoadResult a = load(ascii), bin = load(write("b.stl", b));
+  ASSERT_TRUE(a.ok()) << errors_of(a);
+  ASSERT_TRUE(bin.ok()) << errors_of(bin);
+  EXPECT_TRUE(same_triangles(a.mesh, bin.mesh, 0));
+  ASSERT_EQ(a.mesh.indices.size(), 1u);
+}
+
+TEST_F(TempDir, OffPentagonBecomesTheFanFromItsFirstCorner) {
+  const MeshLoadResult r = load(write("p.off", "OFF\n5 1 0\n0 0 0\n2 0 0\n3 1 0\n1 2 0\n-1 1 0\n5 0 1 2 3 4\n"));
+  ASSERT_TRUE(r.ok()) << errors_of(r);
+  ASSERT_EQ(r.mesh.indices.size(), 3u);
+  EXPECT_EQ(r.mesh.indices[0], glm::ivec3(0, 1, 2));
+  EXPECT_EQ(r.mesh.indices[1], glm::ivec3(0, 2, 3));
+  EXPECT_EQ(r.mesh.indices[2], glm::ivec3(0, 3, 4));
+}
+
+TEST_F(TempDir, BrokenFilesAreErrorsNamingTheFileAndTheReader) {
+  const fs::path path = write("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
+  const MeshLoadResult r = load(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.errors[0].location, path.string());
+  const MeshLoadResult missing = load(dir / "nope.stl");
+  ASSERT_EQ(missing.errors.size(), 1u);
+  EXPECT_EQ(missing.errors[0].message.rfind("cannot read file: ", 0), 0u) << missing.errors[0].message;
+}
+
+// ----- glTF 2.0 -----
+
+TEST(Gltf, BinaryEmbeddedAndExternalBuffersGiveTheSameBox) {
+  const fs::path glb = models / "glTF2" / "BoxTextured-glTF-Binary" / "BoxTextured.glb";
+  const fs::path embedded = models / "glTF2" / "BoxTextured-glTF-Embedded" / "BoxTextured.gltf";
+  const fs::path external = models / "glTF2" / "BoxTextured-glTF" / "BoxTextured.gltf";
+  for (const fs::path& p : {glb, embedded, external}) REQUIRE_DEBIAN_MODEL(p);
+  const MeshLoadResult a = load(glb), b = load(embedded), c = load(external);
+  ASSERT_TRUE(a.ok()) << errors_of(a);
+  ASSERT_TRUE(b.ok()) << errors_of(b);
+  ASSERT_TRUE(c.ok()) << errors_of(c);
+  EXPECT_EQ(a.mesh.indices.size(), 12u);
+  EXPECT_EQ(a.mesh.normals.size(), a.mesh.positions.size());
+  EXPECT_TRUE(same_triangles(a.mesh, b.mesh, 0));
+  EXPECT_TRUE(same_triangles(a.mesh, c.mesh, 0));
+  // The box's node rotates it by −90° about x (its matrix in the file): the unit box stays a
+  // unit box, centred at the origin.
+  for (const Vec3& p : a.mesh.positions)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(p[k]), 0.5, 1e-6);
+}
+
+TEST(Gltf, NodeTransformsApplyAndAMeshPickedByNameIsInItsOwnCoordinates) {
+  const fs::path path = models / "glTF2" / "2CylinderEngine-glTF-Binary" / "2CylinderEngine.glb";
+  REQUIRE_DEBIAN_MODEL(path);
+  const MeshLoadResult scene = load(path);
+  ASSERT_TRUE(scene.ok()) << errors_of(scene);
+  EXPECT_GT(scene.mesh.indices.size(), 100000u);
+  const MeshLoadResult none = load(path, "no such mesh");
+  ASSERT_EQ(none.errors.size(), 1u);
+  EXPECT_EQ(none.errors[0].location, path.string() + "#/meshes");
+  EXPECT_EQ(none.errors[0].message.rfind("no mesh is named \"no such mesh\" (the file's named meshes: ", 0), 0u)
+      << none.errors[0].message;
+}
+
+TEST(Gltf, UnsupportedContentIsAnErrorAtItsElement) {
+  struct Case {
+    fs::path file;
+    std::string pointer;
+    std::string says;
+  };
+  const fs::path g = models / "glTF2";
+  const Case cases[] = {
+      {g / "draco" / "2CylinderEngine.gltf", "#/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression",
+       "compressed with KHR_draco_mesh_compression"},
+      {g / "glTF-Sample-Models" / "AnimatedMorphCube-glTF" / "AnimatedMorphCube.gltf", "#/meshes/0/primitives/0/targets",
+       "morph targets are not supported"},
+      {g / "glTF-Asset-Generator" / "Mesh_PrimitiveMode" / "Mesh_PrimitiveMode_00.gltf", "#/meshes/0/primitives/0/mode",
+       "mode 0 (points)"},
+      {g / "glTF-Asset-Generator" / "Mesh_PrimitiveMode" / "Mesh_PrimitiveMode_01.gltf", "#/meshes/0/primitives/0/mode",
+       "mode 1 (lines)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file.string());
+    REQUIRE_DEBIAN_MODEL(c.file);
+    const MeshLoadResult r = load(c.file);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.errors[0].location, c.file.string() + c.pointer);
+    EXPECT_NE(r.errors[0].message.find(c.says), std::string::npos) << r.errors[0].message;
+  }
+}
+
+TEST(Gltf, StripsAndFansAreTriangles) {
+  const fs::path g = models / "glTF2" / "glTF-Asset-Generator" / "Mesh_PrimitiveMode";
+  for (const char* name : {"Mesh_PrimitiveMode_04.gltf", "Mesh_PrimitiveMode_05.gltf", "Mesh_PrimitiveMode_06.gltf"}) {
+    SCOPED_TRACE(name);
+    REQUIRE_DEBIAN_MODEL(g / name);
+    const MeshLoadResult r = load(g / name);
+    ASSERT_TRUE(r.ok()) << errors_of(r);
+    EXPECT_EQ(r.mesh.indices.size(), 2u);
+  }
+}
+
+// The package's broken glTF files: each an error naming the file, none a crash.
+TEST(Gltf, BrokenFilesAreErrorsNamingTheFile) {
+  const fs::path g = models / "glTF2";
+  for (const fs::path file : {g / "MissingBin" / "BoxTextured.gltf", g / "IndexOutOfRange" / "IndexOutOfRange.gltf",
+                              g / "IndexOutOfRange" / "AllIndicesOutOfRange.gltf",
+                              g / "BoxWithInfinites-glTF-Binary" / "BoxWithInfinites.glb",
+                              g / "TestNoRootNode" / "NoScene.gltf", g / "wrongTypes" / "badArray.gltf",
+                              g / "wrongTypes" / "badNumber.gltf", g / "SchemaFailures" / "sceneWrongType.gltf",
+                              g / "RecursiveNodes" / "RecursiveNodes.gltf"}) {
+    SCOPED_TRACE(file.string());
+    REQUIRE_DEBIAN_MODEL(file);
+    const MeshLoadResult r = load(file);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.errors[0].location.rfind(file.string(), 0), 0u) << errors_of(r);
+    std::cout << "  " << errors_of(r);
+  }
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 2]);
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? t[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? t[v & 63] : '=';
+  }
+  return out;
+}
+
+// One triangle with normals, used by two nodes: the scene has both instances, each moved by its
+// node's (parent's and own) transform, normals by the inverse transpose; "mesh" picks the
+// untransformed triangle.
+TEST_F(TempDir, GeneratedGltfAppliesNodeTransformsToPositionsAndNormals) {
+  std::string buffer;
+  for (float c : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) buffer += bytes_of(c, false);
+  for (float c : {1.f, 0.f, 1.f, 1.f, 0.f, 1.f, 1.f, 0.f, 1.f}) buffer += bytes_of(c, false);  // not unit, normalised
+  const std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 2]}],
+    "nodes": [{"translation": [10, 0, 0], "children": [1]}, {"mesh": 0, "scale": [2, 1, 1]}, {"mesh": 0}],
+    "meshes": [{"name": "tri", "primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}],
+    "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" + base64(buffer) + R"("}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}]})";
+  const fs::path path = write("t.gltf", gltf);
+  const MeshLoadResult r = load(path);
+  ASSERT_TRUE(r.ok()) << errors_of(r);
+  ASSERT_EQ(r.mesh.indices.size(), 2u);
+  ASSERT_EQ(r.mesh.positions.size(), 6u);
+  // Node 0 → child 1: translate(10) · scale(2, 1, 1).
+  EXPECT_EQ(r.mesh.positions[1], Vec3(12, 0, 0));
+  EXPECT_EQ(r.mesh.positions[2], Vec3(10, 1, 0));
+  // The normal (1, 0, 1) under scale (2, 1, 1): M^-T n = (0.5, 0, 1), normalised.
+  const Vec3 expected = glm::normalize(Vec3(0.5, 0, 1));
+  EXPECT_NEAR(glm::distance(r.mesh.normals[0], expected), 0.0, 1e-12);
+  // Node 2: untransformed.
+  EXPECT_EQ(r.mesh.positions[4], Vec3(1, 0, 0));
+  EXPECT_NEAR(glm::distance(r.mesh.normals[4], glm::normalize(Vec3(1, 0, 1))), 0.0, 1e-12);
+  const MeshLoadResult picked = load(path, "tri");
+  ASSERT_TRUE(picked.ok()) << errors_of(picked);
+  ASSERT_EQ(picked.mesh.indices.size(), 1u);
+  EXPECT_EQ(picked.mesh.positions[1], Vec3(1, 0, 0));
+}
+
+// ----- normals -----
+
+// Two triangles sharing the edge (0,0,0)–(0,0,1)... as split vertices (as STL stores them):
+// the vertex at the origin gets normalize(α1·n1 + α2·n2), α the triangles' angles there.
+TEST(SmoothNormals, AngleWeightedOverVerticesAtTheSamePosition) {
+  Mesh m;
+  // Triangle 1 in the plane z = 0 (normal +z), angle 90° at the origin.
+  // Triangle 2 in the plane x = 0 (normal +x), angle 45° at the origin.
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}, {0, 1, 0}, {0, 1, 1}};
+  m.indices = {{0, 1, 2}, {3, 4, 5}};
+  smooth_normals(m);
+  const double pi = std::acos(-1.0);
+  const Vec3 origin = glm::normalize(pi / 2 * Vec3(0, 0, 1) + pi / 4 * Vec3(1, 0, 0));
+  EXPECT_NEAR(glm::distance(m.normals[0], origin), 0, 1e-15);
+  EXPECT_NEAR(glm::distance(m.normals[3], origin), 0, 1e-15);
+  // (0,1,0) is in both: 45° in triangle 1, 90° in triangle 2 (between (0,-1,0) and (0,0,1)).
+  const Vec3 shared = glm::normalize(pi / 4 * Vec3(0, 0, 1) + pi / 2 * Vec3(1, 0, 0));
+  EXPECT_NEAR(glm::distance(m.normals[2], shared), 0, 1e-15);
+  EXPECT_NEAR(glm::distance(m.normals[4], shared), 0, 1e-15);
+  EXPECT_EQ(m.normals[1], Vec3(0, 0, 1));
+  EXPECT_EQ(m.normals[5], Vec3(1, 0, 0));
+  EXPECT_EQ(m.positions.size(), 6u);  // geometry untouched
+}
+
+class LoaderShading : public TempDir {
+ protected:
+  LoadResult scene(const std::string& object) {
+    const fs::path path = write("s.json", R"({"format": "phong-scene", "version": 1,
+      "materials": {"m": {}}, "objects": [)" + object + "]}");
+    return load_scene_file(path);
+  }
+};
+
+TEST_F(LoaderShading, FileFlatAndSmooth) {
+  const fs::path ply = models / "PLY" / "Wuson.ply";
+  REQUIRE_DEBIAN_MODEL(ply);
+  const std::string file = R"("type": "mesh", "material": "m", "file": ")" + ply.string() + "\"";
+  const LoadResult a = scene("{" + file + "}, {" + file + R"(, "shading": "flat"}, {)" + file +
+                             R"(, "shading": "smooth"}, {)" + file + R"(, "shading": "file"})");
+  ASSERT_TRUE(a.ok()) << format(a.errors);
+  const auto& o = a.scene.objects;
+  ASSERT_EQ(o.size(), 4u);
+  const Mesh& file_normals = std::get<Mesh>(o[0].shape);
+  EXPECT_EQ(file_normals.normals.size(), file_normals.positions.size());
+  EXPECT_TRUE(std::get<Mesh>(o[1].shape).normals.empty());
+  EXPECT_EQ(std::get<Mesh>(o[2].shape).normals.size(), file_normals.positions.size());
+  EXPECT_NE(std::get<Mesh>(o[2].shape).normals, file_normals.normals);
+  EXPECT_EQ(std::get<Mesh>(o[3].shape).normals, file_normals.normals);
+  EXPECT_EQ(std::get<Mesh>(o[1].shape).indices, file_normals.indices);
+}
+
+TEST_F(LoaderShading, InlineMeshSmooth) {
+  const LoadResult a = scene(R"({"type": "mesh", "material": "m", "shading": "smooth",
+      "positions": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]], "indices": [[0,1,2],[0,2,3]]})");
+  ASSERT_TRUE(a.ok()) << format(a.errors);
+  EXPECT_EQ(std::get<Mesh>(a.scene.objects[0].shape).normals.size(), 4u);
+}
+
+}  // namespace
+}  // namespace phong
