@@ -21,7 +21,7 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
-find_package(assimp CONFIG REQUIRED)  # PLY, STL, OFF and glTF meshes (scene/mesh_file.h)
+find_package(assimp CONFIG REQUIRED)    # PLY, STL and OFF meshes (scene/mesh_file.h)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 

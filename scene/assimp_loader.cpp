@@ -9,11 +9,7 @@
 // corner, whichever file it came from. Only assimp's always-on ScenePreprocessor runs, which
 // touches no geometry.
 //
-// glTF files are first read as JSON here (nlohmann, .glb: its JSON chunk) for what assimp 5.2
-// either loads silently wrong or reports without a place: Draco-compressed primitives (assimp
-// loads the uncompressed accessors, if any, and says nothing), meshopt compression, GPU
-// instancing, point and line primitives, morph targets, a version other than 2, and the mesh
-// picked by "mesh": "name". Those errors carry the JSON pointer of the element.
+// glTF is not read here but by gltf_loader.cpp (tinygltf), which says why.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -29,7 +25,6 @@
 #include <assimp/scene.h>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
-#include <nlohmann/json.hpp>
 
 #include "scene/mesh_file.h"
 #include "scene/mesh_normals.h"
@@ -66,167 +61,15 @@ std::string_view mesh_file_extensions() { return ".obj, .ply, .stl, .off, .gltf,
 
 MeshLoadResult load_mesh_file(const std::filesystem::path& path, MeshFormat format,
                               const std::string& mesh_name) {
-  if (format == MeshFormat::obj && mesh_name.empty()) return load_obj_file(path);
+  if (format == MeshFormat::obj) return load_obj_file(path);
+  if (format == MeshFormat::gltf || format == MeshFormat::glb) return mesh_detail::load_gltf(path, format, mesh_name);
   return mesh_detail::load_with_assimp(path, format, mesh_name);
 }
 
 namespace mesh_detail {
 namespace {
 
-using nlohmann::json;
-
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
-
-bool is_gltf(MeshFormat f) { return f == MeshFormat::gltf || f == MeshFormat::glb; }
-
-// What the glTF pre-check found: errors (at "#/pointer"), and the primitives of the file's
-// meshes in assimp's order (assimp makes one aiMesh per primitive, mesh by mesh).
-struct GltfCheck {
-  Diagnostics errors;
-  std::vector<unsigned> first_primitive;  // per glTF mesh: index of its first aiMesh
-  unsigned primitive_count = 0;
-  int picked = -1;  // the glTF mesh "mesh": "name" picked
-};
-
-// The JSON of a .glb: its first chunk, which must be JSON (glTF 2.0 binary container).
-bool glb_json(const std::string& bytes, std::string& text, std::string& why) {
-  auto u32 = [&](std::size_t at) {
-    std::uint32_t v = 0;
-    for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(k)]);
-    return v;
-  };
-  if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) {
-    why = "not a glTF binary file (it does not start with the 12-byte header \"glTF\", version, length)";
-    return false;
-  }
-  if (u32(4) != 2) {
-    why = "glTF binary container version " + std::to_string(u32(4)) + "; phong reads glTF 2.0 (version 2)";
-    return false;
-  }
-  const std::uint32_t length = u32(12), type = u32(16);
-  if (type != 0x4E4F534Au || length > bytes.size() - 20) {
-    why = "the first chunk of a glTF binary file must be its JSON, and it is not";
-    return false;
-  }
-  text = bytes.substr(20, length);
-  return true;
-}
-
-void check_gltf(const std::string& bytes, MeshFormat format, const std::string& file,
-                const std::string& mesh_name, GltfCheck& out) {
-  auto error = [&](const std::string& pointer, const std::string& message) {
-    out.errors.push_back({file + (pointer.empty() ? "" : "#" + pointer), message});
-  };
-  std::string text = bytes, why;
-  if (format == MeshFormat::glb && !glb_json(bytes, text, why)) return error("", why);
-  json d = json::parse(text, nullptr, false);
-  if (d.is_discarded() || !d.is_object())
-    return error("", "not a glTF file: its JSON does not parse as an object");
-  const json* asset = d.contains("asset") ? &d["asset"] : nullptr;
-  if (asset == nullptr || !asset->is_object() || !asset->contains("version") ||
-      !(*asset)["version"].is_string())
-    return error("/asset", "missing \"asset\": {\"version\": \"2.0\"}, which every glTF file has");
-  const std::string version = (*asset)["version"].get<std::string>();
-  if (version.empty() || version[0] != '2')
-    return error("/asset/version", "glTF version " + quoted(version) + "; phong reads glTF 2.0");
-
-  const json empty = json::array();
-  auto array_at = [&](const json& o, const char* key) -> const json& {
-    return o.is_object() && o.contains(key) && o[key].is_array() ? o[key] : empty;
-  };
-  const json& meshes = array_at(d, "meshes");
-  const json& nodes = array_at(d, "nodes");
-  for (std::size_t i = 0; i < meshes.size(); ++i) {
-    out.first_primitive.push_back(out.primitive_count);
-    out.primitive_count += static_cast<unsigned>(array_at(meshes[i], "primitives").size());
-  }
-
-  // The meshes that will be read: the picked one, or those of the default scene's nodes.
-  std::vector<bool> used(meshes.size(), false);
-  if (!mesh_name.empty()) {
-    std::vector<std::size_t> named;
-    std::string names;
-    for (std::size_t i = 0; i < meshes.size(); ++i) {
-      const json& m = meshes[i];
-      const std::string name =
-          m.is_object() && m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : "";
-      if (name == mesh_name) named.push_back(i);
-      if (!name.empty() && names.size() < 200) names += (names.empty() ? "" : ", ") + quoted(name);
-    }
-    if (named.empty())
-      return error("/meshes", "no mesh is named " + quoted(mesh_name) + " (the file's named meshes: " +
-                                  (names.empty() ? "none" : names) + ")");
-    if (named.size() > 1)
-      return error("/meshes", std::to_string(named.size()) + " meshes are named " + quoted(mesh_name) +
-                                  " (#/meshes/" + std::to_string(named[0]) + " and #/meshes/" +
-                                  std::to_string(named[1]) + "); the name must pick one");
-    out.picked = static_cast<int>(named[0]);
-    used[named[0]] = true;
-  } else {
-    const json& scenes = array_at(d, "scenes");
-    std::size_t scene = 0;
-    if (d.contains("scene") && d["scene"].is_number_unsigned()) scene = d["scene"].get<std::size_t>();
-    std::vector<std::size_t> stack;
-    if (scene < scenes.size())
-      for (const json& n : array_at(scenes[scene], "nodes"))
-        if (n.is_number_unsigned()) stack.push_back(n.get<std::size_t>());
-    std::vector<bool> seen(nodes.size(), false);
-    while (!stack.empty()) {
-      const std::size_t n = stack.back();
-      stack.pop_back();
-      if (n >= nodes.size() || seen[n]) continue;  // assimp reports bad or cyclic hierarchies
-      seen[n] = true;
-      const json& node = nodes[n];
-      if (!node.is_object()) continue;
-      if (node.contains("mesh") && node["mesh"].is_number_unsigned() &&
-          node["mesh"].get<std::size_t>() < meshes.size())
-        used[node["mesh"].get<std::size_t>()] = true;
-      if (node.contains("extensions") && node["extensions"].is_object() &&
-          node["extensions"].contains("EXT_mesh_gpu_instancing"))
-        error("/nodes/" + std::to_string(n) + "/extensions/EXT_mesh_gpu_instancing",
-              "GPU instancing (EXT_mesh_gpu_instancing) is not supported: the node's instances "
-              "would be missing");
-      for (const json& c : array_at(node, "children"))
-        if (c.is_number_unsigned()) stack.push_back(c.get<std::size_t>());
-    }
-  }
-
-  static const char* const modes[] = {"points", "lines", "line loop", "line strip"};
-  for (std::size_t i = 0; i < meshes.size(); ++i) {
-    if (!used[i]) continue;
-    const json& primitives = array_at(meshes[i], "primitives");
-    for (std::size_t j = 0; j < primitives.size(); ++j) {
-      const json& p = primitives[j];
-      const std::string at = "/meshes/" + std::to_string(i) + "/primitives/" + std::to_string(j);
-      if (!p.is_object()) continue;
-      if (p.contains("extensions") && p["extensions"].is_object()) {
-        for (const char* ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"})
-          if (p["extensions"].contains(ext))
-            error(at + "/extensions/" + ext,
-                  std::string("the primitive is compressed with ") + ext +
-                      ", which phong's glTF reader (assimp 5.2) does not decode; "
-                      "decompress the file first (e.g. gltf-transform copy)");
-      }
-      if (p.contains("mode") && p["mode"].is_number_unsigned() && p["mode"].get<unsigned>() < 4) {
-        const unsigned mode = p["mode"].get<unsigned>();
-        error(at + "/mode", "mode " + std::to_string(mode) + " (" + modes[mode] +
-                                "): phong renders triangles only (modes 4, 5, 6: triangles, "
-                                "strip, fan)");
-      }
-      if (p.contains("targets") && p["targets"].is_array() && !p["targets"].empty())
-        error(at + "/targets", std::to_string(p["targets"].size()) +
-                                   " morph target(s): morph targets are not supported (phong "
-                                   "renders the base mesh only if they are removed)");
-    }
-  }
-  for (const json& view : array_at(d, "bufferViews"))
-    if (view.is_object() && view.contains("extensions") && view["extensions"].is_object() &&
-        view["extensions"].contains("EXT_meshopt_compression") && out.errors.empty()) {
-      error("/bufferViews", "buffer views compressed with EXT_meshopt_compression, which phong's "
-                            "glTF reader (assimp 5.2) does not decode");
-      break;
-    }
-}
 
 using DMat4 = glm::dmat4;
 
@@ -359,7 +202,7 @@ class Builder {
 }  // namespace
 
 MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat format,
-                                const std::string& mesh_name) {
+                                const std::string&) {
   MeshLoadResult result;
   result.mesh.file = path;
   const std::string file = path.string();
@@ -368,32 +211,12 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
     result.errors.push_back({file, "cannot read file: " + reason});
     return result;
   }
-  GltfCheck gltf;
-  if (is_gltf(format)) {
-    check_gltf(bytes, format, file, mesh_name, gltf);
-    if (!gltf.errors.empty()) {
-      result.errors = std::move(gltf.errors);
-      if (result.errors.size() > kMaxReportedErrors) {
-        result.errors.resize(kMaxReportedErrors);
-        result.errors.push_back({file, "too many errors; stopping"});
-      }
-      return result;
-    }
-  }
-
+  // No post-processing (see the top of this file), from the bytes already read (and size-checked).
   Assimp::Importer importer;
-  // No post-processing (see the top of this file). glTF reads its buffers relative to the file,
-  // so it is read by path; the other formats from the bytes already read (and size-checked).
-  const aiScene* scene = nullptr;
-  const std::string hint = path.extension().string().substr(1);
-  if (is_gltf(format)) {
-    scene = importer.ReadFile(file, 0u);
-  } else {
-    std::string lower = hint;
-    std::transform(lower.begin(), lower.end(), lower.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0u, lower.c_str());
-  }
+  std::string hint = path.extension().string().substr(1);
+  std::transform(hint.begin(), hint.end(), hint.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0u, hint.c_str());
   bytes.clear();
   bytes.shrink_to_fit();
   const std::string format_name(mesh_format_name(format));
@@ -403,25 +226,8 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
     result.errors.push_back({file, "assimp's " + format_name + " reader cannot read it: " + why});
     return result;
   }
-  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 && scene->mNumMeshes == 0) {
-    result.errors.push_back({file, "the " + format_name + " file has no triangles: it holds no mesh"});
-    return result;
-  }
-  if (is_gltf(format) && scene->mNumMeshes != gltf.primitive_count) {
-    result.errors.push_back({file, "assimp read " + std::to_string(scene->mNumMeshes) +
-                                       " meshes from the file's " + std::to_string(gltf.primitive_count) +
-                                       " primitives, so phong cannot tell which is which"});
-    return result;
-  }
-
   Builder builder(*scene, format, file, result.mesh, result.errors);
-  if (gltf.picked >= 0) {
-    const auto first = gltf.first_primitive[static_cast<std::size_t>(gltf.picked)];
-    const auto end = static_cast<std::size_t>(gltf.picked) + 1 < gltf.first_primitive.size()
-                         ? gltf.first_primitive[static_cast<std::size_t>(gltf.picked) + 1]
-                         : gltf.primitive_count;
-    for (unsigned k = first; k < end; ++k) builder.add(k, DMat4(1.0));
-  } else if (scene->mRootNode != nullptr) {
+  if (scene->mRootNode != nullptr) {
     struct Item {
       const aiNode* node;
       DMat4 parent;

@@ -1,7 +1,8 @@
-// Mesh files by extension: Wavefront OBJ through phong's own parser (obj_loader.h), and PLY,
-// STL, OFF and glTF 2.0 (.gltf, .glb) through assimp (assimp_loader.cpp), with no assimp
-// post-processing at all: polygons are triangulated by the OBJ loader's own triangulation, so
-// a mesh has the same triangles whichever format carried it. Like the OBJ loader it returns
+// Mesh files by extension: Wavefront OBJ through phong's own parser (obj_loader.h); PLY, STL
+// and OFF through assimp (assimp_loader.cpp), with no assimp post-processing at all: polygons
+// are triangulated by the OBJ loader's own triangulation, so a mesh has the same triangles
+// whichever format carried it; glTF 2.0 (.gltf, .glb) through tinygltf (gltf_loader.cpp, which
+// says why not assimp). Like the OBJ loader it returns
 // diagnostics and never prints; locations are "file", "file:line" (OBJ) or
 // "file#/json/pointer" (glTF).
 #pragma once
@@ -42,11 +43,13 @@ std::string_view mesh_file_extensions();
 MeshLoadResult load_mesh_file(const std::filesystem::path& path, MeshFormat format,
                               const std::string& mesh_name = {});
 
-// The assimp path (PLY, STL, OFF, glTF), exposed for the test that compares it with the OBJ
-// parser: `format` may also be obj, which reads an OBJ file through assimp's OBJ reader.
+// The two readers behind load_mesh_file. The assimp one (PLY, STL, OFF) is exposed for the test
+// that compares it with the OBJ parser: `format` may also be obj, which reads an OBJ file
+// through assimp's OBJ reader. mesh_name is ignored there.
 namespace mesh_detail {
 MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat format,
                                 const std::string& mesh_name);
+MeshLoadResult load_gltf(const std::filesystem::path& path, MeshFormat format, const std::string& mesh_name);
 }  // namespace mesh_detail
 
 }  // namespace phong

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <glm/geometric.hpp>
 #include <sstream>
 #include <string>
@@ -34,39 +35,58 @@ namespace fs = std::filesystem;
 const fs::path models = "/usr/share/assimp/models";
 #define REQUIRE_DEBIAN_MODEL(path) PHONG_REQUIRE(fs::exists(path), (path) << " (Debian package assimp-testmodels)")
 
-// A triangle as its three corners, rotated so that the smallest corner comes first (winding
-// kept), coordinates rounded to float: the formats store float32 or short decimals.
-using Corner = std::array<float, 3>;
-using Tri = std::array<Corner, 3>;
-
-std::vector<Tri> triangles(const Mesh& m) {
-  std::vector<Tri> out;
-  for (const glm::ivec3& t : m.indices) {
-    Tri tri;
-    for (int c = 0; c < 3; ++c) {
-      const Vec3& p = m.positions[static_cast<std::size_t>(t[c])];
-      tri[static_cast<std::size_t>(c)] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
-    }
-    const auto first = std::min_element(tri.begin(), tri.end()) - tri.begin();
-    std::rotate(tri.begin(), tri.begin() + first, tri.end());
-    out.push_back(tri);
+// Whether two meshes have the same triangles up to vertex order and duplication (and which
+// corner a triangle starts at), every coordinate within `tolerance`; with the same winding, or
+// with every triangle's winding reversed when `reversed`. Each triangle of a is matched with an
+// unused one of b near its centroid (a hash grid of cells of 100 × tolerance).
+::testing::AssertionResult same_triangles(const Mesh& a, const Mesh& b, double tolerance, bool reversed = false) {
+  if (a.indices.size() != b.indices.size())
+    return ::testing::AssertionFailure() << a.indices.size() << " triangles against " << b.indices.size();
+  using Tri = std::array<Vec3, 3>;
+  auto tri = [](const Mesh& m, std::size_t i) {
+    const glm::ivec3 t = m.indices[i];
+    return Tri{m.positions[static_cast<std::size_t>(t.x)], m.positions[static_cast<std::size_t>(t.y)],
+               m.positions[static_cast<std::size_t>(t.z)]};
+  };
+  const double cell = 100 * tolerance + 1e-12;
+  auto key = [&](const Vec3& c) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(c.x / cell)),
+                                    static_cast<long long>(std::floor(c.y / cell)),
+                                    static_cast<long long>(std::floor(c.z / cell))};
+  };
+  std::map<std::array<long long, 3>, std::vector<std::size_t>> grid;
+  for (std::size_t i = 0; i < b.indices.size(); ++i) {
+    const Tri t = tri(b, i);
+    grid[key((t[0] + t[1] + t[2]) / 3.0)].push_back(i);
   }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-// Whether two meshes have the same triangles, with the same winding, up to vertex order and
-// duplication, every coordinate within `tolerance`.
-::testing::AssertionResult same_triangles(const Mesh& a, const Mesh& b, float tolerance) {
-  const std::vector<Tri> ta = triangles(a), tb = triangles(b);
-  if (ta.size() != tb.size())
-    return ::testing::AssertionFailure() << ta.size() << " triangles against " << tb.size();
-  for (std::size_t i = 0; i < ta.size(); ++i)
-    for (std::size_t c = 0; c < 3; ++c)
-      for (std::size_t k = 0; k < 3; ++k)
-        if (!(std::abs(ta[i][c][k] - tb[i][c][k]) <= tolerance))
-          return ::testing::AssertionFailure() << "triangle " << i << " corner " << c << " axis " << k << ": "
-                                               << ta[i][c][k] << " against " << tb[i][c][k];
+  std::vector<bool> used(b.indices.size(), false);
+  auto close = [&](const Vec3& p, const Vec3& q) {
+    return std::abs(p.x - q.x) <= tolerance && std::abs(p.y - q.y) <= tolerance && std::abs(p.z - q.z) <= tolerance;
+  };
+  for (std::size_t i = 0; i < a.indices.size(); ++i) {
+    Tri t = tri(a, i);
+    if (reversed) std::swap(t[1], t[2]);
+    const auto k = key((t[0] + t[1] + t[2]) / 3.0);
+    bool found = false;
+    for (long long dx = -1; dx <= 1 && !found; ++dx)
+      for (long long dy = -1; dy <= 1 && !found; ++dy)
+        for (long long dz = -1; dz <= 1 && !found; ++dz) {
+          const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second) {
+            if (used[j]) continue;
+            const Tri u = tri(b, j);
+            for (int r = 0; r < 3 && !found; ++r)
+              if (close(t[0], u[static_cast<std::size_t>(r)]) && close(t[1], u[static_cast<std::size_t>((r + 1) % 3)]) &&
+                  close(t[2], u[static_cast<std::size_t>((r + 2) % 3)]))
+                found = used[j] = true;
+            if (found) break;
+          }
+        }
+    if (!found)
+      return ::testing::AssertionFailure() << "triangle " << i << " (" << t[0].x << ", " << t[0].y << ", " << t[0].z
+                                           << ") … has no match";
+  }
   return ::testing::AssertionSuccess();
 }
 
@@ -121,7 +141,9 @@ TEST(AssimpPath, WusonObjThroughAssimpHasOurObjParsersTriangles) {
   ASSERT_TRUE(ours.ok()) << errors_of(ours);
   ASSERT_TRUE(theirs.ok()) << errors_of(theirs);
   EXPECT_EQ(theirs.mesh.indices.size(), 3732u);
-  EXPECT_TRUE(same_triangles(ours.mesh, theirs.mesh, 0));
+  // assimp reads coordinates as float (its fast_atof, not always correctly rounded): within
+  // 2 float ulps of the model's size.
+  EXPECT_TRUE(same_triangles(ours.mesh, theirs.mesh, 3e-7));
   // assimp's reader makes a vertex per face corner and keeps them in face order.
   EXPECT_EQ(theirs.mesh.positions.size(), 3 * 3732u);
 }
@@ -132,13 +154,14 @@ TEST(AssimpPath, WusonInObjPlyOffAndStlIsTheSameTriangles) {
   const MeshLoadResult reference = load(obj);
   ASSERT_TRUE(reference.ok()) << errors_of(reference);
   ASSERT_EQ(reference.mesh.indices.size(), 3732u);
-  for (const fs::path file : {models / "PLY" / "Wuson.ply", models / "OFF" / "Wuson.off", models / "STL" / "Wuson.stl"}) {
+  for (const fs::path& file : {models / "PLY" / "Wuson.ply", models / "OFF" / "Wuson.off", models / "STL" / "Wuson.stl"}) {
     SCOPED_TRACE(file.string());
     REQUIRE_DEBIAN_MODEL(file);
     const MeshLoadResult r = load(file);
     ASSERT_TRUE(r.ok()) << errors_of(r);
-    // The files print 6 decimals (PLY, OFF) or hold float32 (STL): within 1e-6 of the model's size.
-    EXPECT_TRUE(same_triangles(reference.mesh, r.mesh, 2e-6f));
+    // The files print 6 decimals (PLY, OFF) or hold float32 (STL), as the OBJ does. Wuson.off
+    // lists every face's corners the other way round (checked on the raw files too).
+    EXPECT_TRUE(same_triangles(reference.mesh, r.mesh, 2e-6, file.extension() == ".off"));
     EXPECT_EQ(r.mesh.file, file);
   }
 }
@@ -162,7 +185,7 @@ TEST(AssimpPath, SpiderStlAsciiAndBinaryAreTheSameTriangles) {
   ASSERT_TRUE(a.ok()) << errors_of(a);
   ASSERT_TRUE(b.ok()) << errors_of(b);
   EXPECT_GT(a.mesh.indices.size(), 1000u);
-  EXPECT_TRUE(same_triangles(a.mesh, b.mesh, 1e-4f));
+  EXPECT_TRUE(same_triangles(a.mesh, b.mesh, 1e-6));
 }
 
 TEST(AssimpPath, PlyPointCloudIsAnErrorThatSaysSo) {
@@ -282,8 +305,8 @@ TEST(Gltf, UnsupportedContentIsAnErrorAtItsElement) {
   };
   const fs::path g = models / "glTF2";
   const Case cases[] = {
-      {g / "draco" / "2CylinderEngine.gltf", "#/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression",
-       "compressed with KHR_draco_mesh_compression"},
+      {g / "draco" / "2CylinderEngine.gltf", "#/extensionsRequired/0",
+       "the file requires KHR_draco_mesh_compression (compressed meshes), which phong does not decode"},
       {g / "glTF-Sample-Models" / "AnimatedMorphCube-glTF" / "AnimatedMorphCube.gltf", "#/meshes/0/primitives/0/targets",
        "morph targets are not supported"},
       {g / "glTF-Asset-Generator" / "Mesh_PrimitiveMode" / "Mesh_PrimitiveMode_00.gltf", "#/meshes/0/primitives/0/mode",
@@ -312,22 +335,41 @@ TEST(Gltf, StripsAndFansAreTriangles) {
   }
 }
 
-// The package's broken glTF files: each an error naming the file, none a crash.
-TEST(Gltf, BrokenFilesAreErrorsNamingTheFile) {
+// The package's broken glTF files: each an error at the file or the element, none a crash.
+TEST(Gltf, BrokenFilesAreErrorsAtTheFileOrTheElement) {
   const fs::path g = models / "glTF2";
-  for (const fs::path file : {g / "MissingBin" / "BoxTextured.gltf", g / "IndexOutOfRange" / "IndexOutOfRange.gltf",
-                              g / "IndexOutOfRange" / "AllIndicesOutOfRange.gltf",
-                              g / "BoxWithInfinites-glTF-Binary" / "BoxWithInfinites.glb",
-                              g / "TestNoRootNode" / "NoScene.gltf", g / "wrongTypes" / "badArray.gltf",
-                              g / "wrongTypes" / "badNumber.gltf", g / "SchemaFailures" / "sceneWrongType.gltf",
-                              g / "RecursiveNodes" / "RecursiveNodes.gltf"}) {
-    SCOPED_TRACE(file.string());
-    REQUIRE_DEBIAN_MODEL(file);
-    const MeshLoadResult r = load(file);
+  struct Case {
+    fs::path file;
+    std::string location;  // after the file's path
+    std::string says;      // the start of the first message
+  };
+  const Case cases[] = {
+      {g / "MissingBin" / "BoxTextured.gltf", "",
+       "the glTF reader (tinygltf) cannot read it: File not found : BoxTextured0.bin"},
+      {g / "IndexOutOfRange" / "IndexOutOfRange.gltf", "#/meshes/0/primitives/0/indices",
+       "1 of its 36 indices are out of range (the first: 255, element 0); POSITION has 24 vertices"},
+      {g / "IndexOutOfRange" / "AllIndicesOutOfRange.gltf", "#/meshes/0/primitives/0/indices",
+       "36 of its 36 indices are out of range"},
+      {g / "BoxWithInfinites-glTF-Binary" / "BoxWithInfinites.glb", "#/accessors/2",
+       "24 of its 24 POSITION values are not finite numbers (the first: vertex 0), in /meshes/0/primitives/0"},
+      {g / "TestNoRootNode" / "NoScene.gltf", "", ""},
+      // tinygltf reads a "primitives" that is not an array as none.
+      {g / "wrongTypes" / "badArray.gltf", "", "the glTF file has no triangles: its scene holds no mesh primitive"},
+      {g / "SchemaFailures" / "sceneWrongType.gltf", "", ""},
+      {g / "RecursiveNodes" / "RecursiveNodes.gltf", "", ""},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file.string());
+    REQUIRE_DEBIAN_MODEL(c.file);
+    const MeshLoadResult r = load(c.file);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.errors[0].location.rfind(file.string(), 0), 0u) << errors_of(r);
-    std::cout << "  " << errors_of(r);
+    EXPECT_EQ(r.errors[0].location.rfind(c.file.string() + c.location, 0), 0u) << errors_of(r);
+    EXPECT_EQ(r.errors[0].message.rfind(c.says, 0), 0u) << errors_of(r);
   }
+  // A wrong type where phong reads nothing (a material's normalTexture scale) does not matter.
+  const fs::path bad_number = g / "wrongTypes" / "badNumber.gltf";
+  REQUIRE_DEBIAN_MODEL(bad_number);
+  EXPECT_TRUE(load(bad_number).ok());
 }
 
 std::string base64(const std::string& bytes) {
