@@ -9,10 +9,12 @@ packages=(
   libopenimageio-dev openimageio-tools   # image I/O and comparison
   nlohmann-json3-dev                     # scene loader
   libtinyobjloader-dev                   # OBJ meshes
+  libassimp-dev                          # PLY, STL and OFF meshes
+  libtinygltf-dev                        # glTF 2.0 meshes (header only here)
   libglm-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   povray                                 # the reference renderer for validation
-  assimp-testmodels                      # real OBJ models for the mesh tests and validation scenes
+  assimp-testmodels                      # real OBJ, PLY, STL, OFF and glTF models for the mesh tests and validation scenes
   libcgal-demo                           # the Stanford bunny (validation scene 18)
   python3-jsonschema                     # the JSON Schema check of the bundled scenes
   fonts-dejavu-core                      # the labels of the heatmap's legend (OIIO render_text)

@@ -223,6 +223,10 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
   if (scene == nullptr) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "no reason given";
+    // It read the bytes under a made-up name: the message names the file instead.
+    const std::string magic = std::string("$$$___magic___$$$.") + hint;
+    for (std::size_t at = why.find(magic); at != std::string::npos; at = why.find(magic))
+      why.replace(at, magic.size(), path.filename().string());
     result.errors.push_back({file, "assimp's " + format_name + " reader cannot read it: " + why});
     return result;
   }

@@ -612,6 +612,12 @@ class Loader : public json::Reader {
     if (status) absolute = resolved;
     absolute = absolute.lexically_normal();
     const std::optional<MeshFormat> format = mesh_format_of(absolute);
+    if (!format && !std::filesystem::is_regular_file(absolute, status)) {
+      std::string text, reason;  // a file that cannot be read says why, whatever its name
+      read_text_file(absolute, text, reason);
+      out_.error(at, "cannot read mesh file " + quote(*name) + " (resolved to " + absolute.string() + "): " + reason);
+      return;
+    }
     if (!format) {
       const std::string ext = absolute.extension().string();
       out_.error(at, "mesh file " + quote(*name) + (ext.empty() ? " has no extension" : " has the extension " + quote(ext)) +

@@ -49,6 +49,12 @@ LOADER_ONLY = {
     "mesh_obj_not_finite",
     "mesh_obj_parse_error",
     "mesh_obj_short_face",
+    "mesh_file_unknown_extension",      # the file's extension names its format
+    "mesh_key_on_ply",                  # "mesh" only with a glTF file
+    "mesh_ply_no_faces",                # the mesh files themselves
+    "mesh_stl_truncated",
+    "mesh_gltf_lines",
+    "mesh_gltf_unknown_mesh",
 }
 
 
