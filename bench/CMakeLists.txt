@@ -14,3 +14,7 @@ if(benchmark_FOUND)
   add_executable(micro_bench micro_bench.cpp)
   target_link_libraries(micro_bench PRIVATE phong_renderer benchmark::benchmark phong_warnings)
 endif()
+
+# Load time and peak memory of one mesh file (docs/benchmarks.md, "Mesh formats").
+add_executable(mesh_load_bench mesh_load_bench.cpp)
+target_link_libraries(mesh_load_bench PRIVATE phong_scene phong_warnings)

@@ -130,7 +130,7 @@ struct Triangle {
   Vec3 vertices[3]{};
 };
 
-// A triangle mesh, from an OBJ file or inline arrays. With normals (one per position) it is
+// A triangle mesh, from a mesh file (OBJ, PLY, STL, OFF, glTF) or inline arrays. With normals (one per position) it is
 // smooth-shaded by barycentric interpolation of the unit vertex normals in object space, the
 // blend then mapped by the inverse transpose of the transform (POV-Ray's mesh2 rule).
 struct Mesh {
@@ -138,7 +138,7 @@ struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;        // empty, or one unit normal per position
   std::vector<glm::ivec3> indices;  // triangles, indices into positions
-  std::filesystem::path file;       // the OBJ file it came from, if any (for reports)
+  std::filesystem::path file;       // the mesh file it came from, if any (for reports)
 };
 
 // A right circular cylinder from the centre of its base disc to the centre of its cap disc;

@@ -124,6 +124,29 @@ case $case in
     grep -q "phong: 1 images written, 1 failed" "$work/err" || fail "summary: $(cat "$work/err")"
     [ -f "$work/01-ambient.png" ] && [ ! -e "$work/bad.png" ] || fail "files: $(ls -A "$work")"
     ;;
+  mesh_formats_render_the_same_pixels)
+    # assimp-testmodels' Wuson in OBJ, PLY, OFF and STL: the same scene rendered from each file,
+    # every layer (colour, terms, normal, depth, object id) within 1e-5 of the OBJ's image, with
+    # flat and with smooth (angle-weighted, computed from the triangles) normals.
+    m=/usr/share/assimp/models
+    [ -f "$m/PLY/Wuson.ply" ] || { echo "SKIP: no assimp-testmodels"; exit 77; }
+    for shading in flat smooth; do
+      for f in OBJ/WusonOBJ.obj PLY/Wuson.ply OFF/Wuson.off STL/Wuson.stl; do
+        cat > "$work/s.json" <<EOF
+{"format": "phong-scene", "version": 1, "output": {"width": 160, "height": 120},
+ "camera": {"position": [4, 1.5, 3], "look_at": [0, 0.7, 0], "fov": 40},
+ "lights": [{"type": "point", "position": [5, 5, 5]}], "materials": {"m": {"kd": 0.7, "ks": 0.3}},
+ "objects": [{"type": "mesh", "file": "$m/$f", "material": "m", "shading": "$shading"}]}
+EOF
+        "$phong" render "$work/s.json" -o "$work/$(basename "$f").$shading.exr" --layers 2> "$work/err" || fail "$f: $(cat "$work/err")"
+      done
+      for f in Wuson.ply Wuson.off Wuson.stl; do
+        idiff -fail 1e-5 "$work/WusonOBJ.obj.$shading.exr" "$work/$f.$shading.exr" > "$work/diff" || fail "$f $shading: $(cat "$work/diff")"
+      done
+    done
+    # The model covers pixels (object id 0), not only background.
+    oiiotool "$work/WusonOBJ.obj.smooth.exr" --ch id --printstats | grep -q "Stats Max: 0.000000" || fail "the model is not in view"
+    ;;
   batch_never_overwrites_its_own_image)
     mkdir "$work/d1" "$work/d2"
     cp "$src/scenes/01-ambient.json" "$work/d1/a.json"
