@@ -17,6 +17,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -199,6 +200,58 @@ class Builder {
   std::size_t budget_ = obj_detail::kTriangulationBudget;
 };
 
+// assimp 5.2's OFF reader clamps a vertex index out of range to the last vertex (logging only),
+// which would change the triangles silently: the face lines are checked here first. OFF is
+// lines of text: an optional header word ending in "OFF", the counts "V F E", V vertex lines,
+// then F face lines "n i1 … in" ('#' starts a comment). Errors name the line.
+void check_off_indices(const std::string& text, const std::string& file, Diagnostics& errors) {
+  std::size_t at = 0, line = 0;
+  auto next_line = [&](std::string& out) {
+    while (at < text.size()) {
+      const std::size_t end = std::min(text.find('\n', at), text.size());
+      out = text.substr(at, end - at);
+      at = end + 1;
+      ++line;
+      const std::size_t hash = out.find('#');
+      if (hash != std::string::npos) out.resize(hash);
+      if (out.find_first_not_of(" \t\r") != std::string::npos) return true;
+    }
+    return false;
+  };
+  std::string l;
+  if (!next_line(l)) return;
+  {
+    std::istringstream first(l);
+    std::string word;
+    first >> word;
+    if (word.size() >= 3 && word.compare(word.size() - 3, 3, "OFF") == 0) {
+      if (!(first >> word) && !next_line(l)) return;  // counts on the next line, or this one
+      if (first) l = l.substr(l.find(word));
+    }
+  }
+  long long vertices = 0, faces = 0;
+  if (!(std::istringstream(l) >> vertices >> faces) || vertices < 0 || faces < 0) return;  // assimp reports it
+  for (long long v = 0; v < vertices; ++v)
+    if (!next_line(l)) return;
+  for (long long f = 0; f < faces && next_line(l); ++f) {
+    std::istringstream in(l);
+    long long n = 0, index = 0;
+    if (!(in >> n)) return;
+    for (long long k = 0; k < n && in >> index; ++k) {
+      if (index < 0 || index >= vertices) {
+        errors.push_back({file + ":" + std::to_string(line),
+                          "face " + std::to_string(f) + " refers to vertex " + std::to_string(index) +
+                              ", but the file has " + std::to_string(vertices) + " vertices"});
+        if (errors.size() >= kMaxReportedErrors) {
+          errors.push_back({file, "too many errors; stopping"});
+          return;
+        }
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat format,
@@ -210,6 +263,10 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
   if (!read_text_file(path, bytes, reason)) {
     result.errors.push_back({file, "cannot read file: " + reason});
     return result;
+  }
+  if (format == MeshFormat::off) {
+    check_off_indices(bytes, file, result.errors);
+    if (!result.errors.empty()) return result;
   }
   // No post-processing (see the top of this file), from the bytes already read (and size-checked).
   Assimp::Importer importer;

@@ -253,6 +253,18 @@ TEST_F(TempDir, OffPentagonBecomesTheFanFromItsFirstCorner) {
   EXPECT_EQ(r.mesh.indices[2], glm::ivec3(0, 3, 4));
 }
 
+// assimp clamps an OFF index out of range to the last vertex, and would keep the face: it is
+// an error here, at its line. A PLY one is an error too (assimp keeps it, the builder refuses it).
+TEST_F(TempDir, IndexOutOfRangeIsAnErrorNotAClampedTriangle) {
+  const fs::path off = write("oor.off", "OFF\n# comment\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 2 3\n3 0 1 9\n");
+  EXPECT_EQ(errors_of(load(off)), off.string() + ":9: error: face 1 refers to vertex 9, but the file has 4 vertices\n");
+  const fs::path ply = write("oor.ply",
+                             "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                             "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 9\n3 0 2 3\n");
+  EXPECT_EQ(errors_of(load(ply)), ply.string() + ": error: mesh 0: face 0 refers to vertex 9, but the mesh has 4 vertices\n");
+}
+
 TEST_F(TempDir, BrokenFilesAreErrorsNamingTheFileAndTheReader) {
   const fs::path path = write("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
   const MeshLoadResult r = load(path);
