@@ -5,6 +5,7 @@
 //   phong validate SCENE.json... [--report DIR] [--threads T] [--jobs J] [--povray-jobs P]
 //   phong explain SCENE.json X Y [--sample K] [--json] [--width W] [--height H] [--samples N]
 //   phong compare SCENE.json IMAGE [--encoding linear|srgb] [--fail LSB] [--warn LSB] [--fail-percent P] [--report DIR]
+//   phong import SCENE.gltf|glb -o SCENE.json [--camera NAME]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -24,6 +25,7 @@
 
 #include "app/compare.h"
 #include "app/explain.h"
+#include "app/import.h"
 #include "app/render_jobs.h"
 #include "image/image_io.h"
 #include "image/image_library.h"
@@ -362,6 +364,7 @@ int main(int argc, char** argv) {
 
   const phong::ExplainCommand explain(app);
   const auto compare = phong::add_compare_command(app);
+  const auto import_cmd = phong::add_import_command(app);
 
   CLI11_PARSE(app, argc, argv);
   // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced; the
@@ -375,5 +378,6 @@ int main(int argc, char** argv) {
   if (validate_cmd->parsed()) return run_validate(val);
   if (explain.parsed()) return explain.run();
   if (phong::parsed(*compare)) return phong::run_compare(*compare);
+  if (phong::parsed(*import_cmd)) return phong::run_import(*import_cmd);
   return 2;
 }

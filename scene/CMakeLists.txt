@@ -10,6 +10,7 @@ add_library(phong_scene
   loader.cpp
   assimp_loader.cpp
   gltf_loader.cpp
+  gltf_import.cpp
   tinygltf_impl.cpp
   mesh_normals.cpp
   obj_fast_parser.cpp

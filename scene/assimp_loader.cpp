@@ -19,6 +19,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <assimp/Importer.hpp>
@@ -93,7 +94,7 @@ std::string mesh_label(const aiMesh& m, unsigned index) {
 
 class Builder {
  public:
-  Builder(const aiScene& scene, MeshFormat format, std::string file, Mesh& mesh, Diagnostics& errors)
+  Builder(const aiScene& scene, MeshFormat format, std::string file, Mesh& mesh, CappedDiagnostics& errors)
       : scene_(scene), format_(format), file_(std::move(file)), mesh_(mesh), errors_(errors) {}
 
   // Adds one aiMesh moved by `world`.
@@ -179,32 +180,46 @@ class Builder {
     const std::string plural = what == "vertex" ? "vertices" : what + "s";
     return std::to_string(n) + " " + (n == 1 ? what : plural);
   }
-  bool error(std::string message) {
-    if (errors_.size() >= kMaxReportedErrors) return false;
-    errors_.push_back({file_, std::move(message)});
-    if (errors_.size() == kMaxReportedErrors) {
-      errors_.push_back({file_, "too many errors; stopping"});
-      return false;
-    }
-    return true;
-  }
+  bool error(std::string message) { return errors_.add({file_, std::move(message)}); }
 
   const aiScene& scene_;
   MeshFormat format_;
   std::string file_;
   Mesh& mesh_;
-  Diagnostics& errors_;
+  CappedDiagnostics& errors_;
   bool all_have_normals_ = true;
   unsigned points_ = 0, lines_ = 0, first_bad_ = 0;
   std::vector<int> corners_;
   std::size_t budget_ = obj_detail::kTriangulationBudget;
 };
 
+// assimp 5.2's PLY reader never returns on a header without its "end_header" line (found by
+// mesh_file_fuzzer: three vertices and a face under "end_head" looped for minutes), so that line
+// is looked for here first. Real headers hold lines of no keyword (Wuson.ply's third line is
+// "Created by Blender3D 247 …"), which assimp skips, so only the first line and the last are
+// checked: "ply" and "end_header".
+void check_ply_header(const std::string& text, const std::string& file, CappedDiagnostics& errors) {
+  std::size_t at = 0;
+  for (std::size_t line = 1; at < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    std::string_view l(text.data() + at, end - at);
+    at = end + 1;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (line == 1 && l != "ply") {
+      errors.add({file + ":1", "a PLY file starts with the line \"ply\""});
+      return;
+    }
+    if (l == "end_header") return;
+  }
+  errors.add({file, "the PLY header has no \"end_header\" line (a PLY file is the line \"ply\", header lines, "
+                    "\"end_header\", then the data)"});
+}
+
 // assimp 5.2's OFF reader clamps a vertex index out of range to the last vertex (logging only),
 // which would change the triangles silently: the face lines are checked here first. OFF is
 // lines of text: an optional header word ending in "OFF", the counts "V F E", V vertex lines,
 // then F face lines "n i1 … in" ('#' starts a comment). Errors name the line.
-void check_off_indices(const std::string& text, const std::string& file, Diagnostics& errors) {
+void check_off_indices(const std::string& text, const std::string& file, CappedDiagnostics& errors) {
   std::size_t at = 0, line = 0;
   auto next_line = [&](std::string& out) {
     while (at < text.size()) {
@@ -239,13 +254,10 @@ void check_off_indices(const std::string& text, const std::string& file, Diagnos
     if (!(in >> n)) return;
     for (long long k = 0; k < n && in >> index; ++k) {
       if (index < 0 || index >= vertices) {
-        errors.push_back({file + ":" + std::to_string(line),
-                          "face " + std::to_string(f) + " refers to vertex " + std::to_string(index) +
-                              ", but the file has " + std::to_string(vertices) + " vertices"});
-        if (errors.size() >= kMaxReportedErrors) {
-          errors.push_back({file, "too many errors; stopping"});
+        if (!errors.add({file + ":" + std::to_string(line),
+                         "face " + std::to_string(f) + " refers to vertex " + std::to_string(index) +
+                             ", but the file has " + std::to_string(vertices) + " vertices"}))
           return;
-        }
         break;
       }
     }
@@ -264,9 +276,12 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
     result.errors.push_back({file, "cannot read file: " + reason});
     return result;
   }
-  if (format == MeshFormat::off) {
-    check_off_indices(bytes, file, result.errors);
-    if (!result.errors.empty()) return result;
+  CappedDiagnostics errors(file);
+  if (format == MeshFormat::ply) check_ply_header(bytes, file, errors);
+  if (format == MeshFormat::off) check_off_indices(bytes, file, errors);
+  if (!errors.empty()) {
+    result.errors = errors.finish();
+    return result;
   }
   // No post-processing (see the top of this file), from the bytes already read (and size-checked).
   Assimp::Importer importer;
@@ -287,7 +302,7 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
     result.errors.push_back({file, "assimp's " + format_name + " reader cannot read it: " + why});
     return result;
   }
-  Builder builder(*scene, format, file, result.mesh, result.errors);
+  Builder builder(*scene, format, file, result.mesh, errors);
   if (scene->mRootNode != nullptr) {
     struct Item {
       const aiNode* node;
@@ -299,21 +314,20 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
       const Item item = stack.back();
       stack.pop_back();
       if (item.depth > 1000) {
-        result.errors.push_back({file, "the node hierarchy is deeper than 1000 levels"});
-        return result;
+        errors.add({file, "the node hierarchy is deeper than 1000 levels"});
+        break;
       }
       const DMat4 world = item.parent * to_glm(item.node->mTransformation);
-      for (unsigned k = 0; k < item.node->mNumMeshes; ++k) {
+      for (unsigned k = 0; k < item.node->mNumMeshes && !errors.full(); ++k)
         if (item.node->mMeshes[k] < scene->mNumMeshes) builder.add(item.node->mMeshes[k], world);
-        if (!result.errors.empty() && result.errors.back().message == "too many errors; stopping")
-          return result;
-      }
+      if (errors.full()) break;
       // Children pushed in reverse so they are visited in file order.
       for (unsigned c = item.node->mNumChildren; c-- > 0;)
         stack.push_back({item.node->mChildren[c], world, item.depth + 1});
     }
   }
   builder.finish();
+  result.errors = errors.finish();
   if (!result.errors.empty()) result.mesh = Mesh{{}, {}, {}, path};
   return result;
 }

@@ -1,6 +1,8 @@
 // glTF 2.0 (.gltf with external or embedded buffers, .glb) → Mesh, through tinygltf (Debian's
 // libtinygltf 2.7) for the document and its buffers; the accessors, primitives and node
-// hierarchy are read here (mesh_file.h).
+// hierarchy are read here (mesh_file.h, gltf_document.h). A file is parsed once
+// (read_gltf_file) and any number of meshes picked from it (load_gltf_mesh): its default scene,
+// one mesh by name or index, or one primitive of that mesh.
 //
 // Why not assimp, which reads the other formats: assimp 5.2's glTF reader (a) stores meshes in
 // the order it first meets them while walking the nodes, not in file order, so a mesh cannot be
@@ -16,6 +18,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +30,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "scene/gltf_document.h"
 #include "scene/mesh_file.h"
 #include "scene/mesh_normals.h"
 
@@ -49,19 +54,13 @@ std::string in_quotes(const std::string& s) { return "\"" + s + "\""; }
 
 class GltfReader {
  public:
-  GltfReader(const tinygltf::Model& model, const std::string& file, Mesh& mesh, Diagnostics& errors)
+  GltfReader(const tinygltf::Model& model, const std::string& file, Mesh& mesh, CappedDiagnostics& errors)
       : model_(model), file_(file), mesh_(mesh), errors_(errors) {}
 
   bool error(const std::string& pointer, const std::string& message) {
-    if (errors_.size() >= kMaxReportedErrors) return false;
-    errors_.push_back({file_ + "#" + pointer, message});
-    if (errors_.size() == kMaxReportedErrors) {
-      errors_.push_back({file_, "too many errors; stopping"});
-      return false;
-    }
-    return true;
+    return errors_.add({file_ + "#" + pointer, message});
   }
-  bool full() const { return errors_.size() > kMaxReportedErrors; }
+  bool full() const { return errors_.full(); }
 
   // The file's mesh named `name`, or -1 with an error.
   int mesh_named(const std::string& name) {
@@ -86,10 +85,34 @@ class GltfReader {
     return named[0];
   }
 
+  // The mesh at `index`, or at the index of the one mesh named `name`; -1 with an error.
+  int mesh_index(const GltfPick& pick) {
+    if (pick.index < 0) return mesh_named(pick.name);
+    if (static_cast<std::size_t>(pick.index) >= model_.meshes.size()) {
+      error("/meshes", "mesh " + std::to_string(pick.index) + " does not exist (the file has " +
+                           std::to_string(model_.meshes.size()) + " meshes)");
+      return -1;
+    }
+    return pick.index;
+  }
+
+  // One primitive of mesh `index`; false with an error when it has no such primitive.
+  bool add_primitive_of(int index, int primitive, const DMat4& world) {
+    const tinygltf::Mesh& m = model_.meshes[static_cast<std::size_t>(index)];
+    const std::string at = "/meshes/" + std::to_string(index);
+    if (static_cast<std::size_t>(primitive) >= m.primitives.size())
+      return error(at + "/primitives", "primitive " + std::to_string(primitive) + " does not exist (mesh " +
+                                           std::to_string(index) + (m.name.empty() ? "" : " " + in_quotes(m.name)) +
+                                           " has " + std::to_string(m.primitives.size()) + " primitives)"),
+             false;
+    add_primitive(m.primitives[static_cast<std::size_t>(primitive)], at + "/primitives/" + std::to_string(primitive),
+                  world);
+    return true;
+  }
+
   // Every mesh of the default scene's nodes, each moved by its node's world transform.
   void scene() {
-    int s = model_.defaultScene;
-    if (s < 0 && !model_.scenes.empty()) s = 0;  // no "scene": the first (the specification leaves it open)
+    const int s = gltf::default_scene(model_);
     if (s < 0 || static_cast<std::size_t>(s) >= model_.scenes.size()) {
       error("/scenes", model_.scenes.empty()
                            ? "the file has no scene, so nothing to render by default; pick a mesh with \"mesh\": \"name\""
@@ -97,46 +120,18 @@ class GltfReader {
                                  std::to_string(model_.scenes.size()) + " scenes");
       return;
     }
-    std::vector<bool> seen(model_.nodes.size(), false);
-    struct Item {
-      int node;
-      DMat4 parent;
-      std::string from;
-    };
-    std::vector<Item> stack;
-    const auto& roots = model_.scenes[static_cast<std::size_t>(s)].nodes;
-    for (std::size_t k = roots.size(); k-- > 0;)
-      stack.push_back({roots[k], DMat4(1.0), "/scenes/" + std::to_string(s) + "/nodes/" + std::to_string(k)});
-    while (!stack.empty() && !full()) {
-      const Item item = stack.back();
-      stack.pop_back();
-      if (item.node < 0 || static_cast<std::size_t>(item.node) >= model_.nodes.size()) {
-        error(item.from, "node " + std::to_string(item.node) + " does not exist (the file has " +
-                             std::to_string(model_.nodes.size()) + " nodes)");
-        continue;
-      }
-      const std::string at = "/nodes/" + std::to_string(item.node);
-      if (seen[static_cast<std::size_t>(item.node)]) {
-        error(item.from, "node " + std::to_string(item.node) +
-                             " is reached twice (glTF nodes form trees: each has one parent at most)");
-        continue;
-      }
-      seen[static_cast<std::size_t>(item.node)] = true;
-      const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(item.node)];
-      if (node.extensions.count("EXT_mesh_gpu_instancing"))
-        error(at + "/extensions/EXT_mesh_gpu_instancing",
-              "GPU instancing (EXT_mesh_gpu_instancing) is not supported: the node's instances would be missing");
-      const DMat4 world = item.parent * local(node);
-      if (node.mesh >= 0) {
-        if (static_cast<std::size_t>(node.mesh) >= model_.meshes.size())
-          error(at + "/mesh", "mesh " + std::to_string(node.mesh) + " does not exist (the file has " +
-                                  std::to_string(model_.meshes.size()) + " meshes)");
-        else
-          add_mesh(node.mesh, world);
-      }
-      for (std::size_t c = node.children.size(); c-- > 0;)
-        stack.push_back({node.children[c], world, at + "/children/" + std::to_string(c)});
-    }
+    gltf::walk_scene(
+        model_, s,
+        [&](int n, const DMat4& world, const std::string& at) {
+          const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(n)];
+          if (node.mesh < 0) return;
+          if (static_cast<std::size_t>(node.mesh) >= model_.meshes.size())
+            error(at + "/mesh", "mesh " + std::to_string(node.mesh) + " does not exist (the file has " +
+                                    std::to_string(model_.meshes.size()) + " meshes)");
+          else
+            add_mesh(node.mesh, world);
+        },
+        [&](const std::string& at, const std::string& message) { return error(at, message) && !full(); });
   }
 
   void add_mesh(int index, const DMat4& world) {
@@ -148,9 +143,9 @@ class GltfReader {
   void finish(const std::string& format_name) {
     if (!errors_.empty()) return;
     if (mesh_.indices.empty()) {
-      errors_.push_back({file_, "the " + format_name + " file has no triangles: " +
-                                    (primitives_ == 0 ? std::string("its scene holds no mesh primitive")
-                                                      : "its primitives hold no triangle")});
+      errors_.add({file_, "the " + format_name + " file has no triangles: " +
+                              (primitives_ == 0 ? std::string("its scene holds no mesh primitive")
+                                                : "its primitives hold no triangle")});
       return;
     }
     if (!all_have_normals_) mesh_.normals.clear();
@@ -158,22 +153,6 @@ class GltfReader {
   }
 
  private:
-  static DMat4 local(const tinygltf::Node& node) {
-    if (node.matrix.size() == 16) {
-      DMat4 m;
-      for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[static_cast<std::size_t>(4 * c + r)];  // column-major
-      return m;
-    }
-    DMat4 m(1.0);
-    if (node.translation.size() == 3)
-      m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
-    if (node.rotation.size() == 4)
-      m = m * glm::mat4_cast(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
-    if (node.scale.size() == 3) m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
-    return m;
-  }
-
   // The bytes of an accessor's elements: pointer to element 0, stride; false with an error.
   bool view(int index, const std::string& at, int component, int type, const unsigned char*& data,
             std::size_t& stride, std::size_t& count, const char* what) {
@@ -337,7 +316,7 @@ class GltfReader {
   const tinygltf::Model& model_;
   const std::string& file_;
   Mesh& mesh_;
-  Diagnostics& errors_;
+  CappedDiagnostics& errors_;
   bool all_have_normals_ = true;
   int primitives_ = 0;
 };
@@ -372,8 +351,24 @@ std::optional<Diagnostic> required_extension(const std::string& bytes, MeshForma
 }  // namespace
 
 MeshLoadResult load_gltf(const std::filesystem::path& path, MeshFormat format, const std::string& mesh_name) {
-  MeshLoadResult result;
-  result.mesh.file = path;
+  const GltfFileResult read = read_gltf_file(path, format);
+  if (!read.errors.empty()) {
+    MeshLoadResult result;
+    result.mesh.file = path;
+    result.errors = read.errors;
+    return result;
+  }
+  GltfPick pick;
+  pick.name = mesh_name;
+  return load_gltf_mesh(*read.file, path, format, pick);
+}
+
+}  // namespace phong::mesh_detail
+
+namespace phong {
+
+GltfFileResult read_gltf_file(const std::filesystem::path& path, MeshFormat format) {
+  GltfFileResult result;
   const std::string file = path.string();
   std::string bytes, reason;
   if (!read_text_file(path, bytes, reason)) {
@@ -381,8 +376,10 @@ MeshLoadResult load_gltf(const std::filesystem::path& path, MeshFormat format, c
     return result;
   }
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(&skip_image, nullptr);
-  tinygltf::Model model;
+  loader.SetImageLoader(&mesh_detail::skip_image, nullptr);
+  auto parsed = std::make_shared<GltfFile>();
+  parsed->file = file;
+  tinygltf::Model& model = parsed->model;
   std::string err, warn;
   const std::string base_dir = path.parent_path().string();
   const bool read =
@@ -392,7 +389,7 @@ MeshLoadResult load_gltf(const std::filesystem::path& path, MeshFormat format, c
           : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
                                        base_dir);
   if (!read) {
-    if (std::optional<Diagnostic> ext = required_extension(bytes, format, file)) {
+    if (std::optional<Diagnostic> ext = mesh_detail::required_extension(bytes, format, file)) {
       result.errors.push_back(*ext);
       return result;
     }
@@ -401,24 +398,103 @@ MeshLoadResult load_gltf(const std::filesystem::path& path, MeshFormat format, c
   bytes.shrink_to_fit();
   if (!read) {
     result.errors.push_back({file, "the glTF reader (tinygltf) cannot read it: " +
-                                       trim(err.empty() ? "no reason given" : err)});
+                                       mesh_detail::trim(err.empty() ? "no reason given" : err)});
     return result;
   }
   if (!model.asset.version.empty() && model.asset.version[0] != '2') {
-    result.errors.push_back({file + "#/asset/version", "glTF version " + in_quotes(model.asset.version) +
+    result.errors.push_back({file + "#/asset/version", "glTF version " + mesh_detail::in_quotes(model.asset.version) +
                                                            "; phong reads glTF 2.0"});
     return result;
   }
-  GltfReader reader(model, file, result.mesh, result.errors);
-  if (!mesh_name.empty()) {
-    const int picked = reader.mesh_named(mesh_name);
-    if (picked >= 0) reader.add_mesh(picked, DMat4(1.0));
-  } else {
+  result.file = std::move(parsed);
+  return result;
+}
+
+MeshLoadResult load_gltf_mesh(const GltfFile& file, const std::filesystem::path& path, MeshFormat format,
+                              const GltfPick& pick) {
+  MeshLoadResult result;
+  result.mesh.file = path;
+  CappedDiagnostics errors(file.file);
+  mesh_detail::GltfReader reader(file.model, file.file, result.mesh, errors);
+  if (pick.whole_scene()) {
     reader.scene();
+  } else if (const int index = reader.mesh_index(pick); index >= 0) {
+    if (pick.primitive >= 0)
+      reader.add_primitive_of(index, pick.primitive, mesh_detail::DMat4(1.0));
+    else
+      reader.add_mesh(index, mesh_detail::DMat4(1.0));
   }
   reader.finish(std::string(mesh_format_name(format)));
+  result.errors = errors.finish();
   if (!result.errors.empty()) result.mesh = Mesh{{}, {}, {}, path};
   return result;
 }
 
-}  // namespace phong::mesh_detail
+namespace gltf {
+
+Mat4 local_transform(const tinygltf::Node& node) {
+  if (node.matrix.size() == 16) {
+    Mat4 m;
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[static_cast<std::size_t>(4 * c + r)];  // both column-major
+    return m;
+  }
+  Mat4 m(1.0);
+  if (node.translation.size() == 3)
+    m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
+  if (node.rotation.size() == 4)  // glTF stores (x, y, z, w); glm's constructor takes w first
+    m = m * glm::mat4_cast(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+  if (node.scale.size() == 3) m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
+  return m;
+}
+
+int default_scene(const tinygltf::Model& model) {
+  if (model.defaultScene >= 0) return model.defaultScene;
+  return model.scenes.empty() ? -1 : 0;
+}
+
+void walk_scene(const tinygltf::Model& model, int scene,
+                const std::function<void(int node, const Mat4& world, const std::string& pointer)>& visit,
+                const std::function<bool(const std::string& pointer, const std::string& message)>& error) {
+  std::vector<bool> seen(model.nodes.size(), false);
+  struct Item {
+    int node;
+    Mat4 parent;
+    std::string from;
+  };
+  std::vector<Item> stack;
+  const auto& roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
+  for (std::size_t k = roots.size(); k-- > 0;)
+    stack.push_back({roots[k], Mat4(1.0), "/scenes/" + std::to_string(scene) + "/nodes/" + std::to_string(k)});
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    if (item.node < 0 || static_cast<std::size_t>(item.node) >= model.nodes.size()) {
+      if (!error(item.from, "node " + std::to_string(item.node) + " does not exist (the file has " +
+                                std::to_string(model.nodes.size()) + " nodes)"))
+        return;
+      continue;
+    }
+    const std::string at = "/nodes/" + std::to_string(item.node);
+    if (seen[static_cast<std::size_t>(item.node)]) {
+      if (!error(item.from, "node " + std::to_string(item.node) +
+                                " is reached twice (glTF nodes form trees: each has one parent at most)"))
+        return;
+      continue;
+    }
+    seen[static_cast<std::size_t>(item.node)] = true;
+    const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(item.node)];
+    if (node.extensions.count("EXT_mesh_gpu_instancing") &&
+        !error(at + "/extensions/EXT_mesh_gpu_instancing",
+               "GPU instancing (EXT_mesh_gpu_instancing) is not supported: the node's instances would be missing"))
+      return;
+    const Mat4 world = item.parent * local_transform(node);
+    visit(item.node, world, at);
+    for (std::size_t c = node.children.size(); c-- > 0;)
+      stack.push_back({node.children[c], world, at + "/children/" + std::to_string(c)});
+  }
+}
+
+}  // namespace gltf
+
+}  // namespace phong

@@ -47,10 +47,10 @@ using json::Reporter;
 
 // A fixed list of keys that a constexpr table can hold.
 struct KeyList {
-  std::array<std::string_view, 6> items{};
+  std::array<std::string_view, 8> items{};
   std::size_t size = 0;
   constexpr KeyList(std::initializer_list<std::string_view> keys) {
-    for (std::string_view key : keys) items[size++] = key;  // (more than 6: not a constant)
+    for (std::string_view key : keys) items[size++] = key;  // (more than 8: not a constant)
   }
   Keys keys() const { return Keys(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(size)); }
 };
@@ -502,9 +502,15 @@ class Loader : public json::Reader {
     const auto indices = field(v, at, "indices");
     const auto normals = field(v, at, "normals");
     const auto picked = field(v, at, "mesh");
+    const auto primitive = field(v, at, "primitive");
     std::optional<std::string> shading = "file";
     if (auto f = field(v, at, "shading"))
       shading = choice(*f->value, f->at, "shading", {"file", "flat", "smooth"});
+    if (normals && normals->value->is_string()) {
+      out_.error(normals->at, "\"normals\" is the array of an inline mesh's vertex normals; to choose "
+                              "how a mesh is shaded, write \"shading\": \"file\", \"flat\" or \"smooth\"");
+      return;
+    }
     if (file && (positions || indices || normals)) {
       out_.error(at,
                  "a mesh takes either \"file\" or inline \"positions\" and \"indices\" "
@@ -516,21 +522,24 @@ class Loader : public json::Reader {
       return;
     }
     if (picked && !file) {
-      out_.error(picked->at, "\"mesh\" picks a mesh of a glTF file by its name, so it needs "
+      out_.error(picked->at, "\"mesh\" picks a mesh of a glTF file by its name or index, so it needs "
                              "\"file\"; an inline mesh is one mesh already");
       return;
     }
+    if (primitive && !picked) {
+      out_.error(primitive->at, "\"primitive\" picks one primitive of the mesh that \"mesh\" picks, so it "
+                                "needs \"mesh\" (the mesh's name or index)");
+      return;
+    }
     if (file) {
-      std::optional<std::string> name;
-      if (picked) {
-        name = string_value(*picked->value, picked->at);
-        if (!name) return;
-        if (name->empty()) {
-          out_.error(picked->at, "expected the name of a mesh of the glTF file, got an empty string");
-          return;
-        }
+      GltfPick pick;
+      if (picked && !mesh_pick(*picked->value, picked->at, pick)) return;
+      if (primitive) {
+        const auto k = integer(*primitive->value, primitive->at, 0, INT32_MAX);
+        if (!k) return;
+        pick.primitive = static_cast<int>(*k);
       }
-      if (shading) mesh_file(*file->value, file->at, m, picked ? &*picked : nullptr, name.value_or(""), *shading);
+      if (shading) mesh_file(*file->value, file->at, m, picked ? &*picked : nullptr, pick, *shading);
       return;
     }
     if (!positions) out_.error(at, "missing required key \"positions\"");
@@ -586,6 +595,26 @@ class Loader : public json::Reader {
   }
 
  private:
+  // "mesh": the name of a mesh of the glTF file, or its index in the file's "meshes".
+  bool mesh_pick(const Json& v, const At& at, GltfPick& pick) {
+    if (v.is_string()) {
+      pick.name = v.get<std::string>();
+      if (pick.name.empty()) {
+        out_.error(at, "expected the name of a mesh of the glTF file, got an empty string");
+        return false;
+      }
+      return true;
+    }
+    if (v.is_number()) {
+      const auto k = integer(v, at, 0, INT32_MAX);
+      if (k) pick.index = static_cast<int>(*k);
+      return k.has_value();
+    }
+    out_.error(at, "expected the name of a mesh of the glTF file (a string) or its index in \"meshes\" (an "
+                   "integer ≥ 0), got " + describe(v));
+    return false;
+  }
+
   // "shading": "file" keeps the normals the mesh carries (the file's, or inline "normals"; none:
   // flat), "flat" drops them, "smooth" replaces them by angle-weighted vertex normals.
   static void apply_shading(Mesh& m, const std::string& shading) {
@@ -597,8 +626,8 @@ class Loader : public json::Reader {
     }
   }
 
-  void mesh_file(const Json& v, const At& at, Mesh& m, const Field* picked,
-                 const std::string& mesh_name, const std::string& shading) {
+  void mesh_file(const Json& v, const At& at, Mesh& m, const Field* picked, const GltfPick& pick,
+                 const std::string& shading) {
     auto name = string_value(v, at);
     if (!name) return;
     if (name->empty()) {
@@ -631,7 +660,11 @@ class Loader : public json::Reader {
                                  " file, whose triangles are all one mesh");
       return;
     }
-    const std::string key = absolute.string() + (mesh_name.empty() ? "" : std::string(1, '\0') + mesh_name);
+    // One entry per file and pick: the default scene, "n" name or "i" index, and the primitive.
+    std::string key = absolute.string();
+    if (!pick.whole_scene())
+      key += std::string(1, '\0') + (pick.index < 0 ? "n" + pick.name : "i" + std::to_string(pick.index)) +
+             std::string(1, '\0') + std::to_string(pick.primitive);
 
     auto cached = meshes_.find(key);
     if (cached == meshes_.end()) {
@@ -646,8 +679,20 @@ class Loader : public json::Reader {
           loaded = load_obj_text(text, absolute);
         else
           loaded.errors.push_back(cannot_read(reason));
+      } else if (*format == MeshFormat::gltf || *format == MeshFormat::glb) {
+        auto parsed = gltf_files_.find(absolute.string());
+        if (parsed == gltf_files_.end())
+          parsed = gltf_files_.emplace(absolute.string(), read_gltf_file(absolute, *format)).first;
+        if (parsed->second.errors.empty()) {
+          loaded = load_gltf_mesh(*parsed->second.file, absolute, *format, pick);
+        } else {
+          loaded.mesh.file = absolute;
+          loaded.errors = parsed->second.errors;
+        }
       } else {
-        loaded = load_mesh_file(absolute, *format, mesh_name);
+        loaded = load_mesh_file(absolute, *format);
+      }
+      if (*format != MeshFormat::obj) {
         const std::string prefix = "cannot read file: ";
         if (loaded.errors.size() == 1 && loaded.errors[0].message.rfind(prefix, 0) == 0)
           loaded.errors[0] = cannot_read(loaded.errors[0].message.substr(prefix.size()));
@@ -670,6 +715,7 @@ class Loader : public json::Reader {
   // mesh using a file takes the loaded arrays, earlier ones (the same file twice) copy them.
   // A 1.3 M-triangle mesh is 70 MB, and copying it cost 0.12–0.16 s. Then its shading.
   void attach_mesh_files() {
+    gltf_files_.clear();  // every mesh is read: the parsed files (their buffers) are not needed
     std::size_t next = 0;
     for (Object& object : scene_.objects) {
       auto* mesh = std::get_if<Mesh>(&object.shape);
@@ -864,30 +910,24 @@ class Loader : public json::Reader {
                                     format_number(a[3][2]) + ", " + format_number(a[3][3]) + "]");
       return std::nullopt;
     }
-    // Singular when |det| is below 1e-12 of Hadamard's bound (the product of the row lengths),
-    // a scale-free measure of how close the rows are to dependent.
-    const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                       a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                       a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-    double bound = 1;
-    for (int row = 0; row < 3; ++row)
-      bound *= std::sqrt(a[row][0] * a[row][0] + a[row][1] * a[row][1] + a[row][2] * a[row][2]);
-    if (!(std::abs(det) > 1e-12 * bound)) {
-      out_.error(at, "the matrix is singular (its upper-left 3×3 block has determinant " +
-                         format_number(det) + "), so it has no inverse");
-      return std::nullopt;
-    }
     Mat4 m{1.0};
     for (int row = 0; row < 4; ++row)
       for (int col = 0; col < 4; ++col)
         m[col][row] = a[static_cast<std::size_t>(row)][static_cast<std::size_t>(col)];
+    double det = 0;
+    if (singular_matrix(m, &det)) {
+      out_.error(at, "the matrix is singular (its upper-left 3×3 block has determinant " +
+                         format_number(det) + "), so it has no inverse");
+      return std::nullopt;
+    }
     return m;
   }
 
   Scene& scene_;
   std::vector<std::string> material_names_;
   std::unordered_map<std::string, int> material_index_;
-  std::unordered_map<std::string, MeshLoadResult> meshes_;  // by absolute path (+ "\0" mesh name)
+  std::unordered_map<std::string, MeshLoadResult> meshes_;  // by absolute path (+ the glTF pick)
+  std::unordered_map<std::string, GltfFileResult> gltf_files_;  // parsed glTF files, by absolute path
   std::unordered_map<std::string, int> mesh_uses_;           // meshes still to take each one
   std::vector<std::pair<std::string, std::string>> file_meshes_;  // key, shading; object order
 };
@@ -956,7 +996,7 @@ constexpr ObjectKindRow kObjectKinds[] = {
     kind_row<Plane, &Loader::plane>({"point", "normal"}),
     kind_row<Box, &Loader::box>({"min", "max"}),
     kind_row<Triangle, &Loader::triangle>({"vertices"}),
-    kind_row<Mesh, &Loader::mesh>({"file", "mesh", "shading", "positions", "indices", "normals"}),
+    kind_row<Mesh, &Loader::mesh>({"file", "mesh", "primitive", "shading", "positions", "indices", "normals"}),
     kind_row<Cylinder, &Loader::cylinder>({"base", "cap", "radius", "open"}),
     kind_row<Cone, &Loader::cone>({"base", "base_radius", "cap", "cap_radius", "open"}),
     kind_row<Disc, &Loader::disc>({"center", "normal", "radius", "hole_radius"}),
@@ -1105,6 +1145,19 @@ LoadResult load_scene_text(std::string_view text, const std::filesystem::path& p
   Loader(reporter, result.scene).load(root);
   result.errors = reporter.finish();
   return result;
+}
+
+bool singular_matrix(const Mat4& m, double* determinant) {
+  // a[row][col]; glm is column-major.
+  const auto a = [&](int row, int col) { return m[col][row]; };
+  const double det = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) -
+                     a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
+                     a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+  double bound = 1;
+  for (int row = 0; row < 3; ++row)
+    bound *= std::sqrt(a(row, 0) * a(row, 0) + a(row, 1) * a(row, 1) + a(row, 2) * a(row, 2));
+  if (determinant != nullptr) *determinant = det;
+  return !(std::abs(det) > 1e-12 * bound);
 }
 
 std::string image_size_error(long long width, long long height) {

@@ -27,6 +27,11 @@ inline constexpr long long kMaxImagePixels = 1LL << 26;
 // or an empty string if it is not.
 std::string image_size_error(long long width, long long height);
 
+// Whether the upper-left 3×3 block of an affine matrix is singular by the rule of the "matrix"
+// transform step: |det| ≤ 1e-12 × the product of its row lengths (Hadamard's bound), a
+// scale-free measure of how close the rows are to dependent. `determinant` receives det.
+bool singular_matrix(const Mat4& m, double* determinant = nullptr);
+
 // Reads and parses the file. Mesh files are resolved relative to its folder.
 LoadResult load_scene_file(const std::filesystem::path& path);
 

@@ -8,10 +8,12 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
+#include "scene/diagnostics.h"
 #include "scene/obj_loader.h"
 #include "scene/scene.h"
 
@@ -42,6 +44,35 @@ std::string_view mesh_file_extensions();
 // same, and real files often hold zeros). Zero normals are repaired as the OBJ loader does.
 MeshLoadResult load_mesh_file(const std::filesystem::path& path, MeshFormat format,
                               const std::string& mesh_name = {});
+
+// glTF files, read once and picked from many times: a scene may take several meshes of one
+// file (`phong import` writes one object per mesh node), and parsing the file (its JSON and
+// buffers) is most of the cost.
+struct GltfFile;  // the parsed file (gltf_document.h)
+
+struct GltfFileResult {
+  std::shared_ptr<const GltfFile> file;  // null when errors is not empty
+  Diagnostics errors;
+};
+
+// Reads and parses a .gltf or .glb file (`format` gltf or glb), its buffers too (external or
+// embedded); images are never read. Errors at the file or at a JSON pointer in it.
+GltfFileResult read_gltf_file(const std::filesystem::path& path, MeshFormat format);
+
+// What of a glTF file a mesh takes: with neither `name` nor `index`, every triangle of the
+// default scene (each mesh moved by its node's world transform); else the one mesh of that
+// "name", or at that index in "meshes", in its own coordinates: all its primitives, or with
+// `primitive` only that one.
+struct GltfPick {
+  std::string name;    // a mesh's "name" (must name exactly one), or
+  int index = -1;      // its index in "meshes"
+  int primitive = -1;  // with name or index: this primitive of the mesh only
+  bool whole_scene() const { return name.empty() && index < 0; }
+};
+
+// The mesh `pick` takes from the file (Mesh::file is `path`), as load_mesh_file reads it.
+MeshLoadResult load_gltf_mesh(const GltfFile& file, const std::filesystem::path& path, MeshFormat format,
+                              const GltfPick& pick);
 
 // The two readers behind load_mesh_file. The assimp one (PLY, STL, OFF) is exposed for the test
 // that compares it with the OBJ parser: `format` may also be obj, which reads an OBJ file

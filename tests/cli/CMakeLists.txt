@@ -9,7 +9,7 @@ foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_out
         explain_text_names_the_object_and_lights explain_json_value_is_the_rendered_pixel explain_errors_exit_1
         explain_command_printed_by_validate_works
         compare_exit_status_0_to_4 compare_writes_its_reports
-        mesh_formats_render_the_same_pixels)
+        mesh_formats_render_the_same_pixels import_gltf_then_render)
   add_test(NAME cli.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:phong> ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()

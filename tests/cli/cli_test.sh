@@ -147,6 +147,47 @@ EOF
     # The model covers pixels (object id 0), not only background.
     oiiotool "$work/WusonOBJ.obj.smooth.exr" --ch id --printstats | grep -q "Stats Max: 0.000000" || fail "the model is not in view"
     ;;
+  import_gltf_then_render)
+    # phong import of the package's 2CylinderEngine.glb (a camera, 29 meshes, no lights), then
+    # phong render of the scene it writes; every note printed is a line of the scene's
+    # description; the scene validates against the schema. Errors exit 1 and write nothing.
+    m=/usr/share/assimp/models/glTF2
+    [ -f "$m/cameras/Cameras.gltf" ] || { echo "SKIP: no assimp-testmodels"; exit 77; }
+    mkdir "$work/out"
+    "$phong" import "$m/2CylinderEngine-glTF-Binary/2CylinderEngine.glb" -o "$work/out/engine.json" 2> "$work/err" ||
+      fail "import: exit $?: $(cat "$work/err")"
+    grep -qF "2CylinderEngine.glb#/cameras/0/perspective: note: znear" "$work/err" || fail "no camera note: $(cat "$work/err")"
+    grep -qF "2CylinderEngine.glb: note: the file has no lights" "$work/err" || fail "no headlight note: $(cat "$work/err")"
+    /usr/bin/python3 - "$work/out/engine.json" "$work/err" <<'PY' || fail "notes and description differ"
+import json, sys
+scene = json.load(open(sys.argv[1]))
+description = scene["description"].split("\n")
+notes = [l for l in open(sys.argv[2]).read().splitlines() if ": note: " in l]
+assert notes, "no notes"
+for line in notes:
+    location, message = line.split(": note: ", 1)
+    pointer = location.split("#", 1)[1] if "#" in location else ""
+    assert (f"#{pointer}: {message}" if pointer else message) in description, line
+assert len(description) == len(notes) + 1, (len(description), len(notes))
+assert all(o["file"].endswith("2CylinderEngine.glb") and not o["file"].startswith("/") for o in scene["objects"])
+PY
+    /usr/bin/python3 "$src/tests/scene/validate_schema.py" --schema "$src/scenes/phong-scene.schema.json" --valid "$work/out" \
+      > "$work/schema" 2>&1 || fail "schema: $(cat "$work/schema")"
+    "$phong" render "$work/out/engine.json" -o "$work/engine.exr" --layers --width 96 --height 96 2> "$work/err" ||
+      fail "render: $(cat "$work/err")"
+    oiiotool "$work/engine.exr" --ch id --printstats | grep -q "Stats Max: [1-9]" || fail "no object in view"
+    # A camera that is not there: the names there are; an existing output is kept.
+    echo precious > "$work/out/keep.json"
+    "$phong" import "$m/cameras/Cameras.gltf" -o "$work/out/keep.json" --camera nope 2> "$work/err"
+    [ $? -eq 1 ] || fail "unknown camera: exit code"
+    grep -qF "Cameras.gltf: error: no camera or camera node is named \"nope\" in scene 0; its cameras: camera 0 at node 1 and camera 1 at node 2" \
+      "$work/err" || fail "message: $(cat "$work/err")"
+    [ "$(cat "$work/out/keep.json")" = precious ] || fail "existing output was touched"
+    "$phong" import "$m/MissingBin/BoxTextured.gltf" -o "$work/out/missing.json" 2> "$work/err" && fail "missing .bin: exit 0"
+    grep -qF "MissingBin/BoxTextured.gltf: error: the glTF reader (tinygltf) cannot read it: File not found" "$work/err" ||
+      fail "message: $(cat "$work/err")"
+    [ "$(ls -A "$work/out" | tr '\n' ' ')" = "engine.json keep.json " ] || fail "stray files: $(ls -A "$work/out")"
+    ;;
   batch_never_overwrites_its_own_image)
     mkdir "$work/d1" "$work/d2"
     cp "$src/scenes/01-ambient.json" "$work/d1/a.json"

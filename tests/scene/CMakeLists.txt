@@ -1,7 +1,7 @@
 # Scene loader tests: the invalid-scene catalogue (one file per error, exact expected text), the
 # example scene, the OBJ loader (and its fast parser against its general one), the fuzzing
-# regression inputs (regression/), the JSON Schema against the loader's tables, and the JSON
-# Schema check of every bundled scene.
+# regression inputs (regression/), the JSON Schema against the loader's tables, the JSON
+# Schema check of every bundled scene, and phong import.
 if(NOT TARGET GTest::gtest_main)
   find_package(GTest CONFIG REQUIRED)
 endif()
@@ -30,6 +30,15 @@ target_compile_definitions(scene_tests PRIVATE
 gtest_discover_tests(scene_tests
   TEST_PREFIX "scene."
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit)
+
+# phong import (scene/gltf_import.h): its own executable, as it renders the imported scenes.
+add_executable(gltf_import_tests gltf_import_test.cpp)
+target_link_libraries(gltf_import_tests PRIVATE phong_scene phong_renderer GTest::gtest_main phong_warnings
+  nlohmann_json::nlohmann_json)
+gtest_discover_tests(gltf_import_tests
+  TEST_PREFIX "scene."
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit)
 

@@ -7,7 +7,7 @@
 // "mesh" and "shading" keys. Debian files are skipped without the package, except under CI=true.
 #include "scene/mesh_file.h"
 
-#include "../support/requirements.h"
+#include "mesh_test_files.h"
 
 #include <gtest/gtest.h>
 
@@ -32,8 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path models = "/usr/share/assimp/models";
-#define REQUIRE_DEBIAN_MODEL(path) PHONG_REQUIRE(fs::exists(path), (path) << " (Debian package assimp-testmodels)")
+const fs::path models = test::kAssimpModels;
 
 // Whether two meshes have the same triangles up to vertex order and duplication (and which
 // corner a triangle starts at), every coordinate within `tolerance`; with the same winding, or
@@ -265,6 +264,49 @@ TEST_F(TempDir, IndexOutOfRangeIsAnErrorNotAClampedTriangle) {
   EXPECT_EQ(errors_of(load(ply)), ply.string() + ": error: mesh 0: face 0 refers to vertex 9, but the mesh has 4 vertices\n");
 }
 
+// 30 faces out of range: the first kMaxReportedErrors (20) are reported, then the one cap line,
+// as the OBJ and scene loaders do (CappedDiagnostics).
+TEST_F(TempDir, ManyBadFacesAreCappedAtTwentyAndTheStopLine) {
+  std::string off = "OFF\n3 30 0\n0 0 0\n1 0 0\n0 1 0\n", ply_faces;
+  for (int f = 0; f < 30; ++f) {
+    off += "3 0 1 " + std::to_string(3 + f) + "\n";
+    ply_faces += "3 0 1 " + std::to_string(3 + f) + "\n";
+  }
+  const fs::path ply = write("many.ply",
+                             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 30\nproperty list uchar int vertex_indices\nend_header\n"
+                             "0 0 0\n1 0 0\n0 1 0\n" + ply_faces);
+  for (const fs::path& path : {write("many.off", off), ply}) {
+    const MeshLoadResult r = load(path);
+    ASSERT_EQ(r.errors.size(), kMaxReportedErrors + 1) << errors_of(r);
+    EXPECT_NE(r.errors[19].message.find("refers to vertex 22"), std::string::npos) << r.errors[19].message;
+    EXPECT_EQ(r.errors.back().format(), path.string() + ": error: too many errors; stopping");
+  }
+}
+
+// assimp 5.2's PLY reader never returns on a header without "end_header" (a fuzzer's find):
+// the header is checked first, and the error names the line.
+TEST_F(TempDir, PlyHeaderWithoutEndHeaderIsAnErrorNotAHang) {
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n";
+  const std::string says = ": error: the PLY header has no \"end_header\" line (a PLY file is the line \"ply\", "
+                           "header lines, \"end_header\", then the data)\n";
+  const fs::path typo = write("typo.ply", header + "end_head\n" + body);
+  EXPECT_EQ(errors_of(load(typo)), typo.string() + says);
+  const fs::path cut = write("cut.ply", header);
+  EXPECT_EQ(errors_of(load(cut)), cut.string() + says);
+  const fs::path not_ply = write("not.ply", "solid x\n");
+  EXPECT_EQ(errors_of(load(not_ply)), not_ply.string() + ":1: error: a PLY file starts with the line \"ply\"\n");
+  // The same file with its end_header (and a line of no keyword in the header, as real files
+  // have, and CRLF line ends) loads.
+  std::string crlf = header + "Created by hand\nend_header\n" + body;
+  for (std::size_t at = crlf.find('\n'); at != std::string::npos; at = crlf.find('\n', at + 2)) crlf.insert(at, "\r");
+  const MeshLoadResult good = load(write("good.ply", crlf));
+  ASSERT_TRUE(good.ok()) << errors_of(good);
+  EXPECT_EQ(good.mesh.indices.size(), 1u);
+}
+
 TEST_F(TempDir, BrokenFilesAreErrorsNamingTheFileAndTheReader) {
   const fs::path path = write("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
   const MeshLoadResult r = load(path);
@@ -364,11 +406,11 @@ TEST(Gltf, BrokenFilesAreErrorsAtTheFileOrTheElement) {
        "36 of its 36 indices are out of range"},
       {g / "BoxWithInfinites-glTF-Binary" / "BoxWithInfinites.glb", "#/accessors/2",
        "24 of its 24 POSITION values are not finite numbers (the first: vertex 0), in /meshes/0/primitives/0"},
-      {g / "TestNoRootNode" / "NoScene.gltf", "", ""},
+      {g / "TestNoRootNode" / "NoScene.gltf", "#/scenes", "the file has no scene, so nothing to render by default"},
       // tinygltf reads a "primitives" that is not an array as none.
       {g / "wrongTypes" / "badArray.gltf", "", "the glTF file has no triangles: its scene holds no mesh primitive"},
-      {g / "SchemaFailures" / "sceneWrongType.gltf", "", ""},
-      {g / "RecursiveNodes" / "RecursiveNodes.gltf", "", ""},
+      {g / "SchemaFailures" / "sceneWrongType.gltf", "", "the glTF reader (tinygltf) cannot read it: File not found"},
+      {g / "RecursiveNodes" / "RecursiveNodes.gltf", "#/nodes/1/children/0", "node 0 is reached twice"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.file.string());
@@ -384,20 +426,7 @@ TEST(Gltf, BrokenFilesAreErrorsAtTheFileOrTheElement) {
   EXPECT_TRUE(load(bad_number).ok());
 }
 
-std::string base64(const std::string& bytes) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    std::uint32_t v = static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])) << 16;
-    if (i + 1 < bytes.size()) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i + 1])) << 8;
-    if (i + 2 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 2]);
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += i + 1 < bytes.size() ? t[(v >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? t[v & 63] : '=';
-  }
-  return out;
-}
+using test::base64;
 
 // One triangle with normals, used by two nodes: the scene has both instances, each moved by its
 // node's (parent's and own) transform, normals by the inverse transpose; "mesh" picks the

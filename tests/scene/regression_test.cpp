@@ -2,7 +2,9 @@
 // memory in a loader (found by fuzzing or by hand, see docs/robustness.md). Each must now load
 // or give diagnostics that name a location, quickly; none may crash (the sanitizer build of
 // .ci/run runs this too). scene_*.json go through the scene loader, obj_*.obj through the OBJ
-// loader. A new fuzz artifact needs no code: copy it here with a telling name.
+// loader, mesh_*.ply/.stl/.off/.gltf/.glb through load_mesh_file (a mesh_file_fuzzer artifact
+// is its format byte and the file: drop the first byte and name it by the format the byte picks).
+// A new fuzz artifact needs no code: copy it here with a telling name.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "scene/loader.h"
+#include "scene/mesh_file.h"
 #include "scene/obj_loader.h"
 
 namespace phong {
@@ -34,8 +37,8 @@ TEST_P(LoaderRegression, LoadsOrReportsLocatedDiagnosticsQuickly) {
   const fs::path path = fs::path(PHONG_SCENE_TEST_DIR) / "regression" / GetParam();
   const auto start = std::chrono::steady_clock::now();
   Diagnostics errors;
-  if (path.extension() == ".obj") {
-    const ObjLoadResult r = load_obj_file(path);
+  if (const auto format = mesh_format_of(path)) {
+    const MeshLoadResult r = load_mesh_file(path, *format);
     errors = r.errors;
     if (r.ok()) {
       for (const glm::ivec3& t : r.mesh.indices)

@@ -55,6 +55,8 @@ LOADER_ONLY = {
     "mesh_stl_truncated",
     "mesh_gltf_lines",
     "mesh_gltf_unknown_mesh",
+    "mesh_gltf_mesh_index_out_of_range",  # the glTF file's meshes and primitives
+    "mesh_gltf_primitive_out_of_range",
 }
 
 
