@@ -9,6 +9,27 @@ option(PHONG_BUILD_TESTS "Build the GoogleTest suite" ON)
 find_package(benchmark CONFIG QUIET)
 option(PHONG_BUILD_BENCH "Build the benchmarks in bench/ (never part of ctest)" ${benchmark_FOUND})
 option(PHONG_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+# The Python module (python/, docs/python.md), on by default where pybind11 is installed (not
+# with the sanitizers: an instrumented module does not load into an uninstrumented python3).
+# setup.sh installs Debian's pybind11-dev, python3-numpy and python3-pytest, which only
+# Debian's interpreter sees: it is preferred to another python3 earlier on PATH (pyenv, a
+# virtualenv) when it has numpy, unless -DPython3_EXECUTABLE names one.
+if(NOT DEFINED CACHE{Python3_EXECUTABLE} AND EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy" RESULT_VARIABLE _phong_no_numpy OUTPUT_QUIET ERROR_QUIET)
+  if(_phong_no_numpy EQUAL 0)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python interpreter of the phong module")
+  endif()
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(pybind11_FOUND AND NOT PHONG_SANITIZE)
+  set(_phong_python_default ON)
+else()
+  set(_phong_python_default OFF)
+endif()
+option(PHONG_PYTHON "Build the Python module phong (python/; needs pybind11)" ${_phong_python_default})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -40,6 +61,7 @@ add_subdirectory(renderer)
 add_subdirectory(image)
 add_subdirectory(povexport)
 add_subdirectory(validation)
+add_subdirectory(lint)
 add_subdirectory(app)
 
 if(PHONG_BUILD_BENCH)
@@ -49,6 +71,10 @@ endif()
 if(PHONG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(PHONG_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(PHONG_BUILD_FUZZERS)

@@ -15,6 +15,7 @@ packages=(
   assimp-testmodels                      # real OBJ models for the mesh tests and validation scenes
   libcgal-demo                           # the Stanford bunny (validation scene 18)
   python3-jsonschema                     # the JSON Schema check of the bundled scenes
+  pybind11-dev python3-numpy python3-pytest  # the Python module phong (python/) and its tests
   fonts-dejavu-core                      # the labels of the heatmap's legend (OIIO render_text)
   chromium                               # the check that the validation index.html shows every image
 )

@@ -1,5 +1,6 @@
 // phong compare: options, terminal output and exit status (app/compare.h).
 #include "app/compare.h"
+#include "app/warnings.h"
 
 #include <cstdio>
 #include <optional>
@@ -19,6 +20,7 @@ struct CompareCommand {
   std::string report;
   std::optional<int> samples;
   int threads = 0;
+  bool no_warnings = false;
 };
 
 std::shared_ptr<CompareCommand> add_compare_command(CLI::App& app) {
@@ -36,6 +38,7 @@ std::shared_ptr<CompareCommand> add_compare_command(CLI::App& app) {
   c->cmd->add_option("--report", c->report, "write report.json, report.md, report.html and images into this folder");
   c->cmd->add_option("--samples", c->samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, kMaxSamples));
   c->cmd->add_option("--threads", c->threads, "phong render threads (0: all)")->check(CLI::Range(0, 1024));
+  add_no_warnings_flag(c->cmd, c->no_warnings);
   return c;
 }
 
@@ -46,6 +49,9 @@ int run_compare(const CompareCommand& c) {
     std::fputs(format(missing).c_str(), stderr);
     return static_cast<int>(CompareStatus::unreadable);
   }
+  WarningPrinter(!c.no_warnings).print_file(c.scene, [&](Scene& s) {
+    if (c.samples) s.output.samples = *c.samples;
+  });
   CompareOptions o;
   o.encoding = c.encoding == "srgb" ? ImageEncoding::srgb : c.encoding == "linear" ? ImageEncoding::linear
                                                                                    : ImageEncoding::automatic;

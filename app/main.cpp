@@ -25,6 +25,7 @@
 #include "app/compare.h"
 #include "app/explain.h"
 #include "app/render_jobs.h"
+#include "app/warnings.h"
 #include "image/image_io.h"
 #include "image/image_library.h"
 #include "povexport/exporter.h"
@@ -67,7 +68,7 @@ struct RenderArgs {
   std::string output;
   OutputOverrides overrides;
   int threads = 0, bits = 0;
-  bool layers = false, stats = false;
+  bool layers = false, stats = false, no_warnings = false;
 };
 
 // One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
@@ -143,6 +144,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   if (!errors.empty()) return report(errors);
 
   std::map<std::filesystem::path, std::string> written;  // output → the scene it came from
+  phong::WarningPrinter warnings(!args.no_warnings);
   int images = 0, failed = 0;
   for (const std::string& scene_file : args.scenes) {
     const auto t0 = Clock::now();
@@ -175,6 +177,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         ++failed;
         continue;
       }
+      warnings.print(loaded.scene, output);
       (render_image(loaded.scene, scene_file, output, path, args, pool, load_s) ? images : failed)++;
       load_s = 0;
     }
@@ -207,6 +210,7 @@ struct ValidateArgs {
   OutputOverrides overrides;
   phong::ValidateOptions options;
   int jobs = 0;
+  bool no_warnings = false;
 };
 
 // The validation's progress on a terminal (stderr), one line rewritten in place: scenes done
@@ -260,6 +264,8 @@ int run_validate(ValidateArgs& args) {
     return 2;
   }
   const std::size_t count = args.scenes.size();
+  phong::WarningPrinter warnings(!args.no_warnings);
+  for (const std::string& scene : args.scenes) warnings.print_file(scene, [&](phong::Scene& s) { args.overrides.apply(s); });
   ValidateProgress progress(count);
   args.options.progress = [&](const std::string& scene, int done, int total) { progress.pass_done(scene, done, total); };
   std::vector<phong::SceneReport> reports(count);
@@ -340,6 +346,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({8, 16, 32}));
   cmd->add_flag("--layers", render.layers, "EXR: also write ambient, diffuse, specular, normal, depth and id layers");
   cmd->add_flag("--stats", render.stats, "print load, build, trace and write times");
+  phong::add_no_warnings_flag(cmd, render.no_warnings);
 
   ExportArgs exp;
   CLI::App* export_cmd = app.add_subcommand("export-pov", "write POV-Ray 3.7 SDL that renders the same image");
@@ -359,6 +366,7 @@ int main(int argc, char** argv) {
                            "POV-Ray processes at once per scene (0: four per hardware thread)")
       ->check(CLI::Range(0, 256));
   val.overrides.add_to(validate_cmd);
+  phong::add_no_warnings_flag(validate_cmd, val.no_warnings);
 
   const phong::ExplainCommand explain(app);
   const auto compare = phong::add_compare_command(app);

@@ -161,17 +161,24 @@ std::string compare_explain_command(const CompareReport& r, int x, int y) {
 }
 
 CompareReport compare_image(const fs::path& scene_file, const fs::path& image_file, const CompareOptions& options) {
-  CompareReport r;
-  r.scene = scene_file;
-  r.image = image_file;
-  r.scene_name = scene_file.stem().string();
-
   LoadResult loaded = load_scene_file(scene_file);
   if (!loaded.ok()) {
+    CompareReport r;
+    r.scene = scene_file;
+    r.image = image_file;
+    r.scene_name = scene_file.stem().string();
     r.errors = loaded.errors;
     return r;
   }
-  Scene scene = std::move(loaded.scene);
+  return compare_image(std::move(loaded.scene), image_file, options);
+}
+
+CompareReport compare_image(Scene scene, const fs::path& image_file, const CompareOptions& options) {
+  CompareReport r;
+  r.scene = scene.source;
+  r.image = image_file;
+  r.scene_name = scene.source.stem().string();
+
   ImageData file;
   if (!read_image(image_file, file, r.errors)) return r;
   if (file.width <= 0 || file.height <= 0 || file.channels <= 0) {
@@ -263,11 +270,11 @@ CompareReport compare_image(const fs::path& scene_file, const fs::path& image_fi
     reference = render(plan, {.threads = options.threads, .layers = false});
     ids = sample_ids(plan, options.threads);
   } catch (const std::bad_alloc&) {
-    r.errors.push_back({scene_file.string(), "out of memory rendering it at " + std::to_string(r.width) + "x" +
+    r.errors.push_back({r.scene.string(), "out of memory rendering it at " + std::to_string(r.width) + "x" +
                                                  std::to_string(r.height)});
     return r;
   } catch (const std::length_error& e) {
-    r.errors.push_back({scene_file.string(), e.what()});
+    r.errors.push_back({r.scene.string(), e.what()});
     return r;
   }
   r.phong_seconds = seconds_since(t0);

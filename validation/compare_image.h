@@ -83,6 +83,11 @@ struct CompareReport {
 // that cannot be read gives status unreadable with its diagnostics (located for scene errors).
 CompareReport compare_image(const std::filesystem::path& scene_file, const std::filesystem::path& image_file,
                             const CompareOptions& options);
+// The same for a scene already loaded (its `source` names it in the report).
+CompareReport compare_image(Scene scene, const std::filesystem::path& image_file, const CompareOptions& options);
+
+// The report as report.json holds it (JSON text).
+std::string compare_report_json(const CompareReport& report);
 
 // Writes report.json, report.md, report.html and the images (phong.png, image.png, heatmap.png)
 // into `dir` (validation/report.cpp). Returns what could not be written.

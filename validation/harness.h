@@ -123,6 +123,9 @@ std::string explain_options(const Output& own, const Output& used);
 SceneReport validate_scene(const std::filesystem::path& scene_file, const ValidateOptions& options,
                            const std::function<void(Scene&)>& adjust = {});
 
+// One scene's report as its report.json holds it (JSON text).
+std::string scene_report_json(const SceneReport& report);
+
 // Writes report.json and report.md (with the images) for every scene, plus index.md.
 Diagnostics write_reports(const std::vector<SceneReport>& reports, const ValidateOptions& options);
 

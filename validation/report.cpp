@@ -1149,6 +1149,14 @@ std::string compare_html(const json& j, const fs::path& dir) {
 
 }  // namespace
 
+std::string compare_report_json(const CompareReport& report) {
+  return compare_json(report).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string scene_report_json(const SceneReport& report) {
+  return to_json(report).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 Diagnostics write_compare_report(CompareReport& report, const fs::path& dir) {
   for (const char* own : {"report.json", "report.md", "report.html"})
     if (std::find(report.files.begin(), report.files.end(), own) == report.files.end()) report.files.push_back(own);

@@ -12,3 +12,9 @@ foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_out
   add_test(NAME cli.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:phong> ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()
+
+# Warnings for likely mistakes (lint/scene_warnings.h), through tests/cli/warnings_test.sh.
+foreach(case render_warns_and_still_succeeds no_warnings_silences_them compare_and_validate_warn)
+  add_test(NAME cli.warnings.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/warnings_test.sh $<TARGET_FILE:phong> ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(cli.warnings.${case} PROPERTIES LABELS cli)
+endforeach()

@@ -1,0 +1,66 @@
+"""phong.write through the project's writer, and phong.read back."""
+
+import numpy as np
+import pytest
+
+import phong
+from phong_test_support import sphere_scene
+
+
+def ramp(h=4, w=5):
+    v = np.linspace(-0.1, 1.2, h * w * 3, dtype=np.float32).reshape(h, w, 3)
+    return v
+
+
+def test_16_bit_png_holds_linear_values_rounded_to_65535ths(tmp_path):
+    image = ramp()
+    phong.write(tmp_path / "a.png", image, bits=16)
+    data = phong.read(tmp_path / "a.png")
+    assert data["data_type"] == "uint16" and data["file_format"] == "png" and data["channels"] == ["R", "G", "B"]
+    # image_io.h: integer formats hold [0, 1] clipped, rounded to nearest; 16-bit is linear.
+    expected = np.round(np.clip(image.astype(np.float64), 0, 1) * 65535) / 65535
+    np.testing.assert_allclose(data["pixels"], expected, rtol=0, atol=1e-7)
+
+
+def test_8_bit_png_is_srgb_encoded(tmp_path):
+    image = ramp()
+    phong.write(tmp_path / "a.png", {"color": image})
+    data = phong.read(tmp_path / "a.png")
+    assert data["data_type"] == "uint8"
+    v = np.clip(image.astype(np.float64), 0, 1)
+    srgb = np.where(v <= 0.0031308, 12.92 * v, 1.055 * v ** (1 / 2.4) - 0.055)
+    np.testing.assert_allclose(data["pixels"], np.round(srgb * 255) / 255, rtol=0, atol=1 / 255 + 1e-7)
+
+
+def test_float_exr_keeps_values_exactly(tmp_path):
+    image = ramp()
+    phong.write(tmp_path / "a.exr", image)
+    assert phong.read(tmp_path / "a.exr")["pixels"].tobytes() == image.tobytes()
+
+
+def test_failures_carry_the_writers_diagnostics(tmp_path):
+    bad = ramp()
+    bad[1, 2, 0] = np.nan
+    with pytest.raises(phong.FileError) as caught:
+        phong.write(tmp_path / "a.exr", bad)
+    assert isinstance(caught.value, OSError)
+    [d] = caught.value.diagnostics
+    assert d.file == str(tmp_path / "a.exr") and "at pixel (2, 1)" in d.message
+    assert not (tmp_path / "a.exr").exists()
+    with pytest.raises(phong.FileError, match="no folder"):
+        phong.write(tmp_path / "no" / "such.png", ramp())
+    with pytest.raises(phong.FileError, match="OpenEXR"):
+        phong.write(tmp_path / "a.png", phong.render(sphere_scene(width=8, height=6), layers=True), layers=True)
+    with pytest.raises(phong.FileError):
+        phong.read(tmp_path / "missing.png")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_wrong_shapes_and_bits_are_value_errors(tmp_path):
+    with pytest.raises(ValueError):
+        phong.write(tmp_path / "a.png", np.zeros((4, 5)))
+    with pytest.raises(ValueError):
+        phong.write(tmp_path / "a.png", ramp(), bits=12)
+    with pytest.raises(ValueError, match='"depth"'):
+        layers = {"color": ramp(), **{k: ramp() for k in phong.LAYERS}}
+        phong.write(tmp_path / "a.exr", layers)
