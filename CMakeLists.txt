@@ -24,6 +24,17 @@ find_package(tinyobjloader CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
+# Install layout (cmake/package.cmake installs; image/ needs the module's folder now, as the
+# executable finds the module relative to itself).
+include(GNUInstallDirs)
+set(PHONG_INSTALL_MODULEDIR lib/phong CACHE STRING
+    "Folder (under the prefix) of the image module libphong-oiio.so, a private plugin of the executable")
+# ---- Python package hook: the Python package (python/, when present) installs with
+# install(... DESTINATION ${PHONG_INSTALL_PYTHONDIR}); `cmake --install` and the .deb then carry
+# it. Debian's python3 finds /usr/lib/python3/dist-packages (the .deb's prefix is /usr).
+set(PHONG_INSTALL_PYTHONDIR lib/python3/dist-packages CACHE STRING
+    "Folder (under the prefix) where the phong Python package installs")
+
 # Warnings and language level shared by every target of the project.
 add_library(phong_warnings INTERFACE)
 target_compile_features(phong_warnings INTERFACE cxx_std_20)
@@ -54,3 +65,6 @@ endif()
 if(PHONG_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# `cmake --install`, the man page, bash completion and CPack's .deb.
+include(cmake/package.cmake)

@@ -17,6 +17,7 @@ packages=(
   python3-jsonschema                     # the JSON Schema check of the bundled scenes
   fonts-dejavu-core                      # the labels of the heatmap's legend (OIIO render_text)
   chromium                               # the check that the validation index.html shows every image
+  help2man                               # the man page (build/phong.1, installed by cmake --install)
 )
 if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
   sudo_cmd=""

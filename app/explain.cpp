@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "app/json_text.h"
 #include "renderer/explain.h"
 #include "renderer/render.h"
 #include "renderer/render_plan.h"
@@ -21,97 +22,10 @@ namespace phong {
 
 namespace {
 
-// ---- JSON: a small tree, numbers written as the shortest text that reads back as the same
-// double (std::to_chars), non-finite numbers as null ------------------------------------------
-
-struct Json {
-  using Array = std::vector<Json>;
-  using Object = std::vector<std::pair<std::string, Json>>;
-  std::variant<std::nullptr_t, bool, long long, double, std::string, Array, Object> v;
-
-  Json() : v(nullptr) {}
-  Json(std::nullptr_t) : v(nullptr) {}
-  Json(bool b) : v(b) {}
-  Json(int i) : v(static_cast<long long>(i)) {}
-  Json(double d) : v(d) {}
-  Json(float f) : v(static_cast<double>(f)) {}
-  Json(const char* s) : v(std::string(s)) {}
-  Json(std::string s) : v(std::move(s)) {}
-  Json(Array a) : v(std::move(a)) {}
-  Json(Object o) : v(std::move(o)) {}
-};
+using json_text::Json;
 
 Json vec(const Vec3& p) { return Json::Array{p.x, p.y, p.z}; }
 Json rgb(const std::array<float, 3>& c) { return Json::Array{c[0], c[1], c[2]}; }
-
-void write_string(std::string& out, const std::string& s) {
-  out += '"';
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
-}
-
-bool is_scalar(const Json& j) {
-  return !std::holds_alternative<Json::Array>(j.v) && !std::holds_alternative<Json::Object>(j.v);
-}
-
-void write(std::string& out, const Json& j, int indent) {
-  const std::string pad(static_cast<std::size_t>(indent) + 2, ' '), end_pad(static_cast<std::size_t>(indent), ' ');
-  if (std::holds_alternative<std::nullptr_t>(j.v)) {
-    out += "null";
-  } else if (const bool* b = std::get_if<bool>(&j.v)) {
-    out += *b ? "true" : "false";
-  } else if (const long long* i = std::get_if<long long>(&j.v)) {
-    out += std::to_string(*i);
-  } else if (const double* d = std::get_if<double>(&j.v)) {
-    if (!std::isfinite(*d)) {
-      out += "null";
-    } else {
-      char buf[64];
-      const auto r = std::to_chars(buf, buf + sizeof buf, *d);  // shortest round-trip form
-      out.append(buf, r.ptr);
-    }
-  } else if (const std::string* s = std::get_if<std::string>(&j.v)) {
-    write_string(out, *s);
-  } else if (const Json::Array* a = std::get_if<Json::Array>(&j.v)) {
-    bool flat = true;
-    for (const Json& e : *a) flat = flat && is_scalar(e);
-    out += '[';
-    for (std::size_t k = 0; k < a->size(); ++k) {
-      if (k > 0) out += flat ? ", " : ",";
-      if (!flat) out += "\n" + pad;
-      write(out, (*a)[k], indent + 2);
-    }
-    if (!flat && !a->empty()) out += "\n" + end_pad;
-    out += ']';
-  } else if (const Json::Object* o = std::get_if<Json::Object>(&j.v)) {
-    out += '{';
-    for (std::size_t k = 0; k < o->size(); ++k) {
-      out += k > 0 ? ",\n" : "\n";
-      out += pad;
-      write_string(out, (*o)[k].first);
-      out += ": ";
-      write(out, (*o)[k].second, indent + 2);
-    }
-    if (!o->empty()) out += "\n" + end_pad;
-    out += '}';
-  }
-}
 
 // ---- what both forms say about a light ---------------------------------------------------------
 
@@ -189,9 +103,7 @@ std::string to_json(const PixelExplanation& e, const std::vector<const SampleExp
       {"mean", vec(e.mean)},
       {"samples", Json(std::move(samples))},
   };
-  std::string out;
-  write(out, root, 0);
-  return out + "\n";
+  return json_text::to_text(root) + "\n";
 }
 
 // ---- text: aligned, 5 significant digits, the pixel's value with 9 ----------------------------

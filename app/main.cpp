@@ -1,6 +1,7 @@
 // The phong command line. The only place that prints diagnostics and decides exit codes:
 //   phong render SCENE.json... -o OUT [--size WxH]... [--width W] [--height H] [--samples N]
-//                                     [--threads T] [--bits B] [--layers] [--stats]
+//                                     [--threads T] [--bits B] [--layers] [--compression C]
+//                                     [--stats [--json]] [--format F]     (SCENE or OUT "-": stdin/stdout)
 //   phong export-pov SCENE.json -o OUT.pov [--per-light] [--width W] [--height H] [--samples N]
 //   phong validate SCENE.json... [--report DIR] [--threads T] [--jobs J] [--povray-jobs P]
 //   phong explain SCENE.json X Y [--sample K] [--json] [--width W] [--height H] [--samples N]
@@ -22,9 +23,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.h"
 #include "app/compare.h"
 #include "app/explain.h"
+#include "app/render_io.h"
 #include "app/render_jobs.h"
+#include "app/version.h"
 #include "image/image_io.h"
 #include "image/image_library.h"
 #include "povexport/exporter.h"
@@ -68,6 +72,7 @@ struct RenderArgs {
   OutputOverrides overrides;
   int threads = 0, bits = 0;
   bool layers = false, stats = false;
+  phong::RenderIo io;  // standard streams, EXR compression, --json (app/render_io.h)
 };
 
 // One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
@@ -103,26 +108,16 @@ bool render_image(const phong::Scene& scene, const std::string& scene_file, cons
   const double wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)
 
   const auto t3 = Clock::now();
-  const phong::Diagnostics errors = phong::write_image(image, path, {.bits = args.bits, .layers = args.layers});
+  const phong::Diagnostics errors =
+      phong::write_render_output(image, path, {.bits = args.bits, .layers = args.layers}, args.io);
   if (!errors.empty()) {
     report(errors);
     return false;
   }
   const double write_s = seconds_since(t3);
 
-  if (args.stats) {
-    const phong::PlanStats st = phong::stats_of(plan);
-    std::fprintf(stderr,
-                 "phong: %s: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the "
-                 "light BVH), shading: specular %s, attenuation %s, shadows %s\n"
-                 "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s; waited %.4f s for "
-                 "OpenImageIO to load\n",
-                 path.c_str(), plan.width, plan.height, plan.samples, plan.samples, st.triangles, st.bvh_nodes,
-                 static_cast<double>(st.bvh_bytes) / (1 << 20), st.lights, st.culled_lights,
-                 st.features.specular ? "on" : "off", st.features.attenuation ? "on" : "off",
-                 st.features.shadows ? "on" : "off", load_s, build_s,
-                 trace_s, write_s, load_s + build_s + trace_s + write_s, wait_s);
-  }
+  if (args.stats)
+    phong::print_render_stats({scene_file, path, &plan, load_s, build_s, trace_s, write_s, wait_s}, args.io.json);
   return true;
 }
 
@@ -130,7 +125,7 @@ bool render_image(const phong::Scene& scene, const std::string& scene_file, cons
 // or an image that fails to write is reported and the others still render; exit code 1 then.
 int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   const auto start = Clock::now();
-  phong::Diagnostics errors;
+  phong::Diagnostics errors = phong::check_render_io(args.scenes, args.output, args.io);
   std::vector<std::optional<phong::ImageSize>> sizes;
   for (const std::string& text : args.sizes) {
     sizes.push_back(phong::parse_image_size(text));
@@ -146,7 +141,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   int images = 0, failed = 0;
   for (const std::string& scene_file : args.scenes) {
     const auto t0 = Clock::now();
-    phong::LoadResult loaded = phong::load_scene_file(scene_file);
+    phong::LoadResult loaded = phong::load_render_scene(scene_file);  // "-": standard input
     if (!loaded.ok()) {
       report(loaded.errors);
       failed += static_cast<int>(sizes.size());
@@ -179,9 +174,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
       load_s = 0;
     }
   }
-  if (args.stats && images + failed > 1)
-    std::fprintf(stderr, "phong: %d images written, %d failed, %.4f s in all (%.4f s per image)\n", images, failed,
-                 seconds_since(start), seconds_since(start) / std::max(images, 1));
+  if (args.stats && images + failed > 1) phong::print_batch_stats(images, failed, seconds_since(start), args.io.json);
   return failed == 0 ? 0 : 1;
 }
 
@@ -323,13 +316,14 @@ int run_validate(ValidateArgs& args) {
 int main(int argc, char** argv) {
   CLI::App app{"phong: exact Phong-model images from JSON scenes, validated against POV-Ray 3.7"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", phong::version_text, "print phong's version, git revision and OpenImageIO's");
 
   RenderArgs render;
   CLI::App* cmd = app.add_subcommand("render", "render a scene to an image (format from OUT's extension)");
-  cmd->add_option("scenes", render.scenes, "scene files (JSON)")->required();
+  cmd->add_option("scenes", render.scenes, "scene files (JSON; - reads one from standard input)")->required();
   cmd->add_option("-o,--output", render.output,
                   "output image: .exr (float), .png (8-bit sRGB), ...; with several scenes or sizes a pattern "
-                  "with {scene}, {width}, {height}, {samples}")
+                  "with {scene}, {width}, {height}, {samples}; - writes to standard output (with --format)")
       ->required();
   render.overrides.add_to(cmd);
   cmd->add_option("--size", render.sizes, "render at WIDTHxHEIGHT (repeat for several sizes)")
@@ -340,6 +334,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({8, 16, 32}));
   cmd->add_flag("--layers", render.layers, "EXR: also write ambient, diffuse, specular, normal, depth and id layers");
   cmd->add_flag("--stats", render.stats, "print load, build, trace and write times");
+  phong::add_render_io_options(*cmd, render.io);
 
   ExportArgs exp;
   CLI::App* export_cmd = app.add_subcommand("export-pov", "write POV-Ray 3.7 SDL that renders the same image");
@@ -363,7 +358,7 @@ int main(int argc, char** argv) {
   const phong::ExplainCommand explain(app);
   const auto compare = phong::add_compare_command(app);
 
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = phong::parse_command_line(app, argc, argv)) return *status;
   // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced; the
   // render threads are made first, as no thread can start while it loads (worker_pool.h).
   std::optional<phong::WorkerPool> pool;

@@ -15,4 +15,9 @@ target_link_libraries(phong_image_module PRIVATE phong_image phong_warnings
 
 add_library(phong_image_deferred deferred_image_io.cpp)
 target_link_libraries(phong_image_deferred PUBLIC phong_renderer phong_warnings PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+# Where the installed executable finds the module, relative to its own folder (image_library.h):
+# bin/ → lib/phong/ by default, so a moved prefix still works.
+file(RELATIVE_PATH phong_module_from_bindir /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${PHONG_INSTALL_MODULEDIR})
+target_compile_definitions(phong_image_deferred PRIVATE PHONG_MODULE_FROM_BINDIR="${phong_module_from_bindir}"
+  PHONG_INSTALL_MODULEDIR="${PHONG_INSTALL_MODULEDIR}")
 add_dependencies(phong_image_deferred phong_image_module)

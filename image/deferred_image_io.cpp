@@ -2,6 +2,7 @@
 // module loaded in the background and calls its implementation.
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <future>
@@ -15,25 +16,38 @@ namespace {
 
 struct Loaded {
   const ImageFunctions* functions = nullptr;
+  std::filesystem::path path;  // the module that loaded, or the one that failed to
   std::string error;
 };
 
-// The module sits beside the executable (CMake puts it there).
-std::filesystem::path module_path() {
+std::filesystem::path executable_folder() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return (ec ? std::filesystem::path(".") : exe.parent_path()) / kImageModule;
+  return ec ? std::filesystem::path(".") : exe.parent_path();
 }
 
+// The first candidate that exists is loaded; its failure (a missing OpenImageIO library, say)
+// is the error, rather than a search on past it.
 Loaded load_module() {
-  const std::filesystem::path path = module_path();
+  const std::vector<std::filesystem::path> candidates = image_module_paths();
+  const auto found = std::find_if(candidates.begin(), candidates.end(), [](const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::exists(p, ec);
+  });
+  if (found == candidates.end())
+    return {nullptr, candidates.front(),
+            "cannot load the image library: not beside the executable, nor at " + candidates.back().string() +
+                ": install phong with `cmake --install BUILD --prefix PREFIX` (it goes to PREFIX/" +
+                PHONG_INSTALL_MODULEDIR + "/) and move or copy the whole prefix, or keep " + kImageModule +
+                " beside the executable"};
+  const std::filesystem::path& path = *found;
   // RTLD_LAZY: functions are bound on first call, only data relocations at load.
   void* handle = dlopen(path.c_str(), RTLD_LAZY | RTLD_LOCAL);
-  if (handle == nullptr) return {nullptr, std::string("cannot load the image library: ") + dlerror()};
+  if (handle == nullptr) return {nullptr, path, std::string("cannot load the image library: ") + dlerror()};
   using Entry = const ImageFunctions* (*)();
   auto entry = reinterpret_cast<Entry>(dlsym(handle, "phong_image_functions"));
-  if (entry == nullptr) return {nullptr, path.string() + " is not phong's image library: " + dlerror()};
-  return {entry(), {}};
+  if (entry == nullptr) return {nullptr, path, path.string() + " is not phong's image library: " + dlerror()};
+  return {entry(), path, {}};
 }
 
 // Started by the first call (the static is initialised once, thread-safely).
@@ -53,12 +67,22 @@ const ImageFunctions& functions() {
 
 }  // namespace
 
+std::vector<std::filesystem::path> image_module_paths() {
+  const std::filesystem::path folder = executable_folder();
+  return {folder / kImageModule, (folder / PHONG_MODULE_FROM_BINDIR / kImageModule).lexically_normal()};
+}
+
 void start_loading_image_library() { loading(); }
 
 Diagnostics image_library_ready() {
   const Loaded& loaded = loading().get();
-  if (loaded.functions == nullptr) return {{module_path().string(), loaded.error}};
+  if (loaded.functions == nullptr) return {{loaded.path.string(), loaded.error}};
   return {};
+}
+
+std::filesystem::path loaded_image_module() {
+  const Loaded& loaded = loading().get();
+  return loaded.functions != nullptr ? loaded.path : std::filesystem::path();
 }
 
 Diagnostics write_image(const ImageLayers& image, const std::filesystem::path& path, const WriteOptions& options) {
@@ -73,6 +97,13 @@ ErrorStats compare_images(const ImageData& a, const ImageData& b, std::span<cons
                           std::span<const double> thresholds) {
   return functions().compare_images(a, b, mask, unit, thresholds);
 }
+
+Diagnostics encode_image(const ImageLayers& image, const std::string& format, const WriteOptions& options,
+                         std::vector<unsigned char>& bytes, const std::string& where) {
+  return functions().encode_image(image, format, options, bytes, where);
+}
+
+ImageLibraryVersion image_library_version() { return functions().image_library_version(); }
 
 ImageData box_downsample(const ImageData& image, int factor) { return functions().box_downsample(image, factor); }
 

@@ -2,12 +2,22 @@
 #include "image/image_io.h"
 #include "image/oiio_image_data.h"
 
+#include <stdlib.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <memory>
 #include "scene/file_io.h"
 #include <system_error>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 namespace phong {
@@ -44,22 +54,34 @@ std::string lower_extension(const fs::path& p) {
   return e;
 }
 
+// Everything a write needs, checked, before any file is touched: the writer for the format,
+// the spec (channels, sample type, metadata) and the pixels to hand it.
+struct Prepared {
+  std::unique_ptr<OIIO::ImageOutput> out;
+  OIIO::ImageSpec spec;
+  FloatBuffer staging;
+  const float* pixels = nullptr;
+};
 
-}  // namespace
-
-Diagnostics write_image(const ImageLayers& image, const fs::path& path, const WriteOptions& options) {
-  const std::string where = path.string();
-  const std::string ext = lower_extension(path);
+// `name` picks the format by its extension `ext` (lower case, with the dot); `proxy`, if
+// given, receives the bytes instead of a file.
+Diagnostics prepare(const ImageLayers& image, const std::string& name, const std::string& ext,
+                    const WriteOptions& options, const std::string& where, OIIO::Filesystem::IOProxy* proxy,
+                    Prepared& p) {
   const bool exr = ext == ".exr";
   if (options.layers && !exr) return {{where, "--layers needs an OpenEXR output (.exr), got \"" + ext + "\""}};
   if (options.layers && !image.has_layers()) return {{where, "the render holds no layers"}};
+  if (!options.compression.empty() && !exr)
+    return {{where, "--compression applies to OpenEXR output (.exr) only, got \"" + ext + "\""}};
+  const std::string compression =
+      options.compression.empty() ? std::string(kDefaultExrCompression) : options.compression;
+  if (std::find(kExrCompressions.begin(), kExrCompressions.end(), compression) == kExrCompressions.end())
+    return {{where, "unknown EXR compression \"" + compression + "\""}};
 
-  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  std::error_code folder_error;
-  if (!fs::is_directory(folder, folder_error)) return {{where, "cannot write: no folder " + folder.string()}};
-
-  auto out = OIIO::ImageOutput::create(where);
-  if (!out) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
+  p.out = OIIO::ImageOutput::create(name);
+  if (!p.out) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
+  if (proxy != nullptr && !p.out->set_ioproxy(proxy))
+    return {{where, std::string("OpenImageIO's ") + p.out->format_name() + " writer cannot write to memory"}};
   const bool float_format = exr || ext == ".hdr" || ext == ".pfm";
   int bits = options.bits;
   if (bits == 0) bits = float_format ? 32 : 8;
@@ -73,60 +95,124 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   const std::vector<Channel> channels = channels_of(image, options.layers);
   const int nc = static_cast<int>(channels.size());
   const auto pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-  for (std::size_t p = 0; p < pixels; ++p) {
+  for (std::size_t px = 0; px < pixels; ++px) {
     for (const Channel& ch : channels) {
-      const float v = (*ch.buffer)[p * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
+      const float v = (*ch.buffer)[px * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
       if (!std::isfinite(v)) {
         return {{where, "refusing to write a non-finite value (" + std::to_string(v) + ") in channel " + ch.name +
-                            " at pixel (" + std::to_string(p % static_cast<std::size_t>(image.width)) + ", " +
-                            std::to_string(p / static_cast<std::size_t>(image.width)) + ")"}};
+                            " at pixel (" + std::to_string(px % static_cast<std::size_t>(image.width)) + ", " +
+                            std::to_string(px / static_cast<std::size_t>(image.width)) + ")"}};
       }
     }
   }
 
-  OIIO::ImageSpec spec(image.width, image.height, nc, format);
+  OIIO::ImageSpec& spec = p.spec;
+  spec = OIIO::ImageSpec(image.width, image.height, nc, format);
   spec.channelnames.clear();
   for (const Channel& c : channels) spec.channelnames.push_back(c.name);
   if (options.layers) spec.channelformats.assign(static_cast<std::size_t>(nc), format);
   spec.attribute("oiio:ColorSpace", srgb || options.display_encoded ? "sRGB" : "linear");
   spec.attribute("Software", "phong");
-  // Encoder settings chosen for speed (docs/benchmarks.md): at 1080p, float EXR took
-  // 0.2–0.5 s with zip and 0.03–0.05 s uncompressed (24 MB); zlib level 1 is the fastest
-  // PNG level. Both are lossless, so only the file size changes.
-  if (exr) spec.attribute("compression", "none");
+  // No time stamp: OpenImageIO's EXR and TIFF writers add the current time as "DateTime"
+  // unless the spec holds that attribute; as an integer it is there but neither writes it (the
+  // EXR writer drops a DateTime that is not a string, the TIFF writer writes only a string).
+  // The EXR writer notes the drop as a debug message, which Debian's OpenImageIO (built
+  // without NDEBUG) prints to stderr unless told not to: told so here, unless the user asked
+  // for OpenImageIO's debug output (OPENIMAGEIO_DEBUG).
+  spec.attribute("DateTime", 0);
+  if (std::getenv("OPENIMAGEIO_DEBUG") == nullptr) OIIO::attribute("debug", 0);
+  // Encoder settings: EXR as --compression asks (default and costs: docs/benchmarks.md);
+  // zlib level 1 is the fastest PNG level. Both lossless unless a lossy EXR one is asked for.
+  if (exr) spec.attribute("compression", compression);
+  // OpenImageIO 2.4's SGI writer leaves the header's 80-byte image name uninitialised (so two
+  // writes of one image differ) unless the spec has a description, which it copies, zero-padded.
+  if (std::string_view(p.out->format_name()) == "sgi") spec.attribute("ImageDescription", "phong");
   if (ext == ".png") spec.attribute("png:compressionLevel", 1);
 
   // The colour layer is written straight from the render's buffer; a copy is made only to
   // interleave the layers or to sRGB-encode (in place, in the copy).
-  const float* pixels_to_write = image.color.data();
-  FloatBuffer staging;
+  p.pixels = image.color.data();
   if (options.layers) {
-    staging.resize(pixels * static_cast<std::size_t>(nc));
+    p.staging.resize(pixels * static_cast<std::size_t>(nc));
     for (int c = 0; c < nc; ++c) {
       const Channel& ch = channels[static_cast<std::size_t>(c)];
-      for (std::size_t p = 0; p < pixels; ++p)
-        staging[p * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] =
-            (*ch.buffer)[p * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
+      for (std::size_t px = 0; px < pixels; ++px)
+        p.staging[px * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] =
+            (*ch.buffer)[px * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
     }
-    pixels_to_write = staging.data();
+    p.pixels = p.staging.data();
   } else if (convert_to_srgb) {
-    staging.assign(image.color.begin(), image.color.end());
-    pixels_to_write = staging.data();
+    p.staging.assign(image.color.begin(), image.color.end());
+    p.pixels = p.staging.data();
   }
   if (convert_to_srgb) {
-    OIIO::ImageBuf buf(OIIO::ImageSpec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT), staging.data());
+    OIIO::ImageBuf buf(OIIO::ImageSpec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT), p.staging.data());
     if (!OIIO::ImageBufAlgo::colorconvert(buf, buf, "linear", "sRGB"))
       return {{where, "sRGB conversion failed: " + buf.geterror()}};
   }
+  return {};
+}
 
-  return replace_file({path, [&](const fs::path& temporary) -> Diagnostics {
-                         if (!out->open(temporary.string(), spec)) return {{where, "cannot write: " + out->geterror()}};
-                         const bool written = out->write_image(OIIO::TypeDesc::FLOAT, pixels_to_write);
-                         const std::string write_error = written ? std::string() : out->geterror();
-                         if (!out->close() || !written)
-                           return {{where, "cannot write: " + write_error + out->geterror()}};
-                         return {};
-                       }});
+Diagnostics write_prepared(Prepared& p, const std::string& target, const std::string& where) {
+  if (!p.out->open(target, p.spec)) return {{where, "cannot write: " + p.out->geterror()}};
+  const bool written = p.out->write_image(OIIO::TypeDesc::FLOAT, p.pixels);
+  const std::string write_error = written ? std::string() : p.out->geterror();
+  if (!p.out->close() || !written) return {{where, "cannot write: " + write_error + p.out->geterror()}};
+  return {};
+}
+
+}  // namespace
+
+Diagnostics write_image(const ImageLayers& image, const fs::path& path, const WriteOptions& options) {
+  const std::string where = path.string();
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code folder_error;
+  Prepared p;
+  if (Diagnostics e = prepare(image, where, lower_extension(path), options, where, nullptr, p); !e.empty()) return e;
+  if (!fs::is_directory(folder, folder_error)) return {{where, "cannot write: no folder " + folder.string()}};
+  return replace_file({path, [&](const fs::path& temporary) { return write_prepared(p, temporary.string(), where); }});
+}
+
+Diagnostics encode_image(const ImageLayers& image, const std::string& format, const WriteOptions& options,
+                         std::vector<unsigned char>& bytes, const std::string& where) {
+  std::string ext = format.starts_with(".") ? format : "." + format;  // "png" or ".png"
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string name = "stdout" + ext;
+  bytes.clear();
+  const auto probe = OIIO::ImageOutput::create(name);
+  if (!probe) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
+  // In memory where the writer takes an ioproxy and its bytes there are the file's. OIIO
+  // 2.4's TIFF writer takes one but loses the image's directory in it (the result does not
+  // read back), and some writers (SGI, FITS, ICO, RLA, HEIF) take none: those write a file in
+  // a private temporary folder, which is read back and removed.
+  if (probe->supports("ioproxy") && std::string_view(probe->format_name()) != "tiff") {
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    Prepared p;
+    if (Diagnostics e = prepare(image, name, ext, options, where, &proxy, p); !e.empty()) return e;
+    return write_prepared(p, name, where);
+  }
+  std::string folder_template = (fs::temp_directory_path() / "phong-stdout-XXXXXX").string();
+  if (mkdtemp(folder_template.data()) == nullptr)
+    return {{where, "cannot make a temporary folder in " + fs::temp_directory_path().string() + ": " +
+                        std::strerror(errno)}};
+  const fs::path folder = folder_template, file = folder / name;
+  Prepared p;
+  Diagnostics e = prepare(image, file.string(), ext, options, where, nullptr, p);
+  if (e.empty()) e = write_prepared(p, file.string(), where);
+  if (e.empty()) {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+    if (!in.good() && !in.eof()) e = {{where, "cannot read back " + file.string()}};
+  }
+  std::error_code ec;
+  fs::remove_all(folder, ec);
+  return e;
+}
+
+ImageLibraryVersion image_library_version() {
+  const int v = OIIO::openimageio_version();  // 10000 major + 100 minor + patch
+  return {std::to_string(v / 10000) + "." + std::to_string(v / 100 % 100) + "." + std::to_string(v % 100),
+          OIIO_VERSION_STRING};
 }
 
 bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {

@@ -5,8 +5,10 @@
 // failed write never leaves a partial file or harms an existing one.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "renderer/render.h"
@@ -14,14 +16,37 @@
 
 namespace phong {
 
+// The OpenEXR compressions OpenImageIO 2.4 writes (OpenEXR 3.1), and phong's default, chosen by
+// bench/exr_compression.py (docs/benchmarks.md). Lossless: none, rle, zips, zip, piz; lossy:
+// pxr24 (float → 24 bits), b44, b44a (half channels only), dwaa, dwab.
+inline constexpr std::array<std::string_view, 10> kExrCompressions = {"none", "rle",  "zips", "zip",  "piz",
+                                                                      "pxr24", "b44", "b44a", "dwaa", "dwab"};
+inline constexpr std::string_view kDefaultExrCompression = "none";
+
 struct WriteOptions {
   int bits = 0;         // 0: the format's default (PNG/TIFF/…: 8, EXR: 32 float); 8, 16 or 32
   bool layers = false;  // write every layer (EXR only)
   bool display_encoded = false;  // values are sRGB-encoded already (e.g. a colour map): write as is
+  std::string compression{};     // EXR only, one of kExrCompressions; "": kDefaultExrCompression
 };
 
-// Refuses images holding NaN or Inf, naming the first such pixel.
+// Refuses images holding NaN or Inf, naming the first such pixel. The file holds no time or
+// host stamp (OpenImageIO would add a DateTime to EXR and TIFF): the same image is the same
+// bytes, so golden files can be compared by hash.
 Diagnostics write_image(const ImageLayers& image, const std::filesystem::path& path, const WriteOptions& options);
+
+// The same file's bytes in memory, for standard output: `format` is an extension without its
+// dot ("png", "exr", "tif", …). Refused, naming the format, where OpenImageIO's writer for it
+// needs a real file (no "ioproxy" support). `where` names the output in messages.
+Diagnostics encode_image(const ImageLayers& image, const std::string& format, const WriteOptions& options,
+                         std::vector<unsigned char>& bytes, const std::string& where);
+
+// The OpenImageIO that does the writing: its version at run time ("2.4.7") and the one its
+// headers declared at build time ("2.4.7.1").
+struct ImageLibraryVersion {
+  std::string runtime, built;
+};
+ImageLibraryVersion image_library_version();
 
 // A decoded image: float values per channel, as stored (16-bit PNG 32768 → 32768/65535; the
 // file's gamma metadata is ignored, as POV-Ray's linear PNGs need). Channel names as in file.

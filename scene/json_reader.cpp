@@ -17,22 +17,6 @@
 namespace phong::json {
 namespace {
 
-// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
 // ---------------------------------------------------------------------------------------------
 // Places
 
@@ -332,32 +316,10 @@ std::string describe_value(const Json& v) {
   return v.is_string() ? v.dump() : describe(v);
 }
 
-std::string plain_list(const Keys& words, std::string_view last_join) {
-  std::string out;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    if (i > 0) out += (i + 1 == words.size()) ? std::string(last_join) : ", ";
-    out += words[i];
-  }
-  return out;
-}
-
 std::string quoted_list(const Keys& words, std::string_view last_join) {
   std::vector<std::string> quoted;
   for (std::string_view word : words) quoted.push_back(quote(word));
   return plain_list(Keys(quoted.begin(), quoted.end()), last_join);
-}
-
-std::optional<std::string_view> closest(std::string_view word, const Keys& candidates) {
-  std::optional<std::string_view> best;
-  std::size_t best_distance = 3;
-  for (std::string_view candidate : candidates) {
-    const std::size_t distance = edit_distance(word, candidate);
-    if (distance < best_distance && distance < word.size()) {
-      best = candidate;
-      best_distance = distance;
-    }
-  }
-  return best;
 }
 
 std::string did_you_mean(std::string_view word, const Keys& candidates) {

@@ -23,6 +23,7 @@
 
 #include "scene/diagnostics.h"
 #include "scene/scene.h"
+#include "scene/text.h"
 
 namespace phong::json {
 
@@ -40,13 +41,12 @@ std::string describe(const Json& v);
 // Like describe, but shows a string's value: for enumerations and constants.
 std::string describe_value(const Json& v);
 
-// "a, b or c" (last_join between the last two), and the same with each word quoted.
-std::string plain_list(const Keys& words, std::string_view last_join = " or ");
+// "a, b or c" (scene/text.h), and the same with each word quoted.
+using phong::plain_list;
 std::string quoted_list(const Keys& words, std::string_view last_join = " or ");
 
-// The closest candidate within edit distance 2 (and closer than the word's own length, so "x"
-// does not suggest "n"); ties go to the earlier candidate.
-std::optional<std::string_view> closest(std::string_view word, const Keys& candidates);
+// The closest candidate (scene/text.h: the one "did you mean" rule, also the command line's).
+using phong::closest;
 
 // " (did you mean \"radius\"?)" for the closest candidate, or "".
 std::string did_you_mean(std::string_view word, const Keys& candidates);

@@ -8,7 +8,10 @@ foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_out
         validate_progress_on_a_terminal_only
         explain_text_names_the_object_and_lights explain_json_value_is_the_rendered_pixel explain_errors_exit_1
         explain_command_printed_by_validate_works
-        compare_exit_status_0_to_4 compare_writes_its_reports)
+        compare_exit_status_0_to_4 compare_writes_its_reports
+        version_names_revision_and_openimageio git_revision_is_taken_at_build_time misuse_exits_1_with_the_usage_line
+        renders_are_byte_for_byte_reproducible exr_compression_option stats_json_has_the_stats_figures
+        scene_from_stdin_and_image_to_stdout)
   add_test(NAME cli.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:phong> ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()

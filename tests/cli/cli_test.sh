@@ -374,6 +374,228 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
     done
     [ -n "$in_report" ] || echo "note: no explain command in report.json"
     ;;
+  version_names_revision_and_openimageio)
+    # phong X.Y.Z as CMake's project(); a revision git knows (12 hex digits, "-dirty" if built
+    # with changes) or "unknown"; OpenImageIO's version as the loaded library reports it, the
+    # one pkg-config (the build's) names, and where the module was loaded from.
+    "$phong" --version > "$work/out" 2> "$work/err" || fail "exit $?: $(cat "$work/err")"
+    [ -s "$work/err" ] && fail "stderr: $(cat "$work/err")"
+    version=$(sed -n 's/^project(phong VERSION \([0-9.]*\) .*/\1/p' "$src/CMakeLists.txt")
+    [ "$(sed -n 1p "$work/out")" = "phong $version" ] || fail "line 1: $(sed -n 1p "$work/out"), expected phong $version"
+    revision=$(sed -n 's/^git revision //p' "$work/out")
+    if git -C "$src" rev-parse HEAD > /dev/null 2>&1; then
+      [[ $revision =~ ^[0-9a-f]{12}(-dirty)?$ ]] || fail "revision: '$revision'"
+      git -C "$src" cat-file -e "${revision%-dirty}^{commit}" || fail "git does not know revision $revision"
+    else
+      [ "$revision" = unknown ] || fail "revision outside git: '$revision'"
+    fi
+    oiio=$(pkg-config --modversion OpenImageIO)
+    module=$(dirname "$(readlink -f "$phong")")/libphong-oiio.so
+    grep -qxF "OpenImageIO ${oiio%.*} (loaded from $module, built against $oiio)" "$work/out" ||
+      fail "OpenImageIO line: $(sed -n 3p "$work/out"), expected OpenImageIO ${oiio%.*} … $module … $oiio"
+    # Without its module: says so, still exit 0.
+    cp "$phong" "$work/phong"
+    "$work/phong" --version > "$work/out" || fail "without the module: exit $?"
+    grep -qF "OpenImageIO not loaded (built against $oiio): $work/libphong-oiio.so: error: cannot load the image library" "$work/out" ||
+      fail "without the module: $(cat "$work/out")"
+    ;;
+  git_revision_is_taken_at_build_time)
+    # cmake/git_revision.cmake: the checkout's HEAD, "-dirty" with a changed tracked file,
+    # "unknown" outside git; the file is not rewritten when nothing changed.
+    command -v git > /dev/null || { echo "SKIP: git is needed"; exit 77; }
+    gen() { cmake -DSOURCE_DIR="$1" -DOUTPUT="$work/info.cpp" -DVERSION=9.8.7 -DOIIO_VERSION=1.2.3.4 -DGIT="$(command -v git)" \
+              -P "$src/cmake/git_revision.cmake" || fail "cmake -P failed"; sed -n 's/.*kGitRevision = "\(.*\)";/\1/p' "$work/info.cpp"; }
+    mkdir "$work/plain"
+    [ "$(gen "$work/plain")" = unknown ] || fail "outside git: $(cat "$work/info.cpp")"
+    grep -qF 'kPhongVersion = "9.8.7"' "$work/info.cpp" && grep -qF 'kOpenImageIOBuildVersion = "1.2.3.4"' "$work/info.cpp" ||
+      fail "version lines: $(cat "$work/info.cpp")"
+    mkdir "$work/repo" && cd "$work/repo" && git init -q && echo a > f && git add f &&
+      git -c user.name=t -c user.email=t@t commit -qm one || fail "git repo"
+    head=$(git rev-parse --short=12 HEAD)
+    [ "$(gen "$work/repo")" = "$head" ] || fail "clean: $(cat "$work/info.cpp"), expected $head"
+    touch -d '2000-01-01' "$work/info.cpp"
+    gen "$work/repo" > /dev/null
+    [ "$(stat -c %Y "$work/info.cpp")" = "$(date -d '2000-01-01' +%s)" ] || fail "rewritten although unchanged"
+    echo b > f
+    [ "$(gen "$work/repo")" = "$head-dirty" ] || fail "dirty: $(cat "$work/info.cpp")"
+    # A folder inside a checkout but not its top is not that checkout's source: unknown.
+    mkdir "$work/repo/sub"
+    [ "$(gen "$work/repo/sub")" = unknown ] || fail "a subfolder of another checkout: $(cat "$work/info.cpp")"
+    ;;
+  misuse_exits_1_with_the_usage_line)
+    # Every command-line misuse: the error and the command's usage line on stderr, nothing on
+    # stdout, exit status 1 (CLI11's own codes were 105–109); --help: stdout, exit 0.
+    scene="$src/scenes/01-ambient.json"
+    expect_misuse() {  # MESSAGE USAGE ARGS...
+      local message=$1 usage=$2; shift 2
+      "$phong" "$@" > "$work/out" 2> "$work/err"
+      local code=$?
+      [ $code -eq 1 ] || fail "phong $*: exit $code, expected 1: $(cat "$work/err")"
+      grep -qF -- "$message" "$work/err" || fail "phong $*: message: $(cat "$work/err")"
+      grep -qF -- "Usage: $usage" "$work/err" || fail "phong $*: no usage line 'Usage: $usage': $(cat "$work/err")"
+      [ -s "$work/out" ] && fail "phong $*: stdout: $(cat "$work/out")"
+      return 0
+    }
+    expect_misuse 'phong: error: unknown command "rendr"; did you mean "render"?' \
+      "phong [--version] {render,export-pov,validate,explain,compare} ..." rendr "$scene" -o "$work/x.png"
+    expect_misuse 'phong: error: unknown command "exlpain"; did you mean "explain"?' "phong " exlpain "$scene" 0 0
+    expect_misuse 'phong: error: unknown command "frobnicate"; the commands are render, export-pov, validate, explain or compare' \
+      "phong " frobnicate
+    expect_misuse "phong: error: a command is required: render, export-pov, validate, explain or compare" "phong "
+    expect_misuse "phong render: error: The following argument was not expected: --bogus" \
+      "phong render SCENES... -o OUTPUT [--width WIDTH]" render "$scene" -o "$work/x.png" --bogus
+    expect_misuse "phong render: error: --output is required" "phong render SCENES..." render "$scene"
+    expect_misuse "phong render: error: --output: 1 required TEXT missing" "phong render " render "$scene" -o
+    expect_misuse "phong render: error: --bits: 7 not in {8,16,32}" "phong render " render "$scene" -o "$work/x.png" --bits 7
+    expect_misuse "phong render: error: --width: Value 0 not in range 1 to 16384" "phong render " render "$scene" -o "$work/x.png" --width 0
+    expect_misuse "phong render: error: --width: Value ten not in range 1 to 16384" "phong render " render "$scene" -o "$work/x.png" --width ten
+    expect_misuse "phong explain: error: The following argument was not expected: 3" "phong explain SCENE X Y" explain "$scene" 1 2 3
+    expect_misuse "phong compare: error: scene is required" "phong compare SCENE IMAGE" compare
+    expect_misuse "phong validate: error: The following argument was not expected: --bogus" "phong validate SCENES..." validate "$scene" --bogus
+    expect_misuse "phong export-pov: error: --output is required" "phong export-pov SCENE -o OUTPUT" export-pov "$scene"
+    [ "$(ls -A "$work" | grep -v -E '^(out|err)$')" = "" ] || fail "files written: $(ls -A "$work")"
+    for args in "--help" "render --help" "compare --help"; do
+      "$phong" $args > "$work/out" 2> "$work/err" || fail "phong $args: exit $?"
+      grep -q "^Usage: phong" "$work/out" || fail "phong $args: no usage on stdout: $(head -3 "$work/out")"
+      [ -s "$work/err" ] && fail "phong $args: stderr: $(cat "$work/err")"
+    done
+    grep -qF -- "[--compression {none,rle,zips,zip,piz,pxr24,b44,b44a,dwaa,dwab}]" <("$phong" render --help) ||
+      fail "render --help's usage line lacks --compression's choices"
+    ;;
+  renders_are_byte_for_byte_reproducible)
+    # The same scene rendered twice, more than a second apart, gives the same bytes in EXR
+    # (with every layer, each compression), PNG, TIFF and SGI: no time stamp (OpenImageIO
+    # would write one, in seconds, into EXR and TIFF: then the hashes differ), no other stamp,
+    # no uninitialised header bytes (OpenImageIO's SGI writer leaves its image name so).
+    scene="$src/scenes/showcase.json"
+    render_all() {  # DIR
+      mkdir "$1"
+      "$phong" render "$scene" -o "$1/a.png" --size 64x40 || fail "png"
+      "$phong" render "$scene" -o "$1/a.tif" --size 64x40 || fail "tif"
+      "$phong" render "$scene" -o "$1/a.sgi" --size 64x40 || fail "sgi"
+      "$phong" render "$scene" -o "$1/a.exr" --size 64x40 --layers || fail "exr"
+      "$phong" render "$scene" -o "$1/a16.exr" --size 64x40 --bits 16 --compression zip || fail "exr zip"
+      "$phong" render "$scene" -o "$1/piz.exr" --size 64x40 --layers --compression piz || fail "exr piz"
+      "$phong" render "$scene" -o "$1/dwaa.exr" --size 64x40 --compression dwaa || fail "exr dwaa"
+    }
+    render_all "$work/1"
+    sleep 1.1
+    render_all "$work/2"
+    for f in a.png a.tif a.sgi a.exr a16.exr piz.exr dwaa.exr; do
+      [ "$(sha256sum < "$work/1/$f")" = "$(sha256sum < "$work/2/$f")" ] ||
+        fail "$f differs between two renders: $(cmp "$work/1/$f" "$work/2/$f" | head -1)"
+      if command -v oiiotool > /dev/null; then
+        oiiotool --info -v "$work/1/$f" > "$work/info" 2>&1 || fail "oiiotool $f"
+        grep -qi "DateTime\|capDate\|HostComputer" "$work/info" && fail "$f has a stamp: $(grep -i "DateTime\|capDate\|Host" "$work/info")"
+      fi
+    done
+    true
+    ;;
+  exr_compression_option)
+    # --compression picks OpenEXR's compression: written into the header, lossless ones give
+    # the same pixels; only for .exr; an unknown one is misuse (exit 1 with the usage line).
+    command -v oiiotool > /dev/null || { echo "SKIP: oiiotool is needed"; exit 77; }
+    scene="$src/scenes/05-all-terms.json"
+    "$phong" render "$scene" -o "$work/default.exr" --size 48x36 --layers || fail "default"
+    oiiotool --info -v "$work/default.exr" | grep -q 'compression: "none"' || fail "the default is not none: $(oiiotool --info -v "$work/default.exr")"
+    for c in none rle zips zip piz pxr24 b44 b44a dwaa dwab; do
+      "$phong" render "$scene" -o "$work/$c.exr" --size 48x36 --layers --compression $c || fail "$c: exit $?"
+      oiiotool --info -v "$work/$c.exr" | grep -q "compression: \"$c\"" || fail "$c: $(oiiotool --info -v "$work/$c.exr" | grep compression)"
+    done
+    for c in rle zips zip piz; do
+      idiff -fail 0 -warn 0 "$work/none.exr" "$work/$c.exr" > /dev/null || fail "$c is not lossless: $(idiff "$work/none.exr" "$work/$c.exr")"
+    done
+    "$phong" render "$scene" -o "$work/a.png" --size 8x6 --compression zip 2> "$work/err" && fail "png with --compression: exit 0"
+    grep -qF 'a.png: error: --compression applies to OpenEXR output (.exr) only, got ".png"' "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$scene" -o "$work/b.exr" --size 8x6 --compression lzw 2> "$work/err"
+    [ $? -eq 1 ] || fail "an unknown compression: exit code"
+    grep -qF -- "phong render: error: --compression: lzw not in {none,rle,zips,zip,piz,pxr24,b44,b44a,dwaa,dwab}" "$work/err" ||
+      fail "message: $(cat "$work/err")"
+    grep -qF "Usage: phong render" "$work/err" || fail "no usage line: $(cat "$work/err")"
+    [ -e "$work/a.png" ] || [ -e "$work/b.exr" ] && fail "files written on error"
+    true
+    ;;
+  stats_json_has_the_stats_figures)
+    # --stats --json: one JSON object per image on stderr (one line), the same figures as the
+    # text --stats; a batch closes with its summary object; --json needs --stats.
+    scene="$src/scenes/showcase.json"
+    "$phong" render "$scene" -o "$work/a.png" --size 64x40 --stats 2> "$work/text" || fail "text: exit $?"
+    "$phong" render "$scene" -o "$work/a.png" --size 64x40 --stats --json 2> "$work/json" > "$work/out" || fail "json: exit $?"
+    [ -s "$work/out" ] && fail "stdout: $(cat "$work/out")"
+    [ "$(wc -l < "$work/json")" -eq 1 ] || fail "not one line: $(cat "$work/json")"
+    python3 - "$work/json" "$work/text" "$work/a.png" "$scene" <<'PY' || fail "JSON: $(cat "$work/json") / text: $(cat "$work/text")"
+import json, re, sys
+j = json.load(open(sys.argv[1]))
+text = open(sys.argv[2]).read()
+m = re.search(r"phong: (.*): (\d+)x(\d+), (\d+)×\d+ samples, (\d+) triangles, (\d+) BVH nodes \(([\d.]+) MiB\), (\d+) lights \((\d+) in the light BVH\), shading: specular (on|off), attenuation (on|off), shadows (on|off)", text)
+assert m, text
+assert j["output"] == sys.argv[3] == m.group(1), j["output"]
+assert j["scene"] == sys.argv[4], j["scene"]
+assert (j["width"], j["height"], j["samples_per_side"]) == (64, 40, int(m.group(4))) == (int(m.group(2)), int(m.group(3)), int(m.group(4)))
+assert j["triangles"] == int(m.group(5)) and j["triangles"] > 0, j["triangles"]  # the showcase's torus mesh
+assert j["bvh_nodes"] == int(m.group(6)) and abs(j["bvh_bytes"] / 2**20 - float(m.group(7))) <= 0.05
+assert (j["lights"], j["lights_in_light_bvh"]) == (int(m.group(8)), int(m.group(9)))
+assert [j["specular"], j["attenuation"], j["shadows"]] == [g == "on" for g in m.groups()[9:12]]
+parts = ["load_s", "build_s", "trace_s", "write_s"]
+assert all(isinstance(j[k], float) and j[k] >= 0 for k in parts + ["total_s", "image_library_wait_s"]), j
+assert abs(j["total_s"] - sum(j[k] for k in parts)) < 1e-9, j
+PY
+    "$phong" render "$scene" "$src/scenes/01-ambient.json" -o "$work/{scene}.png" --size 16x12 --stats --json 2> "$work/batch" ||
+      fail "batch: exit $?"
+    python3 -c '
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+assert len(lines) == 3 and [l["width"] for l in lines[:2]] == [16, 16], lines
+assert lines[2]["images_written"] == 2 and lines[2]["failed"] == 0 and lines[2]["total_s"] > 0, lines[2]
+' "$work/batch" || fail "batch: $(cat "$work/batch")"
+    "$phong" render "$scene" -o "$work/b.png" --json 2> "$work/err"
+    [ $? -eq 1 ] || fail "--json without --stats: exit code"
+    grep -qF -- "--json requires --stats" "$work/err" || fail "message: $(cat "$work/err")"
+    ;;
+  scene_from_stdin_and_image_to_stdout)
+    # `-` as the scene reads standard input (relative mesh paths from the current directory);
+    # `-o - --format F` writes the image to standard output: both byte for byte the files'.
+    cd "$src/scenes" || fail "cd"
+    "$phong" render showcase.json -o "$work/file.png" --size 64x40 || fail "file render"
+    "$phong" render - -o "$work/stdin.png" --size 64x40 < showcase.json || fail "stdin render: exit $?"
+    cmp "$work/file.png" "$work/stdin.png" || fail "the scene from stdin gives another image"
+    cat showcase.json | "$phong" render - -o "$work/pipe.png" --size 64x40 || fail "piped render: exit $?"
+    cmp "$work/file.png" "$work/pipe.png" || fail "the piped scene gives another image"
+    for f in png exr tif sgi; do  # in memory (PNG, EXR), through a temporary file (TIFF, SGI)
+      extra=""; [ $f = exr ] && extra="--layers --compression zip"
+      "$phong" render showcase.json -o "$work/file.$f" --size 64x40 $extra || fail "file $f"
+      "$phong" render showcase.json -o - --format $f --size 64x40 $extra > "$work/stdout.$f" || fail "stdout $f: exit $?"
+      cmp "$work/file.$f" "$work/stdout.$f" || fail "$f on stdout differs from the file"
+    done
+    "$phong" render - -o - --format png --size 64x40 < showcase.json > "$work/both.png" || fail "stdin to stdout"
+    cmp "$work/file.png" "$work/both.png" || fail "stdin to stdout differs"
+    # Relative mesh paths of a scene on stdin are relative to the current directory.
+    cd "$work" || fail "cd"
+    "$phong" render - -o "$work/x.png" --size 8x6 < "$src/scenes/showcase.json" 2> "$work/err" && fail "mesh found from $work"
+    grep -q "^<stdin>#/objects/[0-9]*/file: error: .*models/torus.obj" "$work/err" || fail "message: $(cat "$work/err")"
+    printf '{ "format": ' | "$phong" render - -o "$work/x.png" 2> "$work/err" && fail "bad stdin: exit 0"
+    grep -q "^<stdin>:1:13: error: syntax error" "$work/err" || fail "message: $(cat "$work/err")"
+    # What cannot be done, refused before anything is written.
+    "$phong" render "$src/scenes/01-ambient.json" -o - > "$work/o" 2> "$work/err" && fail "-o - without --format: exit 0"
+    grep -qF -- "-o -: error: standard output has no file name to take the format from: add --format png" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$src/scenes/01-ambient.json" -o "$work/y.png" --format png 2> "$work/err" && fail "--format with a file: exit 0"
+    grep -qF -- "--format png: error: applies to -o - only" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render - - -o "$work/{scene}.png" < /dev/null 2> "$work/err" && fail "- twice: exit 0"
+    grep -qF -- "-: error: standard input can be read once" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$src/scenes/01-ambient.json" "$src/scenes/02-diffuse.json" -o - --format png > "$work/o" 2> "$work/err" && fail "two images to stdout: exit 0"
+    grep -qF "error: 2 scenes would all be written to one file" "$work/err" || fail "message: $(cat "$work/err")"
+    "$phong" render "$src/scenes/01-ambient.json" -o - --format nosuch --size 8x6 > "$work/o" 2> "$work/err" && fail "--format nosuch: exit 0"
+    grep -qF 'standard output: error: no image format for extension ".nosuch"' "$work/err" || fail "message: $(cat "$work/err")"
+    [ -s "$work/o" ] && fail "bytes on stdout after a refusal"
+    if command -v script > /dev/null; then
+      script -qec "'$phong' render '$src/scenes/01-ambient.json' -o - --format png --size 8x6" /dev/null > "$work/tty" 2>&1 &&
+        fail "an image to a terminal: exit 0"
+      grep -qF "standard output is a terminal: redirect it" "$work/tty" || fail "terminal: $(cat -v "$work/tty" | head -3)"
+      script -qec "'$phong' render - -o '$work/t.png'" /dev/null > "$work/tty" 2>&1 && fail "a scene from a terminal: exit 0"
+      grep -qF "standard input is a terminal: pipe or redirect a scene into it" "$work/tty" || fail "terminal: $(cat -v "$work/tty" | head -3)"
+    fi
+    [ "$(ls -A "$work" | grep -v -E '^(file|stdin|pipe|stdout|both)\.|^(err|o|tty)$')" = "" ] || fail "stray files: $(ls -A "$work")"
+    ;;
   *) fail "unknown case $case" ;;
 esac
 echo "PASS $case"

@@ -1,5 +1,6 @@
 // The one human-readable number formatter (scene/text.h): the shortest text that reads back as
-// the same double, and "0" for both zeros.
+// the same double, and "0" for both zeros; and the one "did you mean" rule (the loader's keys
+// and values, the command line's commands).
 #include "scene/text.h"
 
 #include <gtest/gtest.h>
@@ -27,6 +28,33 @@ TEST(FormatNumber, NegativeZeroIsZero) {
 
 TEST(FormatVec, ListsTheThreeNumbers) {
   EXPECT_EQ(format_vec(Vec3(1, -0.0, 0.5)), "[1, 0, 0.5]");
+}
+
+TEST(PlainList, JoinsWithCommasAndTheLastJoin) {
+  EXPECT_EQ(plain_list({"a", "b", "c"}), "a, b or c");
+  EXPECT_EQ(plain_list({"a", "b"}, " and "), "a and b");
+  EXPECT_EQ(plain_list({"a"}), "a");
+  EXPECT_EQ(plain_list({}), "");
+}
+
+TEST(EditDistance, CountsInsertionsDeletionsSubstitutionsAndSwaps) {
+  EXPECT_EQ(edit_distance("render", "render"), 0u);
+  EXPECT_EQ(edit_distance("rendr", "render"), 1u);   // one insertion (e)
+  EXPECT_EQ(edit_distance("rnederr", "render"), 2u);  // swap n/e, delete r
+  EXPECT_EQ(edit_distance("rdius", "radius"), 1u);
+  EXPECT_EQ(edit_distance("raidus", "radius"), 1u);  // adjacent transposition counts 1, not 2
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);  // k→s, e→i, +g
+}
+
+TEST(Closest, TheNearestWithinTwoEditsAndShorterThanTheWord) {
+  const std::vector<std::string_view> commands{"render", "export-pov", "validate", "explain", "compare"};
+  EXPECT_EQ(closest("rendr", commands), "render");
+  EXPECT_EQ(closest("explian", commands), "explain");   // one swap
+  EXPECT_EQ(closest("exlpain", commands), "explain");
+  EXPECT_EQ(closest("frobnicate", commands), std::nullopt);  // ≥ 3 edits from every command
+  EXPECT_EQ(closest("x", {"n"}), std::nullopt);  // distance 1 is not below the word's length 1
+  EXPECT_EQ(closest("ab", {"ax", "ay"}), "ax");   // a tie goes to the earlier candidate
 }
 
 }  // namespace

@@ -1,0 +1,23 @@
+// The command line's own errors, as the README's exit-status table promises: any misuse (an
+// unknown command, option or extra argument, a missing argument or option, a bad value) prints
+// what is wrong and the command's usage line to stderr and exits 1; --help and --version print
+// to stdout and exit 0. An unknown command is met with the nearest one (scene/text.h's
+// "did you mean" rule, the loader's):  phong: error: unknown command "rendr"; did you mean "render"?
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace phong {
+
+// Parses argv into `app` (whose subcommands are registered). An exit status when the process
+// should end now (0 after --help/--version, 1 after misuse); nothing when a command is to run.
+std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv);
+
+// "Usage: phong render SCENES... -o OUTPUT [--width WIDTH] …", made from the options CLI11
+// knows (so it cannot drift from them), wrapped at 100 columns. --help shows it too.
+std::string usage_line(const CLI::App& command);
+
+}  // namespace phong
