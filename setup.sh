@@ -20,6 +20,7 @@ packages=(
   pybind11-dev python3-numpy python3-pytest  # the Python module phong (python/) and its tests
   fonts-dejavu-core                      # the labels of the heatmap's legend (OIIO render_text)
   chromium                               # the check that the validation index.html shows every image
+  help2man                               # the man page (build/phong.1, installed by cmake --install)
 )
 if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
   sudo_cmd=""

@@ -1,7 +1,7 @@
 # The Python package `phong` (docs/python.md): the C++ extension phong._phong
 # (phong_module.cpp, pybind11) and the pure-Python package around it (phong/__init__.py).
 # In the build tree the package is <build>/python/phong: PYTHONPATH=<build>/python imports it.
-# Installed, it is <prefix>/${PHONG_PYTHON_INSTALL_DIR}/phong: PYTHONPATH=<prefix>/lib/python3/dist-packages.
+# Installed, it is <prefix>/${PHONG_INSTALL_PYTHONDIR}/phong: PYTHONPATH=<prefix>/lib/python3/dist-packages.
 pybind11_add_module(phong_python phong_module.cpp)
 set_target_properties(phong_python PROPERTIES
   OUTPUT_NAME _phong
@@ -21,10 +21,8 @@ endforeach()
 configure_file(phong/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/phong/__init__.py COPYONLY)
 
 # Debian's layout for modules of every Python 3 (what python3-* packages use).
-set(PHONG_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-  "where `phong` is installed, relative to the prefix (the folder to put on PYTHONPATH)")
-install(TARGETS phong_python LIBRARY DESTINATION ${PHONG_PYTHON_INSTALL_DIR}/phong)
-install(FILES phong/__init__.py DESTINATION ${PHONG_PYTHON_INSTALL_DIR}/phong)
+install(TARGETS phong_python LIBRARY DESTINATION ${PHONG_INSTALL_PYTHONDIR}/phong)
+install(FILES phong/__init__.py DESTINATION ${PHONG_INSTALL_PYTHONDIR}/phong)
 
 if(PHONG_BUILD_TESTS)
   # pytest, one ctest test per file; label `python` (the main CI runs every test of build/).
