@@ -501,11 +501,11 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
       return 0
     }
     expect_misuse 'phong: error: unknown command "rendr"; did you mean "render"?' \
-      "phong [--version] {render,export-pov,validate,explain,compare} ..." rendr "$scene" -o "$work/x.png"
+      "phong [--version] {render,export-pov,validate,explain,compare,import} ..." rendr "$scene" -o "$work/x.png"
     expect_misuse 'phong: error: unknown command "exlpain"; did you mean "explain"?' "phong " exlpain "$scene" 0 0
-    expect_misuse 'phong: error: unknown command "frobnicate"; the commands are render, export-pov, validate, explain or compare' \
+    expect_misuse 'phong: error: unknown command "frobnicate"; the commands are render, export-pov, validate, explain, compare or import' \
       "phong " frobnicate
-    expect_misuse "phong: error: a command is required: render, export-pov, validate, explain or compare" "phong "
+    expect_misuse "phong: error: a command is required: render, export-pov, validate, explain, compare or import" "phong "
     expect_misuse "phong render: error: The following argument was not expected: --bogus" \
       "phong render SCENES... -o OUTPUT [--width WIDTH]" render "$scene" -o "$work/x.png" --bogus
     expect_misuse "phong render: error: --output is required" "phong render SCENES..." render "$scene"

@@ -36,6 +36,20 @@ check_prefix() {  # PREFIX
   mkdir -p "$work/links"
   ln -sf "$p/bin/phong" "$work/links/phong"
   "$work/links/phong" render "$scene" -o "$work/link.png" --size 64x40 || fail "through a symbolic link"
+  # The Python package, where the build has one (PHONG_PYTHON), imports from the prefix alone and
+  # renders the same pixels as the installed executable's EXR (not the build tree's module).
+  if [ -d "$build/python/phong" ]; then
+    local pkg=$p/lib/python3/dist-packages
+    [ -f "$pkg/phong/__init__.py" ] || fail "the prefix lacks the Python package ($pkg/phong)"
+    (cd "$work" && PYTHONPATH=$pkg /usr/bin/python3 -c "
+import numpy, phong, sys
+assert phong.__file__.startswith('$pkg'), phong.__file__
+image = phong.render(phong.load('$scene'), width=64, height=40)['color']
+exr = phong.read('$work/installed.exr')
+assert exr['channels'][:3] == ['R', 'G', 'B'], exr['channels']
+assert numpy.array_equal(image, exr['pixels'][..., :3]), 'installed module and installed executable differ'
+") 2> "$work/err" || fail "the installed Python package: $(cat "$work/err")"
+  fi
   cmp "$work/build.png" "$work/link.png" || fail "PNG through a link differs"
   rm -f "$work"/build.* "$work"/installed.* "$work/link.png"
   # Completion: commands, a command's options, an option's values.
