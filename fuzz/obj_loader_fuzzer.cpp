@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "fuzz/mesh_checks.h"
 #include "scene/obj_loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -16,15 +17,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       __builtin_trap();
     return 0;
   }
-  const phong::Mesh& mesh = result.mesh;
-  const auto count = static_cast<int>(mesh.positions.size());
-  if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) __builtin_trap();
-  for (const phong::Vec3& p : mesh.positions)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) __builtin_trap();
-  for (const phong::Vec3& n : mesh.normals)
-    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z)) __builtin_trap();
-  for (const auto& t : mesh.indices)
-    for (int k = 0; k < 3; ++k)
-      if (t[k] < 0 || t[k] >= count) __builtin_trap();
+  phong::fuzz::check_mesh(result.mesh);
   return 0;
 }
