@@ -10,7 +10,7 @@ add_custom_target(phong_build_info
   BYPRODUCTS ${PHONG_BUILD_INFO}
   COMMENT "" VERBATIM)
 
-add_executable(phong main.cpp render_jobs.cpp explain.cpp compare.cpp import.cpp warnings.cpp cli.cpp json_text.cpp render_io.cpp version.cpp
+add_executable(phong main.cpp render_jobs.cpp explain.cpp compare.cpp import.cpp merge.cpp progress.cpp warnings.cpp cli.cpp json_text.cpp render_io.cpp version.cpp
   ${PHONG_BUILD_INFO})
 add_dependencies(phong phong_build_info)
 # phong_image_deferred, not phong_image: OpenImageIO is loaded from libphong-oiio.so (built

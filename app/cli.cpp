@@ -27,6 +27,8 @@ std::string metavar(const CLI::Option& o) {
   const std::string type = o.get_type_name();
   if (const auto open = type.find('{'); open != std::string::npos)
     if (const auto close = type.find('}', open); close != std::string::npos) return type.substr(open, close - open + 1);
+  // A value's own shape, given as its type name ("X0,Y0,X1,Y1", "I/N"); CLI11's are words ("TEXT").
+  if (type.find_first_of(",/") != std::string::npos && type.find(':') == std::string::npos) return type;
   const std::string name = o.get_lnames().empty() ? o.get_name() : o.get_lnames().front();
   return upper(name);
 }

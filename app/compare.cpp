@@ -1,5 +1,6 @@
 // phong compare: options, terminal output and exit status (app/compare.h).
 #include "app/compare.h"
+#include "app/progress.h"
 #include "app/warnings.h"
 
 #include <cstdio>
@@ -21,6 +22,7 @@ struct CompareCommand {
   std::optional<int> samples;
   int threads = 0;
   bool no_warnings = false;
+  ProgressOptions progress;
 };
 
 std::shared_ptr<CompareCommand> add_compare_command(CLI::App& app) {
@@ -39,6 +41,7 @@ std::shared_ptr<CompareCommand> add_compare_command(CLI::App& app) {
   c->cmd->add_option("--samples", c->samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, kMaxSamples));
   c->cmd->add_option("--threads", c->threads, "phong render threads (0: all)")->check(CLI::Range(0, 1024));
   add_no_warnings_flag(c->cmd, c->no_warnings);
+  add_progress_options(*c->cmd, c->progress);
   return c;
 }
 
@@ -49,7 +52,7 @@ int run_compare(const CompareCommand& c) {
     std::fputs(format(missing).c_str(), stderr);
     return static_cast<int>(CompareStatus::unreadable);
   }
-  WarningPrinter(!c.no_warnings).print_file(c.scene, [&](Scene& s) {
+  WarningPrinter(!c.no_warnings && !c.progress.quiet).print_file(c.scene, [&](Scene& s) {
     if (c.samples) s.output.samples = *c.samples;
   });
   CompareOptions o;
@@ -61,7 +64,16 @@ int run_compare(const CompareCommand& c) {
   o.samples = c.samples;
   o.threads = c.threads;
   o.report_dir = c.report;
+  // Progress: the tiles of phong's reference render, the one long step.
+  Progress progress(c.progress, "compare");
+  progress.begin(c.image);
+  int tiles = 0;
+  o.tile_done = [&](int done, int total) {
+    tiles = total;
+    progress.update({{"tiles", done, total}});
+  };
   const CompareReport r = compare_image(c.scene, c.image, o);
+  progress.finish({{"tiles", tiles, tiles}});
   if (r.status == CompareStatus::unreadable || r.status == CompareStatus::sizes_differ) {
     std::fputs(format(r.errors).c_str(), stderr);
     std::printf("%s\n", to_string(r.status));

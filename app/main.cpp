@@ -2,11 +2,13 @@
 //   phong render SCENE.json... -o OUT [--size WxH]... [--width W] [--height H] [--samples N]
 //                                     [--threads T] [--bits B] [--layers] [--compression C]
 //                                     [--stats [--json]] [--format F]     (SCENE or OUT "-": stdin/stdout)
+//                                     [--crop X0,Y0,X1,Y1] [--shard I/N] [--progress P] [--quiet]
 //   phong export-pov SCENE.json -o OUT.pov [--per-light] [--width W] [--height H] [--samples N]
 //   phong validate SCENE.json... [--report DIR] [--threads T] [--jobs J] [--povray-jobs P]
 //   phong explain SCENE.json X Y [--sample K] [--json] [--width W] [--height H] [--samples N]
 //   phong compare SCENE.json IMAGE [--encoding linear|srgb] [--fail LSB] [--warn LSB] [--fail-percent P] [--report DIR]
 //   phong import SCENE.gltf|glb -o SCENE.json [--camera NAME]
+//   phong merge TILES.exr... -o OUT [--bits B] [--compression C]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -20,7 +22,6 @@
 #include <string>
 #include <thread>
 
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -28,6 +29,8 @@
 #include "app/compare.h"
 #include "app/explain.h"
 #include "app/import.h"
+#include "app/merge.h"
+#include "app/progress.h"
 #include "app/render_io.h"
 #include "app/render_jobs.h"
 #include "app/version.h"
@@ -71,28 +74,72 @@ struct OutputOverrides {
 
 struct RenderArgs {
   std::vector<std::string> scenes, sizes;
-  std::string output;
+  std::string output, crop, shard;
   OutputOverrides overrides;
   int threads = 0, bits = 0;
   bool layers = false, stats = false, no_warnings = false;
   phong::RenderIo io;  // standard streams, EXR compression, --json (app/render_io.h)
+  phong::ProgressOptions progress;
+};
+
+// "--crop X0,Y0,X1,Y1": four integers; checked against each image's size when it is known.
+std::optional<phong::PixelWindow> parse_crop(const std::string& text) {
+  phong::PixelWindow w;
+  char end = 0;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &w.x0, &w.y0, &w.x1, &w.y1, &end) != 4) return std::nullopt;
+  return w;
+}
+
+// "--shard I/N", 0 ≤ I < N: this run renders the batch's images k with k % N == I.
+struct Shard {
+  long long index = 0, count = 1;
+  bool has(long long image) const { return image % count == index; }
+};
+std::optional<Shard> parse_shard(const std::string& text) {
+  Shard s;
+  char end = 0;
+  if (std::sscanf(text.c_str(), "%lld/%lld%c", &s.index, &s.count, &end) != 2 || s.count < 1 || s.index < 0 ||
+      s.index >= s.count)
+    return std::nullopt;
+  return s;
+}
+
+// Which image of how many this run renders, for the progress line.
+struct BatchPlace {
+  long long done = 0, total = 1;
 };
 
 // One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
 // A scene too big for this machine's memory (or for the renderer's 32-bit indices) is an
 // error naming the scene, not a crash; nothing is written then.
 bool render_image(const phong::Scene& scene, const std::string& scene_file, const phong::Output& output,
-                  const std::string& path, const RenderArgs& args, phong::WorkerPool& pool, double load_s) {
+                  const std::string& path, const RenderArgs& args, phong::WorkerPool& pool, double load_s,
+                  const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
   const auto t1 = Clock::now();
   phong::RenderPlan plan;
   phong::ImageLayers image;
   double build_s = 0, trace_s = 0;
+  const auto counts = [&](int done, int total) {
+    std::vector<phong::ProgressCount> c = {{"tiles", done, total}};
+    if (place.total > 1) c.push_back({"images", place.done, place.total});
+    return c;
+  };
+  int tiles = 0;
   try {
     plan = phong::compile(scene, output);
     build_s = seconds_since(t1);
     const auto t2 = Clock::now();
-    image = phong::render(plan, {.layers = args.layers, .pool = &pool});
+    progress.begin(path);
+    image = phong::render(plan, {.layers = args.layers,
+                                 .pool = &pool,
+                                 .crop = crop,
+                                 .tile_done = [&](int done, int total) {
+                                   tiles = total;
+                                   progress.update(counts(done, total));
+                                 }});
     trace_s = seconds_since(t2);
+    ++place.done;
+    progress.finish(counts(tiles, tiles));
   } catch (const std::bad_alloc&) {
     report({{scene_file, "out of memory compiling or rendering it at " + std::to_string(output.width) + "x" +
                              std::to_string(output.height) + (args.layers ? " with --layers" : "") +
@@ -129,6 +176,14 @@ bool render_image(const phong::Scene& scene, const std::string& scene_file, cons
 int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   const auto start = Clock::now();
   phong::Diagnostics errors = phong::check_render_io(args.scenes, args.output, args.io);
+  std::optional<phong::PixelWindow> crop;
+  if (!args.crop.empty() && !(crop = parse_crop(args.crop)))
+    errors.push_back({"--crop " + args.crop, "expected X0,Y0,X1,Y1: the pixels X0 ≤ x < X1, Y0 ≤ y < Y1, e.g. 0,0,960,540"});
+  Shard shard;
+  if (!args.shard.empty()) {
+    if (const auto s = parse_shard(args.shard)) shard = *s;
+    else errors.push_back({"--shard " + args.shard, "expected I/N with 0 ≤ I < N, e.g. 0/4 … 3/4"});
+  }
   std::vector<std::optional<phong::ImageSize>> sizes;
   for (const std::string& text : args.sizes) {
     sizes.push_back(phong::parse_image_size(text));
@@ -141,19 +196,34 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   if (!errors.empty()) return report(errors);
 
   std::map<std::filesystem::path, std::string> written;  // output → the scene it came from
-  phong::WarningPrinter warnings(!args.no_warnings);
+  phong::Progress progress(args.progress, "render");
+  phong::WarningPrinter warnings(!args.no_warnings && !args.progress.quiet);
+  // The batch's images are numbered scene by scene, size by size; this run renders its shard's.
+  const auto per_scene = static_cast<long long>(sizes.size());
+  BatchPlace place{0, 0};
+  for (long long k = 0; k < static_cast<long long>(args.scenes.size()) * per_scene; ++k) place.total += shard.has(k);
+  if (place.total == 0 && !args.progress.quiet)
+    std::fprintf(stderr, "phong: --shard %s: no image of this batch of %lld is this shard's; nothing to render\n",
+                 args.shard.c_str(), static_cast<long long>(args.scenes.size()) * per_scene);
   int images = 0, failed = 0;
-  for (const std::string& scene_file : args.scenes) {
+  for (std::size_t scene_index = 0; scene_index < args.scenes.size(); ++scene_index) {
+    const std::string& scene_file = args.scenes[scene_index];
+    const long long first = static_cast<long long>(scene_index) * per_scene;
+    bool any = false;
+    for (long long k = first; k < first + per_scene; ++k) any = any || shard.has(k);
+    if (!any) continue;  // another shard's scene: not even loaded
     const auto t0 = Clock::now();
     phong::LoadResult loaded = phong::load_render_scene(scene_file);  // "-": standard input
     if (!loaded.ok()) {
       report(loaded.errors);
-      failed += static_cast<int>(sizes.size());
+      for (long long k = first; k < first + per_scene; ++k) failed += shard.has(k);
       continue;
     }
     args.overrides.apply(loaded.scene);
     double load_s = seconds_since(t0);  // counted in the first image of the scene only
-    for (const auto& size : sizes) {
+    for (std::size_t size_index = 0; size_index < sizes.size(); ++size_index) {
+      if (!shard.has(first + static_cast<long long>(size_index))) continue;
+      const auto& size = sizes[size_index];
       phong::Output output = loaded.scene.output;
       if (size) {
         output.width = size->width;
@@ -166,6 +236,15 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         ++failed;
         continue;
       }
+      if (crop && (crop->x0 < 0 || crop->y0 < 0 || crop->x1 > output.width || crop->y1 > output.height ||
+                   crop->width() <= 0 || crop->height() <= 0)) {
+        report({{"--crop " + args.crop, "is not a window of " + path + "'s " + std::to_string(output.width) + "x" +
+                                            std::to_string(output.height) + " pixels: need 0 ≤ X0 < X1 ≤ " +
+                                            std::to_string(output.width) + " and 0 ≤ Y0 < Y1 ≤ " +
+                                            std::to_string(output.height)}});
+        ++failed;
+        continue;
+      }
       std::error_code ec;
       const auto [it, fresh] = written.emplace(std::filesystem::weakly_canonical(path, ec), scene_file);
       if (!fresh) {
@@ -175,7 +254,9 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         continue;
       }
       warnings.print(loaded.scene, output);
-      (render_image(loaded.scene, scene_file, output, path, args, pool, load_s) ? images : failed)++;
+      (render_image(loaded.scene, scene_file, output, path, args, pool, load_s, crop, progress, place) ? images
+                                                                                                     : failed)++;
+      ++place.done;
       load_s = 0;
     }
   }
@@ -206,48 +287,7 @@ struct ValidateArgs {
   phong::ValidateOptions options;
   int jobs = 0;
   bool no_warnings = false;
-};
-
-// The validation's progress on a terminal (stderr), one line rewritten in place: scenes done
-// of all, and POV-Ray passes done of those planned so far. Nothing when stderr is not a terminal.
-class ValidateProgress {
- public:
-  explicit ValidateProgress(std::size_t scenes) : scenes_(scenes), shown_(isatty(STDERR_FILENO) != 0) {}
-
-  void pass_done(const std::string& scene, int done, int total) {
-    const std::lock_guard lock(mutex_);
-    passes_[scene] = {done, total};
-    draw();
-  }
-  void scene_done() {
-    const std::lock_guard lock(mutex_);
-    ++done_;
-    draw();
-  }
-  // Clears the line before other output.
-  void clear() {
-    if (shown_ && drawn_) std::fputs("\r\033[K", stderr);
-    drawn_ = false;
-  }
-  std::mutex& mutex() { return mutex_; }
-
- private:
-  void draw() {
-    if (!shown_) return;
-    int done = 0, total = 0;
-    for (const auto& [scene, p] : passes_) {
-      done += p.first;
-      total += p.second;
-    }
-    std::fprintf(stderr, "\r\033[Kvalidate: %zu/%zu scenes, %d/%d POV-Ray passes", done_, scenes_, done, total);
-    std::fflush(stderr);
-    drawn_ = true;
-  }
-
-  std::mutex mutex_;
-  std::size_t scenes_, done_ = 0;
-  std::map<std::string, std::pair<int, int>> passes_;
-  bool shown_, drawn_ = false;
+  phong::ProgressOptions progress;
 };
 
 // Validates every scene, `jobs` at a time; prints one line per scene as it finishes (PASS,
@@ -259,10 +299,25 @@ int run_validate(ValidateArgs& args) {
     return 2;
   }
   const std::size_t count = args.scenes.size();
-  phong::WarningPrinter warnings(!args.no_warnings);
+  phong::WarningPrinter warnings(!args.no_warnings && !args.progress.quiet);
   for (const std::string& scene : args.scenes) warnings.print_file(scene, [&](phong::Scene& s) { args.overrides.apply(s); });
-  ValidateProgress progress(count);
-  args.options.progress = [&](const std::string& scene, int done, int total) { progress.pass_done(scene, done, total); };
+  // Progress: scenes finished of all, and POV-Ray passes finished of those planned so far.
+  phong::Progress progress(args.progress, "validate");
+  std::mutex mutex;  // the counts below and the lines printed
+  std::map<std::string, std::pair<int, int>> passes;
+  std::size_t scenes_done = 0;
+  const auto counts = [&] {
+    long long done = 0, total = 0;
+    for (const auto& [scene, p] : passes) done += p.first, total += p.second;
+    return std::vector<phong::ProgressCount>{{"scenes", static_cast<long long>(scenes_done), static_cast<long long>(count)},
+                                             {"passes", done, total}};
+  };
+  progress.begin("");
+  args.options.progress = [&](const std::string& scene, int done, int total) {
+    const std::lock_guard lock(mutex);
+    passes[scene] = {done, total};
+    progress.update(counts());
+  };
   std::vector<phong::SceneReport> reports(count);
   std::atomic<std::size_t> next{0};
   int passed = 0, failed = 0, errors = 0;
@@ -270,7 +325,7 @@ int run_validate(ValidateArgs& args) {
     for (std::size_t i = next++; i < count; i = next++) {
       phong::SceneReport r = phong::validate_scene(args.scenes[i], args.options,
                                                    [&](phong::Scene& s) { args.overrides.apply(s); });
-      std::unique_lock lock(progress.mutex());
+      std::unique_lock lock(mutex);
       progress.clear();
       if (r.status == phong::ValidationStatus::error) {
         std::printf("ERROR %s: %s\n", r.name.c_str(), r.error.c_str());
@@ -297,9 +352,10 @@ int run_validate(ValidateArgs& args) {
         (r.passed ? passed : failed)++;
       }
       std::fflush(stdout);
+      ++scenes_done;
+      progress.update(counts());
       lock.unlock();
       reports[i] = std::move(r);
-      progress.scene_done();
     }
   };
   {
@@ -308,7 +364,7 @@ int run_validate(ValidateArgs& args) {
     for (int t = 1; t < std::min<int>(jobs, static_cast<int>(count)); ++t) workers.emplace_back(work);
     work();
   }
-  progress.clear();
+  progress.finish(counts());
   const phong::Diagnostics written = phong::write_reports(reports, args.options);
   if (written.empty())
     std::printf("report: %s (and index.md)\n", (args.options.report_dir / "index.html").c_str());
@@ -342,8 +398,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({8, 16, 32}));
   cmd->add_flag("--layers", render.layers, "EXR: also write ambient, diffuse, specular, normal, depth and id layers");
   cmd->add_flag("--stats", render.stats, "print load, build, trace and write times");
+  cmd->add_option("--crop", render.crop,
+                  "render only the pixels X0 <= x < X1, Y0 <= y < Y1 (EXR: the whole image stays the display "
+                  "window; phong merge assembles the tiles)")
+      ->type_name("X0,Y0,X1,Y1");
+  cmd->add_option("--shard", render.shard,
+                  "render only the batch's images k (numbered from 0, scene by scene, size by size) with k % N == I")
+      ->type_name("I/N");
   phong::add_no_warnings_flag(cmd, render.no_warnings);
   phong::add_render_io_options(*cmd, render.io);
+  phong::add_progress_options(*cmd, render.progress);
 
   ExportArgs exp;
   CLI::App* export_cmd = app.add_subcommand("export-pov", "write POV-Ray 3.7 SDL that renders the same image");
@@ -364,10 +428,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
   val.overrides.add_to(validate_cmd);
   phong::add_no_warnings_flag(validate_cmd, val.no_warnings);
+  phong::add_progress_options(*validate_cmd, val.progress);
 
   const phong::ExplainCommand explain(app);
   const auto compare = phong::add_compare_command(app);
   const auto import_cmd = phong::add_import_command(app);
+  const auto merge = phong::add_merge_command(app);
 
   if (const std::optional<int> status = phong::parse_command_line(app, argc, argv)) return *status;
   // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced; the
@@ -375,12 +441,14 @@ int main(int argc, char** argv) {
   std::optional<phong::WorkerPool> pool;
   if (cmd->parsed())
     pool.emplace(render.threads);
-  if (cmd->parsed() || validate_cmd->parsed() || phong::parsed(*compare)) phong::start_loading_image_library();
+  if (cmd->parsed() || validate_cmd->parsed() || phong::parsed(*compare) || phong::parsed(*merge))
+    phong::start_loading_image_library();
   if (cmd->parsed()) return run_render(render, *pool);
   if (export_cmd->parsed()) return run_export(exp);
   if (validate_cmd->parsed()) return run_validate(val);
   if (explain.parsed()) return explain.run();
   if (phong::parsed(*compare)) return phong::run_compare(*compare);
   if (phong::parsed(*import_cmd)) return phong::run_import(*import_cmd);
+  if (phong::parsed(*merge)) return phong::run_merge(*merge);
   return 2;
 }

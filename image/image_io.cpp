@@ -13,6 +13,7 @@
 #include <iterator>
 #include <memory>
 #include "scene/file_io.h"
+#include "scene/text.h"
 #include <system_error>
 
 #include <OpenImageIO/imagebuf.h>
@@ -35,23 +36,9 @@ struct Channel {
 };
 
 std::vector<Channel> channels_of(const ImageLayers& image, bool layers) {
-  std::vector<Channel> c = {{"R", &image.color, 3, 0}, {"G", &image.color, 3, 1}, {"B", &image.color, 3, 2}};
-  if (!layers) return c;
-  const char* rgb[] = {"R", "G", "B"};
-  const char* xyz[] = {"X", "Y", "Z"};
-  for (int k = 0; k < 3; ++k) c.push_back({std::string("ambient.") + rgb[k], &image.ambient, 3, k});
-  for (int k = 0; k < 3; ++k) c.push_back({std::string("diffuse.") + rgb[k], &image.diffuse, 3, k});
-  for (int k = 0; k < 3; ++k) c.push_back({std::string("specular.") + rgb[k], &image.specular, 3, k});
-  for (int k = 0; k < 3; ++k) c.push_back({std::string("normal.") + xyz[k], &image.normal, 3, k});
-  c.push_back({"depth.Z", &image.depth, 1, 0});
-  c.push_back({"id", &image.id, 1, 0});
+  std::vector<Channel> c;
+  for (const ImageChannel& ch : image_channels(layers)) c.push_back({ch.name, &(image.*ch.buffer), ch.stride, ch.offset});
   return c;
-}
-
-std::string lower_extension(const fs::path& p) {
-  std::string e = p.extension().string();
-  for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return e;
 }
 
 // Everything a write needs, checked, before any file is touched: the writer for the format,
@@ -100,14 +87,20 @@ Diagnostics prepare(const ImageLayers& image, const std::string& name, const std
       const float v = (*ch.buffer)[px * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
       if (!std::isfinite(v)) {
         return {{where, "refusing to write a non-finite value (" + std::to_string(v) + ") in channel " + ch.name +
-                            " at pixel (" + std::to_string(px % static_cast<std::size_t>(image.width)) + ", " +
-                            std::to_string(px / static_cast<std::size_t>(image.width)) + ")"}};
+                            " at pixel (" + std::to_string(image.x + static_cast<int>(px % static_cast<std::size_t>(image.width))) + ", " +
+                            std::to_string(image.y + static_cast<int>(px / static_cast<std::size_t>(image.width))) + ")"}};
       }
     }
   }
 
   OIIO::ImageSpec& spec = p.spec;
   spec = OIIO::ImageSpec(image.width, image.height, nc, format);
+  // A --crop keeps its place: the pixels are the data window of the whole image, the display
+  // window (OpenEXR stores both; phong merge reads them back).
+  spec.x = image.x;
+  spec.y = image.y;
+  spec.full_width = image.display_width();
+  spec.full_height = image.display_height();
   spec.channelnames.clear();
   for (const Channel& c : channels) spec.channelnames.push_back(c.name);
   if (options.layers) spec.channelformats.assign(static_cast<std::size_t>(nc), format);
@@ -175,8 +168,7 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
 
 Diagnostics encode_image(const ImageLayers& image, const std::string& format, const WriteOptions& options,
                          std::vector<unsigned char>& bytes, const std::string& where) {
-  std::string ext = format.starts_with(".") ? format : "." + format;  // "png" or ".png"
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = lower_extension("stdout." + (format.starts_with(".") ? format.substr(1) : format));  // "png" or ".png"
   const std::string name = "stdout" + ext;
   bytes.clear();
   const auto probe = OIIO::ImageOutput::create(name);
@@ -226,6 +218,7 @@ bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {
   out.file_format = std::string(buf.file_format_name());
   out.data_type = buf.nativespec().format.c_str();
   out.color_space = buf.spec().get_string_attribute("oiio:ColorSpace");
+  out.compression = buf.spec().get_string_attribute("compression");
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "renderer/render.h"
@@ -29,6 +30,29 @@ struct WriteOptions {
   bool display_encoded = false;  // values are sRGB-encoded already (e.g. a colour map): write as is
   std::string compression{};     // EXR only, one of kExrCompressions; "": kDefaultExrCompression
 };
+
+// The channels of an image file as phong writes them, in this order: R, G, B, then with the
+// layers ambient.R/G/B, diffuse.R/G/B, specular.R/G/B, normal.X/Y/Z, depth.Z, id. Each names
+// the ImageLayers buffer it comes from and its place there (channel `offset` of `stride`).
+struct ImageChannel {
+  std::string name;
+  FloatBuffer ImageLayers::*buffer;
+  int stride, offset;
+};
+inline std::vector<ImageChannel> image_channels(bool layers) {
+  std::vector<ImageChannel> c = {{"R", &ImageLayers::color, 3, 0}, {"G", &ImageLayers::color, 3, 1},
+                                 {"B", &ImageLayers::color, 3, 2}};
+  if (!layers) return c;
+  const std::pair<const char*, FloatBuffer ImageLayers::*> triples[] = {{"ambient.", &ImageLayers::ambient},
+                                                                        {"diffuse.", &ImageLayers::diffuse},
+                                                                        {"specular.", &ImageLayers::specular}};
+  for (const auto& [prefix, buffer] : triples)
+    for (int k = 0; k < 3; ++k) c.push_back({std::string(prefix) + "RGB"[k], buffer, 3, k});
+  for (int k = 0; k < 3; ++k) c.push_back({std::string("normal.") + "XYZ"[k], &ImageLayers::normal, 3, k});
+  c.push_back({"depth.Z", &ImageLayers::depth, 1, 0});
+  c.push_back({"id", &ImageLayers::id, 1, 0});
+  return c;
+}
 
 // Refuses images holding NaN or Inf, naming the first such pixel. The file holds no time or
 // host stamp (OpenImageIO would add a DateTime to EXR and TIFF): the same image is the same
@@ -52,6 +76,9 @@ ImageLibraryVersion image_library_version();
 // file's gamma metadata is ignored, as POV-Ray's linear PNGs need). Channel names as in file.
 struct ImageData {
   int width = 0, height = 0, channels = 0;
+  // The data window's place in the display window (full_width × full_height), as the file
+  // records it: 0, 0 and the image's own size unless it is a --crop (OpenEXR keeps both).
+  int x = 0, y = 0, full_width = 0, full_height = 0;
   std::vector<std::string> channel_names;
   std::vector<float> pixels;  // interleaved
   // Set by read_image only: the file's format as OIIO names it ("png", "openexr", "jpeg", …)
@@ -60,6 +87,8 @@ struct ImageData {
   // The colour space the file declares, as OIIO reads it ("linear" for a PNG with gAMA 1, as
   // phong writes 16-bit PNGs; "sRGB"; …), or "" when it declares none.
   std::string color_space;
+  // OpenEXR: the file's compression ("none", "zip", …); "" for other formats.
+  std::string compression;
 };
 
 // Reads the whole image, or returns false with a diagnostic.

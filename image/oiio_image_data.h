@@ -13,6 +13,10 @@ inline ImageData to_image_data(const OIIO_NAMESPACE::ImageBuf& buf) {
   const OIIO_NAMESPACE::ImageSpec& spec = buf.spec();
   out.width = spec.width;
   out.height = spec.height;
+  out.x = spec.x;
+  out.y = spec.y;
+  out.full_width = spec.full_width;
+  out.full_height = spec.full_height;
   out.channels = spec.nchannels;
   out.channel_names = spec.channelnames;
   out.pixels.resize(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *

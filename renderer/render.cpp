@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <stdexcept>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -25,13 +27,18 @@ void store(FloatBuffer& buffer, std::size_t pixel, const Vec3& v) {
 
 class Renderer {
  public:
-  Renderer(const RenderPlan& plan, const RenderSettings& settings, ImageLayers& out)
-      : plan_(plan), settings_(settings), out_(out), shade_(shade_function(plan)) {}
+  Renderer(const RenderPlan& plan, const RenderSettings& settings, const PixelWindow& window, ImageLayers& out)
+      : plan_(plan), settings_(settings), window_(window), out_(out), shade_(shade_function(plan)) {}
 
+  int tiles() const {
+    return ((window_.width() + kTileSize - 1) / kTileSize) * ((window_.height() + kTileSize - 1) / kTileSize);
+  }
+
+  // Tiles are kTileSize squares of the window, row by row from its top left.
   void render_tile(int tile) {
-    const int tiles_x = (plan_.width + kTileSize - 1) / kTileSize;
-    const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-    const int x1 = std::min(x0 + kTileSize, plan_.width), y1 = std::min(y0 + kTileSize, plan_.height);
+    const int tiles_x = (window_.width() + kTileSize - 1) / kTileSize;
+    const int x0 = window_.x0 + (tile % tiles_x) * kTileSize, y0 = window_.y0 + (tile / tiles_x) * kTileSize;
+    const int x1 = std::min(x0 + kTileSize, window_.x1), y1 = std::min(y0 + kTileSize, window_.y1);
     for (int j = y0; j < y1; ++j)
       for (int i = x0; i < x1; ++i) render_pixel(i, j);
   }
@@ -41,7 +48,8 @@ class Renderer {
     const PixelSums sum = sum_samples(
         plan_, i, j, [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_(plan_, ray, hit, s); },
         [](int, int, const Ray&, const Hit&, const Surface*, const Terms*, const Color&) {});
-    const auto pixel = static_cast<std::size_t>(j) * static_cast<std::size_t>(plan_.width) + static_cast<std::size_t>(i);
+    const auto pixel = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width()) +
+                       static_cast<std::size_t>(i - window_.x0);
     store(out_.color, pixel, pixel_mean(plan_, sum.color));
     if (!settings_.layers) return;
     store(out_.ambient, pixel, pixel_mean(plan_, sum.ambient));
@@ -61,6 +69,7 @@ class Renderer {
 
   const RenderPlan& plan_;
   const RenderSettings& settings_;
+  const PixelWindow window_;  // the pixels rendered: the whole image, or the crop
   ImageLayers& out_;
   const ShadeFunction shade_;  // chosen once per render for the scene's features
 };
@@ -81,10 +90,20 @@ Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
 }
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
+  const PixelWindow window = settings.crop.value_or(PixelWindow{0, 0, plan.width, plan.height});
+  if (window.x0 < 0 || window.y0 < 0 || window.x1 > plan.width || window.y1 > plan.height || window.width() <= 0 ||
+      window.height() <= 0)
+    throw std::invalid_argument("crop " + std::to_string(window.x0) + "," + std::to_string(window.y0) + "," +
+                                std::to_string(window.x1) + "," + std::to_string(window.y1) + " is not a window of the " +
+                                std::to_string(plan.width) + "x" + std::to_string(plan.height) + " image");
   ImageLayers out;
-  out.width = plan.width;
-  out.height = plan.height;
-  const auto pixels = static_cast<std::size_t>(plan.width) * static_cast<std::size_t>(plan.height);
+  out.width = window.width();
+  out.height = window.height();
+  out.x = window.x0;
+  out.y = window.y0;
+  out.full_width = plan.width;
+  out.full_height = plan.height;
+  const auto pixels = static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height);
   out.color.assign(pixels * 3, 0.0f);
   if (settings.layers) {
     out.ambient.assign(pixels * 3, 0.0f);
@@ -94,11 +113,14 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
     out.depth.assign(pixels, 0.0f);
     out.id.assign(pixels, -1.0f);
   }
-  const int tiles = ((plan.width + kTileSize - 1) / kTileSize) * ((plan.height + kTileSize - 1) / kTileSize);
-  Renderer renderer(plan, settings, out);
-  std::atomic<int> next{0};
+  Renderer renderer(plan, settings, window, out);
+  const int tiles = renderer.tiles();
+  std::atomic<int> next{0}, done{0};
   const std::function<void()> work = [&] {
-    for (int tile = next++; tile < tiles; tile = next++) renderer.render_tile(tile);
+    for (int tile = next++; tile < tiles; tile = next++) {
+      renderer.render_tile(tile);
+      if (settings.tile_done) settings.tile_done(++done, tiles);
+    }
   };
   if (settings.pool != nullptr) {
     settings.pool->run(work);

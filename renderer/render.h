@@ -4,6 +4,8 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "renderer/large_buffer.h"
@@ -15,10 +17,25 @@ namespace phong {
 
 class WorkerPool;
 
+// A rectangle of pixels: columns x0 ≤ x < x1, rows y0 ≤ y < y1 (half-open, as OpenImageIO's ROI).
+struct PixelWindow {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  bool operator==(const PixelWindow&) const = default;
+};
+
 struct RenderSettings {
   int threads = 0;      // 0: one per hardware thread; ignored when `pool` is given
   bool layers = false;  // also fill the per-term and auxiliary layers
   WorkerPool* pool = nullptr;  // threads made by the caller (worker_pool.h), else made here
+  // Only these pixels of the plan's image (--crop); each has the value it has in the whole
+  // render, bit for bit, as no pixel depends on another. Must lie inside the image.
+  std::optional<PixelWindow> crop = {};
+  // Called after each finished tile by the thread that rendered it (so from several threads at
+  // once), with the tiles finished so far and the total: for progress reports. Must be cheap.
+  std::function<void(int done, int total)> tile_done = {};
 };
 
 // All float, row 0 at the top, channels interleaved. `color` is always filled; the others
@@ -28,6 +45,10 @@ struct RenderSettings {
 // along the ray (0 for background), id the index in the scene's "objects" (−1 for background).
 struct ImageLayers {
   int width = 0, height = 0;
+  // Where these pixels sit (the data window): columns x … x+width−1 and rows y … y+height−1 of
+  // an image of full_width × full_height (the display window). A whole image: x = y = 0 and
+  // full_width, full_height 0 or its own size; a --crop: the window and the whole image's size.
+  int x = 0, y = 0, full_width = 0, full_height = 0;
   FloatBuffer color;     // RGB
   FloatBuffer ambient;   // RGB
   FloatBuffer diffuse;   // RGB
@@ -37,8 +58,11 @@ struct ImageLayers {
   FloatBuffer id;        // 1 channel
 
   bool has_layers() const { return !ambient.empty(); }
+  int display_width() const { return full_width > 0 ? full_width : width; }
+  int display_height() const { return full_height > 0 ? full_height : height; }
 };
 
+// Throws std::invalid_argument if settings.crop is empty or not inside the image.
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings);
 
 // The camera ray through continuous image position (px, py) ∈ [0, W] × [0, H], given as the

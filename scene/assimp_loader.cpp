@@ -31,13 +31,12 @@
 #include "scene/mesh_file.h"
 #include "scene/mesh_normals.h"
 #include "scene/obj_triangulate.h"
+#include "scene/text.h"
 
 namespace phong {
 
 std::optional<MeshFormat> mesh_format_of(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = lower_extension(path);
   if (ext == ".obj") return MeshFormat::obj;
   if (ext == ".ply") return MeshFormat::ply;
   if (ext == ".stl") return MeshFormat::stl;
@@ -285,9 +284,7 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
   }
   // No post-processing (see the top of this file), from the bytes already read (and size-checked).
   Assimp::Importer importer;
-  std::string hint = path.extension().string().substr(1);
-  std::transform(hint.begin(), hint.end(), hint.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string hint = lower_extension(path).substr(1);
   const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0u, hint.c_str());
   bytes.clear();
   bytes.shrink_to_fit();

@@ -1,6 +1,7 @@
 #include "scene/text.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 
 namespace phong {
@@ -30,6 +31,12 @@ std::string plain_list(const std::vector<std::string_view>& words, std::string_v
     out += words[i];
   }
   return out;
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,6 +24,10 @@ std::string format_vec(const Vec3& v);
 
 // "a, b or c": the words joined by ", ", `last_join` between the last two.
 std::string plain_list(const std::vector<std::string_view>& words, std::string_view last_join = " or ");
+
+// The file name's extension with its dot, in ASCII lower case (".EXR" → ".exr"; "" for none):
+// what picks a file's format everywhere (images, meshes).
+std::string lower_extension(const std::filesystem::path& path);
 
 // Optimal string alignment distance (Levenshtein plus adjacent transpositions).
 std::size_t edit_distance(std::string_view a, std::string_view b);

@@ -267,7 +267,7 @@ CompareReport compare_image(Scene scene, const fs::path& image_file, const Compa
   std::vector<int> ids;
   try {
     const RenderPlan plan = compile(scene, scene.output);
-    reference = render(plan, {.threads = options.threads, .layers = false});
+    reference = render(plan, {.threads = options.threads, .layers = false, .tile_done = options.tile_done});
     ids = sample_ids(plan, options.threads);
   } catch (const std::bad_alloc&) {
     r.errors.push_back({r.scene.string(), "out of memory rendering it at " + std::to_string(r.width) + "x" +

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@ struct CompareOptions {
   int threads = 0;             // phong's render threads (0: all)
   std::filesystem::path report_dir;  // empty: no report files
   bool diagnose = true;        // run diagnose() when the image warns or fails
+  std::function<void(int done, int total)> tile_done = {};  // the reference render's progress (RenderSettings)
 };
 
 // idiff's exit status.

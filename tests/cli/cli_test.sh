@@ -246,9 +246,138 @@ PY
     scene="$src/scenes/validation/01-sphere-plane.json"
     script -qec "'$phong' validate '$scene' --report '$work/r' --width 16 --height 12" /dev/null > "$work/tty" 2>&1 ||
       fail "on a terminal: exit $?: $(cat "$work/tty")"
-    grep -q "validate: 1/1 scenes, [0-9]*/[0-9]* POV-Ray passes" "$work/tty" || fail "no progress line: $(cat -v "$work/tty")"
+    grep -q "validate \[[#.]*\] [0-9]*% [01]/1 scenes, [0-9]*/[0-9]* passes" "$work/tty" || fail "no progress line: $(cat -v "$work/tty")"
     "$phong" validate "$scene" --report "$work/r" --width 16 --height 12 > "$work/pipe" 2>&1 || fail "piped: exit $?"
-    grep -q "POV-Ray passes" "$work/pipe" && fail "progress when not on a terminal: $(cat "$work/pipe")"
+    grep -q "passes" "$work/pipe" && fail "progress when not on a terminal: $(cat "$work/pipe")"
+    # Asked for: JSON lines, the last with every scene done.
+    "$phong" validate "$scene" --report "$work/r" --width 16 --height 12 --progress json > /dev/null 2> "$work/json" ||
+      fail "--progress json: exit $?"
+    tail -n 1 "$work/json" | grep -q '"progress": "validate", "scenes": 1, "scenes_total": 1, "passes": \([0-9]*\), "passes_total": \1,' ||
+      fail "last JSON line: $(cat "$work/json")"
+    ;;
+  render_progress_bar_on_a_terminal_json_when_asked)
+    # On a terminal: a bar of tiles with the time left, rewritten in place (\r) and erased at
+    # the end; piped: nothing on stderr; --progress json: JSON lines, tiles counting up to all
+    # 1200 (640x480 in 16-pixel tiles: 40 x 30), the last one done; --quiet: nothing.
+    scene="$src/scenes/showcase.json"
+    script -qec "'$phong' render '$scene' -o '$work/a.png' --size 640x480 --threads 1" /dev/null > "$work/tty" 2>&1 ||
+      fail "on a terminal: exit $?: $(cat -v "$work/tty")"
+    grep -q $'\r\033\[Krender .*a.png \[[#.]*\] [0-9]*% [0-9]*/1200 tiles, [0-9.]* s' "$work/tty" ||
+      fail "no progress bar: $(cat -v "$work/tty")"
+    "$phong" render "$scene" -o "$work/a.png" --size 64x48 2> "$work/err" || fail "piped: exit $?"
+    [ -s "$work/err" ] && fail "stderr when not a terminal: $(cat "$work/err")"
+    "$phong" render "$scene" -o "$work/a.png" --size 640x480 --threads 1 --progress json 2> "$work/json" || fail "json: exit $?"
+    python3 - "$work/json" <<'PY' || fail "JSON progress: $(cat "$work/json")"
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+assert lines, "no lines"
+done = [l["tiles"] for l in lines]
+assert all(l["progress"] == "render" and l["item"].endswith("a.png") and l["tiles_total"] == 1200 for l in lines), lines
+assert done == sorted(done) and done[-1] == 1200 and lines[-1]["remaining_s"] == 0, done
+assert all(l["elapsed_s"] >= 0 for l in lines)
+PY
+    # A scene that warns (its light is behind the surface on purpose): the warning, then not with --quiet.
+    "$phong" render "$src/scenes/validation/10-light-behind-surface.json" -o "$work/b.png" --size 64x48 2> "$work/err" ||
+      fail "warning scene: exit $?"
+    grep -q "warning:" "$work/err" || fail "scene 10 no longer warns, so --quiet is not tested: $(cat "$work/err")"
+    script -qec "'$phong' render '$src/scenes/validation/10-light-behind-surface.json' -o '$work/b.png' --size 64x48 --quiet" /dev/null > "$work/tty" 2>&1 ||
+      fail "--quiet: exit $?"
+    [ -s "$work/tty" ] && fail "--quiet printed: $(cat -v "$work/tty")"
+    ;;
+  compare_progress_json)
+    scene="$src/scenes/05-all-terms.json"
+    "$phong" render "$scene" -o "$work/a.png" --width 64 --height 48 || fail "render"
+    "$phong" compare "$scene" "$work/a.png" --progress json > /dev/null 2> "$work/json" || fail "compare: exit $?"
+    tail -n 1 "$work/json" | grep -q '"progress": "compare", "item": ".*a.png", "tiles": 12, "tiles_total": 12' ||
+      fail "last JSON line: $(cat "$work/json")"
+    ;;
+  crop_tiles_merge_into_the_whole_image)
+    # Tiles not aligned to the renderer's 16-pixel tiles, of uneven sizes, merged in any order:
+    # the same bytes as the whole render, for float EXR, half EXR with every layer and zip, and
+    # PNG from float tiles. A tile is an EXR whose data window is the crop and whose display
+    # window is the whole image.
+    scene="$src/scenes/showcase.json"
+    for variant in "float:" "half:--bits 16 --layers --compression zip"; do
+      name=${variant%%:*} opts=${variant#*:}
+      "$phong" render "$scene" -o "$work/whole-$name.exr" --size 97x61 $opts || fail "$name: whole render"
+      n=0
+      for crop in 0,0,50,30 50,0,97,30 0,30,13,61 13,30,97,61; do
+        "$phong" render "$scene" -o "$work/tile-$name-$n.exr" --size 97x61 --crop $crop $opts || fail "$name: tile $crop"
+        n=$((n + 1))
+      done
+      "$phong" merge "$work/tile-$name-3.exr" "$work/tile-$name-1.exr" "$work/tile-$name-0.exr" "$work/tile-$name-2.exr" \
+        -o "$work/merged-$name.exr" || fail "$name: merge exit $?"
+      cmp "$work/whole-$name.exr" "$work/merged-$name.exr" || fail "$name: the merged EXR differs from the whole render"
+    done
+    oiiotool --info -v "$work/tile-float-3.exr" > "$work/info"
+    grep -q "84 x   31, 3 channel, float openexr" "$work/info" || fail "tile size: $(cat "$work/info")"
+    grep -q "pixel data origin: x=13, y=30" "$work/info" || fail "tile origin: $(cat "$work/info")"
+    grep -q "full/display size: 97 x 61" "$work/info" || fail "display window: $(cat "$work/info")"
+    "$phong" render "$scene" -o "$work/whole.png" --size 97x61 || fail "whole png"
+    "$phong" merge "$work"/tile-float-*.exr -o "$work/merged.png" || fail "merge to png"
+    cmp "$work/whole.png" "$work/merged.png" || fail "the merged PNG differs from the whole render's"
+    ;;
+  merge_refuses_gaps_overlaps_and_mismatches)
+    # Each refused with the reason, exit 1, and the output left as it was.
+    scene="$src/scenes/01-ambient.json"
+    tile() { "$phong" render "$scene" -o "$work/$1.exr" --size 40x30 --crop $2 ${3:-} || fail "tile $1"; }
+    tile left 0,0,20,30; tile right 20,0,40,30; tile wide 10,0,40,30; tile half16 20,0,40,30 "--bits 16"
+    "$phong" render "$scene" -o "$work/other.exr" --size 41x30 --crop 20,0,41,30 || fail "other size"
+    "$phong" render "$scene" -o "$work/whole.png" --size 40x30 || fail "png"
+    echo precious > "$work/out.exr"
+    expect_refused() {  # MESSAGE TILES...
+      local message=$1; shift
+      "$phong" merge "$@" -o "$work/out.exr" 2> "$work/err"
+      local code=$?
+      [ $code -eq 1 ] || fail "merge $*: exit $code: $(cat "$work/err")"
+      grep -qF -- "$message" "$work/err" || fail "merge $*: message: $(cat "$work/err")"
+      [ "$(cat "$work/out.exr")" = precious ] || fail "merge $*: the output was touched"
+    }
+    expect_refused "the tiles cover 600 of the image's 1200 pixels; the first left out is (20, 0)" "$work/left.exr"
+    expect_refused "wide.exr: error: its window 10,0,40,30 overlaps $work/left.exr's 0,0,20,30" "$work/left.exr" "$work/wide.exr"
+    expect_refused "other.exr: error: is a tile of a 41x30 image; $work/left.exr of a 40x30 one" "$work/left.exr" "$work/other.exr"
+    expect_refused "half16.exr: error: holds half samples, $work/left.exr float: render every tile with the same --bits" \
+      "$work/left.exr" "$work/half16.exr"
+    expect_refused "whole.png: error: a tile must be an OpenEXR file" "$work/whole.png"
+    expect_refused "cannot read image" "$work/left.exr" "$work/missing.exr"
+    "$phong" merge "$work/left.exr" "$work/right.exr" -o "$work/out.exr" || fail "a good pair: exit $?"
+    [ "$(ls -A "$work" | grep -c tmp)" -eq 0 ] || fail "stray files: $(ls -A "$work")"
+    ;;
+  crop_and_shard_values_are_checked)
+    scene="$src/scenes/01-ambient.json"
+    expect_error() {  # MESSAGE ARGS...
+      local message=$1; shift
+      "$phong" render "$scene" -o "$work/x.png" --size 40x30 "$@" 2> "$work/err"
+      local code=$?
+      [ $code -eq 1 ] || fail "$*: exit $code: $(cat "$work/err")"
+      grep -qF -- "$message" "$work/err" || fail "$*: message: $(cat "$work/err")"
+      [ -e "$work/x.png" ] && fail "$*: wrote an image"
+      return 0
+    }
+    expect_error "--crop 1,2,3: error: expected X0,Y0,X1,Y1" --crop 1,2,3
+    expect_error "--crop 0,0,41,30: error: is not a window of $work/x.png's 40x30 pixels: need 0 ≤ X0 < X1 ≤ 40" --crop 0,0,41,30
+    expect_error "--crop 5,5,5,9: error: is not a window" --crop 5,5,5,9
+    expect_error "--shard 2/2: error: expected I/N with 0 ≤ I < N" --shard 2/2
+    expect_error "--shard 1: error: expected I/N" --shard 1
+    # A shard with no image of the batch: nothing to do, said so, exit 0.
+    "$phong" render "$scene" -o "$work/x.png" --shard 1/2 2> "$work/err" || fail "empty shard: exit $?"
+    grep -qF "no image of this batch of 1 is this shard's" "$work/err" || fail "empty shard: $(cat "$work/err")"
+    [ -e "$work/x.png" ] && fail "the empty shard wrote an image"
+    ;;
+  shards_together_render_exactly_the_batch)
+    # 3 scenes x 2 sizes = 6 images; 4 shards: 0/4 has images 0 and 4, 1/4 has 1 and 5, 2/4 has
+    # 2 and 3/4 has 3. Together the same files, byte for byte, and each image once.
+    scenes=("$src/scenes/01-ambient.json" "$src/scenes/02-diffuse.json" "$src/scenes/05-all-terms.json")
+    mkdir "$work/batch" "$work/shards"
+    "$phong" render "${scenes[@]}" -o "$work/batch/{scene}-{width}x{height}.png" --size 32x24 --size 20x10 || fail "batch"
+    for i in 0 1 2 3; do
+      "$phong" render "${scenes[@]}" -o "$work/shards/{scene}-{width}x{height}.png" --size 32x24 --size 20x10 \
+        --shard $i/4 --stats 2> "$work/err-$i" || fail "shard $i/4: exit $?"
+    done
+    grep -q "phong: 2 images written, 0 failed" "$work/err-0" || fail "shard 0/4: $(cat "$work/err-0")"
+    [ "$(ls "$work/batch")" = "$(ls "$work/shards")" ] || fail "files: $(ls "$work/batch") / $(ls "$work/shards")"
+    [ "$(ls "$work/batch" | wc -l)" -eq 6 ] || fail "not 6 images"
+    for f in "$work"/batch/*; do cmp "$f" "$work/shards/${f##*/}" || fail "${f##*/} differs"; done
     ;;
   compare_exit_status_0_to_4)
     # idiff's exit status: 0 pass, 1 warning, 2 failure, 3 sizes differ, 4 a file cannot be read.
@@ -501,11 +630,11 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
       return 0
     }
     expect_misuse 'phong: error: unknown command "rendr"; did you mean "render"?' \
-      "phong [--version] {render,export-pov,validate,explain,compare,import} ..." rendr "$scene" -o "$work/x.png"
+      "phong [--version] {render,export-pov,validate,explain,compare,import,merge} ..." rendr "$scene" -o "$work/x.png"
     expect_misuse 'phong: error: unknown command "exlpain"; did you mean "explain"?' "phong " exlpain "$scene" 0 0
-    expect_misuse 'phong: error: unknown command "frobnicate"; the commands are render, export-pov, validate, explain, compare or import' \
+    expect_misuse 'phong: error: unknown command "frobnicate"; the commands are render, export-pov, validate, explain, compare, import or merge' \
       "phong " frobnicate
-    expect_misuse "phong: error: a command is required: render, export-pov, validate, explain, compare or import" "phong "
+    expect_misuse "phong: error: a command is required: render, export-pov, validate, explain, compare, import or merge" "phong "
     expect_misuse "phong render: error: The following argument was not expected: --bogus" \
       "phong render SCENES... -o OUTPUT [--width WIDTH]" render "$scene" -o "$work/x.png" --bogus
     expect_misuse "phong render: error: --output is required" "phong render SCENES..." render "$scene"
@@ -517,6 +646,8 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
     expect_misuse "phong compare: error: scene is required" "phong compare SCENE IMAGE" compare
     expect_misuse "phong validate: error: The following argument was not expected: --bogus" "phong validate SCENES..." validate "$scene" --bogus
     expect_misuse "phong export-pov: error: --output is required" "phong export-pov SCENE -o OUTPUT" export-pov "$scene"
+    expect_misuse "phong merge: error: --output is required" "phong merge TILES... -o OUTPUT" merge "$work/a.exr"
+    expect_misuse "phong render: error: --progress: loud not in {auto,bar,json,none}" "phong render " render "$scene" -o "$work/x.png" --progress loud
     [ "$(ls -A "$work" | grep -v -E '^(out|err)$')" = "" ] || fail "files written: $(ls -A "$work")"
     for args in "--help" "render --help" "compare --help"; do
       "$phong" $args > "$work/out" 2> "$work/err" || fail "phong $args: exit $?"

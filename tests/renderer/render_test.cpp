@@ -1,6 +1,8 @@
 // Whole-image properties of the renderer: pixel-centre mapping, row 0 at the top, sample
 // grid averaging, determinism across thread counts, and the auxiliary layers.
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +75,73 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
     const ImageLayers many = test::render_layers(s, threads);
     EXPECT_EQ(one.color, many.color) << threads << " threads";
     EXPECT_EQ(one.specular, many.specular) << threads << " threads";
+  }
+}
+
+// A --crop is the whole render's pixels in that window, bit for bit, in every layer (no pixel
+// depends on another), and knows its place: data window origin and the whole image's size.
+TEST(Render, CropIsTheWholeRenderInItsWindowBitForBit) {
+  Scene s = two_band_scene(61, 37, 2);
+  test::add_point_light(s, {1, 2, 3});
+  s.materials[0].kd = 0.5;
+  s.materials[0].ks = 0.3;
+  test::add_sphere(s, {0.2, -0.3, 1}, 0.4, 1);
+  const RenderPlan plan = compile(s, s.output);
+  const ImageLayers whole = render(plan, {.threads = 2, .layers = true});
+  // Windows not aligned to the 16-pixel tiles, one pixel, a full row, the whole image.
+  for (const PixelWindow w : {PixelWindow{5, 3, 40, 30}, PixelWindow{60, 36, 61, 37}, PixelWindow{0, 17, 61, 18},
+                              PixelWindow{0, 0, 61, 37}}) {
+    const ImageLayers crop = render(plan, {.threads = 3, .layers = true, .crop = w});
+    ASSERT_EQ(crop.width, w.width());
+    ASSERT_EQ(crop.height, w.height());
+    EXPECT_EQ(crop.x, w.x0);
+    EXPECT_EQ(crop.y, w.y0);
+    EXPECT_EQ(crop.display_width(), 61);
+    EXPECT_EQ(crop.display_height(), 37);
+    const auto same = [&](const FloatBuffer& a, const FloatBuffer& b, int n, const char* name) {
+      for (int j = 0; j < crop.height; ++j)
+        for (int i = 0; i < crop.width; ++i)
+          for (int c = 0; c < n; ++c) {
+            const auto from = (static_cast<std::size_t>(j + w.y0) * 61 + static_cast<std::size_t>(i + w.x0)) * n + c;
+            const auto to = (static_cast<std::size_t>(j) * static_cast<std::size_t>(crop.width) + i) * n + c;
+            ASSERT_EQ(a[from], b[to]) << name << " at (" << i + w.x0 << ", " << j + w.y0 << ")";
+          }
+    };
+    same(whole.color, crop.color, 3, "color");
+    same(whole.ambient, crop.ambient, 3, "ambient");
+    same(whole.specular, crop.specular, 3, "specular");
+    same(whole.normal, crop.normal, 3, "normal");
+    same(whole.depth, crop.depth, 1, "depth");
+    same(whole.id, crop.id, 1, "id");
+  }
+}
+
+TEST(Render, CropOutsideTheImageOrEmptyIsRefused) {
+  const Scene s = two_band_scene(20, 10, 1);
+  const RenderPlan plan = compile(s, s.output);
+  for (const PixelWindow w : {PixelWindow{0, 0, 21, 10}, PixelWindow{-1, 0, 5, 5}, PixelWindow{3, 3, 3, 5},
+                              PixelWindow{0, 0, 20, 11}})
+    EXPECT_THROW(render(plan, {.threads = 1, .crop = w}), std::invalid_argument);
+}
+
+// The progress callback sees every tile once, ending at the total: 16-pixel tiles of the
+// window, so a 61×37 image has 4×3 and a 20×20 crop of it 2×2.
+TEST(Render, TileProgressCountsEveryTileOfTheWindow) {
+  const Scene s = two_band_scene(61, 37, 1);
+  const RenderPlan plan = compile(s, s.output);
+  for (const auto& [crop, expected] : {std::pair{std::optional<PixelWindow>{}, 12},
+                                       std::pair{std::optional<PixelWindow>{PixelWindow{10, 10, 30, 30}}, 4}}) {
+    std::atomic<int> calls{0}, last_total{0}, max_done{0};
+    render(plan, {.threads = 3, .crop = crop, .tile_done = [&](int done, int total) {
+                    ++calls;
+                    last_total = total;
+                    int m = max_done;
+                    while (done > m && !max_done.compare_exchange_weak(m, done)) {
+                    }
+                  }});
+    EXPECT_EQ(calls, expected);
+    EXPECT_EQ(last_total, expected);
+    EXPECT_EQ(max_done, expected);
   }
 }
 
