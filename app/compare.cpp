@@ -3,6 +3,7 @@
 #include "app/progress.h"
 #include "app/warnings.h"
 
+#include <atomic>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -67,7 +68,7 @@ int run_compare(const CompareCommand& c) {
   // Progress: the tiles of phong's reference render, the one long step.
   Progress progress(c.progress, "compare");
   progress.begin(c.image);
-  int tiles = 0;
+  std::atomic<int> tiles{0};  // set by the render threads
   o.tile_done = [&](int done, int total) {
     tiles = total;
     progress.update({{"tiles", done, total}});

@@ -124,7 +124,7 @@ bool render_image(const phong::Scene& scene, const std::string& scene_file, cons
     if (place.total > 1) c.push_back({"images", place.done, place.total});
     return c;
   };
-  int tiles = 0;
+  std::atomic<int> tiles{0};  // set by the render threads
   try {
     plan = phong::compile(scene, output);
     build_s = seconds_since(t1);

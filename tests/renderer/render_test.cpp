@@ -64,12 +64,19 @@ TEST(Render, SamplesAverageAnNByNGrid) {
   EXPECT_FLOAT_EQ(im.color[0], 0.4375f);
 }
 
-TEST(Render, BitIdenticalForAnyThreadCount) {
-  Scene s = two_band_scene(61, 37, 3);
+// The two bands at 61×37 (not a multiple of the 16-pixel tiles) lit by a point light, with a
+// specular sphere: every term varies across the image.
+Scene lit_two_band_scene(int samples) {
+  Scene s = two_band_scene(61, 37, samples);
   test::add_point_light(s, {1, 2, 3});
   s.materials[0].kd = 0.5;
   s.materials[0].ks = 0.3;
   test::add_sphere(s, {0.2, -0.3, 1}, 0.4, 1);
+  return s;
+}
+
+TEST(Render, BitIdenticalForAnyThreadCount) {
+  const Scene s = lit_two_band_scene(3);
   const ImageLayers one = test::render_layers(s, 1);
   for (int threads : {2, 3, 8}) {
     const ImageLayers many = test::render_layers(s, threads);
@@ -81,11 +88,7 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
 // A --crop is the whole render's pixels in that window, bit for bit, in every layer (no pixel
 // depends on another), and knows its place: data window origin and the whole image's size.
 TEST(Render, CropIsTheWholeRenderInItsWindowBitForBit) {
-  Scene s = two_band_scene(61, 37, 2);
-  test::add_point_light(s, {1, 2, 3});
-  s.materials[0].kd = 0.5;
-  s.materials[0].ks = 0.3;
-  test::add_sphere(s, {0.2, -0.3, 1}, 0.4, 1);
+  const Scene s = lit_two_band_scene(2);
   const RenderPlan plan = compile(s, s.output);
   const ImageLayers whole = render(plan, {.threads = 2, .layers = true});
   // Windows not aligned to the 16-pixel tiles, one pixel, a full row, the whole image.
