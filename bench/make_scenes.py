@@ -59,6 +59,36 @@ def sphere_field(n, seed=1, extent=None):
     return objs
 
 
+def object_field(n, seed=3, extent=7.0):
+    """n objects of four kinds (spheres, boxes, cylinders, cones, in turn) on a jittered grid
+    over the floor, each standing on it."""
+    rng = random.Random(seed)
+    side = math.ceil(math.sqrt(n))
+    cell = 2 * extent / side
+    r = 0.3 * cell
+    names = ["red", "blue", "gold"]
+    objs = []
+    for k in range(n):
+        i, j = k % side, k // side
+        x = round(-extent + (i + 0.5) * cell + rng.uniform(-0.1, 0.1) * cell, 6)
+        z = round(-extent + (j + 0.5) * cell + rng.uniform(-0.1, 0.1) * cell, 6)
+        h = round(rng.uniform(0.6, 1.6) * r * 2, 6)
+        m = names[k % 3]
+        kind = k % 4
+        if kind == 0:
+            objs.append({"type": "sphere", "center": [x, round(-1 + r, 6), z], "radius": round(r, 6), "material": m})
+        elif kind == 1:
+            objs.append({"type": "box", "min": [round(x - r, 6), -1, round(z - r, 6)],
+                         "max": [round(x + r, 6), round(-1 + h, 6), round(z + r, 6)], "material": m})
+        elif kind == 2:
+            objs.append({"type": "cylinder", "base": [x, -1, z], "cap": [x, round(-1 + h, 6), z],
+                         "radius": round(0.8 * r, 6), "material": m})
+        else:
+            objs.append({"type": "cone", "base": [x, -1, z], "base_radius": round(r, 6),
+                         "cap": [x, round(-1 + h, 6), z], "cap_radius": 0, "material": m})
+    return objs
+
+
 def icosphere(levels):
     t = (1 + 5 ** 0.5) / 2
     v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
@@ -113,6 +143,11 @@ def main():
     for n in (1, 100, 10000):
         scenes[f"growth-spheres-{n}"] = base(f"{n} spheres + plane, 1 light", cam_field, [key],
                                              [FLOOR] + sphere_field(n), MATS)
+    # The field: 87 objects of four kinds under 3 shadowing lights, over the floor.
+    three = [point_light((5, 7, 6), (0.55, 0.5, 0.45)), point_light((-6, 5, 2), (0.3, 0.3, 0.35)),
+             point_light((1, 9, -7), (0.25, 0.3, 0.3))]
+    scenes["field-87"] = base("87 objects (spheres, boxes, cylinders, cones) + plane, 3 lights, shadows", cam_field,
+                              three, [FLOOR] + object_field(87), MATS)
     # Windowed lights of small radius over a field of spheres, scattered just above the floor.
     rng = random.Random(7)
     for nl in (1, 10, 100, 1000):

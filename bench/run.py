@@ -28,6 +28,7 @@ SCENES = [
     ("sphere-plane", "1 sphere + plane, 1 light", 1),
     ("spheres100", "100 spheres + plane, 4 lights, shadows", 1),
     ("spheres100-noshadow", "100 spheres + plane, 4 lights, no shadows", 1),
+    ("field-87", "87 objects of 4 kinds + plane, 3 lights, shadows", 1),
     ("mesh-327k", "327 680-triangle mesh + plane, 1 light, shadows", 1),
     ("mesh-1.3M", "1.31 M-triangle mesh + plane, 1 light, shadows", 1),
     ("lights-1000", "1000 windowed lights (r0 = 1.5) over 400 spheres", 16),
