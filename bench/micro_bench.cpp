@@ -75,7 +75,7 @@ void BM_AnyHit(benchmark::State& state) {
 BENCHMARK(BM_AnyHit)->Arg(1 << 12)->Arg(1 << 18);
 
 // Spheres on a plane under `lights` point lights; arg 1 selects the path: 0 generic
-// (baseline), 1 specialised, 2 specialised + light culling.
+// (baseline), 1 specialised, 2 specialised + light culling, 3 specialised + occluder hints.
 // Every light has `model`'s attenuation (a windowed one with radius 1.5).
 Scene lit_field(int lights, const Attenuation& model, double ks, bool shadows) {
   std::mt19937_64 rng(3);
@@ -110,7 +110,7 @@ Scene lit_field(int lights, const Attenuation& model, double ks, bool shadows) {
 
 void run_render(benchmark::State& state, const Scene& s) {
   const int path = static_cast<int>(state.range(0));
-  const RenderPlan plan = compile(s, s.output, {.specialise = path >= 1, .cull_lights = path >= 2});
+  const RenderPlan plan = compile(s, s.output, {.specialise = path >= 1, .cull_lights = path == 2, .occluder_hints = path == 3});
   for (auto _ : state) benchmark::DoNotOptimize(render(plan, {.threads = 1}));
   state.SetItemsProcessed(state.iterations() * s.output.width * s.output.height);  // pixels/s
 }
@@ -118,7 +118,7 @@ void run_render(benchmark::State& state, const Scene& s) {
 void BM_ShadeNoSpecularNoAttenuation(benchmark::State& state) {
   run_render(state, lit_field(4, NoAttenuation{}, 0.0, true));
 }
-BENCHMARK(BM_ShadeNoSpecularNoAttenuation)->Arg(0)->Arg(1);
+BENCHMARK(BM_ShadeNoSpecularNoAttenuation)->Arg(0)->Arg(1)->Arg(3);
 
 void BM_ShadeNoShadows(benchmark::State& state) { run_render(state, lit_field(4, NoAttenuation{}, 0.5, false)); }
 BENCHMARK(BM_ShadeNoShadows)->Arg(0)->Arg(1);

@@ -70,12 +70,18 @@ inline constexpr int kBvhTraversalStack = 64;
 inline constexpr int kMaxBvhDepth = 60;
 static_assert(kMaxBvhDepth < kBvhTraversalStack, "a tree of kMaxBvhDepth levels must fit the traversal stack");
 
+// Where in the tree an item was met: the leaf node and the item's position in Bvh::items.
+struct BvhSlot {
+  std::int32_t node = -1, slot = -1;
+};
+
 // Visits leaves in near-to-far order. hit_item(item, t_max&) tests one item and returns true
 // if it found a hit (lowering t_max to its distance); with any_hit the first hit ends the walk.
+// `found_at`, if given, receives the place of the last item that returned true.
 template <bool any_hit, typename HitItem>
-bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitItem&& hit_item) {
+bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max, HitItem&& hit_item,
+              BvhSlot* found_at = nullptr) {
   if (bvh.empty()) return false;
-  const RayBoxTest test(ray);
   std::int32_t stack[kBvhTraversalStack];
   int top = 0;
   std::int32_t node = 0;
@@ -87,6 +93,7 @@ bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitIte
         for (std::int32_t i = 0; i < n.count; ++i) {
           if (hit_item(bvh.items[static_cast<std::size_t>(n.offset + i)], t_max)) {
             found = true;
+            if (found_at != nullptr) *found_at = {node, n.offset + i};
             if constexpr (any_hit) return true;
           }
         }
@@ -104,6 +111,12 @@ bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitIte
     node = stack[--top];
   }
   return found;
+}
+
+template <bool any_hit, typename HitItem>
+bool traverse(const Bvh& bvh, const Ray& ray, double t_min, double t_max, HitItem&& hit_item) {
+  if (bvh.empty()) return false;
+  return traverse<any_hit>(bvh, RayBoxTest(ray), t_min, t_max, hit_item);
 }
 
 // Calls visit(item) for every item whose (closed) box holds the point p, in tree order.

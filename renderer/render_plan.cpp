@@ -175,6 +175,7 @@ RenderPlan compile(const Scene& scene, const Output& output, const CompileOption
   }
   plan.features = options.specialise ? features_of(plan) : SceneFeatures{};
   if (options.cull_lights) build_light_culling(plan);
+  plan.occluder_hints = options.occluder_hints;
   compile_objects(scene, plan);
   build_acceleration(plan);
   return plan;

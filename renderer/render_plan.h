@@ -37,6 +37,7 @@ struct SceneFeatures {
 struct CompileOptions {
   bool specialise = true;   // choose the shading path for the scene's features
   bool cull_lights = true;  // find windowed point lights in range through a light BVH
+  bool occluder_hints = true;  // shadow rays try their light's last occluder first (trace.h)
 };
 
 // One entry of the BVH: which array and which element.
@@ -73,6 +74,7 @@ struct RenderPlan {
   // point may receive are always_lit ∪ {windowed lights whose padded bounding box holds it},
   // visited in ascending index order so the sum is formed exactly as over every light.
   bool cull_lights = false;
+  bool occluder_hints = false;  // CompileOptions::occluder_hints
   std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
   std::vector<int> culled_lights;  // light index per item of light_bvh
   Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence

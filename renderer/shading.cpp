@@ -28,10 +28,13 @@ namespace {
 // kRecord (the generic path only, for explain_pixel): also writes every decision and each
 // contribution to *rec. Each recorded value is the very one the shading uses; without kRecord
 // the code is exactly the unrecorded form.
+//
+// `hint` (the fast paths, where plan.occluder_hints): the light's last occluder, tried first by
+// its shadow ray (exact: trace.h); null on the generic path.
 template <bool kSpecular, bool kAttenuation, bool kShadows, bool kRecord = false>
 inline void add_light(const RenderPlan& plan, const LightPlan& light, const Material& m, const Vec3& P,
                       const Vec3& N, const Vec3& V, const Hit& hit, const Surface& surface, Terms& terms,
-                      [[maybe_unused]] LightRecord* rec = nullptr) {
+                      [[maybe_unused]] LightRecord* rec = nullptr, [[maybe_unused]] OccluderHint* hint = nullptr) {
   const Color& O = m.color;
   Vec3 L;
   double d;
@@ -81,7 +84,7 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
         rec->shadow_t_max = t_max;
         rec->shadow_origin = origin;
       }
-      if (occluded(plan, {P, L}, plan.epsilon, t_max, origin)) {  // S_i = 0
+      if (occluded(plan, {P, L}, plan.epsilon, t_max, origin, hint)) {  // S_i = 0
         if constexpr (kRecord) rec->outcome = LightOutcome::shadowed;
         return;
       }
@@ -124,7 +127,16 @@ const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P) {
   return lights;
 }
 
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord>
+// Each light's occluder hint, per thread (no state shared): indexed like RenderPlan::lights. A
+// hint left by another plan's render is harmless (any hint is safe, trace.h), so the array is
+// only grown, never reset.
+OccluderHint* occluder_hints(const RenderPlan& plan) {
+  thread_local std::vector<OccluderHint> hints;
+  if (hints.size() < plan.lights.size()) hints.resize(plan.lights.size());
+  return hints.data();
+}
+
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord, bool kHints = false>
 inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
                         [[maybe_unused]] std::vector<LightRecord>* records) {
   const Material& m = plan.materials[static_cast<std::size_t>(surface.material)];
@@ -134,10 +146,12 @@ inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, 
 
   Terms terms;
   terms.ambient = plan.ambient * m.ka * m.color;  // Ia·Ka·O
+  [[maybe_unused]] OccluderHint* hints = nullptr;
+  if constexpr (kHints) hints = occluder_hints(plan);
   if constexpr (kCull) {
     for (int i : lights_in_range(plan, P))
       add_light<kSpecular, kAttenuation, kShadows>(plan, plan.lights[static_cast<std::size_t>(i)], m, P, N, V, hit,
-                                                   surface, terms);
+                                                   surface, terms, nullptr, kHints ? hints + i : nullptr);
   } else if constexpr (kRecord) {
     static_assert(kSpecular && kAttenuation && kShadows, "only the generic path records");
     records->assign(plan.lights.size(), LightRecord{});
@@ -147,32 +161,41 @@ inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, 
       add_light<true, true, true, true>(plan, plan.lights[i], m, P, N, V, hit, surface, terms, &rec);
     }
   } else {
-    for (const LightPlan& light : plan.lights)
-      add_light<kSpecular, kAttenuation, kShadows>(plan, light, m, P, N, V, hit, surface, terms);
+    for (std::size_t i = 0; i < plan.lights.size(); ++i)
+      add_light<kSpecular, kAttenuation, kShadows>(plan, plan.lights[i], m, P, N, V, hit, surface, terms, nullptr,
+                                                   kHints ? hints + i : nullptr);
   }
   return terms;
 }
 
 // The ShadeFunction of each path (no recording).
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull>
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kHints = false>
 Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
-  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false>(plan, ray, hit, surface, nullptr);
+  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false, kHints>(plan, ray, hit, surface, nullptr);
+}
+
+// Occluder hints only where there are shadow rays to use them.
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull>
+ShadeFunction pick_hints(bool hints) {
+  if constexpr (kShadows)
+    if (hints) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, true>;
+  return &shade_with<kSpecular, kAttenuation, kShadows, kCull, false>;
 }
 
 template <bool kSpecular, bool kAttenuation, bool kShadows>
-ShadeFunction pick(bool cull) {
-  return cull ? &shade_with<kSpecular, kAttenuation, kShadows, true>
-              : &shade_with<kSpecular, kAttenuation, kShadows, false>;
+ShadeFunction pick(bool cull, bool hints) {
+  return cull ? pick_hints<kSpecular, kAttenuation, kShadows, true>(hints)
+              : pick_hints<kSpecular, kAttenuation, kShadows, false>(hints);
 }
 
 template <bool kSpecular, bool kAttenuation>
-ShadeFunction pick(bool shadows, bool cull) {
-  return shadows ? pick<kSpecular, kAttenuation, true>(cull) : pick<kSpecular, kAttenuation, false>(cull);
+ShadeFunction pick(bool shadows, bool cull, bool hints) {
+  return shadows ? pick<kSpecular, kAttenuation, true>(cull, hints) : pick<kSpecular, kAttenuation, false>(cull, hints);
 }
 
 template <bool kSpecular>
-ShadeFunction pick(bool attenuation, bool shadows, bool cull) {
-  return attenuation ? pick<kSpecular, true>(shadows, cull) : pick<kSpecular, false>(shadows, cull);
+ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints) {
+  return attenuation ? pick<kSpecular, true>(shadows, cull, hints) : pick<kSpecular, false>(shadows, cull, hints);
 }
 
 }  // namespace
@@ -199,8 +222,8 @@ const char* to_string(LightOutcome outcome) {
 
 ShadeFunction shade_function(const RenderPlan& plan) {
   const SceneFeatures& f = plan.features;
-  return f.specular ? pick<true>(f.attenuation, f.shadows, plan.cull_lights)
-                    : pick<false>(f.attenuation, f.shadows, plan.cull_lights);
+  return f.specular ? pick<true>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints)
+                    : pick<false>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints);
 }
 
 }  // namespace phong

@@ -55,8 +55,26 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min) {
   return hit;
 }
 
-bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin) {
+bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
+              OccluderHint* hint) {
   auto skipped = [&](PrimKind kind, int index) { return origin.skip && kind == origin.kind && index == origin.prim; };
+  auto blocks = [&](std::int32_t item) {
+    const PrimRef& ref = plan.bvh_prims[static_cast<std::size_t>(item)];
+    if (skipped(ref.kind, ref.index)) return false;
+    Hit hit;
+    hit.t = t_max;
+    return intersect_ref(plan, ref, item, ray, t_min, hit);
+  };
+  const Bvh& bvh = plan.bvh;
+  const RayBoxTest test(ray);
+  if (hint != nullptr && hint->at.node >= 0 && static_cast<std::size_t>(hint->at.node) < bvh.nodes.size()) {
+    const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
+    if (leaf.count > 0 && hint->at.slot >= leaf.offset && hint->at.slot < leaf.offset + leaf.count &&
+        test.hits(leaf.bounds, t_min, t_max) && blocks(bvh.items[static_cast<std::size_t>(hint->at.slot)])) {
+      ++hint->answered;
+      return true;
+    }
+  }
   const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
     if (skipped(kind_of<P>, i)) return false;
     Hit hit;
@@ -64,13 +82,11 @@ bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max
     return intersect_one<P>(plan, i, -1, ray, t_min, hit);
   });
   if (unbounded) return true;
-  return traverse<true>(plan.bvh, ray, t_min, t_max, [&](std::int32_t item, double&) {
-    const PrimRef& ref = plan.bvh_prims[static_cast<std::size_t>(item)];
-    if (skipped(ref.kind, ref.index)) return false;
-    Hit hit;
-    hit.t = t_max;
-    return intersect_ref(plan, ref, item, ray, t_min, hit);
-  });
+  BvhSlot at;
+  const bool found = traverse<true>(bvh, test, t_min, t_max, [&](std::int32_t item, double&) { return blocks(item); }, &at);
+  // Lit: forget the hint, so that rays in the light do not pay for trying it.
+  if (hint != nullptr) hint->at = at;
+  return found;
 }
 
 Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {

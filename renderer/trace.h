@@ -19,8 +19,21 @@ struct ShadowOrigin {
   bool skip = false;  // true: ignore every hit on this primitive
 };
 
-// True if something lies on the ray at t in (t_min, t_max).
-bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin);
+// The last occluder the shadow rays toward one light met, which the next shadow ray toward it
+// tries first (POV-Ray's trick): from nearby points it usually meets the same one, and is then
+// answered without walking the tree. Exact, i.e. the answer is always the walk's: the hinted
+// primitive counts only if the ray also passes its leaf's box with the same slab test, and as
+// every ancestor's box holds the leaf's and that test is monotone in the box's bounds (rounding
+// is monotone), the walk would reach that leaf and test that primitive too.
+struct OccluderHint {
+  BvhSlot at;                  // the occluder's place in the BVH; any place (even a stale one) is safe
+  std::uint64_t answered = 0;  // shadow rays the hint answered (for tests)
+};
+
+// True if something lies on the ray at t in (t_min, t_max). With a hint: tried first, and
+// then set to the occluder the walk finds, or to none when the ray is not occluded.
+bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
+              OccluderHint* hint = nullptr);
 
 struct Surface {
   Vec3 point{0, 0, 0};

@@ -1,6 +1,7 @@
 // Every compile-time skip gives the identical image: each scene is rendered through the
-// generic path (CompileOptions{.specialise = false, .cull_lights = false}: every light, every
-// term) and through the specialised paths (the default options, and each switch on alone), and
+// generic path (CompileOptions{.specialise = false, .cull_lights = false, .occluder_hints =
+// false}: every light, every term, every shadow ray walks the tree) and through the fast paths
+// (the default options, and each switch on alone), and
 // every layer, id included, must be equal bit for bit. Each scene is first checked to take the
 // specialisation it is named for, so a test cannot pass by comparing the generic path with
 // itself.
@@ -13,12 +14,13 @@
 #include <gtest/gtest.h>
 
 #include "renderer/render.h"
+#include "renderer/trace.h"
 #include "scene_builder.h"
 
 namespace phong {
 namespace {
 
-constexpr CompileOptions kGeneric{.specialise = false, .cull_lights = false};
+constexpr CompileOptions kGeneric{.specialise = false, .cull_lights = false, .occluder_hints = false};
 
 ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
   return render(compile(s, s.output, options), {.threads = threads, .layers = true});
@@ -60,20 +62,21 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   if (expect.specular) {
     ASSERT_TRUE(std::any_of(generic.specular.begin(), generic.specular.end(), [](float v) { return v > 0; }));
   }
-  // The default options; where the scene culls, also each switch on alone (without windowed
-  // lights, culling on or off is the same path; with every feature present, specialising alone
-  // picks the generic path itself, so that pair is not compared).
+  // The default options, and each switch on alone where the scene can take it (without windowed
+  // lights, culling on or off is the same path, and without shadows hints are; with every
+  // feature present, specialising alone picks the generic path itself, so that pair is not
+  // compared).
   const bool specialised_shading = !(expect.specular && expect.attenuation && expect.shadows);
-  ASSERT_TRUE(specialised_shading || expect.cull_lights) << "the default options would take the generic path";
+  ASSERT_TRUE(specialised_shading || expect.cull_lights || expect.shadows)
+      << "the default options would take the generic path";
   std::vector<CompileOptions> specialised{CompileOptions{}};
-  if (expect.cull_lights) {
-    if (specialised_shading) specialised.push_back({.specialise = true, .cull_lights = false});
-    specialised.push_back({.specialise = false, .cull_lights = true});
-  }
+  if (specialised_shading) specialised.push_back({.specialise = true, .cull_lights = false, .occluder_hints = false});
+  if (expect.cull_lights) specialised.push_back({.specialise = false, .cull_lights = true, .occluder_hints = false});
+  if (expect.shadows) specialised.push_back({.specialise = false, .cull_lights = false, .occluder_hints = true});
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
     const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
-                             (options.cull_lights ? "on" : "off");
+                             (options.cull_lights ? "on" : "off") + ", hints " + (options.occluder_hints ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
@@ -173,6 +176,83 @@ TEST(Specialisation, CulledWindowedLightsAtLargeCoordinatesGiveTheGenericImage) 
   // padding must cover it.
   expect_identical_to_generic(field(120, Windowed{}, true, 0.3, Vec3(3e4, -2e4, 5e4), 0.9),
                               {.cull_lights = true});
+}
+
+// Shadows cast by meshes (several triangles to a BVH leaf), spheres and boxes, from point and
+// directional lights, everything on: the hints are the only difference from the generic path.
+Scene occluder_scene(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-3, 3), c(0.3, 1);
+  Scene s = field(3, NoAttenuation{}, true, 0.3);
+  s.lights.back().shadows = true;
+  test::add_directional_light(s, {u(rng), -2, u(rng)}, Color(0.3));
+  const int grey = test::add_material(s, Color(0.6), 0.1, 0.7, 0.2, 20);
+  for (int m = 0; m < 4; ++m) {  // a bumpy 6×6 sheet of 72 triangles, hovering over the floor
+    std::vector<Vec3> p;
+    std::vector<glm::ivec3> f;
+    const Vec3 corner(u(rng), 0.2 + c(rng), u(rng));
+    for (int j = 0; j < 7; ++j)
+      for (int i = 0; i < 7; ++i) p.push_back(corner + Vec3(0.25 * i, 0.1 * c(rng), 0.25 * j));
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 6; ++i) {
+        const int a = j * 7 + i;
+        f.push_back({a, a + 7, a + 1});
+        f.push_back({a + 1, a + 7, a + 8});
+      }
+    test::add_mesh(s, p, {}, f, grey);
+  }
+  for (int b = 0; b < 5; ++b) {
+    const Vec3 lo(u(rng), -0.9, u(rng));
+    test::add_box(s, lo, lo + Vec3(c(rng), c(rng), c(rng)), grey);
+  }
+  return s;
+}
+
+TEST(Specialisation, OccluderHintsGiveTheGenericImage) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expect_identical_to_generic(occluder_scene(seed), {.attenuation = false});
+  }
+}
+
+// occluded() with a hint answers as the walk does, ray for ray: shadow rays from a grid of floor
+// points toward each light (and random rays), with one hint per light carried from ray to ray,
+// and hints left by another plan (stale places in this tree). The hints must answer some rays,
+// or this would compare the walk with itself.
+TEST(Specialisation, OccluderHintAnswersAsTheWalkDoes) {
+  const Scene s = occluder_scene(4);
+  const RenderPlan plan = compile(s, s.output);
+  const RenderPlan other = compile(occluder_scene(5), s.output);
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-4, 4);
+  std::uint64_t answered = 0, shadowed = 0, rays = 0;
+  for (const Light& light : s.lights) {
+    OccluderHint hint, stale, random_hint;
+    // A stale hint: the place of an occluder in the other plan's tree.
+    for (int k = 0; k < 200 && stale.at.node < 0; ++k) {
+      const Vec3 q(u(rng), -1, u(rng));
+      occluded(other, {q, glm::normalize(Vec3(0, 1, 0) + 0.3 * Vec3(u(rng), 0, u(rng)))}, 1e-9, 1e30, {}, &stale);
+    }
+    ASSERT_GE(stale.at.node, 0);
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i) {
+        const Vec3 q(-4 + 0.2 * i, -1, -4 + 0.2 * j);
+        const Vec3 to = light.type == LightType::point ? light.position - q : -light.direction;
+        const double d = light.type == LightType::point ? glm::length(to) : 1e30;
+        const Ray ray{q, glm::normalize(to)};
+        const bool walk = occluded(plan, ray, 1e-9, d, {});
+        OccluderHint from_stale = stale;
+        ASSERT_EQ(occluded(plan, ray, 1e-9, d, {}, &hint), walk) << "(" << i << ", " << j << ")";
+        ASSERT_EQ(occluded(plan, ray, 1e-9, d, {}, &from_stale), walk) << "stale hint, (" << i << ", " << j << ")";
+        const Ray random{Vec3(u(rng), u(rng) / 4, u(rng)), glm::normalize(Vec3(u(rng), u(rng), u(rng)))};
+        ASSERT_EQ(occluded(plan, random, 1e-9, 20, {}, &random_hint), occluded(plan, random, 1e-9, 20, {}));
+        shadowed += walk;
+        rays += 2;
+      }
+    answered += hint.answered;
+  }
+  EXPECT_GT(shadowed, 100u) << "too few shadow rays are occluded to test the hints";
+  EXPECT_GT(answered, shadowed / 2) << "the hints answered " << answered << " of " << rays << " rays";
 }
 
 TEST(Specialisation, CullingRendersBitIdenticalForAnyThreadCount) {
