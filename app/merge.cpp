@@ -8,6 +8,7 @@
 
 #include "image/image_io.h"
 #include "image/image_library.h"
+#include "scene/loader.h"
 #include "scene/text.h"
 
 namespace phong {
@@ -111,7 +112,18 @@ int run_merge(const MergeCommand& c) {
       }
       if (channels.empty())
         return fail({{path, "is not an image phong writes (channels R, G, B, and with --layers ambient.R … id)"}});
-      if (tile.file_format == "openexr" && whole.width > 0 && whole.height > 0) {
+      // The whole image's size comes from the file: held to the renderer's limit before anything
+      // is allocated for it.
+      if (tile.file_format == "openexr") {
+        const bool sides = whole.width >= 1 && whole.height >= 1 && whole.width <= kMaxImageSide &&
+                           whole.height <= kMaxImageSide;
+        const std::string e = sides ? image_size_error(whole.width, whole.height)
+                                    : "sides must be 1 to " + std::to_string(kMaxImageSide) + " pixels";
+        if (!e.empty())
+          return fail({{path, "its whole image (display window) is " + std::to_string(whole.width) + "x" +
+                                  std::to_string(whole.height) + ": " + e}});
+      }
+      if (tile.file_format == "openexr") {
         merged.width = whole.width;
         merged.height = whole.height;
         const auto pixels = static_cast<std::size_t>(whole.width) * static_cast<std::size_t>(whole.height);

@@ -340,6 +340,9 @@ PY
       "$work/left.exr" "$work/half16.exr"
     expect_refused "whole.png: error: a tile must be an OpenEXR file" "$work/whole.png"
     expect_refused "cannot read image" "$work/left.exr" "$work/missing.exr"
+    # A file's display window is held to the renderer's limit before anything is allocated.
+    oiiotool --create 10x10 3 -d float --fullsize 20000x20000+0+0 -o "$work/huge.exr" || fail "oiiotool"
+    expect_refused "huge.exr: error: its whole image (display window) is 20000x20000: sides must be 1 to 16384" "$work/huge.exr"
     "$phong" merge "$work/left.exr" "$work/right.exr" -o "$work/out.exr" || fail "a good pair: exit $?"
     [ "$(ls -A "$work" | grep -c tmp)" -eq 0 ] || fail "stray files: $(ls -A "$work")"
     ;;
