@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 
 
 #include <CLI/CLI.hpp>
@@ -111,8 +112,9 @@ struct BatchPlace {
 
 // One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
 // A scene too big for this machine's memory (or for the renderer's 32-bit indices) is an
-// error naming the scene, not a crash; nothing is written then.
-bool render_image(const phong::Scene& scene, const std::string& scene_file, const phong::Output& output,
+// error naming the scene, not a crash; nothing is written then. The scene's last image
+// (`last`) consumes its objects (compile(Scene&&)), so a big mesh is not held twice.
+bool render_image(phong::Scene& scene, bool last, const std::string& scene_file, const phong::Output& output,
                   const std::string& path, const RenderArgs& args, phong::WorkerPool& pool, double load_s,
                   const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
   const auto t1 = Clock::now();
@@ -126,7 +128,7 @@ bool render_image(const phong::Scene& scene, const std::string& scene_file, cons
   };
   std::atomic<int> tiles{0};  // set by the render threads
   try {
-    plan = phong::compile(scene, output);
+    plan = last ? phong::compile(std::move(scene), output) : phong::compile(scene, output);
     build_s = seconds_since(t1);
     const auto t2 = Clock::now();
     progress.begin(path);
@@ -221,6 +223,9 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
     }
     args.overrides.apply(loaded.scene);
     double load_s = seconds_since(t0);  // counted in the first image of the scene only
+    std::size_t last = 0;  // the last of the scene's sizes this shard renders
+    for (std::size_t size_index = 0; size_index < sizes.size(); ++size_index)
+      if (shard.has(first + static_cast<long long>(size_index))) last = size_index;
     for (std::size_t size_index = 0; size_index < sizes.size(); ++size_index) {
       if (!shard.has(first + static_cast<long long>(size_index))) continue;
       const auto& size = sizes[size_index];
@@ -254,8 +259,10 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         continue;
       }
       warnings.print(loaded.scene, output);
-      (render_image(loaded.scene, scene_file, output, path, args, pool, load_s, crop, progress, place) ? images
-                                                                                                     : failed)++;
+      (render_image(loaded.scene, size_index == last, scene_file, output, path, args, pool, load_s, crop, progress,
+                    place)
+           ? images
+           : failed)++;
       ++place.done;
       load_s = 0;
     }

@@ -229,7 +229,7 @@ struct Builder {
   std::int32_t build(std::int32_t begin, std::int32_t end, int depth, const Aabb& node_bounds,
                      const Aabb& centroid_bounds) {
     const auto index = static_cast<std::int32_t>(nodes.size());
-    nodes.emplace_back().bounds = node_bounds;
+    nodes.emplace_back().set_bounds(node_bounds);
     const std::int32_t count = end - begin;
 
     int axis = 0;
@@ -332,8 +332,7 @@ struct Builder {
     // memory, which dominate, do not overlap across threads here, and splicing touches more.)
     BvhNode& node = nodes[static_cast<std::size_t>(index)];
     node.offset = right_child;
-    node.count = 0;
-    node.axis = axis;
+    node.count = -1 - axis;
     return index;
   }
 
@@ -380,11 +379,41 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
   b.bin_of_record.resize(count);
   b.nodes.reserve(2 * count - 1);  // a binary tree with at most `count` leaves
   b.build(0, static_cast<std::int32_t>(count), 0, root, root_centroids);
+  bvh.bounds = root;
   return bvh;
 }
 
 Bvh build_bvh(std::span<const Aabb> item_bounds) {
   return build_bvh(item_bounds.size(), [item_bounds](std::size_t i) { return item_bounds[i]; });
+}
+
+namespace {
+
+// `a` if `take`, else `b`, by masking bits: the comparisons below are as good as random to the
+// branch predictor, and a build sets six bounds a node.
+float select(bool take, float a, float b) {
+  const std::uint32_t mask = 0u - static_cast<std::uint32_t>(take);
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) | (std::bit_cast<std::uint32_t>(b) & ~mask));
+}
+
+// std::nextafter(f, −inf) for f neither NaN nor −inf, without its library call: one step of the
+// bit pattern away from zero for f < 0, towards it for f > 0 (+inf steps to FLT_MAX), and
+// −denorm_min for ±0.
+float float_below(float f) {
+  const auto bits = std::bit_cast<std::int32_t>(f);
+  return select(f == 0, -std::numeric_limits<float>::denorm_min(), std::bit_cast<float>(bits - ((bits >> 31) | 1)));
+}
+
+}  // namespace
+
+void BvhNode::set_bounds(const Aabb& exact) {
+  // The nearest float, stepped once outwards if it fell inside (a double beyond the float range
+  // converts to ±inf, stepped to ±FLT_MAX where that is outside).
+  for (int a = 0; a < 3; ++a) {
+    const float l = static_cast<float>(exact.lo[a]), h = static_cast<float>(exact.hi[a]);
+    lo[a] = select(l > exact.lo[a], float_below(l), l);
+    hi[a] = select(h < exact.hi[a], -float_below(-h), h);
+  }
 }
 
 RayBoxTest::RayBoxTest(const Ray& ray) : origin(ray.origin) {

@@ -17,19 +17,37 @@
 
 namespace phong {
 
+// A node's box is stored in single precision, rounded outwards from the box the builder grows
+// in double precision (half the memory: 32 B a node, ~50 MB less at 1.3 M triangles). It holds
+// every point of that box, and the slab test only admits more for a bigger box, so the
+// traversal still visits every leaf the exact box admits; the item tests, in double
+// precision, decide the hits.
 struct BvhNode {
-  Aabb bounds;
+  glm::vec3 lo{0}, hi{0};
   std::int32_t offset = 0;  // leaf: first index into Bvh::items; inner: index of the right child
-  std::int32_t count = 0;   // leaf: number of items (> 0); inner: 0
-  std::int32_t axis = 0;    // inner: split axis, to visit the nearer child first
-};
+  std::int32_t count = 0;   // leaf: number of items (> 0); inner: −1 − split axis (< 0)
 
-// Both arrays are large for big meshes (~1.2 nodes of 64 B per triangle): LargeBufferAllocator
+  // inner: the split axis, to visit the nearer child first
+  int axis() const { return -1 - count; }
+  // The stored box, exactly (every float is a double).
+  Aabb bounds() const {
+    Aabb b;
+    b.lo = glm::dvec3(lo);
+    b.hi = glm::dvec3(hi);
+    return b;
+  }
+  // Stores the smallest single-precision box that holds `exact`.
+  void set_bounds(const Aabb& exact);
+};
+static_assert(sizeof(BvhNode) == 32, "two nodes to a cache line");
+
+// Both arrays are large for big meshes (~1.2 nodes of 32 B per triangle): LargeBufferAllocator
 // maps them as huge pages, since touching fresh 4 KiB pages one at a time cost more here than
 // building the tree.
 struct Bvh {
   std::vector<BvhNode, LargeBufferAllocator<BvhNode>> nodes;
   std::vector<std::int32_t, LargeBufferAllocator<std::int32_t>> items;  // item indices, leaf ranges point into this
+  Aabb bounds;  // the root's exact box: the union of every item's box, grown in item order
 
   bool empty() const { return nodes.empty(); }
 };
@@ -88,7 +106,7 @@ bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max
   bool found = false;
   for (;;) {
     const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
-    if (test.hits(n.bounds, t_min, t_max)) {
+    if (test.hits(n.bounds(), t_min, t_max)) {
       if (n.count > 0) {
         for (std::int32_t i = 0; i < n.count; ++i) {
           if (hit_item(bvh.items[static_cast<std::size_t>(n.offset + i)], t_max)) {
@@ -97,7 +115,7 @@ bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max
             if constexpr (any_hit) return true;
           }
         }
-      } else if (test.dir_neg[n.axis]) {
+      } else if (test.dir_neg[n.axis()]) {
         stack[top++] = node + 1;
         node = n.offset;
         continue;
@@ -128,8 +146,9 @@ void visit_containing(const Bvh& bvh, const Vec3& p, Visit&& visit) {
   std::int32_t node = 0;
   for (;;) {
     const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
-    const bool inside = p.x >= n.bounds.lo.x && p.x <= n.bounds.hi.x && p.y >= n.bounds.lo.y &&
-                        p.y <= n.bounds.hi.y && p.z >= n.bounds.lo.z && p.z <= n.bounds.hi.z;
+    const Aabb b = n.bounds();
+    const bool inside =
+        p.x >= b.lo.x && p.x <= b.hi.x && p.y >= b.lo.y && p.y <= b.hi.y && p.z >= b.lo.z && p.z <= b.hi.z;
     if (inside) {
       if (n.count > 0) {
         for (std::int32_t i = 0; i < n.count; ++i) visit(bvh.items[static_cast<std::size_t>(n.offset + i)]);

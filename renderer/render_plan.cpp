@@ -98,7 +98,7 @@ void build_acceleration(RenderPlan& plan) {
   const ItemRefs refs(plan);
   plan.bvh = build_bvh(refs.size(), [&](std::size_t item) { return prim_bounds(plan, refs[item]); });
   // The root's box is the union of every item's box, grown in item order.
-  Aabb extent = plan.bvh.empty() ? Aabb{} : plan.bvh.nodes[0].bounds;
+  Aabb extent = plan.bvh.bounds;
   store_in_leaf_order(plan, refs);
 
   extent.grow(plan.camera.origin);
@@ -152,9 +152,9 @@ void build_light_culling(RenderPlan& plan) {
   if (plan.cull_lights) plan.light_bvh = build_bvh(bounds);
 }
 
-}  // namespace
-
-RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options) {
+// Both compile overloads; `consumed`, if given, is the scene, whose objects are released once
+// compiled.
+RenderPlan compile_scene(const Scene& scene, const Output& output, const CompileOptions& options, Scene* consumed) {
   RenderPlan plan;
   plan.width = output.width;
   plan.height = output.height;
@@ -177,8 +177,19 @@ RenderPlan compile(const Scene& scene, const Output& output, const CompileOption
   if (options.cull_lights) build_light_culling(plan);
   plan.occluder_hints = options.occluder_hints;
   compile_objects(scene, plan);
+  if (consumed != nullptr) consumed->objects = {};  // frees the arrays, unlike clear()
   build_acceleration(plan);
   return plan;
+}
+
+}  // namespace
+
+RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options) {
+  return compile_scene(scene, output, options, nullptr);
+}
+
+RenderPlan compile(Scene&& scene, const Output& output, const CompileOptions& options) {
+  return compile_scene(scene, output, options, &scene);
 }
 
 PlanStats stats_of(const RenderPlan& plan) {

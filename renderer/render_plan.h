@@ -93,6 +93,11 @@ inline constexpr double kEpsilonRelative = 1e-9;
 // the BVH (2^30 or more bounded objects and triangles, or triangle vertices), std::bad_alloc
 // when memory runs out.
 RenderPlan compile(const Scene& scene, const Output& output, const CompileOptions& options = {});
+// The same plan from a scene that is not needed afterwards: its objects are released as soon as
+// they are compiled, before the BVH is built, so a big mesh's scene arrays (positions, normals,
+// faces: ~50 MB at 1.3 M triangles) are not resident beside the BVH build and the trace. The
+// rest of the scene (camera, lights, materials, output) is left as it was.
+RenderPlan compile(Scene&& scene, const Output& output, const CompileOptions& options = {});
 
 // What --stats reports of a plan, so callers need not reach into the BVH.
 struct PlanStats {

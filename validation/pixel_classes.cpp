@@ -67,8 +67,8 @@ class Classifier {
     // POV-Ray's float32 mesh vertices and bounding boxes round each coordinate by up to 2^-24
     // of the largest one: its hit points and edges sit that far from ours.
     double largest = 0;
-    if (!plan.bvh.nodes.empty()) {
-      const Aabb& b = plan.bvh.nodes.front().bounds;
+    if (!plan.bvh.empty()) {
+      const Aabb& b = plan.bvh.bounds;
       for (int a = 0; a < 3; ++a) largest = std::max({largest, std::abs(b.lo[a]), std::abs(b.hi[a])});
     }
     nudge_ = (largest > 0 && std::isfinite(largest) ? largest : plan.scene_size) * kFloat32Slack;

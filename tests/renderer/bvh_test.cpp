@@ -122,6 +122,7 @@ struct ReferenceBuilder {
   std::vector<Vec3> centroids;
   std::vector<std::int32_t> items;
   std::vector<BvhNode> nodes;
+  Aabb root;
 
   int bin_of(std::int32_t item, int axis, const Aabb& cb, double k) const {
     const int b = static_cast<int>((centroids[static_cast<std::size_t>(item)][axis] - cb.lo[axis]) * k);
@@ -137,7 +138,7 @@ struct ReferenceBuilder {
 
   std::int32_t build(std::int32_t begin, std::int32_t end, int depth, const Aabb& nb, const Aabb& cb) {
     const auto index = static_cast<std::int32_t>(nodes.size());
-    nodes.emplace_back().bounds = nb;
+    nodes.emplace_back().set_bounds(nb);
     const std::int32_t count = end - begin;
     int axis = 0;
     const Vec3 extent = cb.hi - cb.lo;
@@ -205,7 +206,7 @@ struct ReferenceBuilder {
       right_child = build(split, end, depth + 1, rb[best], rc[best]);
     }
     nodes[static_cast<std::size_t>(index)].offset = right_child;
-    nodes[static_cast<std::size_t>(index)].axis = axis;
+    nodes[static_cast<std::size_t>(index)].count = -1 - axis;
     return index;
   }
 };
@@ -215,9 +216,9 @@ ReferenceBuilder reference_bvh(std::span<const Aabb> bounds) {
   for (const Aabb& b : bounds) r.centroids.push_back(b.center());
   r.items.resize(bounds.size());
   std::iota(r.items.begin(), r.items.end(), 0);
-  Aabb nb, cb;
-  r.measure(0, static_cast<std::int32_t>(bounds.size()), nb, cb);
-  if (!bounds.empty()) r.build(0, static_cast<std::int32_t>(bounds.size()), 0, nb, cb);
+  Aabb cb;
+  r.measure(0, static_cast<std::int32_t>(bounds.size()), r.root, cb);
+  if (!bounds.empty()) r.build(0, static_cast<std::int32_t>(bounds.size()), 0, r.root, cb);
   return r;
 }
 
@@ -253,6 +254,34 @@ std::vector<Aabb> random_boxes(std::mt19937_64& rng, int count, int shape) {
   return boxes;
 }
 
+// A node's float box is the smallest that holds the double box: each bound is on the outer side
+// of (or at) the exact one, and one float step inwards would cut into it; signed zeros,
+// ±inf (an empty box) and doubles beyond the float range included.
+TEST(Bvh, NodeBoxIsTheTightestFloatBoxAround) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1, 1), exponent(-50, 50);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> values = {0.0, -0.0, 1.0, 0.1, -0.1, 1e-45, 1e-300, -1e-300, 3.5e38, -3.5e38, 1e300, -1e300};
+  for (int i = 0; i < 2000; ++i) values.push_back(unit(rng) * std::pow(2.0, exponent(rng)));
+  for (const double v : values) {
+    Aabb exact;
+    exact.grow(Vec3(v));
+    BvhNode node;
+    node.set_bounds(exact);
+    const Aabb b = node.bounds();
+    ASSERT_TRUE(b.lo.x <= v && b.hi.x >= v) << v;
+    EXPECT_GT(std::nextafter(node.lo.x, std::numeric_limits<float>::infinity()), v) << v;
+    EXPECT_LT(std::nextafter(node.hi.x, -std::numeric_limits<float>::infinity()), v) << v;
+    if (v == 0) {
+      EXPECT_EQ(std::signbit(node.lo.x), std::signbit(v)) << v;
+      EXPECT_EQ(std::signbit(node.hi.x), std::signbit(v)) << v;
+    }
+  }
+  BvhNode empty;
+  empty.set_bounds(Aabb{});
+  EXPECT_TRUE(empty.bounds().lo == Vec3(kInf) && empty.bounds().hi == Vec3(-kInf));
+}
+
 TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
   std::mt19937_64 rng(2024);
   for (int shape = 0; shape < 5; ++shape) {
@@ -261,15 +290,14 @@ TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
       const ReferenceBuilder expected = reference_bvh(boxes);
       const Bvh bvh = build_bvh(boxes);
       ASSERT_EQ(bvh.nodes.size(), expected.nodes.size()) << "shape " << shape << ", " << count << " boxes";
+      // Bit for bit, so a bound's sign of zero counts too.
+      ASSERT_EQ(std::memcmp(&bvh.bounds, &expected.root, sizeof(Aabb)), 0) << "shape " << shape;
       for (std::size_t i = 0; i < bvh.nodes.size(); ++i) {
         const BvhNode &a = bvh.nodes[i], &b = expected.nodes[i];
-        // Bit for bit, so a bound's sign of zero counts too.
-        ASSERT_EQ(std::memcmp(&a.bounds, &b.bounds, sizeof(Aabb)), 0) << "shape " << shape << ", node " << i;
+        ASSERT_EQ(std::memcmp(&a.lo, &b.lo, sizeof a.lo), 0) << "shape " << shape << ", node " << i;
+        ASSERT_EQ(std::memcmp(&a.hi, &b.hi, sizeof a.hi), 0) << "shape " << shape << ", node " << i;
         ASSERT_EQ(a.offset, b.offset) << "shape " << shape << ", node " << i;
-        ASSERT_EQ(a.count, b.count) << "shape " << shape << ", node " << i;
-        if (a.count == 0) {
-          ASSERT_EQ(a.axis, b.axis) << "shape " << shape << ", node " << i;
-        }
+        ASSERT_EQ(a.count, b.count) << "shape " << shape << ", node " << i << " (an inner node's: its axis)";
       }
       ASSERT_TRUE(std::equal(bvh.items.begin(), bvh.items.end(), expected.items.begin(), expected.items.end()));
     }
@@ -296,10 +324,11 @@ bool contains(const Aabb& outer, const Aabb& inner) {
 // The structure traverse() relies on (bvh.h): nodes in depth-first order (a left child right
 // after its parent, the right child after the whole left subtree), every item in exactly one
 // leaf, every item's box inside its leaf's box and every child's box inside its parent's, each
-// box the tight union of what it holds, leaves of 1…4 items (kMaxLeafItems in bvh.cpp) unless
-// every centroid in the leaf is the same point (nothing left to split) or the leaf is at the
-// builder's depth limit kMaxBvhDepth (which keeps traverse()'s stack from overflowing; flat
-// boxes, whose SAH costs are all 0, reach it), and no node deeper than that.
+// box the tight union of what it holds (rounded outwards to floats), leaves of 1…4 items
+// (kMaxLeafItems in bvh.cpp) unless every centroid in the leaf is the same point (nothing left
+// to split) or the leaf is at the builder's depth limit kMaxBvhDepth (which keeps traverse()'s
+// stack from overflowing; flat boxes, whose SAH costs are all 0, reach it), and no node deeper
+// than that.
 void expect_valid_tree(const Bvh& bvh, const std::vector<Aabb>& boxes, const std::string& what) {
   const std::size_t n = boxes.size();
   if (n == 0) {
@@ -335,29 +364,31 @@ void expect_valid_tree(const Bvh& bvh, const std::vector<Aabb>& boxes, const std
         ASSERT_LT(static_cast<std::size_t>(item), n) << what;
         ++in_leaves[static_cast<std::size_t>(item)];
         const Aabb& b = boxes[static_cast<std::size_t>(item)];
-        EXPECT_TRUE(contains(node.bounds, b)) << what << ": item " << item << " sticks out of leaf " << f.node;
+        EXPECT_TRUE(contains(node.bounds(), b)) << what << ": item " << item << " sticks out of leaf " << f.node;
         items_box.grow(b);
         centroids.grow(b.center());
       }
-      EXPECT_TRUE(items_box.lo == node.bounds.lo && items_box.hi == node.bounds.hi)
-          << what << ": leaf " << f.node << "'s box is not the union of its items' boxes";
+      BvhNode tight;
+      tight.set_bounds(items_box);
+      EXPECT_TRUE(tight.lo == node.lo && tight.hi == node.hi)
+          << what << ": leaf " << f.node << "'s box is not the union of its items' boxes, rounded outwards";
       if (node.count > 4 && f.depth < kMaxBvhDepth) {
         EXPECT_TRUE(centroids.lo == centroids.hi)
             << what << ": leaf " << f.node << " holds " << node.count << " items with distinct centroids";
       }
     } else {
-      ASSERT_EQ(node.count, 0) << what;
       const std::int32_t left = f.node + 1, right = node.offset;
       ASSERT_GT(right, left) << what << ": inner node " << f.node;
       ASSERT_LT(static_cast<std::size_t>(right), bvh.nodes.size()) << what << ": inner node " << f.node;
-      ASSERT_TRUE(node.axis >= 0 && node.axis <= 2) << what;
-      const Aabb& lb = bvh.nodes[static_cast<std::size_t>(left)].bounds;
-      const Aabb& rb = bvh.nodes[static_cast<std::size_t>(right)].bounds;
-      EXPECT_TRUE(contains(node.bounds, lb)) << what << ": left child of " << f.node << " sticks out";
-      EXPECT_TRUE(contains(node.bounds, rb)) << what << ": right child of " << f.node << " sticks out";
+      ASSERT_TRUE(node.axis() >= 0 && node.axis() <= 2) << what;
+      const Aabb lb = bvh.nodes[static_cast<std::size_t>(left)].bounds();
+      const Aabb rb = bvh.nodes[static_cast<std::size_t>(right)].bounds();
+      EXPECT_TRUE(contains(node.bounds(), lb)) << what << ": left child of " << f.node << " sticks out";
+      EXPECT_TRUE(contains(node.bounds(), rb)) << what << ": right child of " << f.node << " sticks out";
+      // Rounding outwards is monotone, so it commutes with the union.
       Aabb children = lb;
       children.grow(rb);
-      EXPECT_TRUE(children.lo == node.bounds.lo && children.hi == node.bounds.hi)
+      EXPECT_TRUE(children.lo == node.bounds().lo && children.hi == node.bounds().hi)
           << what << ": node " << f.node << "'s box is not the union of its children's";
       stack.push_back({right, f.depth + 1});  // popped after the whole left subtree
       stack.push_back({left, f.depth + 1});

@@ -284,15 +284,15 @@ TEST(Transform, RoundKindsUnderRotationAndNonUniformScaleAreTheObjectAnswerMappe
 TEST(Bounds, AxisAlignedRoundKindsHaveTheirExactBox) {
   // The cylinder along y, radius 1, 0 ≤ y ≤ 2: [−1, 1] × [0, 2] × [−1, 1]; the disc in z = 0 of
   // radius 2: [−2, 2]² × {0}.
-  const Aabb c = plan_of(cylinder()).bvh.nodes[0].bounds;
+  const Aabb c = plan_of(cylinder()).bvh.bounds;
   expect_vec_near(c.lo, {-1, 0, -1}, kExact, "cylinder lo");
   expect_vec_near(c.hi, {1, 2, 1}, kExact, "cylinder hi");
-  const Aabb d = plan_of(disc()).bvh.nodes[0].bounds;
+  const Aabb d = plan_of(disc()).bvh.bounds;
   expect_vec_near(d.lo, {-2, -2, 0}, kExact, "disc lo");
   expect_vec_near(d.hi, {2, 2, 0}, kExact, "disc hi");
   // An oblique axis a: around each end disc r·√(1 − a_i²) on axis i.
   const Vec3 base(1, 2, 3), cap(2, 4, 5), a = glm::normalize(cap - base);
-  const Aabb o = plan_of(Cylinder{base, cap, 0.5, false}).bvh.nodes[0].bounds;
+  const Aabb o = plan_of(Cylinder{base, cap, 0.5, false}).bvh.bounds;
   for (int i = 0; i < 3; ++i) {
     const double half = 0.5 * std::sqrt(1 - a[i] * a[i]);
     EXPECT_NEAR(o.lo[i], std::min(base[i], cap[i]) - half, kExact) << "axis " << i;
@@ -309,7 +309,7 @@ TEST(Bounds, ContainSampledSurfacePointsUnderRandomTransforms) {
     const Mat4 m = glm::rotate(Mat4(1.0), turn(rng), glm::normalize(Vec3(u(rng), u(rng), u(rng) + 2))) *
                    glm::scale(Mat4(1.0), Vec3(pos(rng), pos(rng), pos(rng)));
     const Cone shape{base, r0, cap, r1, false};
-    const Aabb b = plan_of(shape, m).bvh.nodes[0].bounds;
+    const Aabb b = plan_of(shape, m).bvh.bounds;
     // Points of the side and of the rims: base + z·axis + ρ(z)·(cos θ·u + sin θ·v).
     const Vec3 axis = glm::normalize(cap - base);
     Vec3 pu, pv;
