@@ -21,6 +21,7 @@ packages=(
   fonts-dejavu-core                      # the labels of the heatmap's legend (OIIO render_text)
   chromium                               # the check that the validation index.html shows every image
   help2man                               # the man page (build/phong.1, installed by cmake --install)
+  slurm-wlm munge parallel               # the cluster recipes' tests: a private single-node Slurm cluster, GNU parallel
 )
 if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
   sudo_cmd=""
