@@ -115,7 +115,7 @@ struct BatchPlace {
 // error naming the scene, not a crash; nothing is written then. The scene's last image
 // (`last`) consumes its objects (compile(Scene&&)), so a big mesh is not held twice.
 bool render_image(phong::Scene& scene, bool last, const std::string& scene_file, const phong::Output& output,
-                  const std::string& path, const RenderArgs& args, phong::WorkerPool& pool, double load_s,
+                  const std::string& path, const std::string& identity, const RenderArgs& args, phong::WorkerPool& pool, double load_s,
                   const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
   const auto t1 = Clock::now();
   phong::RenderPlan plan;
@@ -160,8 +160,8 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
   const double wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)
 
   const auto t3 = Clock::now();
-  const phong::Diagnostics errors =
-      phong::write_render_output(image, path, {.bits = args.bits, .layers = args.layers}, args.io);
+  const phong::Diagnostics errors = phong::write_render_output(
+      image, path, {.bits = args.bits, .layers = args.layers, .identity = identity}, args.io);
   if (!errors.empty()) {
     report(errors);
     return false;
@@ -215,7 +215,8 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
     for (long long k = first; k < first + per_scene; ++k) any = any || shard.has(k);
     if (!any) continue;  // another shard's scene: not even loaded
     const auto t0 = Clock::now();
-    phong::LoadResult loaded = phong::load_render_scene(scene_file);  // "-": standard input
+    std::uint64_t text_hash = 0;
+    phong::LoadResult loaded = phong::load_render_scene(scene_file, text_hash);  // "-": standard input
     if (!loaded.ok()) {
       report(loaded.errors);
       for (long long k = first; k < first + per_scene; ++k) failed += shard.has(k);
@@ -259,7 +260,8 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         continue;
       }
       warnings.print(loaded.scene, output);
-      (render_image(loaded.scene, size_index == last, scene_file, output, path, args, pool, load_s, crop, progress,
+      (render_image(loaded.scene, size_index == last, scene_file, output, path,
+                    phong::image_identity(text_hash, output), args, pool, load_s, crop, progress,
                     place)
            ? images
            : failed)++;

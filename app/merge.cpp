@@ -50,7 +50,7 @@ bool overlap(const ImageData& a, const ImageData& b) {
 struct Whole {
   int width = 0, height = 0;
   std::vector<std::string> channel_names;
-  std::string data_type, compression;
+  std::string data_type, compression, identity;
   bool layers = false;
 };
 
@@ -68,6 +68,10 @@ std::string mismatch(const ImageData& tile, const Whole& whole, const std::strin
   if (tile.data_type != whole.data_type)
     return "holds " + tile.data_type + " samples, " + first + " " + whole.data_type +
            ": render every tile with the same --bits";
+  if (tile.identity != whole.identity)
+    return "is a tile of another image than " + first + " (" + (tile.identity.empty() ? "none" : tile.identity) +
+           " against " + (whole.identity.empty() ? "none" : whole.identity) +
+           ": scene file hash, size, samples): every tile must come from one scene file at one --size and --samples";
   if (tile.compression != whole.compression)
     return "is compressed with " + tile.compression + ", " + first + " with " + whole.compression +
            ": render every tile with the same --compression";
@@ -96,7 +100,8 @@ int run_merge(const MergeCommand& c) {
     Diagnostics errors;
     if (!read_image(path, tile, errors)) return fail(errors);
     if (windows.empty()) {
-      whole = {tile.full_width, tile.full_height, tile.channel_names, tile.data_type, tile.compression, false};
+      whole = {tile.full_width, tile.full_height, tile.channel_names, tile.data_type, tile.compression, tile.identity,
+               false};
       // The file's channels in its own order (OpenEXR sorts layers by name), each matched to
       // its buffer: the colour alone, or every layer.
       for (const bool layers : {false, true}) {
@@ -174,6 +179,7 @@ int run_merge(const MergeCommand& c) {
   const std::string ext = lower_extension(c.output);
   WriteOptions options;
   options.bits = c.bits;
+  options.identity = whole.identity;  // the whole image's, so that its file is the whole render's
   if (ext == ".exr") {
     if (options.bits == 0) options.bits = whole.data_type == "half" ? 16 : 32;
     options.layers = whole.layers;

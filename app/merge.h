@@ -1,7 +1,8 @@
 // `phong merge TILES.exr... -o OUT`: tiles rendered with `render --crop` (OpenEXR files that
 // record their place, the data window, in the whole image, the display window) assembled into
-// the whole image. The tiles must cover it exactly: same whole-image size, channels, sample
-// type and compression, inside it, no two overlapping, no pixel left out. The merged image is
+// the whole image. The tiles must cover it exactly: of one image (the same "phong:image"
+// identity: scene file, size and samples, app/render_io.h), with the same channels, sample type
+// and compression, inside it, no two overlapping, no pixel left out. The merged image is
 // the whole render's bit for bit (a merged .exr is byte-identical to `render -o whole.exr`
 // with the same options; a .png from float tiles to `render -o whole.png`).
 #pragma once

@@ -6,7 +6,9 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <iterator>
+#include <string_view>
 #include <algorithm>
 #include <iostream>
 
@@ -54,12 +56,34 @@ Diagnostics check_render_io(const std::vector<std::string>& scenes, const std::s
   return errors;
 }
 
-LoadResult load_render_scene(const std::string& scene_file) {
-  if (scene_file != kStandardStream) return load_scene_file(scene_file);
+// FNV-1a, 64 bits.
+std::uint64_t text_hash_of(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  return h;
+}
+
+LoadResult load_render_scene(const std::string& scene_file, std::uint64_t& text_hash) {
+  if (scene_file != kStandardStream) {
+    LoadResult r = load_scene_file(scene_file);
+    if (r.ok()) {  // the bytes just parsed, read again for their hash (a scene file is small)
+      std::ifstream in(scene_file, std::ios::binary);
+      text_hash = text_hash_of(std::string(std::istreambuf_iterator<char>(in), {}));
+    }
+    return r;
+  }
   std::string text(std::istreambuf_iterator<char>(std::cin), {});
   if (std::cin.bad()) return {{}, {{kStdinName, "cannot read standard input"}}};
+  text_hash = text_hash_of(text);
   // The name has no folder part: mesh paths resolve against the current directory.
   return load_scene_text(text, kStdinName);
+}
+
+std::string image_identity(std::uint64_t text_hash, const Output& output) {
+  char text[80];
+  std::snprintf(text, sizeof text, "%016llx %dx%d %dx%d", static_cast<unsigned long long>(text_hash), output.width,
+                output.height, output.samples, output.samples);
+  return text;
 }
 
 Diagnostics write_render_output(const ImageLayers& image, const std::string& path, WriteOptions options,

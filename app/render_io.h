@@ -4,6 +4,7 @@
 // the image).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,16 @@ void add_render_io_options(CLI::App& render, RenderIo& io);
 Diagnostics check_render_io(const std::vector<std::string>& scenes, const std::string& output, const RenderIo& io);
 
 // The scene file, or for `-` the scene read from standard input, named "<stdin>" in messages;
-// its relative mesh paths are then relative to the current directory.
-LoadResult load_render_scene(const std::string& scene_file);
+// its relative mesh paths are then relative to the current directory. `text_hash` receives the
+// FNV-1a hash of the scene's bytes (for image_identity).
+LoadResult load_render_scene(const std::string& scene_file, std::uint64_t& text_hash);
+
+// What makes two renders one image, written into its file (WriteOptions::identity): the scene
+// file's bytes (their hash, not its path, so nodes with other folders agree) and the output's
+// size and samples; "3f2a…c1 1920x1080 2x2". Every --crop of an image has the whole image's, so
+// phong merge can refuse tiles of another scene or size or sample count. Mesh files the scene
+// refers to are not part of it.
+std::string image_identity(std::uint64_t text_hash, const Output& output);
 
 // write_image, or for `-` the image's bytes in --format to standard output.
 Diagnostics write_render_output(const ImageLayers& image, const std::string& path, WriteOptions options,

@@ -106,6 +106,7 @@ Diagnostics prepare(const ImageLayers& image, const std::string& name, const std
   if (options.layers) spec.channelformats.assign(static_cast<std::size_t>(nc), format);
   spec.attribute("oiio:ColorSpace", srgb || options.display_encoded ? "sRGB" : "linear");
   spec.attribute("Software", "phong");
+  if (!options.identity.empty()) spec.attribute("phong:image", options.identity);
   // No time stamp: OpenImageIO's EXR and TIFF writers add the current time as "DateTime"
   // unless the spec holds that attribute; as an integer it is there but neither writes it (the
   // EXR writer drops a DateTime that is not a string, the TIFF writer writes only a string).
@@ -219,6 +220,7 @@ bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {
   out.data_type = buf.nativespec().format.c_str();
   out.color_space = buf.spec().get_string_attribute("oiio:ColorSpace");
   out.compression = buf.spec().get_string_attribute("compression");
+  out.identity = buf.spec().get_string_attribute("phong:image");
   return true;
 }
 

@@ -29,6 +29,7 @@ struct WriteOptions {
   bool layers = false;  // write every layer (EXR only)
   bool display_encoded = false;  // values are sRGB-encoded already (e.g. a colour map): write as is
   std::string compression{};     // EXR only, one of kExrCompressions; "": kDefaultExrCompression
+  std::string identity{};        // written as the attribute "phong:image" unless empty (app/render_io.h)
 };
 
 // The channels of an image file as phong writes them, in this order: R, G, B, then with the
@@ -89,6 +90,8 @@ struct ImageData {
   std::string color_space;
   // OpenEXR: the file's compression ("none", "zip", …); "" for other formats.
   std::string compression;
+  // The attribute "phong:image" (WriteOptions::identity), or "" if the file has none.
+  std::string identity;
 };
 
 // Reads the whole image, or returns false with a diagnostic.

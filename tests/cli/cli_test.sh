@@ -339,6 +339,11 @@ PY
     expect_refused "half16.exr: error: holds half samples, $work/left.exr float: render every tile with the same --bits" \
       "$work/left.exr" "$work/half16.exr"
     expect_refused "whole.png: error: a tile must be an OpenEXR file" "$work/whole.png"
+    # Tiles of another image of the same size: another scene, other samples (phong:image).
+    "$phong" render "$src/scenes/02-diffuse.json" -o "$work/scene2.exr" --size 40x30 --crop 20,0,40,30 || fail "scene 2"
+    "$phong" render "$scene" -o "$work/samples2.exr" --size 40x30 --crop 20,0,40,30 --samples 2 || fail "samples 2"
+    expect_refused "scene2.exr: error: is a tile of another image than $work/left.exr" "$work/left.exr" "$work/scene2.exr"
+    expect_refused "samples2.exr: error: is a tile of another image than $work/left.exr" "$work/left.exr" "$work/samples2.exr"
     expect_refused "cannot read image" "$work/left.exr" "$work/missing.exr"
     # A file's display window is held to the renderer's limit before anything is allocated.
     oiiotool --create 10x10 3 -d float --fullsize 20000x20000+0+0 -o "$work/huge.exr" || fail "oiiotool"
