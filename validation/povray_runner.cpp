@@ -7,6 +7,7 @@
 #include <fstream>
 #include <mutex>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include <fcntl.h>
@@ -42,8 +43,23 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
 
 }  // namespace
 
-Diagnostics run_povray(const fs::path& povray, std::vector<std::string> args, const fs::path& input,
-                       const fs::path& output, const fs::path& log) {
+namespace {
+
+// POV-Ray 3.7 gives up when its render thread has not started within a fixed time, which
+// happens on a loaded machine ("Timed out waiting for worker thread startup", exit status 1,
+// nothing rendered): such a run is started again, up to this many times in all.
+constexpr int kStartupAttempts = 3;
+constexpr std::string_view kStartupTimeout = "Timed out waiting for worker thread startup";
+
+bool startup_timed_out(const fs::path& log) {
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);)
+    if (line.find(kStartupTimeout) != std::string::npos) return true;
+  return false;
+}
+
+Diagnostics run_povray_once(const fs::path& povray, std::vector<std::string>& args, const fs::path& input,
+                            const fs::path& output, const fs::path& log, int attempt) {
   std::vector<char*> argv;
   std::string program = povray.string();
   argv.push_back(program.data());
@@ -73,10 +89,21 @@ Diagnostics run_povray(const fs::path& povray, std::vector<std::string> args, co
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string how = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
                                                 : "exited with status " + std::to_string(WEXITSTATUS(status));
-    return {{input.string(), "POV-Ray " + how + "; log " + log.string() + ":" + log_tail(log, 12)}};
+    const std::string attempts = attempt > 1 ? " (attempt " + std::to_string(attempt) + ")" : "";
+    return {{input.string(), "POV-Ray " + how + attempts + "; log " + log.string() + ":" + log_tail(log, 12)}};
   }
   if (!fs::exists(output)) return {{input.string(), "POV-Ray wrote no image; log " + log.string() + ":" + log_tail(log, 12)}};
   return {};
+}
+
+}  // namespace
+
+Diagnostics run_povray(const fs::path& povray, std::vector<std::string> args, const fs::path& input,
+                       const fs::path& output, const fs::path& log) {
+  for (int attempt = 1;; ++attempt) {
+    Diagnostics errors = run_povray_once(povray, args, input, output, log, attempt);
+    if (errors.empty() || attempt == kStartupAttempts || !startup_timed_out(log)) return errors;
+  }
 }
 
 void run_povray_jobs(const fs::path& povray, std::vector<PovrayJob>& jobs, int concurrency,

@@ -240,6 +240,39 @@ PY
     [ $code -eq 2 ] || fail "an unwritable report: exit $code: $(cat "$work/out3")"
     grep -q "^report:" "$work/out3" && fail "claims a report it did not write: $(cat "$work/out3")"
     ;;
+  validate_retries_povray_startup_timeouts)
+    # POV-Ray 3.7 gives up on a loaded machine when its render thread is slow to start ("Timed
+    # out waiting for worker thread startup", exit 1): validate starts such a run again, up to 3
+    # times in all. A POV-Ray that times out on the first run of every pass passes; one that
+    # always times out is an error after the third attempt, and one that fails otherwise is not
+    # retried.
+    scene="$src/scenes/validation/01-sphere-plane.json"
+    real=$(command -v povray)
+    fake() {  # NAME CONDITION [EXIT MESSAGE]: a POV-Ray that fails while CONDITION holds ($n: its run of this pass)
+      cat > "$work/$1" <<EOF
+#!/bin/sh
+for a in "\$@"; do case "\$a" in +O*) out="\${a#+O}";; esac; done
+n=\$(cat "\$out.runs" 2>/dev/null || echo 0); n=\$((n + 1)); echo \$n > "\$out.runs"
+if $2; then echo "${4:-Timed out waiting for worker thread startup}"; exit ${3:-1}; fi
+exec "$real" "\$@"
+EOF
+      chmod +x "$work/$1"
+    }
+    fake once '[ $n -eq 1 ]'
+    PHONG_POVRAY="$work/once" "$phong" validate "$scene" --report "$work/r1" --width 32 --height 24 > "$work/out1" 2>&1 ||
+      fail "timed out once per pass: exit $?: $(cat "$work/out1")"
+    grep -q "^PASS 01-sphere-plane" "$work/out1" || fail "no PASS: $(cat "$work/out1")"
+    [ "$(cat "$work"/r1/01-sphere-plane/*.runs | sort -u)" = 2 ] || fail "each pass should have run twice"
+    fake always 'true'
+    PHONG_POVRAY="$work/always" "$phong" validate "$scene" --report "$work/r2" --width 32 --height 24 > "$work/out2" 2>&1
+    code=$?
+    [ $code -eq 2 ] || fail "always timing out: exit $code, expected 2: $(cat "$work/out2")"
+    grep -q "POV-Ray exited with status 1 (attempt 3)" "$work/out2" || fail "no third attempt named: $(cat "$work/out2")"
+    fake other 'true' 3 "Parse Error: no such file"
+    PHONG_POVRAY="$work/other" "$phong" validate "$scene" --report "$work/r3" --width 32 --height 24 > "$work/out3" 2>&1
+    grep -q "POV-Ray exited with status 3;" "$work/out3" || fail "another failure: $(cat "$work/out3")"
+    [ "$(cat "$work"/r3/01-sphere-plane/*.runs | sort -u)" = 1 ] || fail "another failure was retried"
+    ;;
   validate_progress_on_a_terminal_only)
     # On a terminal (script(1) gives it one) a progress line counts scenes and POV-Ray passes;
     # piped, nothing but the results.
