@@ -115,8 +115,8 @@ struct BatchPlace {
 // error naming the scene, not a crash; nothing is written then. The scene's last image
 // (`last`) consumes its objects (compile(Scene&&)), so a big mesh is not held twice.
 bool render_image(phong::Scene& scene, bool last, const std::string& scene_file, const phong::Output& output,
-                  const std::string& path, const std::string& identity, const RenderArgs& args, phong::WorkerPool& pool, double load_s,
-                  const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
+                  const std::string& path, const std::string& identity, const RenderArgs& args,
+                  phong::WorkerPool& pool, double load_s, const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
   const auto t1 = Clock::now();
   phong::RenderPlan plan;
   phong::ImageLayers image;
@@ -210,25 +210,22 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
   int images = 0, failed = 0;
   for (std::size_t scene_index = 0; scene_index < args.scenes.size(); ++scene_index) {
     const std::string& scene_file = args.scenes[scene_index];
-    const long long first = static_cast<long long>(scene_index) * per_scene;
-    bool any = false;
-    for (long long k = first; k < first + per_scene; ++k) any = any || shard.has(k);
-    if (!any) continue;  // another shard's scene: not even loaded
+    std::vector<std::size_t> mine;  // the scene's sizes whose images are this shard's
+    for (std::size_t size_index = 0; size_index < sizes.size(); ++size_index)
+      if (shard.has(static_cast<long long>(scene_index) * per_scene + static_cast<long long>(size_index)))
+        mine.push_back(size_index);
+    if (mine.empty()) continue;  // another shard's scene: not even loaded
     const auto t0 = Clock::now();
     std::uint64_t text_hash = 0;
     phong::LoadResult loaded = phong::load_render_scene(scene_file, text_hash);  // "-": standard input
     if (!loaded.ok()) {
       report(loaded.errors);
-      for (long long k = first; k < first + per_scene; ++k) failed += shard.has(k);
+      failed += static_cast<int>(mine.size());
       continue;
     }
     args.overrides.apply(loaded.scene);
     double load_s = seconds_since(t0);  // counted in the first image of the scene only
-    std::size_t last = 0;  // the last of the scene's sizes this shard renders
-    for (std::size_t size_index = 0; size_index < sizes.size(); ++size_index)
-      if (shard.has(first + static_cast<long long>(size_index))) last = size_index;
-    for (std::size_t size_index = 0; size_index < sizes.size(); ++size_index) {
-      if (!shard.has(first + static_cast<long long>(size_index))) continue;
+    for (const std::size_t size_index : mine) {
       const auto& size = sizes[size_index];
       phong::Output output = loaded.scene.output;
       if (size) {
@@ -242,8 +239,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         ++failed;
         continue;
       }
-      if (crop && (crop->x0 < 0 || crop->y0 < 0 || crop->x1 > output.width || crop->y1 > output.height ||
-                   crop->width() <= 0 || crop->height() <= 0)) {
+      if (crop && !crop->fits(output.width, output.height)) {
         report({{"--crop " + args.crop, "is not a window of " + path + "'s " + std::to_string(output.width) + "x" +
                                             std::to_string(output.height) + " pixels: need 0 ≤ X0 < X1 ≤ " +
                                             std::to_string(output.width) + " and 0 ≤ Y0 < Y1 ≤ " +
@@ -260,7 +256,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         continue;
       }
       warnings.print(loaded.scene, output);
-      (render_image(loaded.scene, size_index == last, scene_file, output, path,
+      (render_image(loaded.scene, size_index == mine.back(), scene_file, output, path,
                     phong::image_identity(text_hash, output), args, pool, load_s, crop, progress,
                     place)
            ? images

@@ -56,9 +56,6 @@ struct Whole {
 
 // Empty when `tile` can be part of `whole` (set from the first tile); else what is wrong.
 std::string mismatch(const ImageData& tile, const Whole& whole, const std::string& first) {
-  if (tile.file_format != "openexr")
-    return "a tile must be an OpenEXR file, which records the tile's place in the whole image (this is " +
-           tile.file_format + "): render the tiles with --crop X0,Y0,X1,Y1 -o TILE.exr";
   if (tile.full_width != whole.width || tile.full_height != whole.height)
     return "is a tile of a " + std::to_string(tile.full_width) + "x" + std::to_string(tile.full_height) + " image; " +
            first + " of a " + std::to_string(whole.width) + "x" + std::to_string(whole.height) + " one";
@@ -99,6 +96,9 @@ int run_merge(const MergeCommand& c) {
     ImageData tile;
     Diagnostics errors;
     if (!read_image(path, tile, errors)) return fail(errors);
+    if (tile.file_format != "openexr")
+      return fail({{path, "a tile must be an OpenEXR file, which records the tile's place in the whole image (this is " +
+                              tile.file_format + "): render the tiles with --crop X0,Y0,X1,Y1 -o TILE.exr"}});
     if (windows.empty()) {
       whole = {tile.full_width, tile.full_height, tile.channel_names, tile.data_type, tile.compression, tile.identity,
                false};
@@ -119,22 +119,18 @@ int run_merge(const MergeCommand& c) {
         return fail({{path, "is not an image phong writes (channels R, G, B, and with --layers ambient.R … id)"}});
       // The whole image's size comes from the file: held to the renderer's limit before anything
       // is allocated for it.
-      if (tile.file_format == "openexr") {
-        const bool sides = whole.width >= 1 && whole.height >= 1 && whole.width <= kMaxImageSide &&
-                           whole.height <= kMaxImageSide;
-        const std::string e = sides ? image_size_error(whole.width, whole.height)
-                                    : "sides must be 1 to " + std::to_string(kMaxImageSide) + " pixels";
-        if (!e.empty())
-          return fail({{path, "its whole image (display window) is " + std::to_string(whole.width) + "x" +
-                                  std::to_string(whole.height) + ": " + e}});
-      }
-      if (tile.file_format == "openexr") {
-        merged.width = whole.width;
-        merged.height = whole.height;
-        const auto pixels = static_cast<std::size_t>(whole.width) * static_cast<std::size_t>(whole.height);
-        for (const ImageChannel& ch : channels)
-          (merged.*ch.buffer).assign(pixels * static_cast<std::size_t>(ch.stride), 0.0f);
-      }
+      const bool sides = whole.width >= 1 && whole.height >= 1 && whole.width <= kMaxImageSide &&
+                         whole.height <= kMaxImageSide;
+      const std::string e = sides ? image_size_error(whole.width, whole.height)
+                                  : "sides must be 1 to " + std::to_string(kMaxImageSide) + " pixels";
+      if (!e.empty())
+        return fail({{path, "its whole image (display window) is " + std::to_string(whole.width) + "x" +
+                                std::to_string(whole.height) + ": " + e}});
+      merged.width = whole.width;
+      merged.height = whole.height;
+      const auto pixels = static_cast<std::size_t>(whole.width) * static_cast<std::size_t>(whole.height);
+      for (const ImageChannel& ch : channels)
+        (merged.*ch.buffer).assign(pixels * static_cast<std::size_t>(ch.stride), 0.0f);
     }
     if (const std::string e = mismatch(tile, whole, windows.empty() ? path : c.tiles.front()); !e.empty())
       return fail({{path, e}});

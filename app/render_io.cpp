@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <iterator>
 #include <string_view>
 #include <algorithm>
@@ -15,6 +14,7 @@
 #include "app/json_text.h"
 #include "image/image_library.h"
 #include "renderer/render_plan.h"
+#include "scene/obj_loader.h"
 
 namespace phong {
 
@@ -64,14 +64,14 @@ std::uint64_t text_hash_of(std::string_view bytes) {
 }
 
 LoadResult load_render_scene(const std::string& scene_file, std::uint64_t& text_hash) {
-  if (scene_file != kStandardStream) {
-    LoadResult r = load_scene_file(scene_file);
-    if (r.ok()) {  // the bytes just parsed, read again for their hash (a scene file is small)
-      std::ifstream in(scene_file, std::ios::binary);
-      text_hash = text_hash_of(std::string(std::istreambuf_iterator<char>(in), {}));
-    }
-    return r;
-  }
+  if (scene_file != kStandardStream)  // load_scene_file's read, with the bytes hashed as they are parsed
+    return load_text_file<LoadResult>(
+        scene_file,
+        [&](std::string_view text, const std::filesystem::path& path) {
+          text_hash = text_hash_of(text);
+          return load_scene_text(text, path);
+        },
+        [&](LoadResult& r) { r.scene.source = scene_file; });
   std::string text(std::istreambuf_iterator<char>(std::cin), {});
   if (std::cin.bad()) return {{}, {{kStdinName, "cannot read standard input"}}};
   text_hash = text_hash_of(text);

@@ -91,8 +91,7 @@ Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
   const PixelWindow window = settings.crop.value_or(PixelWindow{0, 0, plan.width, plan.height});
-  if (window.x0 < 0 || window.y0 < 0 || window.x1 > plan.width || window.y1 > plan.height || window.width() <= 0 ||
-      window.height() <= 0)
+  if (!window.fits(plan.width, plan.height))
     throw std::invalid_argument("crop " + std::to_string(window.x0) + "," + std::to_string(window.y0) + "," +
                                 std::to_string(window.x1) + "," + std::to_string(window.y1) + " is not a window of the " +
                                 std::to_string(plan.width) + "x" + std::to_string(plan.height) + " image");

@@ -23,6 +23,10 @@ struct PixelWindow {
 
   int width() const { return x1 - x0; }
   int height() const { return y1 - y0; }
+  // A non-empty window inside an image of width × height pixels.
+  bool fits(int image_width, int image_height) const {
+    return x0 >= 0 && y0 >= 0 && x1 <= image_width && y1 <= image_height && width() > 0 && height() > 0;
+  }
   bool operator==(const PixelWindow&) const = default;
 };
 

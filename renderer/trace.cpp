@@ -65,7 +65,15 @@ bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max
     hit.t = t_max;
     return intersect_ref(plan, ref, item, ray, t_min, hit);
   };
+  const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
+    if (skipped(kind_of<P>, i)) return false;
+    Hit hit;
+    hit.t = t_max;
+    return intersect_one<P>(plan, i, -1, ray, t_min, hit);
+  });
+  if (unbounded) return true;
   const Bvh& bvh = plan.bvh;
+  if (bvh.empty()) return false;
   const RayBoxTest test(ray);
   if (hint != nullptr && hint->at.node >= 0 && static_cast<std::size_t>(hint->at.node) < bvh.nodes.size()) {
     const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
@@ -75,13 +83,6 @@ bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max
       return true;
     }
   }
-  const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
-    if (skipped(kind_of<P>, i)) return false;
-    Hit hit;
-    hit.t = t_max;
-    return intersect_one<P>(plan, i, -1, ray, t_min, hit);
-  });
-  if (unbounded) return true;
   BvhSlot at;
   const bool found = traverse<true>(bvh, test, t_min, t_max, [&](std::int32_t item, double&) { return blocks(item); }, &at);
   // Lit: forget the hint, so that rays in the light do not pay for trying it.

@@ -30,8 +30,8 @@ struct OccluderHint {
   std::uint64_t answered = 0;  // shadow rays the hint answered (for tests)
 };
 
-// True if something lies on the ray at t in (t_min, t_max). With a hint: tried first, and
-// then set to the occluder the walk finds, or to none when the ray is not occluded.
+// True if something lies on the ray at t in (t_min, t_max). With a hint: tried before the tree
+// walk, and then set to the occluder the walk finds, or to none when the ray is not occluded.
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
               OccluderHint* hint = nullptr);
 

@@ -212,7 +212,7 @@ struct ReferenceBuilder {
 };
 
 ReferenceBuilder reference_bvh(std::span<const Aabb> bounds) {
-  ReferenceBuilder r{bounds, {}, {}, {}};
+  ReferenceBuilder r{bounds, {}, {}, {}, {}};
   for (const Aabb& b : bounds) r.centroids.push_back(b.center());
   r.items.resize(bounds.size());
   std::iota(r.items.begin(), r.items.end(), 0);
