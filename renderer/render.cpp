@@ -35,18 +35,19 @@ class Renderer {
   }
 
   // Tiles are kTileSize squares of the window, row by row from its top left.
-  void render_tile(int tile) {
+  void render_tile(int tile, ShadeScratch& scratch) {
     const int tiles_x = (window_.width() + kTileSize - 1) / kTileSize;
     const int x0 = window_.x0 + (tile % tiles_x) * kTileSize, y0 = window_.y0 + (tile / tiles_x) * kTileSize;
     const int x1 = std::min(x0 + kTileSize, window_.x1), y1 = std::min(y0 + kTileSize, window_.y1);
     for (int j = y0; j < y1; ++j)
-      for (int i = x0; i < x1; ++i) render_pixel(i, j);
+      for (int i = x0; i < x1; ++i) render_pixel(i, j, scratch);
   }
 
  private:
-  void render_pixel(int i, int j) {
+  void render_pixel(int i, int j, ShadeScratch& scratch) {
     const PixelSums sum = sum_samples(
-        plan_, i, j, [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_(plan_, ray, hit, s); },
+        plan_, i, j,
+        [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_(plan_, ray, hit, s, scratch); },
         [](int, int, const Ray&, const Hit&, const Surface*, const Terms*, const Color&) {});
     const auto pixel = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width()) +
                        static_cast<std::size_t>(i - window_.x0);
@@ -116,8 +117,9 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
   const int tiles = renderer.tiles();
   std::atomic<int> next{0}, done{0};
   const std::function<void()> work = [&] {
+    ShadeScratch scratch(plan);  // this thread's, for this render
     for (int tile = next++; tile < tiles; tile = next++) {
-      renderer.render_tile(tile);
+      renderer.render_tile(tile, scratch);
       if (settings.tile_done) settings.tile_done(++done, tiles);
     }
   };

@@ -112,9 +112,8 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
 }
 
 // The lights that may reach P, in ascending index order: every light that is not windowed,
-// and the windowed ones whose padded box holds P. Per thread, so no state is shared.
-const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P) {
-  thread_local std::vector<int> lights;
+// and the windowed ones whose padded box holds P, in `lights`.
+const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P, std::vector<int>& lights) {
   lights.clear();
   const std::size_t always = plan.always_lit.size();
   lights.insert(lights.end(), plan.always_lit.begin(), plan.always_lit.end());
@@ -127,18 +126,9 @@ const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P) {
   return lights;
 }
 
-// Each light's occluder hint, per thread (no state shared): indexed like RenderPlan::lights. A
-// hint left by another plan's render is harmless (any hint is safe, trace.h), so the array is
-// only grown, never reset.
-OccluderHint* occluder_hints(const RenderPlan& plan) {
-  thread_local std::vector<OccluderHint> hints;
-  if (hints.size() < plan.lights.size()) hints.resize(plan.lights.size());
-  return hints.data();
-}
-
 template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord, bool kHints = false>
 inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
-                        [[maybe_unused]] std::vector<LightRecord>* records) {
+                        [[maybe_unused]] ShadeScratch* scratch, [[maybe_unused]] std::vector<LightRecord>* records) {
   const Material& m = plan.materials[static_cast<std::size_t>(surface.material)];
   const Vec3& N = surface.normal;
   const Vec3 V = -ray.direction;
@@ -147,9 +137,9 @@ inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, 
   Terms terms;
   terms.ambient = plan.ambient * m.ka * m.color;  // Ia·Ka·O
   [[maybe_unused]] OccluderHint* hints = nullptr;
-  if constexpr (kHints) hints = occluder_hints(plan);
+  if constexpr (kHints) hints = scratch->hints.data();
   if constexpr (kCull) {
-    for (int i : lights_in_range(plan, P))
+    for (int i : lights_in_range(plan, P, scratch->lights))
       add_light<kSpecular, kAttenuation, kShadows>(plan, plan.lights[static_cast<std::size_t>(i)], m, P, N, V, hit,
                                                    surface, terms, nullptr, kHints ? hints + i : nullptr);
   } else if constexpr (kRecord) {
@@ -170,8 +160,10 @@ inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, 
 
 // The ShadeFunction of each path (no recording).
 template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kHints = false>
-Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
-  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false, kHints>(plan, ray, hit, surface, nullptr);
+Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
+                 ShadeScratch& scratch) {
+  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false, kHints>(plan, ray, hit, surface, &scratch,
+                                                                             nullptr);
 }
 
 // Occluder hints only where there are shadow rays to use them.
@@ -200,13 +192,17 @@ ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints) {
 
 }  // namespace
 
+ShadeScratch::ShadeScratch(const RenderPlan& plan) : hints(plan.lights.size()) {
+  lights.reserve(plan.lights.size());
+}
+
 Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
-  return shade_with<true, true, true, false>(plan, ray, hit, surface);
+  return shade_impl<true, true, true, false, false>(plan, ray, hit, surface, nullptr, nullptr);
 }
 
 Terms shade_recorded(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
                      std::vector<LightRecord>& lights) {
-  return shade_impl<true, true, true, false, true>(plan, ray, hit, surface, &lights);
+  return shade_impl<true, true, true, false, true>(plan, ray, hit, surface, nullptr, &lights);
 }
 
 const char* to_string(LightOutcome outcome) {

@@ -65,7 +65,20 @@ Terms shade_recorded(const RenderPlan& plan, const Ray& ray, const Hit& hit, con
 // The shading path for this plan, chosen once per render: specialised to plan.features
 // (no specular, attenuation or shadow code where the scene has none) and visiting only the
 // lights in range when plan.cull_lights. Bit-identical to shade() for every sample.
-using ShadeFunction = Terms (*)(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface);
+//
+// The fast paths keep per-thread state between samples (ShadeScratch): the caller owns one per
+// thread and render, made before its first sample. It is not a thread_local on purpose: glibc
+// registers a thread_local's destructor under the dynamic loader's lock, which a dlopen on
+// another thread holds for its whole run (the phong executable loads OpenImageIO so, from the
+// start of main), and a render's first sample then waited ~0.3 s for the load
+// (tests/renderer/loader_lock_test.cpp).
+struct ShadeScratch {
+  std::vector<int> lights;           // the lights in range of the current point (plan.cull_lights)
+  std::vector<OccluderHint> hints;   // each light's last occluder, indexed like RenderPlan::lights
+  explicit ShadeScratch(const RenderPlan& plan);
+};
+using ShadeFunction = Terms (*)(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
+                                ShadeScratch& scratch);
 ShadeFunction shade_function(const RenderPlan& plan);
 
 }  // namespace phong
