@@ -10,10 +10,15 @@ add_custom_target(phong_build_info
   BYPRODUCTS ${PHONG_BUILD_INFO}
   COMMENT "" VERBATIM)
 
+# The batch's write-behind thread (image_writer.h), a library of its own for tests/app.
+add_library(phong_image_writer STATIC image_writer.cpp)
+target_link_libraries(phong_image_writer PUBLIC phong_renderer CLI11::CLI11 Threads::Threads PRIVATE phong_warnings)
+target_include_directories(phong_image_writer PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_executable(phong main.cpp render_jobs.cpp explain.cpp compare.cpp import.cpp merge.cpp progress.cpp warnings.cpp cli.cpp json_text.cpp render_io.cpp version.cpp
   ${PHONG_BUILD_INFO})
 add_dependencies(phong phong_build_info)
 # phong_image_deferred, not phong_image: OpenImageIO is loaded from libphong-oiio.so (built
 # beside this executable) on a thread while the scene is parsed and traced (image/image_library.h).
 target_link_libraries(phong PRIVATE phong_scene phong_renderer phong_povexport phong_validation
-  phong_image_deferred phong_lint CLI11::CLI11 phong_warnings)
+  phong_image_deferred phong_lint phong_image_writer CLI11::CLI11 phong_warnings)

@@ -29,6 +29,7 @@
 #include "app/cli.h"
 #include "app/compare.h"
 #include "app/explain.h"
+#include "app/image_writer.h"
 #include "app/import.h"
 #include "app/merge.h"
 #include "app/progress.h"
@@ -110,17 +111,18 @@ struct BatchPlace {
   long long done = 0, total = 1;
 };
 
-// One image: compile the loaded scene for `output`, render, write; prints its --stats lines.
-// A scene too big for this machine's memory (or for the renderer's 32-bit indices) is an
-// error naming the scene, not a crash; nothing is written then. The scene's last image
-// (`last`) consumes its objects (compile(Scene&&)), so a big mesh is not held twice.
+// One image: compile the loaded scene for `output`, render, and hand the image to the writer
+// (its errors and --stats lines come back from it, report_written). A scene too big for this
+// machine's memory (or for the renderer's 32-bit indices) is an error naming the scene, not a
+// crash; nothing is written then, and false returned. The scene's last image (`last`) consumes
+// its objects (compile(Scene&&)), so a big mesh is not held twice.
 bool render_image(phong::Scene& scene, bool last, const std::string& scene_file, const phong::Output& output,
                   const std::string& path, const std::string& identity, const RenderArgs& args,
-                  phong::WorkerPool& pool, double load_s, const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
+                  phong::WorkerPool& pool, phong::ImageWriter& writer, double load_s,
+                  const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
   const auto t1 = Clock::now();
-  phong::RenderPlan plan;
-  phong::ImageLayers image;
-  double build_s = 0, trace_s = 0;
+  phong::ImageWriter::Job job;
+  phong::RenderFigures figures;
   const auto counts = [&](int done, int total) {
     std::vector<phong::ProgressCount> c = {{"tiles", done, total}};
     if (place.total > 1) c.push_back({"images", place.done, place.total});
@@ -128,18 +130,19 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
   };
   std::atomic<int> tiles{0};  // set by the render threads
   try {
-    plan = last ? phong::compile(std::move(scene), output) : phong::compile(scene, output);
-    build_s = seconds_since(t1);
+    const phong::RenderPlan plan = last ? phong::compile(std::move(scene), output) : phong::compile(scene, output);
+    const double build_s = seconds_since(t1);
     const auto t2 = Clock::now();
     progress.begin(path);
-    image = phong::render(plan, {.layers = args.layers,
-                                 .pool = &pool,
-                                 .crop = crop,
-                                 .tile_done = [&](int done, int total) {
-                                   tiles = total;
-                                   progress.update(counts(done, total));
-                                 }});
-    trace_s = seconds_since(t2);
+    job.image = phong::render(plan, {.layers = args.layers,
+                                     .pool = &pool,
+                                     .crop = crop,
+                                     .tile_done = [&](int done, int total) {
+                                       tiles = total;
+                                       progress.update(counts(done, total));
+                                     }});
+    figures = {scene_file, path, plan.width, plan.height, plan.samples, phong::stats_of(plan), load_s, build_s,
+               seconds_since(t2)};
     ++place.done;
     progress.finish(counts(tiles, tiles));
   } catch (const std::bad_alloc&) {
@@ -151,31 +154,39 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
     report({{scene_file, e.what()}});
     return false;
   }
-
-  const auto waited = Clock::now();
-  if (const phong::Diagnostics missing = phong::image_library_ready(); !missing.empty()) {
-    report(missing);
-    return false;
-  }
-  const double wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)
-
-  const auto t3 = Clock::now();
-  const phong::Diagnostics errors = phong::write_render_output(
-      image, path, {.bits = args.bits, .layers = args.layers, .identity = identity}, args.io);
-  if (!errors.empty()) {
-    report(errors);
-    return false;
-  }
-  const double write_s = seconds_since(t3);
-
-  if (args.stats)
-    phong::print_render_stats({scene_file, path, &plan, load_s, build_s, trace_s, write_s, wait_s}, args.io.json);
+  job.write = [figures, path, options = phong::WriteOptions{.bits = args.bits, .layers = args.layers, .identity = identity},
+               io = args.io](const phong::ImageLayers& image) mutable {
+    const auto waited = Clock::now();
+    phong::Diagnostics errors = phong::image_library_ready();
+    figures.wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)
+    if (errors.empty()) {
+      const auto t3 = Clock::now();
+      errors = phong::write_render_output(image, path, options, io);
+      figures.write_s = seconds_since(t3);
+    }
+    return phong::ImageWriter::Result{std::move(errors), std::move(figures)};
+  };
+  writer.submit(std::move(job));  // the plan is gone now; the image is the writer's
   return true;
+}
+
+// The writer's results in order: errors reported, --stats lines printed, each image counted.
+void report_written(const std::vector<phong::ImageWriter::Result>& results, const RenderArgs& args, int& images,
+                    int& failed) {
+  for (const phong::ImageWriter::Result& r : results) {
+    if (!r.errors.empty()) {
+      report(r.errors);
+      ++failed;
+      continue;
+    }
+    ++images;
+    if (args.stats) phong::print_render_stats(r.figures, args.io.json);
+  }
 }
 
 // Every scene at every --size (or at its own size): one image each. A scene that fails to load
 // or an image that fails to write is reported and the others still render; exit code 1 then.
-int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
+int run_render(const RenderArgs& args, phong::WorkerPool& pool, phong::ImageWriter& writer) {
   const auto start = Clock::now();
   phong::Diagnostics errors = phong::check_render_io(args.scenes, args.output, args.io);
   std::optional<phong::PixelWindow> crop;
@@ -256,15 +267,15 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool) {
         continue;
       }
       warnings.print(loaded.scene, output);
-      (render_image(loaded.scene, size_index == mine.back(), scene_file, output, path,
-                    phong::image_identity(text_hash, output), args, pool, load_s, crop, progress,
-                    place)
-           ? images
-           : failed)++;
+      if (!render_image(loaded.scene, size_index == mine.back(), scene_file, output, path,
+                        phong::image_identity(text_hash, output), args, pool, writer, load_s, crop, progress, place))
+        ++failed;
+      report_written(writer.take_done(), args, images, failed);
       ++place.done;
       load_s = 0;
     }
   }
+  report_written(writer.finish(), args, images, failed);
   if (args.stats && images + failed > 1) phong::print_batch_stats(images, failed, seconds_since(start), args.io.json);
   return failed == 0 ? 0 : 1;
 }
@@ -444,11 +455,14 @@ int main(int argc, char** argv) {
   // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced; the
   // render threads are made first, as no thread can start while it loads (worker_pool.h).
   std::optional<phong::WorkerPool> pool;
-  if (cmd->parsed())
+  std::optional<phong::ImageWriter> writer;
+  if (cmd->parsed()) {
     pool.emplace(render.threads);
+    writer.emplace();
+  }
   if (cmd->parsed() || validate_cmd->parsed() || phong::parsed(*compare) || phong::parsed(*merge))
     phong::start_loading_image_library();
-  if (cmd->parsed()) return run_render(render, *pool);
+  if (cmd->parsed()) return run_render(render, *pool, *writer);
   if (export_cmd->parsed()) return run_export(exp);
   if (validate_cmd->parsed()) return run_validate(val);
   if (explain.parsed()) return explain.run();

@@ -99,8 +99,7 @@ Diagnostics write_render_output(const ImageLayers& image, const std::string& pat
 }
 
 void print_render_stats(const RenderFigures& f, bool json) {
-  const PlanStats st = stats_of(*f.plan);
-  const RenderPlan& plan = *f.plan;
+  const PlanStats& st = f.plan;
   const double total = f.load_s + f.build_s + f.trace_s + f.write_s;
   const double bvh_mib = static_cast<double>(st.bvh_bytes) / (1 << 20);
   if (json) {
@@ -108,9 +107,9 @@ void print_render_stats(const RenderFigures& f, bool json) {
     const Json object = Json::Object{
         {"scene", f.scene == kStandardStream ? std::string(kStdinName) : f.scene},
         {"output", f.path},
-        {"width", plan.width},
-        {"height", plan.height},
-        {"samples_per_side", plan.samples},
+        {"width", f.width},
+        {"height", f.height},
+        {"samples_per_side", f.samples},
         {"triangles", st.triangles},
         {"bvh_nodes", st.bvh_nodes},
         {"bvh_bytes", st.bvh_bytes},
@@ -134,7 +133,7 @@ void print_render_stats(const RenderFigures& f, bool json) {
                "light BVH), shading: specular %s, attenuation %s, shadows %s\n"
                "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s; waited %.4f s for "
                "OpenImageIO to load\n",
-               f.path.c_str(), plan.width, plan.height, plan.samples, plan.samples, st.triangles, st.bvh_nodes, bvh_mib,
+               f.path.c_str(), f.width, f.height, f.samples, f.samples, st.triangles, st.bvh_nodes, bvh_mib,
                st.lights, st.culled_lights, st.features.specular ? "on" : "off",
                st.features.attenuation ? "on" : "off", st.features.shadows ? "on" : "off", f.load_s, f.build_s,
                f.trace_s, f.write_s, total, f.wait_s);

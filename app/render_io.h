@@ -52,7 +52,8 @@ Diagnostics write_render_output(const ImageLayers& image, const std::string& pat
 // One image's --stats figures.
 struct RenderFigures {
   std::string scene, path;
-  const RenderPlan* plan = nullptr;
+  int width = 0, height = 0, samples = 1;  // the plan's
+  PlanStats plan;                          // stats_of(the plan)
   double load_s = 0, build_s = 0, trace_s = 0, write_s = 0, wait_s = 0;
 };
 // Two lines of text, or one JSON object on one line (docs in the README), on stderr.

@@ -2,7 +2,8 @@
 foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_output
         syntax_error_has_line_and_column unwritable_output_is_an_error full_disk_keeps_existing_output
         export_pov_writes_sdl_command_and_report batch_renders_every_scene_at_every_size
-        batch_output_pattern_errors batch_reports_bad_scene_and_renders_the_rest batch_never_overwrites_its_own_image
+        batch_output_pattern_errors batch_reports_bad_scene_and_renders_the_rest batch_write_failure_is_reported_and_the_rest_written
+        batch_never_overwrites_its_own_image
         missing_image_library_is_a_clear_error out_of_memory_is_a_clear_error
         size_override_beyond_the_pixel_limit_is_refused validate_exit_status_pass_fail_error
         validate_retries_povray_startup_timeouts validate_progress_on_a_terminal_only render_progress_bar_on_a_terminal_json_when_asked compare_progress_json

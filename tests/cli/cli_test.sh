@@ -124,6 +124,22 @@ case $case in
     grep -q "phong: 1 images written, 1 failed" "$work/err" || fail "summary: $(cat "$work/err")"
     [ -f "$work/01-ambient.png" ] && [ ! -e "$work/bad.png" ] || fail "files: $(ls -A "$work")"
     ;;
+  batch_write_failure_is_reported_and_the_rest_written)
+    # Images are written behind the renders (app/image_writer.h): a write that fails in the
+    # middle of a batch is still reported with its file, counted, and the images after it are
+    # written; --stats lines come in the batch's order.
+    mkdir "$work/02-diffuse.png"  # a folder where the second image would go: its rename fails
+    "$phong" render "$src/scenes/01-ambient.json" "$src/scenes/02-diffuse.json" "$src/scenes/04-specular.json" \
+      -o "$work/{scene}.png" --size 24x16 --stats 2> "$work/err"
+    [ $? -eq 1 ] || fail "exit code, expected 1: $(cat "$work/err")"
+    grep -qF "$work/02-diffuse.png: error: cannot write" "$work/err" || fail "message: $(cat "$work/err")"
+    grep -q "phong: 2 images written, 1 failed" "$work/err" || fail "summary: $(cat "$work/err")"
+    [ -f "$work/01-ambient.png" ] && [ -f "$work/04-specular.png" ] || fail "files: $(ls -A "$work")"
+    [ "$(grep -o '^phong: [^:]*\.png' "$work/err" | tr '\n' ' ')" = "phong: $work/01-ambient.png phong: $work/04-specular.png " ] ||
+      fail "stats order: $(cat "$work/err")"
+    "$phong" render "$src/scenes/04-specular.json" -o "$work/single.png" --size 24x16 || fail "single render"
+    cmp "$work/single.png" "$work/04-specular.png" || fail "the image after the failed one differs from a single render"
+    ;;
   mesh_formats_render_the_same_pixels)
     # assimp-testmodels' Wuson in OBJ, PLY, OFF and STL: the same scene rendered from each file,
     # every layer (colour, terms, normal, depth, object id) within 1e-5 of the OBJ's image, with
