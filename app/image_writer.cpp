@@ -52,7 +52,7 @@ void ImageWriter::work(std::stop_token stop) {
     }
     const std::size_t bytes = bytes_of(job.image);
     Result result = job.write(job.image);
-    job = {};  // the image's memory goes before another may take its place in the bound
+    result.image = std::move(job.image);
     std::lock_guard lock(mutex_);
     done_.push_back(std::move(result));
     pending_bytes_ -= bytes;

@@ -7,7 +7,8 @@
 //
 // Nothing is printed from the writer's thread: the render loop takes the results (errors,
 // --stats figures) in order and reports them between images, so lines never interleave with
-// the progress bar.
+// the progress bar. Written images come back with the results, so that a batch renders into
+// memory it has already touched.
 #pragma once
 
 #include <condition_variable>
@@ -29,6 +30,7 @@ class ImageWriter {
   struct Result {
     Diagnostics errors;     // empty: written
     RenderFigures figures;  // the image's --stats figures, write_s and wait_s included
+    ImageLayers image;      // the image, written: its buffers can be the next render's (render.h)
   };
   struct Job {
     ImageLayers image;

@@ -118,7 +118,7 @@ struct BatchPlace {
 // its objects (compile(Scene&&)), so a big mesh is not held twice.
 bool render_image(phong::Scene& scene, bool last, const std::string& scene_file, const phong::Output& output,
                   const std::string& path, const std::string& identity, const RenderArgs& args,
-                  phong::WorkerPool& pool, phong::ImageWriter& writer, double load_s,
+                  phong::WorkerPool& pool, phong::ImageWriter& writer, phong::ImageLayers& spare, double load_s,
                   const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
   const auto t1 = Clock::now();
   phong::ImageWriter::Job job;
@@ -140,7 +140,8 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
                                      .tile_done = [&](int done, int total) {
                                        tiles = total;
                                        progress.update(counts(done, total));
-                                     }});
+                                     }},
+                              std::move(spare));
     figures = {scene_file, path, plan.width, plan.height, plan.samples, phong::stats_of(plan), load_s, build_s,
                seconds_since(t2)};
     ++place.done;
@@ -164,16 +165,18 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
       errors = phong::write_render_output(image, path, options, io);
       figures.write_s = seconds_since(t3);
     }
-    return phong::ImageWriter::Result{std::move(errors), std::move(figures)};
+    return phong::ImageWriter::Result{std::move(errors), std::move(figures), {}};
   };
   writer.submit(std::move(job));  // the plan is gone now; the image is the writer's
   return true;
 }
 
-// The writer's results in order: errors reported, --stats lines printed, each image counted.
-void report_written(const std::vector<phong::ImageWriter::Result>& results, const RenderArgs& args, int& images,
-                    int& failed) {
-  for (const phong::ImageWriter::Result& r : results) {
+// The writer's results in order: errors reported, --stats lines printed, each image counted;
+// the last image is kept as the next render's `spare` buffers.
+void report_written(std::vector<phong::ImageWriter::Result> results, const RenderArgs& args, int& images,
+                    int& failed, phong::ImageLayers& spare) {
+  for (phong::ImageWriter::Result& r : results) {
+    spare = std::move(r.image);
     if (!r.errors.empty()) {
       report(r.errors);
       ++failed;
@@ -219,6 +222,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool, phong::ImageWrit
     std::fprintf(stderr, "phong: --shard %s: no image of this batch of %lld is this shard's; nothing to render\n",
                  args.shard.c_str(), static_cast<long long>(args.scenes.size()) * per_scene);
   int images = 0, failed = 0;
+  phong::ImageLayers spare;  // a written image, whose buffers the next render reuses
   for (std::size_t scene_index = 0; scene_index < args.scenes.size(); ++scene_index) {
     const std::string& scene_file = args.scenes[scene_index];
     std::vector<std::size_t> mine;  // the scene's sizes whose images are this shard's
@@ -268,14 +272,15 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool, phong::ImageWrit
       }
       warnings.print(loaded.scene, output);
       if (!render_image(loaded.scene, size_index == mine.back(), scene_file, output, path,
-                        phong::image_identity(text_hash, output), args, pool, writer, load_s, crop, progress, place))
+                        phong::image_identity(text_hash, output), args, pool, writer, spare, load_s, crop, progress,
+                        place))
         ++failed;
-      report_written(writer.take_done(), args, images, failed);
+      report_written(writer.take_done(), args, images, failed, spare);
       ++place.done;
       load_s = 0;
     }
   }
-  report_written(writer.finish(), args, images, failed);
+  report_written(writer.finish(), args, images, failed, spare);
   if (args.stats && images + failed > 1) phong::print_batch_stats(images, failed, seconds_since(start), args.io.json);
   return failed == 0 ? 0 : 1;
 }

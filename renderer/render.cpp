@@ -6,6 +6,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -90,13 +91,13 @@ Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
   return ray;
 }
 
-ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
+ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {
   const PixelWindow window = settings.crop.value_or(PixelWindow{0, 0, plan.width, plan.height});
   if (!window.fits(plan.width, plan.height))
     throw std::invalid_argument("crop " + std::to_string(window.x0) + "," + std::to_string(window.y0) + "," +
                                 std::to_string(window.x1) + "," + std::to_string(window.y1) + " is not a window of the " +
                                 std::to_string(plan.width) + "x" + std::to_string(plan.height) + " image");
-  ImageLayers out;
+  ImageLayers out = std::move(recycled);  // assign() below keeps a buffer that is big enough
   out.width = window.width();
   out.height = window.height();
   out.x = window.x0;
@@ -112,6 +113,8 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings) {
     out.normal.assign(pixels * 3, 0.0f);
     out.depth.assign(pixels, 0.0f);
     out.id.assign(pixels, -1.0f);
+  } else {
+    out.ambient = out.diffuse = out.specular = out.normal = out.depth = out.id = {};
   }
   Renderer renderer(plan, settings, window, out);
   const int tiles = renderer.tiles();

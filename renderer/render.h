@@ -66,8 +66,12 @@ struct ImageLayers {
   int display_height() const { return full_height > 0 ? full_height : height; }
 };
 
-// Throws std::invalid_argument if settings.crop is empty or not inside the image.
-ImageLayers render(const RenderPlan& plan, const RenderSettings& settings);
+// Throws std::invalid_argument if settings.crop is empty or not inside the image. `recycled`
+// is an earlier image whose buffers are reused where they are big enough (a batch passes the
+// image it has written): fresh memory costs a page fault per 2 MiB, which the kernel zeroes,
+// ~50 ms for a 1080p colour layer on this project's VM, single-threaded before the first ray.
+// The result does not depend on it.
+ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled = {});
 
 // The camera ray through continuous image position (px, py) ∈ [0, W] × [0, H], given as the
 // fractions px/W and py/H.

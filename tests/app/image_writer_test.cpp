@@ -47,6 +47,7 @@ TEST(ImageWriter, WritesInOrderOnItsOwnThreadAndReturnsEachResultOnce) {
   for (int i = 0; i < 20; ++i) {
     EXPECT_EQ(results[static_cast<std::size_t>(i)].figures.width, i + 1);
     EXPECT_EQ(results[static_cast<std::size_t>(i)].errors.empty(), i != 7);
+    EXPECT_EQ(results[static_cast<std::size_t>(i)].image.width, i + 1) << "the written image comes back";
   }
   EXPECT_EQ(on_caller, 0);
   EXPECT_TRUE(writer.finish().empty());

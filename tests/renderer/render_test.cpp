@@ -1,5 +1,6 @@
 // Whole-image properties of the renderer: pixel-centre mapping, row 0 at the top, sample
 // grid averaging, determinism across thread counts, and the auxiliary layers.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -82,6 +83,46 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
     const ImageLayers many = test::render_layers(s, threads);
     EXPECT_EQ(one.color, many.color) << threads << " threads";
     EXPECT_EQ(one.specular, many.specular) << threads << " threads";
+  }
+}
+
+// A batch renders into the image it wrote last (render()'s `recycled`): whatever that image
+// held (another scene, size, crop, layers or not, garbage in every buffer), the result is the
+// fresh render's in every layer, and layers left off are empty.
+TEST(Render, RecycledBuffersGiveTheFreshImage) {
+  // A sphere against the background: misses too, whose normal and depth no ray writes.
+  Scene s;
+  s.camera.position = {0, 0, 5};
+  s.camera.look_at = {0, 0, 0};
+  s.output = {40, 30, 2};
+  test::add_sphere(s, {0, 0, 0}, 1, test::add_material(s, Color(0.8), 0.2, 0.6, 0.4, 10));
+  test::add_point_light(s, {2, 3, 4});
+  const RenderPlan plan = compile(s, s.output);
+  ASSERT_EQ(render(plan, {.threads = 1, .layers = true}).id[0], -1.0f) << "the corner must be a miss";
+  for (const bool layers : {true, false}) {
+    const ImageLayers fresh = render(plan, {.threads = 2, .layers = layers});
+    for (const int old_side : {5, 61, 200}) {
+      Scene other = lit_two_band_scene(1);
+      other.output.width = other.output.height = old_side;
+      ImageLayers old = render(compile(other, other.output), {.threads = 1, .layers = true,
+                                                              .crop = PixelWindow{1, 1, old_side, old_side}});
+      for (FloatBuffer* b : {&old.color, &old.ambient, &old.diffuse, &old.specular, &old.normal, &old.depth, &old.id})
+        std::fill(b->begin(), b->end(), 7.5f);  // nothing of this may survive
+      const ImageLayers again = render(plan, {.threads = 3, .layers = layers}, std::move(old));
+      EXPECT_EQ(again.width, fresh.width);
+      EXPECT_EQ(again.height, fresh.height);
+      EXPECT_EQ(again.x, 0);
+      EXPECT_EQ(again.y, 0);
+      EXPECT_EQ(again.display_width(), fresh.display_width());
+      EXPECT_EQ(again.color, fresh.color) << old_side;
+      EXPECT_EQ(again.ambient, fresh.ambient) << old_side;
+      EXPECT_EQ(again.diffuse, fresh.diffuse) << old_side;
+      EXPECT_EQ(again.specular, fresh.specular) << old_side;
+      EXPECT_EQ(again.normal, fresh.normal) << old_side;
+      EXPECT_EQ(again.depth, fresh.depth) << old_side;
+      EXPECT_EQ(again.id, fresh.id) << old_side;
+      EXPECT_EQ(again.has_layers(), layers);
+    }
   }
 }
 
