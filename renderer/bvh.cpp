@@ -422,6 +422,9 @@ RayBoxTest::RayBoxTest(const Ray& ray) : origin(ray.origin) {
     // The sign bit, not `< 0`: for −0.0 the inverse is −inf, and the slab ends must swap with it.
     dir_neg[a] = std::signbit(ray.direction[a]);
   }
+  origin_xy = Pair{origin.x, origin.y};
+  inv_xy = Pair{inv_dir.x, inv_dir.y};
+  neg_xy = PairMask{-static_cast<long long>(dir_neg[0]), -static_cast<long long>(dir_neg[1])};
 }
 
 }  // namespace phong

@@ -4,6 +4,7 @@
 // every primitive kind. Unbounded planes are not in it (render_plan.h keeps them apart).
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -60,24 +61,48 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
 
 // The ray's slab-test constants, computed once per ray.
 struct RayBoxTest {
+  // Two doubles in one register, and a lane mask (GCC/Clang vector extensions: SSE2 on x86-64).
+  using Pair = double __attribute__((vector_size(16)));
+  using PairMask = long long __attribute__((vector_size(16)));
+  using FloatPair = float __attribute__((vector_size(8)));
+
   Vec3 origin, inv_dir;
   int dir_neg[3];
+  Pair origin_xy, inv_xy;
+  PairMask neg_xy;  // all ones in a lane whose direction component is negative
   explicit RayBoxTest(const Ray& ray);
-  // True if the ray meets the box at some t in [t_min, t_max]. Inline and branch-free: the
-  // three slabs are intersected without early exit (t_min only grows and t_max only shrinks,
-  // so the answer is the same), and a NaN from 0·inf (a zero direction component on a slab
-  // plane) fails its comparison and leaves the bound as it was, i.e. counts as inside.
-  bool hits(const Aabb& b, double t_min, double t_max) const {
-    for (int a = 0; a < 3; ++a) {
-      const double lo = dir_neg[a] ? b.hi[a] : b.lo[a];
-      const double hi = dir_neg[a] ? b.lo[a] : b.hi[a];
-      const double t0 = (lo - origin[a]) * inv_dir[a];
-      double t1 = (hi - origin[a]) * inv_dir[a];
-      // Widen the far side by a few ULP so rounding cannot lose a grazing hit (pbrt-v4 §6.8).
-      t1 += std::abs(t1) * (4 * std::numeric_limits<double>::epsilon());
-      t_min = t0 > t_min ? t0 : t_min;
-      t_max = t1 < t_max ? t1 : t_max;
-    }
+
+  // True if the ray meets the node's box at some t in [t_min, t_max]. Inline and branch-free:
+  // the three slabs are intersected without early exit (t_min only grows and t_max only
+  // shrinks, so the answer is the same), and a NaN from 0·inf (a zero direction component on a
+  // slab plane) fails its comparison and leaves the bound as it was, i.e. counts as inside.
+  // x and y go as one pair of lanes, each doing the operations of the scalar z; as a NaN is
+  // never taken, the order the slabs are combined in does not change the answer.
+  bool hits(const BvhNode& n, double t_min, double t_max) const {
+    // x and y: the near and far side of each slab, chosen by the direction's sign bit.
+    FloatPair lo_f, hi_f;
+    __builtin_memcpy(&lo_f, &n.lo, sizeof lo_f);
+    __builtin_memcpy(&hi_f, &n.hi, sizeof hi_f);
+    const Pair lo = __builtin_convertvector(lo_f, Pair), hi = __builtin_convertvector(hi_f, Pair);
+    const auto lo_bits = std::bit_cast<PairMask>(lo), hi_bits = std::bit_cast<PairMask>(hi);
+    const PairMask near_bits = (hi_bits & neg_xy) | (lo_bits & ~neg_xy);
+    const PairMask far_bits = (lo_bits & neg_xy) | (hi_bits & ~neg_xy);
+    const Pair t0 = (std::bit_cast<Pair>(near_bits) - origin_xy) * inv_xy;
+    Pair t1 = (std::bit_cast<Pair>(far_bits) - origin_xy) * inv_xy;
+    // Widen the far side by a few ULP so rounding cannot lose a grazing hit (pbrt-v4 §6.8).
+    const Pair abs_t1 = std::bit_cast<Pair>(std::bit_cast<PairMask>(t1) & (PairMask{} + 0x7fffffffffffffffLL));
+    t1 += abs_t1 * (4 * std::numeric_limits<double>::epsilon());
+    // z: the same operations on one double.
+    const double lo_z = dir_neg[2] ? n.hi.z : n.lo.z, hi_z = dir_neg[2] ? n.lo.z : n.hi.z;
+    const double t0_z = (lo_z - origin.z) * inv_dir.z;
+    double t1_z = (hi_z - origin.z) * inv_dir.z;
+    t1_z += std::abs(t1_z) * (4 * std::numeric_limits<double>::epsilon());
+    t_min = t0_z > t_min ? t0_z : t_min;
+    t_max = t1_z < t_max ? t1_z : t_max;
+    t_min = t0[0] > t_min ? t0[0] : t_min;
+    t_max = t1[0] < t_max ? t1[0] : t_max;
+    t_min = t0[1] > t_min ? t0[1] : t_min;
+    t_max = t1[1] < t_max ? t1[1] : t_max;
     return t_min <= t_max;
   }
 };
@@ -106,7 +131,7 @@ bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max
   bool found = false;
   for (;;) {
     const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
-    if (test.hits(n.bounds(), t_min, t_max)) {
+    if (test.hits(n, t_min, t_max)) {
       if (n.count > 0) {
         for (std::int32_t i = 0; i < n.count; ++i) {
           if (hit_item(bvh.items[static_cast<std::size_t>(n.offset + i)], t_max)) {

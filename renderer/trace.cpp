@@ -78,7 +78,7 @@ bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max
   if (hint != nullptr && hint->at.node >= 0 && static_cast<std::size_t>(hint->at.node) < bvh.nodes.size()) {
     const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
     if (leaf.count > 0 && hint->at.slot >= leaf.offset && hint->at.slot < leaf.offset + leaf.count &&
-        test.hits(leaf.bounds(), t_min, t_max) && blocks(bvh.items[static_cast<std::size_t>(hint->at.slot)])) {
+        test.hits(leaf, t_min, t_max) && blocks(bvh.items[static_cast<std::size_t>(hint->at.slot)])) {
       ++hint->answered;
       return true;
     }

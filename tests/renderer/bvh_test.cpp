@@ -436,6 +436,58 @@ TEST(Bvh, EveryItemIsInOneLeafAndEveryBoxHoldsItsSubtree) {
   }
 }
 
+// RayBoxTest::hits with x and y as a pair of lanes answers as the slab test written out one
+// axis at a time (below, as it was before the pair), on rays and boxes chosen to hit every
+// edge case: zero and −0 direction components (±inf inverses, NaN from 0·inf on a slab
+// plane), origins on slab planes, flat and infinite boxes, empty and infinite t ranges.
+bool scalar_slab_test(const Ray& ray, const BvhNode& n, double t_min, double t_max) {
+  const Aabb b = n.bounds();
+  for (int a = 0; a < 3; ++a) {
+    const double inv = 1.0 / ray.direction[a];
+    const bool neg = std::signbit(ray.direction[a]);
+    const double t0 = ((neg ? b.hi[a] : b.lo[a]) - ray.origin[a]) * inv;
+    double t1 = ((neg ? b.lo[a] : b.hi[a]) - ray.origin[a]) * inv;
+    t1 += std::abs(t1) * (4 * std::numeric_limits<double>::epsilon());
+    t_min = t0 > t_min ? t0 : t_min;
+    t_max = t1 < t_max ? t1 : t_max;
+  }
+  return t_min <= t_max;
+}
+
+TEST(Bvh, PairedSlabTestAnswersAsTheScalarOne) {
+  std::mt19937_64 rng(2718);
+  std::uniform_real_distribution<double> u(-2, 2);
+  const double inf = std::numeric_limits<double>::infinity();
+  // Coordinates drawn from a few values, so that origins land on box faces and components are 0.
+  const double picks[] = {-1.0, -0.0, 0.0, 0.5, 1.0};
+  auto coordinate = [&](bool exact) { return exact ? picks[rng() % 5] : u(rng); };
+  int hits = 0, misses = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const bool exact = k % 2 == 0;
+    Ray ray{{coordinate(exact), coordinate(exact), coordinate(exact)},
+            {coordinate(exact), coordinate(exact), coordinate(exact)}};
+    BvhNode n;
+    Aabb box;
+    for (int a = 0; a < 3; ++a) {
+      double lo = coordinate(exact), hi = coordinate(exact);
+      if (lo > hi) std::swap(lo, hi);
+      if (k % 7 == 0) lo = -inf;
+      if (k % 11 == 0) hi = inf;
+      box.lo[a] = lo;
+      box.hi[a] = hi;
+    }
+    n.set_bounds(box);
+    const double t_min = k % 3 == 0 ? 0.0 : u(rng), t_max = k % 5 == 0 ? inf : t_min + std::abs(u(rng));
+    const bool expected = scalar_slab_test(ray, n, t_min, t_max);
+    ASSERT_EQ(RayBoxTest(ray).hits(n, t_min, t_max), expected)
+        << "ray (" << ray.origin.x << ", " << ray.origin.y << ", " << ray.origin.z << ") + t (" << ray.direction.x
+        << ", " << ray.direction.y << ", " << ray.direction.z << "), t in [" << t_min << ", " << t_max << "]";
+    (expected ? hits : misses)++;
+  }
+  EXPECT_GT(hits, 20000);
+  EXPECT_GT(misses, 20000);
+}
+
 // Where the ray enters the box, by the slab method written out on its own (not RayBoxTest):
 // the largest entry and smallest exit over the three slabs, clipped to [t_min, t_max].
 std::optional<double> entry_distance(const Aabb& b, const Ray& ray, double t_min, double t_max) {
