@@ -416,15 +416,4 @@ void BvhNode::set_bounds(const Aabb& exact) {
   }
 }
 
-RayBoxTest::RayBoxTest(const Ray& ray) : origin(ray.origin) {
-  for (int a = 0; a < 3; ++a) {
-    inv_dir[a] = 1.0 / ray.direction[a];  // ±inf for a zero component
-    // The sign bit, not `< 0`: for −0.0 the inverse is −inf, and the slab ends must swap with it.
-    dir_neg[a] = std::signbit(ray.direction[a]);
-  }
-  origin_xy = Pair{origin.x, origin.y};
-  inv_xy = Pair{inv_dir.x, inv_dir.y};
-  neg_xy = PairMask{-static_cast<long long>(dir_neg[0]), -static_cast<long long>(dir_neg[1])};
-}
-
 }  // namespace phong

@@ -70,7 +70,16 @@ struct RayBoxTest {
   int dir_neg[3];
   Pair origin_xy, inv_xy;
   PairMask neg_xy;  // all ones in a lane whose direction component is negative
-  explicit RayBoxTest(const Ray& ray);
+  explicit RayBoxTest(const Ray& ray) : origin(ray.origin) {
+    for (int a = 0; a < 3; ++a) {
+      inv_dir[a] = 1.0 / ray.direction[a];  // ±inf for a zero component
+      // The sign bit, not `< 0`: for −0.0 the inverse is −inf, and the slab ends must swap with it.
+      dir_neg[a] = std::signbit(ray.direction[a]);
+    }
+    origin_xy = Pair{origin.x, origin.y};
+    inv_xy = Pair{inv_dir.x, inv_dir.y};
+    neg_xy = PairMask{-static_cast<long long>(dir_neg[0]), -static_cast<long long>(dir_neg[1])};
+  }
 
   // True if the ray meets the node's box at some t in [t_min, t_max]. Inline and branch-free:
   // the three slabs are intersected without early exit (t_min only grows and t_max only

@@ -78,19 +78,6 @@ class Renderer {
 
 }  // namespace
 
-Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
-  const double x0 = fx - 0.5, y0 = 0.5 - fy;
-  Ray ray;
-  if (camera.orthographic) {
-    ray.origin = camera.origin + x0 * camera.R + y0 * camera.U;
-    ray.direction = glm::normalize(camera.D);
-  } else {
-    ray.origin = camera.origin;
-    ray.direction = glm::normalize(camera.D + x0 * camera.R + y0 * camera.U);
-  }
-  return ray;
-}
-
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {
   const PixelWindow window = settings.crop.value_or(PixelWindow{0, 0, plan.width, plan.height});
   if (!window.fits(plan.width, plan.height))

@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "renderer/large_buffer.h"
 #include "renderer/render_plan.h"
 #include "renderer/shading.h"
@@ -75,7 +77,18 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, Image
 
 // The camera ray through continuous image position (px, py) ∈ [0, W] × [0, H], given as the
 // fractions px/W and py/H.
-Ray camera_ray(const CameraFrame& camera, double fx, double fy);
+inline Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
+  const double x0 = fx - 0.5, y0 = 0.5 - fy;
+  Ray ray;
+  if (camera.orthographic) {
+    ray.origin = camera.origin + x0 * camera.R + y0 * camera.U;
+    ray.direction = glm::normalize(camera.D);
+  } else {
+    ray.origin = camera.origin;
+    ray.direction = glm::normalize(camera.D + x0 * camera.R + y0 * camera.U);
+  }
+  return ray;
+}
 
 // ---- one pixel, as render() forms it (shared with explain_pixel, renderer/explain.h) ----------
 
