@@ -130,7 +130,8 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
   };
   std::atomic<int> tiles{0};  // set by the render threads
   try {
-    const phong::RenderPlan plan = last ? phong::compile(std::move(scene), output) : phong::compile(scene, output);
+    const phong::RenderPlan plan =
+        last ? phong::compile(std::move(scene), output, {.pool = &pool}) : phong::compile(scene, output, {.pool = &pool});
     const double build_s = seconds_since(t1);
     const auto t2 = Clock::now();
     progress.begin(path);

@@ -9,9 +9,11 @@
 // the partition swaps the very pairs std::partition swaps, found without branches. Its
 // arrays, like Bvh's, are mapped as huge pages (LargeBufferAllocator).
 #include "renderer/bvh.h"
+#include "renderer/worker_pool.h"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -27,6 +29,8 @@ namespace {
 constexpr int kBins = 16;
 constexpr int kMaxLeafItems = 4;
 constexpr double kTraversalCost = 1.0;  // relative to one primitive test
+// Below this many items a tree is built on one thread (a pool run costs a few microseconds).
+constexpr std::size_t kParallelBuildItems = 1 << 14;
 
 // Why every union below is exact: Aabb::grow keeps the bound it has when a new one is equal
 // (glm::min(a, b) is `b < a ? b : a`), so growing a box over a sequence of boxes yields, per
@@ -209,11 +213,24 @@ void partition(Record* records, std::int32_t* items, std::int32_t count, std::in
   }
 }
 
+using Nodes = decltype(Bvh::nodes);
+using BinOfRecord = std::vector<std::uint8_t, LargeBufferAllocator<std::uint8_t>>;
+
+// A node's split: its children's record ranges [begin, mid) and [mid, end), and their boxes
+// and centroid boxes.
+struct Split {
+  int axis = 0;
+  std::int32_t mid = 0;
+  Aabb left, left_centroids, right, right_centroids;
+};
+
+// Builds subtrees into `nodes`. Two builders can work at once on disjoint record ranges of
+// the same arrays (each range is only ever read and partitioned by the subtree's builder).
 struct Builder {
-  Records records;
+  Records& records;
   decltype(Bvh::items)& items;  // items[i]: the item whose box is records[i]
-  std::vector<std::uint8_t, LargeBufferAllocator<std::uint8_t>> bin_of_record;  // per record, while its node splits
-  decltype(Bvh::nodes)& nodes;
+  BinOfRecord& bin_of_record;   // per record, while its node splits
+  Nodes& nodes;
 
   // Bounds of records [begin, end) and of their centroids, grown in record order.
   void measure(std::int32_t begin, std::int32_t end, Aabb& node_bounds, Aabb& centroid_bounds) const {
@@ -224,12 +241,24 @@ struct Builder {
     }
   }
 
-  // node_bounds and centroid_bounds are those of records [begin, end) (see above for the
-  // order they were grown in).
+  // The subtree of records [begin, end) whose root goes at nodes.size(), in depth-first order;
+  // returns the root's index. node_bounds and centroid_bounds are those of the records (see
+  // above for the order they were grown in).
   std::int32_t build(std::int32_t begin, std::int32_t end, int depth, const Aabb& node_bounds,
                      const Aabb& centroid_bounds) {
     const auto index = static_cast<std::int32_t>(nodes.size());
     nodes.emplace_back().set_bounds(node_bounds);
+    Split s;
+    if (!split(begin, end, depth, node_bounds, centroid_bounds, s)) return make_leaf(index, begin, end - begin);
+    build(begin, s.mid, depth + 1, s.left, s.left_centroids);
+    set_inner(index, build(s.mid, end, depth + 1, s.right, s.right_centroids), s.axis);
+    return index;
+  }
+
+  // Decides whether records [begin, end) are a leaf (false) or split, and then partitions them
+  // (true, `out` set).
+  bool split(std::int32_t begin, std::int32_t end, int depth, const Aabb& node_bounds, const Aabb& centroid_bounds,
+             Split& out) {
     const std::int32_t count = end - begin;
 
     int axis = 0;
@@ -237,7 +266,7 @@ struct Builder {
     if (extent.y > extent[axis]) axis = 1;
     if (extent.z > extent[axis]) axis = 2;
     // kMaxBvhDepth (bvh.h) is far beyond any sane SAH tree; it keeps traverse()'s stack safe.
-    if (count <= 1 || extent[axis] <= 0 || depth >= kMaxBvhDepth) return make_leaf(index, begin, count);
+    if (count <= 1 || extent[axis] <= 0 || depth >= kMaxBvhDepth) return false;
 
     // Bin the centroids along the widest axis and sweep for the cheapest split.
     const double k = kBins / extent[axis];
@@ -292,21 +321,21 @@ struct Builder {
 
     const double leaf_cost = count;
     const double split_cost = kTraversalCost + best_cost / node_bounds.half_area();
-    if (count <= kMaxLeafItems && leaf_cost <= split_cost) return make_leaf(index, begin, count);
+    if (count <= kMaxLeafItems && leaf_cost <= split_cost) return false;
 
     std::int32_t left_count = 0;
     for (unsigned m = filled & ((2u << best) - 1); m != 0; m &= m - 1)
       left_count += bins[static_cast<std::size_t>(std::countr_zero(m))].count;
     Aabb lb, lc, rb, rc;
-    std::int32_t split;
+    std::int32_t mid;
     if (left_count == 0 || left_count == count) {  // all centroids in one bin: split by count
-      split = begin + count / 2;
-      select_by_centroid(begin, split, end, axis);
-      measure(begin, split, lb, lc);
-      measure(split, end, rb, rc);
+      mid = begin + count / 2;
+      select_by_centroid(begin, mid, end, axis);
+      measure(begin, mid, lb, lc);
+      measure(mid, end, rb, rc);
     } else {
       partition(first, items.data() + begin, count, left_count, bin_of_record.data() + begin, best);
-      split = begin + left_count;
+      mid = begin + left_count;
       // The children's boxes in the sweep's order: left from bin 0 up, right from the last down.
       PackedBox left, left_c, right, right_c;
       const unsigned low = (2u << best) - 1;
@@ -325,15 +354,14 @@ struct Builder {
       rb = right.aabb();
       rc = right_c.aabb();
     }
-    build(begin, split, depth + 1, lb, lc);
-    const std::int32_t right_child = build(split, end, depth + 1, rb, rc);
-    // (Building the two root subtrees on two threads and splicing them was measured slower
-    // on this shared 2-core VM: 3.1 s against 2.0 s for 1.3 M triangles. Faults on fresh
-    // memory, which dominate, do not overlap across threads here, and splicing touches more.)
+    out = {axis, mid, lb, lc, rb, rc};
+    return true;
+  }
+
+  void set_inner(std::int32_t index, std::int32_t right_child, int axis) {
     BvhNode& node = nodes[static_cast<std::size_t>(index)];
     node.offset = right_child;
     node.count = -1 - axis;
-    return index;
   }
 
   // std::nth_element on the records [begin, end) by centroid along the axis, as the index
@@ -363,23 +391,54 @@ struct Builder {
 
 }  // namespace
 
-Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of) {
+Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of, WorkerPool* pool) {
   if (count == 0) return {};
   Bvh bvh;
-  Builder b{{}, bvh.items, {}, bvh.nodes};
-  b.records.reserve(count);
+  Records records;
+  BinOfRecord bin_of_record;
+  Builder b{records, bvh.items, bin_of_record, bvh.nodes};
+  records.reserve(count);
   bvh.items.reserve(count);
   Aabb root, root_centroids;  // grown in item order, as measure() would
   for (std::size_t i = 0; i < count; ++i) {
-    const Aabb& box = b.records.emplace_back(Record{bounds_of(i)}).bounds;
+    const Aabb& box = records.emplace_back(Record{bounds_of(i)}).bounds;
     root.grow(box);
     root_centroids.grow(box.center());
     bvh.items.push_back(static_cast<std::int32_t>(i));
   }
-  b.bin_of_record.resize(count);
-  b.nodes.reserve(2 * count - 1);  // a binary tree with at most `count` leaves
-  b.build(0, static_cast<std::int32_t>(count), 0, root, root_centroids);
+  bin_of_record.resize(count);
+  bvh.nodes.reserve(2 * count - 1);  // a binary tree with at most `count` leaves
   bvh.bounds = root;
+  const auto n = static_cast<std::int32_t>(count);
+  if (pool == nullptr || pool->threads() < 2 || count < kParallelBuildItems) {
+    b.build(0, n, 0, root, root_centroids);
+    return bvh;
+  }
+  // The root's two subtrees at once, the left one in place (its nodes follow the root, as
+  // build() would put them), the right one into nodes of its own, then appended with its inner
+  // nodes' child indices moved along: the tree build() makes, node for node.
+  bvh.nodes.emplace_back().set_bounds(root);
+  Split s;
+  if (!b.split(0, n, 0, root, root_centroids, s)) {
+    b.make_leaf(0, 0, n);
+    return bvh;
+  }
+  Nodes right_nodes;
+  right_nodes.reserve(2 * static_cast<std::size_t>(n - s.mid) - 1);
+  Builder right{records, bvh.items, bin_of_record, right_nodes};
+  std::atomic<int> next{0};
+  pool->run([&] {
+    for (int task = next++; task < 2; task = next++) {
+      if (task == 0) b.build(0, s.mid, 1, s.left, s.left_centroids);
+      else right.build(s.mid, n, 1, s.right, s.right_centroids);
+    }
+  });
+  const auto base = static_cast<std::int32_t>(bvh.nodes.size());
+  for (BvhNode node : right_nodes) {
+    if (node.count < 0) node.offset += base;
+    bvh.nodes.push_back(node);
+  }
+  b.set_inner(0, base, s.axis);
   return bvh;
 }
 

@@ -18,6 +18,8 @@
 
 namespace phong {
 
+class WorkerPool;
+
 // A node's box is stored in single precision, rounded outwards from the box the builder grows
 // in double precision (half the memory: 32 B a node, ~50 MB less at 1.3 M triangles). It holds
 // every point of that box, and the slab test only admits more for a bigger box, so the
@@ -57,7 +59,9 @@ struct Bvh {
 Bvh build_bvh(std::span<const Aabb> item_bounds);
 // The same tree over `count` items whose boxes bounds_of(i) returns, in item order, for callers
 // that would otherwise fill an array of boxes only to pass it here (the builder copies them).
-Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of);
+// With a pool of two threads or more, a big tree's two root subtrees are built at once: the
+// same tree, node for node.
+Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of, WorkerPool* pool = nullptr);
 
 // The ray's slab-test constants, computed once per ray.
 struct RayBoxTest {

@@ -94,9 +94,9 @@ void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs) {
   }
 }
 
-void build_acceleration(RenderPlan& plan) {
+void build_acceleration(RenderPlan& plan, WorkerPool* pool) {
   const ItemRefs refs(plan);
-  plan.bvh = build_bvh(refs.size(), [&](std::size_t item) { return prim_bounds(plan, refs[item]); });
+  plan.bvh = build_bvh(refs.size(), [&](std::size_t item) { return prim_bounds(plan, refs[item]); }, pool);
   // The root's box is the union of every item's box, grown in item order.
   Aabb extent = plan.bvh.bounds;
   store_in_leaf_order(plan, refs);
@@ -178,7 +178,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   plan.occluder_hints = options.occluder_hints;
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // frees the arrays, unlike clear()
-  build_acceleration(plan);
+  build_acceleration(plan, options.pool);
   return plan;
 }
 

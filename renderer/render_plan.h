@@ -38,6 +38,7 @@ struct CompileOptions {
   bool specialise = true;   // choose the shading path for the scene's features
   bool cull_lights = true;  // find windowed point lights in range through a light BVH
   bool occluder_hints = true;  // shadow rays try their light's last occluder first (trace.h)
+  WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
 
 // One entry of the BVH: which array and which element.

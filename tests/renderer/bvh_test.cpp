@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/trace.h"
+#include "renderer/worker_pool.h"
 #include "scene_builder.h"
 
 namespace phong {
@@ -282,13 +283,18 @@ TEST(Bvh, NodeBoxIsTheTightestFloatBoxAround) {
   EXPECT_TRUE(empty.bounds().lo == Vec3(kInf) && empty.bounds().hi == Vec3(-kInf));
 }
 
+// Also on two and three threads (above kParallelBuildItems the root's subtrees are built at
+// once): the same tree.
 TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
   std::mt19937_64 rng(2024);
+  WorkerPool two(2), three(3);
   for (int shape = 0; shape < 5; ++shape) {
-    for (const int count : {1, 2, 3, 5, 16, 17, 100, 1000, 20000}) {
+    for (const int count : {1, 2, 3, 5, 16, 17, 100, 1000, 20000, 40000}) {
       const std::vector<Aabb> boxes = random_boxes(rng, count, shape);
       const ReferenceBuilder expected = reference_bvh(boxes);
-      const Bvh bvh = build_bvh(boxes);
+      for (WorkerPool* pool : {static_cast<WorkerPool*>(nullptr), &two, &three}) {
+      SCOPED_TRACE(pool == nullptr ? "one thread" : std::to_string(pool->threads()) + " threads");
+      const Bvh bvh = pool == nullptr ? build_bvh(boxes) : build_bvh(boxes.size(), [&](std::size_t i) { return boxes[i]; }, pool);
       ASSERT_EQ(bvh.nodes.size(), expected.nodes.size()) << "shape " << shape << ", " << count << " boxes";
       // Bit for bit, so a bound's sign of zero counts too.
       ASSERT_EQ(std::memcmp(&bvh.bounds, &expected.root, sizeof(Aabb)), 0) << "shape " << shape;
@@ -300,6 +306,7 @@ TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
         ASSERT_EQ(a.count, b.count) << "shape " << shape << ", node " << i << " (an inner node's: its axis)";
       }
       ASSERT_TRUE(std::equal(bvh.items.begin(), bvh.items.end(), expected.items.begin(), expected.items.end()));
+      }
     }
   }
 }
