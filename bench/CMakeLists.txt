@@ -15,6 +15,10 @@ if(benchmark_FOUND)
   target_link_libraries(micro_bench PRIVATE phong_renderer benchmark::benchmark phong_warnings)
 endif()
 
+# phong's own trace of a scene, in-process and without image writing (bench/run.py).
+add_executable(trace_bench trace_bench.cpp)
+target_link_libraries(trace_bench PRIVATE phong_renderer phong_scene phong_warnings)
+
 # Load time and peak memory of one mesh file (docs/benchmarks.md, "Mesh formats").
 add_executable(mesh_load_bench mesh_load_bench.cpp)
 target_link_libraries(mesh_load_bench PRIVATE phong_scene phong_warnings)

@@ -5,10 +5,12 @@ For each benchmark scene (bench/make_scenes.py) and each of --runs repetitions, 
   * phong render --threads 2 --stats  -> load / build / trace / write and whole-process wall time
   * phong render of --batch copies of the scene in one process -> wall time per image, the
     process start-up (OpenImageIO's shared libraries) shared, as in reference-image generation
+  * trace_bench (3 renders in one process, no image written) -> phong's own trace: the median
+    of the 2nd and 3rd, which reuse the 1st's memory as a batch does
   * povray +WT2 on the exported SDL    -> its own Parse and Trace Time, and its wall time
   * embree_bench (mesh scenes, if built) -> the same camera and shadow rays through Embree
-Prints a markdown table of medians with the spread (min-max) of the per-run ratio
-POV-Ray trace time / phong whole-process time, and writes the raw runs as JSON.
+Prints a markdown table against issue 15's targets (print_row), medians with the spread
+(min–max), and writes the raw runs as JSON.
 Benchmarks only: nothing here is a test, and no figure is gated.
 """
 import argparse
@@ -40,7 +42,8 @@ SCENES = [
     ("lights-100", "growth: 100 windowed lights", 4),
 ]
 
-STATS = re.compile(r"load ([\d.]+) s, build ([\d.]+) s, trace ([\d.]+) s, write ([\d.]+) s, total ([\d.]+) s")
+STATS = re.compile(r"load ([\d.]+) s, build ([\d.]+) s, trace ([\d.]+) s, write ([\d.]+) s, total ([\d.]+) s; "
+                   r"waited ([\d.]+) s for OpenImageIO")
 POV_TIME = re.compile(r"(Parse|Trace) Time:.*\(([\d.]+) seconds\)")
 
 
@@ -85,6 +88,7 @@ def main():
     build = os.path.abspath(args.build)
     phong = os.path.join(build, "app", "phong")
     embree = os.path.join(build, "bench", "embree_bench")
+    trace_bench = os.path.join(build, "bench", "trace_bench")
     scenes = os.path.abspath(args.scenes or os.path.join(build, "bench-scenes"))
     work = os.path.join(build, "bench-out")
     os.makedirs(work, exist_ok=True)
@@ -124,13 +128,16 @@ def main():
             wall, out = run([phong, "render", scene, "-o", os.path.join(work, name + ".exr"), "--threads", "2", "--stats"])
             m = STATS.search(out)
             r["phong"].append({"wall": wall, "load": float(m[1]), "build": float(m[2]), "trace": float(m[3]),
-                               "write": float(m[4]), "total": float(m[5])})
+                               "write": float(m[4]), "total": float(m[5]), "wait": float(m[6])})
             if args.batch > 0:
                 wall, out = run([phong, "render"] + batch + ["-o", os.path.join(batch_dir, "{scene}.exr"),
                                                              "--threads", "2", "--stats"])
                 r["phong"][-1]["batch_per_image"] = wall / args.batch
                 # The last image's trace: the first shares the CPU with OpenImageIO loading.
                 r["phong"][-1]["batch_trace"] = float(STATS.findall(out)[-1][2])
+            if os.path.exists(trace_bench):  # phong's own trace: in-process, nothing else running
+                _, out = run([trace_bench, scene, "--renders", "3", "--threads", "2"])
+                r["phong"][-1]["own_trace"] = med(json.loads(out.strip().splitlines()[-1])["trace_s"][1:])
             if not args.no_pov:
                 wall, out = run(pov_cmd, cwd=pov_dir)
                 t = dict((a, float(b)) for a, b in POV_TIME.findall(out))
@@ -147,43 +154,41 @@ def main():
             json.dump(results, f, indent=1)
 
 
+def spread(xs, fmt="{:.3f}"):
+    """Median (min–max)."""
+    return (fmt + " (" + fmt + "–" + fmt + ")").format(med(xs), min(xs), max(xs))
+
+
 def print_row(name, r, header):
+    """One row against issue 15's targets: POV-Ray trace ÷ phong trace (phong's own trace,
+    trace_bench's: in a batch an image's trace shares the CPU with the last image's write, in a
+    single process with OpenImageIO loading), POV-Ray
+    whole process ÷ phong's per image in a batch, and one image per process beside with its
+    stages and its wait for OpenImageIO; Embree's one-ray and 16-wide times on the meshes.
+    Ratios are per run (phong and POV-Ray alternate): median (min–max)."""
     if header:
-        print("| scene | POV-Ray trace s (wall s) | phong total s (wall s) | load / build / trace / write s "
-              "| POV trace ÷ phong wall | POV trace ÷ phong total | phong batch wall s/image | POV trace ÷ phong batch "
-              "| phong trace in batch s | Embree 1-ray / 16-wide s |")
-        print("|---|---|---|---|---|---|---|---|---|---|")
-    ph = r["phong"]
-    cols = [f"{name}"]
-    if r["pov"]:
-        pv = r["pov"]
-        est = " (×%d est.)" % r["pov_scale"] if r["pov_scale"] > 1 else ""
-        cols.append(f"{med([p['trace'] for p in pv]):.3f}{est} ({med([p['wall'] for p in pv]):.2f})")
-    else:
-        cols.append("–")
-    cols.append(f"{med([p['total'] for p in ph]):.3f} ({med([p['wall'] for p in ph]):.3f})")
-    cols.append(" / ".join(f"{med([p[k] for p in ph]):.3f}" for k in ("load", "build", "trace", "write")))
-    if r["pov"]:
-        for key in ("wall", "total"):
-            ratios = [p["trace"] / q[key] for p, q in zip(r["pov"], ph)]
-            cols.append(f"{med(ratios):.2f} ({min(ratios):.2f}–{max(ratios):.2f})")
-    else:
-        cols += ["–", "–"]
-    if "batch_per_image" in ph[0]:
-        cols.append(f"{med([p['batch_per_image'] for p in ph]):.3f}")
-        if r["pov"]:
-            ratios = [p["trace"] / q["batch_per_image"] for p, q in zip(r["pov"], ph)]
-            cols.append(f"{med(ratios):.2f} ({min(ratios):.2f}–{max(ratios):.2f})")
-        else:
-            cols.append("–")
-    else:
-        cols += ["–", "–"]
-    cols.append(f"{med([p['batch_trace'] for p in ph]):.3f}" if "batch_trace" in ph[0] else "–")
+        print("| scene | POV-Ray trace s (wall s) | phong trace s | POV trace ÷ phong trace | phong batch s/image "
+              "| POV wall ÷ phong batch | phong single process: wall s | load / build / trace / write / OIIO wait s "
+              "| POV wall ÷ phong wall | Embree 1-ray / 16-wide s | phong trace ÷ Embree 1-ray |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
+    ph, pv = r["phong"], r["pov"]
+    cols = [name]
+    est = " (×%d est.)" % r["pov_scale"] if r["pov_scale"] > 1 else ""
+    cols.append(f"{med([p['trace'] for p in pv]):.3f}{est} ({med([p['wall'] for p in pv]):.2f})" if pv else "–")
+    batch, own = "batch_per_image" in ph[0], "own_trace" in ph[0]
+    cols.append(spread([p["own_trace"] for p in ph]) if own else "–")
+    cols.append(spread([p["trace"] / q["own_trace"] for p, q in zip(pv, ph)], "{:.2f}") if pv and own else "–")
+    cols.append(spread([p["batch_per_image"] for p in ph]) if batch else "–")
+    cols.append(spread([p["wall"] / q["batch_per_image"] for p, q in zip(pv, ph)], "{:.2f}") if pv and batch else "–")
+    cols.append(spread([p["wall"] for p in ph]))
+    cols.append(" / ".join(f"{med([p[k] for p in ph]):.3f}" for k in ("load", "build", "trace", "write", "wait")))
+    cols.append(spread([p["wall"] / q["wall"] for p, q in zip(pv, ph)], "{:.2f}") if pv else "–")
     if r["embree"]:
         e = r["embree"]
         cols.append(f"{med([x['single'] for x in e]):.3f} / {med([x['packet16'] for x in e]):.3f}")
+        cols.append(spread([q["own_trace"] / x["single"] for q, x in zip(ph, e)], "{:.2f}") if own else "–")
     else:
-        cols.append("–")
+        cols += ["–", "–"]
     print("| " + " | ".join(cols) + " |")
 
 

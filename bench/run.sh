@@ -6,7 +6,7 @@ set -e
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${PHONG_BENCH_BUILD:-$root/build-perf}"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j2 --target phong >/dev/null
+cmake --build "$build" -j2 --target phong trace_bench >/dev/null
 if grep -q '^PHONG_HAVE_EMBREE:INTERNAL=1' "$build/CMakeCache.txt" 2>/dev/null; then
   cmake --build "$build" -j2 --target embree_bench >/dev/null
 fi
