@@ -35,6 +35,19 @@ struct Channel {
   int offset;
 };
 
+// True if none of the first n floats is an infinity or a NaN (all exponent bits set): one pass
+// of integer operations without a branch, which the compiler vectorises.
+bool all_finite_floats(const FloatBuffer& buffer, std::size_t n) {
+  std::uint32_t bad = 0;
+  const float* v = buffer.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, v + i, sizeof bits);
+    bad |= static_cast<std::uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
+  }
+  return bad == 0;
+}
+
 std::vector<Channel> channels_of(const ImageLayers& image, bool layers) {
   std::vector<Channel> c;
   for (const ImageChannel& ch : image_channels(layers)) c.push_back({ch.name, &(image.*ch.buffer), ch.stride, ch.offset});
@@ -82,7 +95,11 @@ Diagnostics prepare(const ImageLayers& image, const std::string& name, const std
   const std::vector<Channel> channels = channels_of(image, options.layers);
   const int nc = static_cast<int>(channels.size());
   const auto pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-  for (std::size_t px = 0; px < pixels; ++px) {
+  // Which non-finite value comes first is looked for only where some buffer holds one.
+  const bool all_finite = std::all_of(channels.begin(), channels.end(), [&](const Channel& ch) {
+    return all_finite_floats(*ch.buffer, pixels * static_cast<std::size_t>(ch.stride));
+  });
+  for (std::size_t px = 0; px < pixels && !all_finite; ++px) {
     for (const Channel& ch : channels) {
       const float v = (*ch.buffer)[px * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
       if (!std::isfinite(v)) {

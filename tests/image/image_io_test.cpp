@@ -109,6 +109,25 @@ TEST_F(ImageIo, LayersNeedExr) {
   EXPECT_NE(errors[0].message.find("needs an OpenEXR output"), std::string::npos);
 }
 
+// Every buffer written is checked, and the first non-finite value named (the check runs over
+// whole buffers first): an infinity in the depth layer of a layered EXR, the last of 2000
+// pixels, with colour and every other layer finite.
+TEST_F(ImageIo, NonFiniteValueInALayerIsRefused) {
+  std::vector<float> values(2000, 0.25f);
+  ImageLayers im = row(values);
+  const std::size_t n = values.size();
+  im.ambient = im.diffuse = im.specular = im.normal = im.color;
+  im.depth.assign(n, 1.0f);
+  im.id.assign(n, 0.0f);
+  const Diagnostics fine = write_image(im, dir_ / "fine.exr", {.layers = true});
+  EXPECT_TRUE(fine.empty()) << format(fine);
+  im.depth[n - 1] = -std::numeric_limits<float>::infinity();
+  const Diagnostics errors = write_image(im, dir_ / "bad.exr", {.layers = true});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].message, "refusing to write a non-finite value (-inf) in channel depth.Z at pixel (1999, 0)");
+  EXPECT_FALSE(fs::exists(dir_ / "bad.exr"));
+}
+
 TEST_F(ImageIo, NonFiniteValueIsRefusedAndExistingFileIsUntouched) {
   const fs::path p = dir_ / "keep.png";
   { std::ofstream(p) << "precious"; }
