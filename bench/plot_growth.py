@@ -23,9 +23,10 @@ def main():
             if not name.startswith(prefix):
                 continue
             count = int(name[len(prefix):])
-            # The trace of an image after the first in a batch where there is one: a single
-            # run's first trace shares the CPU with OpenImageIO loading (image/image_library.h).
-            ph = statistics.median(p.get("batch_trace", p["trace"]) for p in r["phong"])
+            # phong's own trace (trace_bench, bench/run.py) where measured, else the last of a
+            # batch's: a single run's trace shares the CPU with OpenImageIO loading, a batch's
+            # with the previous image's write.
+            ph = statistics.median(p.get("own_trace", p.get("batch_trace", p["trace"])) for p in r["phong"])
             whole = statistics.median(p["wall"] for p in r["phong"])
             pov = statistics.median(p["trace"] for p in r["pov"]) if r["pov"] else float("nan")
             rows.append((count, ph, whole, pov))

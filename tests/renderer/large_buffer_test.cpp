@@ -2,7 +2,10 @@
 // 2 MiB or more starts on a 2 MiB boundary (where the kernel can back it with transparent huge
 // pages), a smaller one is aligned as its type requires, and contents behave as a std::vector's.
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <new>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -60,6 +63,16 @@ TEST(LargeBuffer, AllocationsOfTwoMebibytesOrMoreStartOnATwoMebibyteBoundary) {
 struct alignas(256) OverAligned {
   unsigned char bytes[256];
 };
+
+// A count whose bytes, rounded up to whole huge pages, would exceed the largest object
+// (PTRDIFF_MAX bytes) or wrap around is refused, never rounded into a small allocation.
+TEST(LargeBuffer, ImpossibleSizesAreRefused) {
+  LargeBufferAllocator<float> allocator;
+  const auto max_bytes = static_cast<std::size_t>(std::numeric_limits<std::ptrdiff_t>::max());
+  for (const std::size_t n : {static_cast<std::size_t>(-1), static_cast<std::size_t>(-1) / sizeof(float),
+                              max_bytes / sizeof(float), (max_bytes - kTwoMiB) / sizeof(float) + 1})
+    EXPECT_THROW((void)allocator.allocate(n), std::bad_array_new_length) << n;
+}
 
 TEST(LargeBuffer, SmallAllocationsAreAlignedAsTheirTypeRequires) {
   // Below 2 MiB the allocator promises the type's own alignment (operator new with
