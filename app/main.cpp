@@ -120,6 +120,11 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
                   const std::string& path, const std::string& identity, const RenderArgs& args,
                   phong::WorkerPool& pool, phong::ImageWriter& writer, phong::ImageLayers& spare, double load_s,
                   const std::optional<phong::PixelWindow>& crop, phong::Progress& progress, BatchPlace place) {
+  // A spare image too small for this one would only be freed by the render: free it before the
+  // compile, which may need the memory.
+  const std::size_t pixels = crop ? static_cast<std::size_t>(crop->width()) * static_cast<std::size_t>(crop->height())
+                                  : static_cast<std::size_t>(output.width) * static_cast<std::size_t>(output.height);
+  if (spare.color.capacity() < 3 * pixels || (args.layers && spare.depth.capacity() < pixels)) spare = {};
   const auto t1 = Clock::now();
   phong::ImageWriter::Job job;
   phong::RenderFigures figures;
