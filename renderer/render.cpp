@@ -18,6 +18,9 @@ namespace phong {
 namespace {
 
 constexpr int kTileSize = 16;
+// Up to this many samples a side (N), a tile row's camera rays are made before any is traced
+// (at most 16·N² = 256 of them); beyond, each as it is traced.
+constexpr int kRowRaysSide = 4;
 
 void store(FloatBuffer& buffer, std::size_t pixel, const Vec3& v) {
   const std::array<float, 3> f = as_stored(v);
@@ -36,18 +39,45 @@ class Renderer {
   }
 
   // Tiles are kTileSize squares of the window, row by row from its top left.
-  void render_tile(int tile, ShadeScratch& scratch) {
+  struct ThreadState;
+  void render_tile(int tile, ThreadState& scratch) {
     const int tiles_x = (window_.width() + kTileSize - 1) / kTileSize;
     const int x0 = window_.x0 + (tile % tiles_x) * kTileSize, y0 = window_.y0 + (tile / tiles_x) * kTileSize;
     const int x1 = std::min(x0 + kTileSize, window_.x1), y1 = std::min(y0 + kTileSize, window_.y1);
-    for (int j = y0; j < y1; ++j)
-      for (int i = x0; i < x1; ++i) render_pixel(i, j, scratch);
+    const int n = plan_.samples;
+    for (int j = y0; j < y1; ++j) {
+      if (n > kRowRaysSide) {  // a pixel's own samples are many enough to overlap
+        for (int i = x0; i < x1; ++i)
+          render_pixel(i, j, [&](int k, int l) { return primary_ray(plan_, i, j, k, l); }, scratch.shade);
+        continue;
+      }
+      // The row's camera rays first (PrimaryRay), then each pixel's samples traced and shaded.
+      scratch.rays.clear();
+      for (int i = x0; i < x1; ++i)
+        for (int l = 0; l < n; ++l)
+          for (int k = 0; k < n; ++k) scratch.rays.push_back(primary_ray(plan_, i, j, k, l));
+      for (int i = x0; i < x1; ++i) {
+        const PrimaryRay* rays = scratch.rays.data() + static_cast<std::size_t>((i - x0) * n * n);
+        render_pixel(i, j, [&](int k, int l) -> const PrimaryRay& { return rays[l * n + k]; }, scratch.shade);
+      }
+    }
   }
 
+  // A render thread's own state: its shading's, and a tile row's camera rays.
+  struct ThreadState {
+    ShadeScratch shade;
+    std::vector<PrimaryRay> rays;
+    explicit ThreadState(const RenderPlan& plan) : shade(plan) {
+      if (plan.samples <= kRowRaysSide) rays.reserve(static_cast<std::size_t>(kTileSize * plan.samples * plan.samples));
+    }
+  };
+
  private:
-  void render_pixel(int i, int j, ShadeScratch& scratch) {
-    const PixelSums sum = sum_samples(
-        plan_, i, j,
+  // ray_of(k, l): the PrimaryRay of sample (k, l) (sum_samples_of).
+  template <class RayOf>
+  void render_pixel(int i, int j, RayOf&& ray_of, ShadeScratch& scratch) {
+    const PixelSums sum = sum_samples_of(
+        plan_, ray_of,
         [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_(plan_, ray, hit, s, scratch); },
         [](int, int, const Ray&, const Hit&, const Surface*, const Terms*, const Color&) {});
     const auto pixel = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width()) +
@@ -107,7 +137,7 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, Image
   const int tiles = renderer.tiles();
   std::atomic<int> next{0}, done{0};
   const std::function<void()> work = [&] {
-    ShadeScratch scratch(plan);  // this thread's, for this render
+    Renderer::ThreadState scratch(plan);  // this thread's, for this render
     for (int tile = next++; tile < tiles; tile = next++) {
       renderer.render_tile(tile, scratch);
       if (settings.tile_done) settings.tile_done(++done, tiles);

@@ -108,19 +108,33 @@ struct PixelSums {
   Color color{0}, ambient{0}, diffuse{0}, specular{0};
 };
 
-// Every sample of pixel (i, j), rows l then columns k, summed in that order: a sample that hits
-// has the value ambient + diffuse + specular of shade_fn(ray, hit, surface) (which returns
-// Terms), one that misses the background. observe(k, l, ray, hit, surface, terms, value)
-// follows each sample, with null surface and terms where it missed.
-template <class ShadeFn, class Observe>
-inline PixelSums sum_samples(const RenderPlan& plan, int i, int j, ShadeFn&& shade_fn, Observe&& observe) {
+// Sample (k, l)'s camera ray and its slab-test constants, which render() makes for a tile row
+// at a time, before tracing any of them: the square roots and divisions of independent rays
+// then overlap, where one ray's chain of them would stall its own trace.
+struct PrimaryRay {
+  Ray ray;
+  RayBoxTest test;
+};
+inline PrimaryRay primary_ray(const RenderPlan& plan, int i, int j, int k, int l) {
+  const SamplePosition p = sample_position(plan, i, j, k, l);
+  const Ray ray = camera_ray(plan.camera, p.fx, p.fy);
+  return {ray, RayBoxTest(ray)};
+}
+
+// Every sample of a pixel, rows l then columns k, summed in that order: ray_of(k, l) gives
+// sample (k, l)'s PrimaryRay; a sample that hits has the value ambient + diffuse + specular of
+// shade_fn(ray, hit, surface) (which returns Terms), one that misses the background.
+// observe(k, l, ray, hit, surface, terms, value) follows each sample, with null surface and
+// terms where it missed.
+template <class RayOf, class ShadeFn, class Observe>
+inline PixelSums sum_samples_of(const RenderPlan& plan, RayOf&& ray_of, ShadeFn&& shade_fn, Observe&& observe) {
   const int n = plan.samples;
   PixelSums sum;
   for (int l = 0; l < n; ++l) {
     for (int k = 0; k < n; ++k) {
-      const SamplePosition p = sample_position(plan, i, j, k, l);
-      const Ray ray = camera_ray(plan.camera, p.fx, p.fy);
-      const Hit hit = closest_hit(plan, ray, plan.epsilon);
+      const PrimaryRay& primary = ray_of(k, l);
+      const Ray& ray = primary.ray;
+      const Hit hit = closest_hit(plan, ray, primary.test, plan.epsilon);
       if (!hit.found()) {
         sum.color += plan.background;
         observe(k, l, ray, hit, static_cast<const Surface*>(nullptr), static_cast<const Terms*>(nullptr),
@@ -138,6 +152,13 @@ inline PixelSums sum_samples(const RenderPlan& plan, int i, int j, ShadeFn&& sha
     }
   }
   return sum;
+}
+
+// sum_samples_of over pixel (i, j)'s samples, each ray made as it is traced.
+template <class ShadeFn, class Observe>
+inline PixelSums sum_samples(const RenderPlan& plan, int i, int j, ShadeFn&& shade_fn, Observe&& observe) {
+  return sum_samples_of(
+      plan, [&](int k, int l) { return primary_ray(plan, i, j, k, l); }, shade_fn, observe);
 }
 
 // The mean of N×N sample sums with equal weights, as render() forms it.

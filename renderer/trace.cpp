@@ -42,8 +42,12 @@ bool for_each_unbounded(const RenderPlan& plan, F&& f) {
 }  // namespace
 
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min) {
+  return closest_hit(plan, ray, RayBoxTest(ray), t_min);
+}
+
+Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, double t_min) {
   Hit hit;
-  traverse<false>(plan.bvh, ray, t_min, hit.t, [&](std::int32_t item, double& t_max) {
+  traverse<false>(plan.bvh, test, t_min, hit.t, [&](std::int32_t item, double& t_max) {
     if (!intersect_ref(plan, plan.bvh_prims[static_cast<std::size_t>(item)], item, ray, t_min, hit)) return false;
     t_max = hit.t;
     return true;

@@ -8,6 +8,9 @@ namespace phong {
 
 // The closest hit with t in (t_min, ∞), or a hit with found() == false.
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min);
+// The same, with the ray's slab-test constants made by the caller (RayBoxTest(ray)), so that
+// it can make many rays' ahead of tracing them (render.cpp).
+Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, double t_min);
 
 // The primitive a shadow ray leaves from. A ray leaving a planar primitive can never hit it
 // again, nor can one leaving a convex primitive outwards (its kind's ShadowRule,

@@ -152,7 +152,7 @@ struct Loaded {
   ImageLayers image;
 };
 
-Loaded load(const std::string& name, int width = 0, int height = 0) {
+Loaded load(const std::string& name, int width = 0, int height = 0, int samples = 0) {
   LoadResult r = load_scene_file(std::filesystem::path(PHONG_SCENES_DIR) / name);
   EXPECT_TRUE(r.ok()) << format(r.errors);
   Loaded l;
@@ -161,14 +161,15 @@ Loaded load(const std::string& name, int width = 0, int height = 0) {
     l.scene.output.width = width;
     l.scene.output.height = height;
   }
+  if (samples > 0) l.scene.output.samples = samples;
   l.plan = compile(l.scene, l.scene.output);  // the default options: the specialised paths
   l.image = render(l.plan, {.threads = 2});
   return l;
 }
 
 // Every pixel of the scene (at a small size).
-Seen check_every_pixel(const std::string& name, int width, int height) {
-  const Loaded l = load(name, width, height);
+Seen check_every_pixel(const std::string& name, int width, int height, int samples = 0) {
+  const Loaded l = load(name, width, height, samples);
   Seen seen;
   for (int y = 0; y < l.plan.height; ++y)
     for (int x = 0; x < l.plan.width; ++x) {
@@ -222,6 +223,15 @@ TEST(ExplainScenes, MultiSampleEveryPixel) {
   const Seen seen = check_every_pixel("validation/07-antialias-3x3.json", 40, 30);
   EXPECT_EQ(seen.samples, 40 * 30 * 9);
   EXPECT_GT(seen.background + seen.outcome(LightOutcome::lit), 0);
+}
+
+// render() makes a tile row's camera rays ahead of tracing them up to 4×4 samples, and each as
+// it is traced beyond (render.cpp); explain always the latter: both give the rendered pixel.
+TEST(ExplainScenes, ManySamplesEveryPixel) {
+  for (const int n : {4, 5, 7}) {
+    const Seen seen = check_every_pixel("showcase.json", 20, 14, n);
+    EXPECT_EQ(seen.samples, 20 * 14 * n * n);
+  }
 }
 
 TEST(ExplainScenes, AttenuatedAndWindowedLights) {
