@@ -1,5 +1,7 @@
 #include "app/image_writer.h"
 
+#include <exception>
+#include <string>
 #include <utility>
 
 namespace phong {
@@ -51,7 +53,12 @@ void ImageWriter::work(std::stop_token stop) {
       writing_ = true;
     }
     const std::size_t bytes = bytes_of(job.image);
-    Result result = job.write(job.image);
+    Result result;
+    try {
+      result = job.write(job.image);
+    } catch (const std::exception& e) {  // a write that throws fails alone, not the process
+      result.errors = {{"image writer", std::string("cannot write an image: ") + e.what()}};
+    }
     result.image = std::move(job.image);
     std::lock_guard lock(mutex_);
     done_.push_back(std::move(result));

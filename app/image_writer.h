@@ -34,7 +34,8 @@ class ImageWriter {
   };
   struct Job {
     ImageLayers image;
-    std::function<Result(const ImageLayers&)> write;  // called on the writer's thread
+    // Called on the writer's thread; an exception it throws becomes the image's error.
+    std::function<Result(const ImageLayers&)> write;
   };
 
   // The thread starts here: make the writer before OpenImageIO starts loading (no thread can

@@ -168,7 +168,11 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
     figures.wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)
     if (errors.empty()) {
       const auto t3 = Clock::now();
-      errors = phong::write_render_output(image, path, options, io);
+      try {
+        errors = phong::write_render_output(image, path, options, io);
+      } catch (const std::bad_alloc&) {
+        errors = {{path, "out of memory writing the image: write it without --layers, or on a machine with more memory"}};
+      }
       figures.write_s = seconds_since(t3);
     }
     return phong::ImageWriter::Result{std::move(errors), std::move(figures), {}};

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -76,6 +77,18 @@ TEST(ImageWriter, SubmitWaitsWhileTheWaitingImagesHoldTheBound) {
   ASSERT_EQ(results.size(), 3u);
   EXPECT_EQ(results[0].figures.path, "first");
   EXPECT_EQ(results[2].figures.path, "third");
+}
+
+TEST(ImageWriter, AWriteThatThrowsFailsAloneWithItsMessage) {
+  ImageWriter writer;
+  writer.submit({image_of(10), [](const ImageLayers&) -> ImageWriter::Result { throw std::runtime_error("disk on fire"); }});
+  writer.submit(job(10, "after"));
+  const std::vector<ImageWriter::Result> results = writer.finish();
+  ASSERT_EQ(results.size(), 2u);
+  ASSERT_EQ(results[0].errors.size(), 1u);
+  EXPECT_EQ(results[0].errors[0].message, "cannot write an image: disk on fire");
+  EXPECT_TRUE(results[1].errors.empty());
+  EXPECT_EQ(results[1].figures.path, "after");
 }
 
 TEST(ImageWriter, OneImageOverTheBoundStillGoes) {
