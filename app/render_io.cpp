@@ -15,6 +15,7 @@
 #include "image/image_library.h"
 #include "renderer/render_plan.h"
 #include "scene/obj_loader.h"
+#include "scene/text.h"
 
 namespace phong {
 
@@ -56,25 +57,18 @@ Diagnostics check_render_io(const std::vector<std::string>& scenes, const std::s
   return errors;
 }
 
-// FNV-1a, 64 bits.
-std::uint64_t text_hash_of(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
-  return h;
-}
-
 LoadResult load_render_scene(const std::string& scene_file, std::uint64_t& text_hash) {
   if (scene_file != kStandardStream)  // load_scene_file's read, with the bytes hashed as they are parsed
     return load_text_file<LoadResult>(
         scene_file,
         [&](std::string_view text, const std::filesystem::path& path) {
-          text_hash = text_hash_of(text);
+          text_hash = fnv1a_64(text);
           return load_scene_text(text, path);
         },
         [&](LoadResult& r) { r.scene.source = scene_file; });
   std::string text(std::istreambuf_iterator<char>(std::cin), {});
   if (std::cin.bad()) return {{}, {{kStdinName, "cannot read standard input"}}};
-  text_hash = text_hash_of(text);
+  text_hash = fnv1a_64(text);
   // The name has no folder part: mesh paths resolve against the current directory.
   return load_scene_text(text, kStdinName);
 }

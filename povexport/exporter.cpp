@@ -69,16 +69,11 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
 }
 
-// FNV-1a, 64 bits: names an include file after its text, so that exports of different scenes
-// written into one folder never replace each other's includes.
+// An include file is named after its text's hash, so that exports of different scenes written
+// into one folder never replace each other's includes.
 std::string text_hash(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a_64(text)));
   return buf;
 }
 

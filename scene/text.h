@@ -1,10 +1,11 @@
 // Text for messages. The one human-readable number formatter: what messages, reports and the
 // loader print for a double (the POV-Ray exporter's SDL numbers are a different thing, with their
 // own function); lists in words; and the one "did you mean" rule, for the loader's keys and
-// values and the command line's subcommands.
+// values and the command line's subcommands. And the one text hash.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -28,6 +29,10 @@ std::string plain_list(const std::vector<std::string_view>& words, std::string_v
 // The file name's extension with its dot, in ASCII lower case (".EXR" → ".exr"; "" for none):
 // what picks a file's format everywhere (images, meshes).
 std::string lower_extension(const std::filesystem::path& path);
+
+// FNV-1a, 64 bits, of the bytes: names a text by its content (the exporter's include files,
+// an image file's "phong:image" identity).
+std::uint64_t fnv1a_64(std::string_view bytes);
 
 // Optimal string alignment distance (Levenshtein plus adjacent transpositions).
 std::size_t edit_distance(std::string_view a, std::string_view b);

@@ -57,5 +57,14 @@ TEST(Closest, TheNearestWithinTwoEditsAndShorterThanTheWord) {
   EXPECT_EQ(closest("ab", {"ax", "ay"}), "ax");   // a tie goes to the earlier candidate
 }
 
+// The published FNV-1a 64-bit test vectors, and bytes above 0x7f (read as unsigned, whatever
+// char's signedness): the export's include names and the images' identity depend on these bits.
+TEST(Fnv1a64, IsTheStandardHash) {
+  EXPECT_EQ(fnv1a_64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(fnv1a_64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(fnv1a_64("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(fnv1a_64(std::string_view("\xff\x00\x80", 3)), 0xf920891be415651eull);
+}
+
 }  // namespace
 }  // namespace phong
