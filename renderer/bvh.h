@@ -70,18 +70,18 @@ struct RayBoxTest {
   using PairMask = long long __attribute__((vector_size(16)));
   using FloatPair = float __attribute__((vector_size(8)));
 
-  Vec3 origin, inv_dir;
-  int dir_neg[3];
+  // The origin and 1 / direction (±inf for a zero component): x and y as one pair, z apart.
   Pair origin_xy, inv_xy;
-  PairMask neg_xy;  // all ones in a lane whose direction component is negative
-  explicit RayBoxTest(const Ray& ray) : origin(ray.origin) {
-    for (int a = 0; a < 3; ++a) {
-      inv_dir[a] = 1.0 / ray.direction[a];  // ±inf for a zero component
-      // The sign bit, not `< 0`: for −0.0 the inverse is −inf, and the slab ends must swap with it.
-      dir_neg[a] = std::signbit(ray.direction[a]);
-    }
-    origin_xy = Pair{origin.x, origin.y};
-    inv_xy = Pair{inv_dir.x, inv_dir.y};
+  double origin_z, inv_z;
+  // The sign bit, not `< 0`: for −0.0 the inverse is −inf, and the slab ends must swap with it.
+  int dir_neg[3];
+  PairMask neg_xy;  // dir_neg of x and y as lane masks: all ones where negative
+  explicit RayBoxTest(const Ray& ray)
+      : origin_xy{ray.origin.x, ray.origin.y},
+        inv_xy{1.0 / ray.direction.x, 1.0 / ray.direction.y},
+        origin_z(ray.origin.z),
+        inv_z(1.0 / ray.direction.z) {
+    for (int a = 0; a < 3; ++a) dir_neg[a] = std::signbit(ray.direction[a]);
     neg_xy = PairMask{-static_cast<long long>(dir_neg[0]), -static_cast<long long>(dir_neg[1])};
   }
 
@@ -107,8 +107,8 @@ struct RayBoxTest {
     t1 += abs_t1 * (4 * std::numeric_limits<double>::epsilon());
     // z: the same operations on one double.
     const double lo_z = dir_neg[2] ? n.hi.z : n.lo.z, hi_z = dir_neg[2] ? n.lo.z : n.hi.z;
-    const double t0_z = (lo_z - origin.z) * inv_dir.z;
-    double t1_z = (hi_z - origin.z) * inv_dir.z;
+    const double t0_z = (lo_z - origin_z) * inv_z;
+    double t1_z = (hi_z - origin_z) * inv_z;
     t1_z += std::abs(t1_z) * (4 * std::numeric_limits<double>::epsilon());
     t_min = t0_z > t_min ? t0_z : t_min;
     t_max = t1_z < t_max ? t1_z : t_max;
