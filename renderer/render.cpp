@@ -38,8 +38,16 @@ class Renderer {
     return ((window_.width() + kTileSize - 1) / kTileSize) * ((window_.height() + kTileSize - 1) / kTileSize);
   }
 
+  // A render thread's own state: its shading's, and a tile row's camera rays.
+  struct ThreadState {
+    ShadeScratch shade;
+    std::vector<PrimaryRay> rays;
+    explicit ThreadState(const RenderPlan& plan) : shade(plan) {
+      if (plan.samples <= kRowRaysSide) rays.reserve(static_cast<std::size_t>(kTileSize * plan.samples * plan.samples));
+    }
+  };
+
   // Tiles are kTileSize squares of the window, row by row from its top left.
-  struct ThreadState;
   void render_tile(int tile, ThreadState& scratch) {
     const int tiles_x = (window_.width() + kTileSize - 1) / kTileSize;
     const int x0 = window_.x0 + (tile % tiles_x) * kTileSize, y0 = window_.y0 + (tile / tiles_x) * kTileSize;
@@ -62,15 +70,6 @@ class Renderer {
       }
     }
   }
-
-  // A render thread's own state: its shading's, and a tile row's camera rays.
-  struct ThreadState {
-    ShadeScratch shade;
-    std::vector<PrimaryRay> rays;
-    explicit ThreadState(const RenderPlan& plan) : shade(plan) {
-      if (plan.samples <= kRowRaysSide) rays.reserve(static_cast<std::size_t>(kTileSize * plan.samples * plan.samples));
-    }
-  };
 
  private:
   // ray_of(k, l): the PrimaryRay of sample (k, l) (sum_samples_of).

@@ -41,10 +41,6 @@ std::string log_tail(const fs::path& log, std::size_t lines) {
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // POV-Ray 3.7 gives up when its render thread has not started within a fixed time, which
 // happens on a loaded machine ("Timed out waiting for worker thread startup", exit status 1,
 // nothing rendered): such a run is started again, up to this many times in all.
