@@ -71,7 +71,7 @@ Aabb prim_bounds(const RenderPlan& plan, PrimRef ref) {
 }
 
 // Lists bvh_prims in the order the BVH's leaves list them (so items[k] == k), and lets each
-// kind keep what its traversal reads in that same order (the triangles' geometry, so a leaf's
+// kind keep what its traversal reads in that same order (the triangles' corners, so a leaf's
 // triangles sit side by side in memory). The traversal visits the same primitives in the same
 // order, so every hit (and every image) is unchanged; the primitive arrays keep their order.
 void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs) {

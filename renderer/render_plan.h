@@ -57,7 +57,7 @@ struct RenderPlan {
 
   // One store per kind of renderer/kinds.h: store<P>().prims is the array of kind P (PrimRef
   // and Hit index it); the triangles' store also holds the vertex arrays and the triangles'
-  // geometry in BVH leaf order (renderer/kinds/triangle.h). Unbounded kinds (planes) are
+  // corners in BVH leaf order (renderer/kinds/triangle.h). Unbounded kinds (planes) are
   // outside the BVH and tested by every ray.
   KindStores stores;
   template <class P>

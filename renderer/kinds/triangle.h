@@ -1,12 +1,14 @@
 // The triangle kind: lone triangles and mesh faces, baked into world space. A triangle holds
 // indices into its store's vertex arrays (a mesh's shared vertices are stored once); the
-// traversal reads a TriangleGeom per BVH item instead, kept in leaf order (store.geometry), so
-// a leaf's triangles sit side by side in memory. A mesh's vertex normals stay in its object
-// space (smooth_normal maps the blend). Flat.
+// traversal reads a copy of those indices per BVH item, kept in leaf order
+// (store.leaf_corners), so a leaf's triangles sit side by side in memory. A mesh's vertex
+// normals stay in its object space (smooth_normal maps the blend). Flat.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
+#include <span>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -53,9 +55,11 @@ struct KindStore<TrianglePrim> {
   // kUntransformedNormals is the identity, for every mesh whose transform's linear part is
   // exactly the identity (applied as nothing); then one (A⁻¹)ᵀ per other mesh with normals.
   std::vector<glm::dmat3> normal_matrices{glm::dmat3(1.0)};
-  // p0, e1, e2 of the triangle at BVH item k (in leaf order): what the traversal reads,
+  // The corners of the triangle at BVH item k (in leaf order): what the traversal reads,
   // contiguous per leaf; zero at items of other kinds. Empty when there are no triangles.
-  std::vector<TriangleGeom> geometry;
+  // 12 bytes an item where a TriangleGeom copy took 72 (mesh-1.3M: 16 MB instead of 94), for
+  // ~2 % of mesh trace time (docs/benchmarks.md).
+  std::vector<std::array<std::int32_t, 3>> leaf_corners;
   // While compiling: the lone triangles, which go before every mesh's (the plan's triangle
   // order, and so its BVH, is lone triangles in object order, then meshes in object order).
   std::vector<TrianglePrim> lone;
@@ -98,11 +102,11 @@ Vec3 smooth_normal(const TriangleGeom& tri, const Vec3 (&n)[3], double u, double
 Aabb bounds_of(const TriangleGeom& tri);
 
 // The triangle's vertex 0 and edges, computed from its corners.
-inline TriangleGeom geometry_of(const TriangleStore& s, const TrianglePrim& t) {
-  const Vec3& p0 = s.vertices[static_cast<std::size_t>(t.corner[0])];
-  return {p0, s.vertices[static_cast<std::size_t>(t.corner[1])] - p0,
-          s.vertices[static_cast<std::size_t>(t.corner[2])] - p0};
+inline TriangleGeom geometry_of(const TriangleStore& s, std::span<const std::int32_t, 3> corner) {
+  const Vec3& p0 = s.vertices[static_cast<std::size_t>(corner[0])];
+  return {p0, s.vertices[static_cast<std::size_t>(corner[1])] - p0, s.vertices[static_cast<std::size_t>(corner[2])] - p0};
 }
+inline TriangleGeom geometry_of(const TriangleStore& s, const TrianglePrim& t) { return geometry_of(s, t.corner); }
 
 // ---- the per-item routines, on the store -------------------------------------------------------
 
@@ -119,20 +123,20 @@ inline void finish(TriangleStore& s) {
   s.lone = {};
 }
 inline bool intersect_item(const TriangleStore& s, int, std::int32_t item, const Ray& ray, double t_min, Hit& hit) {
-  return intersect(s.geometry[static_cast<std::size_t>(item)], ray, t_min, hit);
+  return intersect(geometry_of(s, s.leaf_corners[static_cast<std::size_t>(item)]), ray, t_min, hit);
 }
 inline Aabb bounds_item(const TriangleStore& s, int index) {
   return bounds_of(geometry_of(s, s.prims[static_cast<std::size_t>(index)]));
 }
 Normals normals_item(const TriangleStore& s, int index, const Vec3& point, const Hit& hit);
 inline void begin_leaf_order(TriangleStore& s, std::size_t items) {
-  if (!s.prims.empty()) reserve_huge(s.geometry, items);
+  if (!s.prims.empty()) reserve_huge(s.leaf_corners, items);
 }
 inline void add_leaf_item(TriangleStore& s, bool mine, int index) {
   if (s.prims.empty()) return;
-  TriangleGeom g;  // zero for the other kinds, which never read it
-  if (mine) g = geometry_of(s, s.prims[static_cast<std::size_t>(index)]);
-  s.geometry.push_back(g);
+  std::array<std::int32_t, 3> c{0, 0, 0};  // zero for the other kinds, which never read it
+  if (mine) std::copy_n(s.prims[static_cast<std::size_t>(index)].corner, 3, c.begin());
+  s.leaf_corners.push_back(c);
 }
 // The BVH items visit the triangles out of order: the leaf-order copy fetches a few ahead.
 inline void prefetch_item(const TriangleStore& s, int index) { __builtin_prefetch(&s.prims[static_cast<std::size_t>(index)]); }

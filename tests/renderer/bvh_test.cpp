@@ -95,24 +95,34 @@ TEST(Bvh, ClosestHitEqualsBruteForceOnRandomScenes) {
   }
 }
 
-TEST(Bvh, LeafOrderGeometryIsTheTrianglesOwn) {
-  // compile() lists bvh_prims in leaf order (items[k] == k) and copies each triangle's p0,
-  // e1, e2 to its store's geometry[k]: the copy must be the triangle's, bit for bit.
+TEST(Bvh, LeafOrderCornersAreTheTrianglesOwn) {
+  // compile() lists bvh_prims in leaf order (items[k] == k) and copies each triangle's corner
+  // indices to its store's leaf_corners[k] (zero at other kinds' items): the traversal's
+  // triangle, made from them, must be the triangle's own, bit for bit.
   std::mt19937_64 rng(777);
   const Scene s = random_scene(rng, 600);
   const RenderPlan plan = compile(s, s.output);
   ASSERT_EQ(plan.bvh.items.size(), plan.bvh_prims.size());
   const TriangleStore& triangles = plan.store<TrianglePrim>();
-  ASSERT_EQ(triangles.geometry.size(), plan.bvh_prims.size());
+  ASSERT_EQ(triangles.leaf_corners.size(), plan.bvh_prims.size());
+  int checked = 0;
   for (std::size_t k = 0; k < plan.bvh.items.size(); ++k) {
     ASSERT_EQ(plan.bvh.items[k], static_cast<std::int32_t>(k));
     const PrimRef& ref = plan.bvh_prims[k];
-    if (ref.kind != kind_of<TrianglePrim>) continue;
-    const TriangleGeom t = geometry_of(plan, triangles.prims[static_cast<std::size_t>(ref.index)]);
-    EXPECT_EQ(triangles.geometry[k].p0, t.p0);
-    EXPECT_EQ(triangles.geometry[k].e1, t.e1);
-    EXPECT_EQ(triangles.geometry[k].e2, t.e2);
+    const std::array<std::int32_t, 3>& c = triangles.leaf_corners[k];
+    if (ref.kind != kind_of<TrianglePrim>) {
+      EXPECT_EQ(c, (std::array<std::int32_t, 3>{0, 0, 0})) << "item " << k;
+      continue;
+    }
+    const TrianglePrim& prim = triangles.prims[static_cast<std::size_t>(ref.index)];
+    EXPECT_EQ(c, (std::array<std::int32_t, 3>{prim.corner[0], prim.corner[1], prim.corner[2]})) << "item " << k;
+    const TriangleGeom mine = geometry_of(triangles, c), own = geometry_of(plan, prim);
+    EXPECT_EQ(mine.p0, own.p0);
+    EXPECT_EQ(mine.e1, own.e1);
+    EXPECT_EQ(mine.e2, own.e2);
+    ++checked;
   }
+  EXPECT_GT(checked, 50) << "the random scene must have triangles for this to test anything";
 }
 
 // The straightforward builder bvh.cpp must match: per node, bin every item (through an index
