@@ -668,17 +668,14 @@ class Loader : public json::Reader {
 
     auto cached = meshes_.find(key);
     if (cached == meshes_.end()) {
-      std::string text, reason;
+      std::string reason;
       MeshLoadResult loaded;
       const auto cannot_read = [&](const std::string& why) {
         return Diagnostic{"", "cannot read mesh file " + quote(*name) + " (resolved to " +
                                   absolute.string() + "): " + why};
       };
       if (*format == MeshFormat::obj) {
-        if (read_text_file(absolute, text, reason))
-          loaded = load_obj_text(text, absolute);
-        else
-          loaded.errors.push_back(cannot_read(reason));
+        if (!read_obj_file(absolute, loaded, reason)) loaded.errors.push_back(cannot_read(reason));
       } else if (*format == MeshFormat::gltf || *format == MeshFormat::glb) {
         auto parsed = gltf_files_.find(absolute.string());
         if (parsed == gltf_files_.end())

@@ -1,6 +1,10 @@
 // The fast OBJ parser (obj_loader.h, obj_detail::load_obj_text_fast): one pass over the lines
 // nearly every file is made of, giving up at anything else.
+#include <algorithm>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -148,13 +152,15 @@ enum class FastParse {
   without_normals,  // a corner without a normal came after corners with: read again without
 };
 
-// The fast parser: builds `mesh` from the file, keeping normals if `normals_allowed` and the
-// first corner has one.
-FastParse parse_simple_obj(std::string_view text, bool normals_allowed, Mesh& mesh) {
+// The fast parser: builds `mesh` from the file of `size` bytes whose lines for_each(f) passes
+// to f (as for_each_line does, until f returns false), keeping normals if `normals_allowed`
+// and the first corner has one.
+template <class ForEachLine>
+FastParse parse_simple_obj(std::uintmax_t size, ForEachLine&& for_each, bool normals_allowed, Mesh& mesh) {
   // Room for what a file of typical lines (about 32 bytes per "v", "vn" or triangle) could
   // hold, so that large files rarely grow an array; room never written costs address space
   // only.
-  const std::size_t typical_lines = text.size() / 32;
+  const auto typical_lines = static_cast<std::size_t>(size / 32);
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   reserve_huge(positions, typical_lines);
@@ -163,7 +169,7 @@ FastParse parse_simple_obj(std::string_view text, bool normals_allowed, Mesh& me
   std::vector<ObjCorner> corners;      // of the face being read
   int largest_normal = -1;             // any normal index must exist, used or not
   FastParse outcome = FastParse::mesh;
-  for_each_line(text, [&](std::size_t, std::string_view line) {
+  for_each([&](std::size_t, std::string_view line) {
     const char* p = line.data();
     const char* const end = p + line.size();
     while (p != end && is_blank(*p)) ++p;
@@ -220,14 +226,50 @@ FastParse parse_simple_obj(std::string_view text, bool normals_allowed, Mesh& me
 }
 
 
-}  // namespace
+// The lines of an open file read a piece at a time (load_obj_file_fast); `failed` if reading
+// did. Line numbers restart with each piece (the fast parser reads none).
+struct PieceLines {
+  std::FILE* file;
+  std::size_t piece_bytes;
+  bool failed = false;
 
-std::optional<ObjLoadResult> load_obj_text_fast(std::string_view text,
-                                                const std::filesystem::path& path) {
+  template <class F>
+  void operator()(F&& f) {
+    failed = std::fseek(file, 0, SEEK_SET) != 0;
+    bool more = !failed;
+    const auto line = [&](std::size_t number, std::string_view text) { return more = f(number, text); };
+    // buffer[0, used): the unparsed tail of the last piece, then the next piece after it. Its
+    // size only grows (to a piece and the longest tail), so it is zeroed once; in huge pages,
+    // as a fresh 4 KiB page costs ~10 µs to fault in here (a 4 MiB piece: ~10 ms).
+    std::vector<char> buffer;
+    reserve_huge(buffer, 2 * piece_bytes);
+    std::size_t used = 0;
+    while (more) {
+      if (buffer.size() < used + piece_bytes) buffer.resize(used + piece_bytes);
+      const std::size_t got = std::fread(buffer.data() + used, 1, piece_bytes, file);
+      if (got == 0) break;
+      const std::size_t last = std::string_view(buffer.data() + used, got).rfind('\n');
+      used += got;
+      if (last == std::string_view::npos) continue;  // no line ends in this piece
+      // Up to a '\n' every line is whole: it neither splits a "\r\n" nor ends a line early.
+      const std::size_t end = used - got + last + 1;
+      for_each_line(std::string_view(buffer.data(), end), line);
+      std::memmove(buffer.data(), buffer.data() + end, used - end);
+      used -= end;
+    }
+    if (std::ferror(file)) failed = true;
+    if (more && !failed && used > 0) for_each_line(std::string_view(buffer.data(), used), line);
+  }
+};
+
+// Fast parse of the lines for_each passes, with normals and then, if a corner lacks one,
+// without.
+template <class ForEachLine>
+std::optional<ObjLoadResult> load_fast(std::uintmax_t size, ForEachLine&& for_each, const std::filesystem::path& path) {
   for (const bool normals_allowed : {true, false}) {
     ObjLoadResult result;
     result.mesh.file = path;
-    switch (parse_simple_obj(text, normals_allowed, result.mesh)) {
+    switch (parse_simple_obj(size, for_each, normals_allowed, result.mesh)) {
       case FastParse::mesh:
         return result;
       case FastParse::gave_up:
@@ -237,6 +279,20 @@ std::optional<ObjLoadResult> load_obj_text_fast(std::string_view text,
     }
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<ObjLoadResult> load_obj_text_fast(std::string_view text, const std::filesystem::path& path) {
+  return load_fast(text.size(), [text](auto&& f) { for_each_line(text, f); }, path);
+}
+
+std::optional<ObjLoadResult> load_obj_file_fast(std::FILE* file, std::uintmax_t size_hint,
+                                                const std::filesystem::path& path, std::size_t piece_bytes) {
+  PieceLines lines{file, std::max<std::size_t>(piece_bytes, 1)};
+  std::optional<ObjLoadResult> result = load_fast(size_hint, lines, path);
+  if (lines.failed) return std::nullopt;
+  return result;
 }
 
 }  // namespace phong::obj_detail

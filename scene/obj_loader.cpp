@@ -19,7 +19,9 @@
 // and the arrays cost more than parsing them.
 #include "scene/obj_loader.h"
 
+#include <cstdio>
 #include <optional>
+#include <string>
 #include <utility>
 
 namespace phong {
@@ -30,8 +32,31 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
   return obj_detail::load_obj_text_general(text, path);
 }
 
+bool read_obj_file(const std::filesystem::path& path, ObjLoadResult& result, std::string& reason) {
+  std::uintmax_t size = 0;
+  std::FILE* file = open_text_file(path, size, reason);
+  if (!file) return false;
+  std::optional<ObjLoadResult> fast = obj_detail::load_obj_file_fast(file, size, path, kObjPieceBytes);
+  std::fclose(file);
+  if (fast) {
+    result = std::move(*fast);
+    return true;
+  }
+  // The fast parser gave up (or reading failed): the general one reads the whole text, as
+  // load_obj_text would after the fast one on it gave up too.
+  std::string text;
+  if (!read_text_file(path, text, reason)) return false;
+  result = obj_detail::load_obj_text_general(text, path);
+  return true;
+}
+
 ObjLoadResult load_obj_file(const std::filesystem::path& path) {
-  return load_text_file<ObjLoadResult>(path, load_obj_text, [&](ObjLoadResult& r) { r.mesh.file = path; });
+  ObjLoadResult result;
+  std::string reason;
+  if (read_obj_file(path, result, reason)) return result;
+  result.mesh.file = path;
+  result.errors.push_back({path.string(), "cannot read file: " + reason});
+  return result;
 }
 
 }  // namespace phong

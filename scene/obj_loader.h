@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -29,8 +30,16 @@ struct ObjLoadResult {
 // (the one cap of scene/diagnostics.h).
 inline constexpr int max_obj_errors = static_cast<int>(kMaxReportedErrors);
 
-// Reads and parses the file; Mesh::file is set to `path`.
+// Reads and parses the file; Mesh::file is set to `path`. A file that cannot be read gives one
+// error, "PATH: cannot read file: <reason>".
 ObjLoadResult load_obj_file(const std::filesystem::path& path);
+
+// The same, with a file that cannot be read told apart: false, with read_text_file's reason,
+// and `result` untouched. The fast parser (below) reads the file kObjPieceBytes at a time, so a
+// big file's text is never in memory at once (mesh-1.3M: 105 MB); only where it gives up is
+// the file read whole, for the general parser.
+bool read_obj_file(const std::filesystem::path& path, ObjLoadResult& result, std::string& reason);
+inline constexpr std::size_t kObjPieceBytes = std::size_t{1} << 22;
 
 // Parses text as if it were the file `path` (which names it in messages and in Mesh::file).
 //
@@ -55,6 +64,12 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
 namespace obj_detail {
 std::optional<ObjLoadResult> load_obj_text_fast(std::string_view text,
                                                 const std::filesystem::path& path);
+// The fast parser on an open file, read from its start `piece_bytes` at a time, each piece
+// parsed up to its last line end (so every line is whole, and lines split as in the whole
+// text); nothing where load_obj_text_fast on the file's text gives nothing, or where reading
+// fails. size_hint: the file's size as far as known (only to reserve arrays).
+std::optional<ObjLoadResult> load_obj_file_fast(std::FILE* file, std::uintmax_t size_hint,
+                                                const std::filesystem::path& path, std::size_t piece_bytes);
 ObjLoadResult load_obj_text_general(std::string_view text, const std::filesystem::path& path);
 }  // namespace obj_detail
 
@@ -66,6 +81,9 @@ inline constexpr std::uintmax_t max_text_file_bytes = std::uintmax_t{1} << 30;
 // returns false and sets `reason` to the system's text ("No such file or directory", "Is a
 // directory", …). Shared with the scene loader.
 bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason);
+// read_text_file's checks, then the file opened for reading ("rb"), with its size as far as
+// known; or null, with the reason.
+std::FILE* open_text_file(const std::filesystem::path& path, std::uintmax_t& size, std::string& reason);
 
 // Reads `path` and returns parse(text, path); a file that cannot be read gives a Result whose
 // one error is "PATH: error: cannot read file: <reason>", after name(result) recorded the path.

@@ -10,34 +10,38 @@
 
 namespace phong {
 
-bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason) {
+std::FILE* open_text_file(const std::filesystem::path& path, std::uintmax_t& size, std::string& reason) {
   std::error_code status;
   const std::filesystem::file_status st = std::filesystem::status(path, status);
   if (std::filesystem::is_directory(st)) {
     reason = std::generic_category().message(EISDIR);
-    return false;
+    return nullptr;
   }
   // A device, FIFO or socket ("/dev/zero", a named pipe) could block or never end: only
   // regular files are read, and only up to max_text_file_bytes, checked before reading.
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
     reason = "not a regular file";
-    return false;
+    return nullptr;
   }
-  std::uintmax_t size = 0;  // as far as known before reading
+  size = 0;  // as far as known before reading
   if (std::filesystem::exists(st)) {
     size = std::filesystem::file_size(path, status);
     if (status) size = 0;
     if (size > max_text_file_bytes) {
       reason = "file of " + std::to_string(size) + " bytes is too large (limit " +
                std::to_string(max_text_file_bytes) + " bytes)";
-      return false;
+      return nullptr;
     }
   }
   std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) {
-    reason = std::generic_category().message(errno);
-    return false;
-  }
+  if (!file) reason = std::generic_category().message(errno);
+  return file;
+}
+
+bool read_text_file(const std::filesystem::path& path, std::string& text, std::string& reason) {
+  std::uintmax_t size = 0;
+  std::FILE* file = open_text_file(path, size, reason);
+  if (!file) return false;
   // Read at once into a buffer of the file's size (advised as huge pages before it is
   // written), then in chunks whatever a file that grew since, or of unknown size, still has.
   text.clear();

@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <random>
 #include <string>
@@ -16,6 +19,7 @@
 namespace phong {
 namespace {
 
+using obj_detail::load_obj_file_fast;
 using obj_detail::load_obj_text_fast;
 using obj_detail::load_obj_text_general;
 
@@ -263,6 +267,88 @@ TEST(ObjFastParser, RandomWellFormedFilesMatchTheGeneralParser) {
     expect_fast_equals_general(random_obj(random));
     if (testing::Test::HasFatalFailure()) return;
   }
+}
+
+// The fast parser reading a file a piece at a time (read_obj_file's way) builds exactly what it
+// builds from the whole text, or gives up where that does: pieces of every size from 1 byte, so
+// that pieces end inside numbers, between "\r" and "\n", in runs of line ends and without
+// any line end at all; files with every kind of line end, restarts without normals, and files
+// it gives up on.
+std::optional<ObjLoadResult> fast_in_pieces(const std::string& text, std::size_t piece_bytes) {
+  std::FILE* file = std::tmpfile();
+  EXPECT_NE(file, nullptr);
+  if (file == nullptr) return std::nullopt;
+  EXPECT_EQ(std::fwrite(text.data(), 1, text.size(), file), text.size());
+  std::optional<ObjLoadResult> r = load_obj_file_fast(file, text.size(), "test.obj", piece_bytes);
+  std::fclose(file);
+  return r;
+}
+
+void expect_pieces_equal_whole(const std::string& text) {
+  const std::optional<ObjLoadResult> whole = load_obj_text_fast(text, "test.obj");
+  for (const std::size_t piece : {1, 2, 3, 5, 8, 13, 64, 1 << 20}) {
+    const std::optional<ObjLoadResult> pieces = fast_in_pieces(text, piece);
+    ASSERT_EQ(pieces.has_value(), whole.has_value()) << piece << "-byte pieces of:\n" << visible(text);
+    if (!whole) continue;
+    EXPECT_TRUE(same_bits(pieces->mesh.positions, whole->mesh.positions)) << piece << ": " << visible(text);
+    EXPECT_TRUE(same_bits(pieces->mesh.normals, whole->mesh.normals)) << piece << ": " << visible(text);
+    EXPECT_TRUE(same_bits(pieces->mesh.indices, whole->mesh.indices)) << piece << ": " << visible(text);
+    EXPECT_EQ(pieces->mesh.file, whole->mesh.file);
+  }
+}
+
+TEST(ObjFastParser, ReadsAFileInPiecesAsItReadsItsWholeText) {
+  const std::string square = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 3\nvt 0 0\n";
+  const std::vector<std::string> texts = {
+      "v 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nf 1 2 3\r\n", "v 0 0 0\rv 1 0 0\rv 1 1 0\rf 1 2 3\r",
+      "v 0 0 0\n\r\nv 1 0 0\n\n\nv 1 1 0\r\rf 1 2 3", "\tv\t0 \t0\t 0\nv  1  0  0 \n  v 1 1 0\t\nf\t1 \t2\t 3\t",
+      "v 0 0 0\r\r\nv 1 0 0\r\n\r\nv 1 1 0\n\rf 1 2 3\r\n\r",
+      square + "f 1//1 2//1 3//1\nf 1//1 3 4//2\n",  // a corner without a normal: read again
+      square + "f 1 2 3\nf 1//1 3//1 4//2\n",
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nv 5 5 5\nvn 1 0 0\nf -1//-1 -2//-2 -3//-2\n",
+      // given up on: errors, and lines the fast parser leaves to the general one
+      "", square + "f 1 2\n", square + "f 1 2 3\nl 1 2\n", "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+      square + std::string("f 1 2 3\0 x\n", 11), "v 1.0abc 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"};
+  for (const std::string& text : texts) {
+    expect_pieces_equal_whole(text);
+    if (testing::Test::HasFatalFailure()) return;
+  }
+  std::mt19937 random(11);
+  for (int k = 0; k < 300; ++k) {
+    expect_pieces_equal_whole(random_obj(random));
+    if (testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// read_obj_file: the fast parser's mesh where it reads the file, the general parser's result
+// (its messages) where it gives up, and a file that cannot be read told apart with its reason.
+TEST(ObjFastParser, ReadObjFileFallsBackToTheGeneralParserOnTheWholeFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "phong-read-obj-file-test";
+  std::filesystem::create_directories(dir);
+  const std::vector<std::string> texts = {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+                                          "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
+                                          "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nl 1 2\n"};
+  for (const std::string& text : texts) {
+    const std::filesystem::path path = dir / "mesh.obj";
+    std::ofstream(path, std::ios::binary) << text;
+    ObjLoadResult read;
+    std::string reason;
+    ASSERT_TRUE(read_obj_file(path, read, reason)) << reason;
+    const ObjLoadResult expected = load_obj_text(text, path);
+    EXPECT_EQ(format(read.errors), format(expected.errors)) << visible(text);
+    EXPECT_TRUE(same_bits(read.mesh.positions, expected.mesh.positions)) << visible(text);
+    EXPECT_TRUE(same_bits(read.mesh.indices, expected.mesh.indices)) << visible(text);
+    EXPECT_EQ(read.mesh.file, path);
+  }
+  ObjLoadResult untouched;
+  untouched.mesh.positions.push_back(Vec3(7));
+  std::string reason;
+  EXPECT_FALSE(read_obj_file(dir, untouched, reason));
+  EXPECT_EQ(reason, "Is a directory");
+  EXPECT_FALSE(read_obj_file(dir / "missing.obj", untouched, reason));
+  EXPECT_EQ(reason, "No such file or directory");
+  EXPECT_EQ(untouched.mesh.positions.size(), 1u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
