@@ -151,7 +151,7 @@ int run_merge(const MergeCommand& c) {
               tile.pixels[from + k];
         }
       }
-    tile.pixels = {};
+    tile.pixels = std::vector<float>();  // freed (`= {}` would keep its memory)
     windows.push_back(std::move(tile));
   }
 

@@ -130,7 +130,9 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, Image
     out.depth.assign(pixels, 0.0f);
     out.id.assign(pixels, -1.0f);
   } else {
-    out.ambient = out.diffuse = out.specular = out.normal = out.depth = out.id = {};
+    // Freed: a recycled image's layers are not needed (`= {}` would keep their memory).
+    for (FloatBuffer* layer : {&out.ambient, &out.diffuse, &out.specular, &out.normal, &out.depth, &out.id})
+      *layer = FloatBuffer();
   }
   Renderer renderer(plan, settings, window, out);
   const int tiles = renderer.tiles();
