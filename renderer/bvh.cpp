@@ -2,8 +2,9 @@
 // Hierarchies", 2007) and the ray/box slab test used by the traversal in bvh.h.
 //
 // The tree is a pure function of the item boxes and their order. This builder makes exactly
-// the tree of the straightforward one (per node: bin every item into 16 bins, sweep them,
-// std::partition an index array, recurse), node for node and bit for bit, ~3× faster: the
+// the tree of the straightforward one (per node: bin every item, its box rounded outwards to
+// floats, into 16 bins, sweep them, std::partition an index array, recurse), node for node and
+// bit for bit, ~3× faster: the
 // boxes themselves are partitioned in place (no index array to chase), boxes are grown two
 // coordinates per instruction, only the bins that get items are initialised and swept, and
 // the partition swaps the very pairs std::partition swaps, found without branches. Its
@@ -39,8 +40,35 @@ constexpr std::size_t kParallelBuildItems = 1 << 14;
 // builder grows them (bins in order, items in their order within a bin), which keeps even the
 // signs of zero bounds.
 
+// `a` if `take`, else `b`, by masking bits: the comparisons below are as good as random to the
+// branch predictor, and a build sets six bounds a node.
+float select(bool take, float a, float b) {
+  const std::uint32_t mask = 0u - static_cast<std::uint32_t>(take);
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) | (std::bit_cast<std::uint32_t>(b) & ~mask));
+}
+
+// std::nextafter(f, −inf) for f neither NaN nor −inf, without its library call: one step of the
+// bit pattern away from zero for f < 0, towards it for f > 0 (+inf steps to FLT_MAX), and
+// −denorm_min for ±0.
+float float_below(float f) {
+  const auto bits = std::bit_cast<std::int32_t>(f);
+  return select(f == 0, -std::numeric_limits<float>::denorm_min(), std::bit_cast<float>(bits - ((bits >> 31) | 1)));
+}
+
+// The smallest single-precision box that holds `exact`: per bound the nearest float, stepped
+// once outwards if it fell inside (a double beyond the float range converts to ±inf, stepped to
+// ±FLT_MAX where that is outside). Monotone in the bounds, so it commutes with the union.
+void round_outwards(const Aabb& exact, glm::vec3& lo, glm::vec3& hi) {
+  for (int a = 0; a < 3; ++a) {
+    const float l = static_cast<float>(exact.lo[a]), h = static_cast<float>(exact.hi[a]);
+    lo[a] = select(l > exact.lo[a], float_below(l), l);
+    hi[a] = select(h < exact.hi[a], -float_below(-h), h);
+  }
+}
+
 // Two doubles in one register (GCC/Clang vector extension: SSE2 on x86-64, NEON on ARM).
 using Pair = double __attribute__((vector_size(16)));
+using FloatPair = float __attribute__((vector_size(8)));
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is x, y, z with no padding");
 
 Pair xy_of(const Vec3& v) {
@@ -69,6 +97,7 @@ struct PackedBox {
   }
   void grow(const Aabb& b) { grow(xy_of(b.lo), b.lo.z, xy_of(b.hi), b.hi.z); }
   void grow(const PackedBox& b) { grow(b.lo_xy, b.lo_z, b.hi_xy, b.hi_z); }
+  void grow(const struct Record& r);
   void grow_point(Pair p_xy, double p_z) { grow(p_xy, p_z, p_xy, p_z); }
   Aabb aabb() const {
     Aabb a;
@@ -78,16 +107,41 @@ struct PackedBox {
   }
 };
 
-// An item's box as the builder moves it: the boxes themselves are partitioned in place (their
-// item indices alongside, in Bvh::items), so every pass streams through one array of boxes
-// with no index array to chase.
+// An item's box as the builder moves it: rounded outwards to single precision, as a node's box
+// is stored (24 bytes where the double box took 48: half the memory the partitions stream
+// through, and 32 MB less at the build's peak at 1.3 M triangles). The boxes themselves are
+// partitioned in place (their item indices alongside, in Bvh::items), so every pass streams
+// through one array of boxes with no index array to chase. Every float is a double, so all the
+// builder's arithmetic stays in double precision, on these boxes.
 struct Record {
-  Aabb bounds;
+  glm::vec3 lo, hi;
 
-  // (lo + hi)·0.5, the bits of Aabb::center(): x and y as a pair, and z.
-  Pair centroid_xy() const { return (xy_of(bounds.lo) + xy_of(bounds.hi)) * 0.5; }
-  double centroid_z() const { return (bounds.lo.z + bounds.hi.z) * 0.5; }
+  static Record around(const Aabb& exact) {
+    Record r;
+    round_outwards(exact, r.lo, r.hi);
+    return r;
+  }
+  Aabb box() const {
+    Aabb b;
+    b.lo = Vec3(lo);
+    b.hi = Vec3(hi);
+    return b;
+  }
+  Pair lo_xy() const { return pair_of(lo); }
+  Pair hi_xy() const { return pair_of(hi); }
+  // (lo + hi)·0.5, the bits of box().center(): x and y as a pair, and z.
+  Pair centroid_xy() const { return (lo_xy() + hi_xy()) * 0.5; }
+  double centroid_z() const { return (static_cast<double>(lo.z) + static_cast<double>(hi.z)) * 0.5; }
+
+ private:
+  static Pair pair_of(const glm::vec3& v) {
+    FloatPair f;
+    std::memcpy(&f, &v, sizeof f);
+    return __builtin_convertvector(f, Pair);
+  }
 };
+
+void PackedBox::grow(const Record& r) { grow(r.lo_xy(), r.lo.z, r.hi_xy(), r.hi.z); }
 
 using Records = std::vector<Record, LargeBufferAllocator<Record>>;
 
@@ -160,7 +214,7 @@ unsigned bin_records(const Record* records, std::size_t count, const BinOfAxis& 
     filled |= touched;
     for (std::size_t i = begin; i < end; ++i) {
       Bin& bin = bins[bin_of_record[i]];
-      bin.bounds.grow(records[i].bounds);
+      bin.bounds.grow(records[i]);
       bin.centroids.grow_point(records[i].centroid_xy(), records[i].centroid_z());
       ++bin.count;
     }
@@ -236,8 +290,9 @@ struct Builder {
   void measure(std::int32_t begin, std::int32_t end, Aabb& node_bounds, Aabb& centroid_bounds) const {
     for (std::int32_t i = begin; i < end; ++i) {
       const Record& r = records[static_cast<std::size_t>(i)];
-      node_bounds.grow(r.bounds);
-      centroid_bounds.grow(r.bounds.center());
+      const Aabb box = r.box();
+      node_bounds.grow(box);
+      centroid_bounds.grow(box.center());
     }
   }
 
@@ -373,7 +428,7 @@ struct Builder {
     for (std::int32_t i = begin; i < end; ++i)
       pairs.emplace_back(records[static_cast<std::size_t>(i)], items[static_cast<std::size_t>(i)]);
     std::nth_element(pairs.begin(), pairs.begin() + (nth - begin), pairs.end(), [axis](const auto& a, const auto& b) {
-      return a.first.bounds.center()[axis] < b.first.bounds.center()[axis];
+      return a.first.box().center()[axis] < b.first.box().center()[axis];
     });
     for (std::int32_t i = begin; i < end; ++i) {
       records[static_cast<std::size_t>(i)] = pairs[static_cast<std::size_t>(i - begin)].first;
@@ -399,16 +454,18 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
   Builder b{records, bvh.items, bin_of_record, bvh.nodes};
   records.reserve(count);
   bvh.items.reserve(count);
-  Aabb root, root_centroids;  // grown in item order, as measure() would
+  Aabb exact_root, root, root_centroids;  // grown in item order, as measure() would
   for (std::size_t i = 0; i < count; ++i) {
-    const Aabb& box = records.emplace_back(Record{bounds_of(i)}).bounds;
+    const Aabb exact = bounds_of(i);
+    exact_root.grow(exact);
+    const Aabb box = records.emplace_back(Record::around(exact)).box();
     root.grow(box);
     root_centroids.grow(box.center());
     bvh.items.push_back(static_cast<std::int32_t>(i));
   }
   bin_of_record.resize(count);
   bvh.nodes.reserve(2 * count - 1);  // a binary tree with at most `count` leaves
-  bvh.bounds = root;
+  bvh.bounds = exact_root;
   const auto n = static_cast<std::int32_t>(count);
   if (pool == nullptr || pool->threads() < 2 || count < kParallelBuildItems) {
     b.build(0, n, 0, root, root_centroids);
@@ -450,33 +507,6 @@ Bvh build_bvh(std::span<const Aabb> item_bounds) {
   return build_bvh(item_bounds.size(), [item_bounds](std::size_t i) { return item_bounds[i]; });
 }
 
-namespace {
-
-// `a` if `take`, else `b`, by masking bits: the comparisons below are as good as random to the
-// branch predictor, and a build sets six bounds a node.
-float select(bool take, float a, float b) {
-  const std::uint32_t mask = 0u - static_cast<std::uint32_t>(take);
-  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) | (std::bit_cast<std::uint32_t>(b) & ~mask));
-}
-
-// std::nextafter(f, −inf) for f neither NaN nor −inf, without its library call: one step of the
-// bit pattern away from zero for f < 0, towards it for f > 0 (+inf steps to FLT_MAX), and
-// −denorm_min for ±0.
-float float_below(float f) {
-  const auto bits = std::bit_cast<std::int32_t>(f);
-  return select(f == 0, -std::numeric_limits<float>::denorm_min(), std::bit_cast<float>(bits - ((bits >> 31) | 1)));
-}
-
-}  // namespace
-
-void BvhNode::set_bounds(const Aabb& exact) {
-  // The nearest float, stepped once outwards if it fell inside (a double beyond the float range
-  // converts to ±inf, stepped to ±FLT_MAX where that is outside).
-  for (int a = 0; a < 3; ++a) {
-    const float l = static_cast<float>(exact.lo[a]), h = static_cast<float>(exact.hi[a]);
-    lo[a] = select(l > exact.lo[a], float_below(l), l);
-    hi[a] = select(h < exact.hi[a], -float_below(-h), h);
-  }
-}
+void BvhNode::set_bounds(const Aabb& exact) { round_outwards(exact, lo, hi); }
 
 }  // namespace phong

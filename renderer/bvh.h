@@ -55,7 +55,8 @@ struct Bvh {
   bool empty() const { return nodes.empty(); }
 };
 
-// The tree is a function of the boxes and their order alone (see bvh.cpp for the exact rules).
+// The tree is a function of the boxes and their order alone (see bvh.cpp for the exact rules);
+// the builder works on each box rounded outwards to floats, and Bvh::bounds is the exact union.
 Bvh build_bvh(std::span<const Aabb> item_bounds);
 // The same tree over `count` items whose boxes bounds_of(i) returns, in item order, for callers
 // that would otherwise fill an array of boxes only to pass it here (the builder copies them).

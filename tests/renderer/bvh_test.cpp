@@ -125,15 +125,17 @@ TEST(Bvh, LeafOrderCornersAreTheTrianglesOwn) {
   EXPECT_GT(checked, 50) << "the random scene must have triangles for this to test anything";
 }
 
-// The straightforward builder bvh.cpp must match: per node, bin every item (through an index
-// array) into 16 bins along the widest centroid axis, sweep them for the cheapest SAH split,
-// std::partition the indices, recurse; all centroids in one bin: nth_element at the middle.
+// The straightforward builder bvh.cpp must match: each item's box rounded outwards to floats
+// (as a node's box is stored); per node, bin every item (through an index array) into 16 bins
+// along the widest centroid axis, sweep them for the cheapest SAH split, std::partition the
+// indices, recurse; all centroids in one bin: nth_element at the middle.
 struct ReferenceBuilder {
-  std::span<const Aabb> bounds;
+  std::vector<Aabb> bounds;  // the items' boxes, rounded outwards
   std::vector<Vec3> centroids;
   std::vector<std::int32_t> items;
   std::vector<BvhNode> nodes;
-  Aabb root;
+  Aabb root;        // of the rounded boxes: the tree's
+  Aabb exact_root;  // of the items' own boxes, in item order: Bvh::bounds
 
   int bin_of(std::int32_t item, int axis, const Aabb& cb, double k) const {
     const int b = static_cast<int>((centroids[static_cast<std::size_t>(item)][axis] - cb.lo[axis]) * k);
@@ -222,9 +224,20 @@ struct ReferenceBuilder {
   }
 };
 
+// An item's box as the builder keeps it.
+Aabb rounded_outwards(const Aabb& b) {
+  BvhNode n;
+  n.set_bounds(b);
+  return n.bounds();
+}
+
 ReferenceBuilder reference_bvh(std::span<const Aabb> bounds) {
-  ReferenceBuilder r{bounds, {}, {}, {}, {}};
-  for (const Aabb& b : bounds) r.centroids.push_back(b.center());
+  ReferenceBuilder r;
+  for (const Aabb& b : bounds) {
+    r.bounds.push_back(rounded_outwards(b));
+    r.centroids.push_back(r.bounds.back().center());
+    r.exact_root.grow(b);
+  }
   r.items.resize(bounds.size());
   std::iota(r.items.begin(), r.items.end(), 0);
   Aabb cb;
@@ -235,8 +248,9 @@ ReferenceBuilder reference_bvh(std::span<const Aabb> bounds) {
 
 // Boxes in the shapes that take the builder's special paths: spread, clustered at many
 // scales, on a lattice (many equal centroids), with signed zeros (where the order of a union
-// decides a bound's sign), and centroids so close that kBins / extent overflows (every
-// centroid in one bin, split by count).
+// decides a bound's sign), and denormal centroids, which the builder's rounding of each box
+// outwards to floats moves onto a few points (equal centroids, split by count or kept as one
+// leaf).
 std::vector<Aabb> random_boxes(std::mt19937_64& rng, int count, int shape) {
   std::uniform_real_distribution<double> pos(-10, 10), size(0, 1.5), unit(0, 1);
   std::vector<Aabb> boxes;
@@ -307,7 +321,7 @@ TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
       const Bvh bvh = pool == nullptr ? build_bvh(boxes) : build_bvh(boxes.size(), [&](std::size_t i) { return boxes[i]; }, pool);
       ASSERT_EQ(bvh.nodes.size(), expected.nodes.size()) << "shape " << shape << ", " << count << " boxes";
       // Bit for bit, so a bound's sign of zero counts too.
-      ASSERT_EQ(std::memcmp(&bvh.bounds, &expected.root, sizeof(Aabb)), 0) << "shape " << shape;
+      ASSERT_EQ(std::memcmp(&bvh.bounds, &expected.exact_root, sizeof(Aabb)), 0) << "shape " << shape;
       for (std::size_t i = 0; i < bvh.nodes.size(); ++i) {
         const BvhNode &a = bvh.nodes[i], &b = expected.nodes[i];
         ASSERT_EQ(std::memcmp(&a.lo, &b.lo, sizeof a.lo), 0) << "shape " << shape << ", node " << i;
@@ -342,8 +356,8 @@ bool contains(const Aabb& outer, const Aabb& inner) {
 // after its parent, the right child after the whole left subtree), every item in exactly one
 // leaf, every item's box inside its leaf's box and every child's box inside its parent's, each
 // box the tight union of what it holds (rounded outwards to floats), leaves of 1…4 items
-// (kMaxLeafItems in bvh.cpp) unless every centroid in the leaf is the same point (nothing left
-// to split) or the leaf is at the builder's depth limit kMaxBvhDepth (which keeps traverse()'s
+// (kMaxLeafItems in bvh.cpp) unless every centroid in the leaf is the same point, of the boxes
+// as the builder keeps them (rounded outwards to floats; nothing left to split) or the leaf is at the builder's depth limit kMaxBvhDepth (which keeps traverse()'s
 // stack from overflowing; flat boxes, whose SAH costs are all 0, reach it), and no node deeper
 // than that.
 void expect_valid_tree(const Bvh& bvh, const std::vector<Aabb>& boxes, const std::string& what) {
@@ -383,7 +397,7 @@ void expect_valid_tree(const Bvh& bvh, const std::vector<Aabb>& boxes, const std
         const Aabb& b = boxes[static_cast<std::size_t>(item)];
         EXPECT_TRUE(contains(node.bounds(), b)) << what << ": item " << item << " sticks out of leaf " << f.node;
         items_box.grow(b);
-        centroids.grow(b.center());
+        centroids.grow(rounded_outwards(b).center());
       }
       BvhNode tight;
       tight.set_bounds(items_box);
