@@ -4,11 +4,10 @@
 // The tree is a pure function of the item boxes and their order. This builder makes exactly
 // the tree of the straightforward one (per node: bin every item, its box rounded outwards to
 // floats, into 16 bins, sweep them, std::partition an index array, recurse), node for node and
-// bit for bit, ~3× faster: the
-// boxes themselves are partitioned in place (no index array to chase), boxes are grown two
-// coordinates per instruction, only the bins that get items are initialised and swept, and
-// the partition swaps the very pairs std::partition swaps, found without branches. Its
-// arrays, like Bvh's, are mapped as huge pages (LargeBufferAllocator).
+// bit for bit, ~3× faster: the boxes themselves are partitioned in place (no index array to
+// chase), boxes are grown two coordinates per instruction, only the bins that get items are
+// initialised and swept, and the partition swaps the very pairs std::partition swaps, found
+// without branches. Its arrays, like Bvh's, are mapped as huge pages (LargeBufferAllocator).
 #include "renderer/bvh.h"
 #include "renderer/worker_pool.h"
 
