@@ -16,7 +16,7 @@ namespace {
 
 int object_of(const RenderPlan& plan, const Hit& hit) {
   return visit_kind(hit.kind, [&]<class P>(std::type_identity<P>) {
-    return plan.of<P>()[static_cast<std::size_t>(hit.prim)].object;
+    return info_item(plan.store<P>(), hit.prim).object;
   });
 }
 

@@ -99,7 +99,7 @@ Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {
   s.point = ray.origin + hit.t * ray.direction;
   const Vec3 shading = visit_kind(hit.kind, [&]<class P>(std::type_identity<P>) {
     const KindStore<P>& store = plan.store<P>();
-    const PrimInfo& info = store.prims[static_cast<std::size_t>(hit.prim)];
+    const PrimInfo& info = info_item(store, hit.prim);
     s.material = info.material;
     s.object = info.object;
     const Normals n = normals_item(store, hit.prim, s.point, hit);

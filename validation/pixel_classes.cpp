@@ -167,7 +167,7 @@ class Classifier {
       if (h.kind != kind_of<TrianglePrim>) {
         if (core) v.pov = true;
       } else {
-        const int object = plan_.of<TrianglePrim>()[static_cast<std::size_t>(h.prim)].object;
+        const int object = info_item(plan_.store<TrianglePrim>(), h.prim).object;
         if (std::find(seen.begin(), seen.end(), object) == seen.end()) {
           seen.push_back(object);
           if (!core && h.t <= band_) hidden.push_back(object);

@@ -69,6 +69,13 @@ struct KindStore {
   std::vector<P> prims;
 };
 
+// The material and object of primitive `index` of a kind whose primitives carry their own
+// (PrimInfo); triangles keep theirs per mesh (renderer/kinds/triangle.h).
+template <class P>
+const PrimInfo& info_item(const KindStore<P>& s, int index) {
+  return s.prims[static_cast<std::size_t>(index)];
+}
+
 // The array of kind P in a tuple of stores (RenderPlan::stores, or the one compile fills).
 template <class P, class Stores>
 auto& prims_of(Stores& stores) {

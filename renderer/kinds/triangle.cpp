@@ -37,9 +37,7 @@ Normals normals_item(const TriangleStore& s, int index, const Vec3&, const Hit& 
 }
 
 bool make_triangle(const TriangleStore& s, std::int32_t c0, std::int32_t c1, std::int32_t c2,
-                   std::int32_t normal_matrix, int material, int object, TrianglePrim& t) {
-  t.material = material;
-  t.object = object;
+                   std::int32_t normal_matrix, TrianglePrim& t) {
   t.corner[0] = c0;
   t.corner[1] = c1;
   t.corner[2] = c2;
@@ -61,7 +59,9 @@ void compile_triangle(const Triangle& tri, const Object& object, int id, Triangl
     s.vertex_normals.push_back(Vec3(0.0));  // lone triangles have none
   }
   TrianglePrim t;
-  if (make_triangle(s, c, c + 1, c + 2, kFlatTriangle, object.material, id, t)) s.lone.push_back(t);
+  if (!make_triangle(s, c, c + 1, c + 2, kFlatTriangle, t)) return;
+  s.lone_owners.push_back({static_cast<std::int32_t>(s.lone.size()), {object.material, id}});
+  s.lone.push_back(t);
 }
 
 void compile_mesh(const Mesh& m, const Object& object, int id, TriangleStore& s) {
@@ -83,10 +83,12 @@ void compile_mesh(const Mesh& m, const Object& object, int id, TriangleStore& s)
       s.normal_matrices.push_back(normal_matrix(a));
     }
   }
+  const auto first = static_cast<std::int32_t>(s.prims.size());
   for (const glm::ivec3& f : m.indices) {
     TrianglePrim t;
-    if (make_triangle(s, base + f.x, base + f.y, base + f.z, normals, object.material, id, t)) s.prims.push_back(t);
+    if (make_triangle(s, base + f.x, base + f.y, base + f.z, normals, t)) s.prims.push_back(t);
   }
+  if (static_cast<std::int32_t>(s.prims.size()) > first) s.owners.push_back({first, {object.material, id}});
 }
 
 }  // namespace phong

@@ -23,11 +23,11 @@ namespace phong {
 inline constexpr std::int32_t kFlatTriangle = -1;  // the face normal
 inline constexpr std::int32_t kUntransformedNormals = 0;  // smooth, object space is world space
 
-// A triangle as the shading reads it (24 bytes): its corners are indices into the store's
+// A triangle as the shading reads it (16 bytes): its corners are indices into the store's
 // vertex arrays (KindStore<TrianglePrim>::vertices, world space, and ::vertex_normals, the
 // mesh's object space, read when smooth). What the intersection test reads is a TriangleGeom,
-// made from the corners.
-struct TrianglePrim : PrimInfo {
+// made from the corners. Its material and object are its mesh's (the store's owners).
+struct TrianglePrim {
   static constexpr bool kBounded = true;
   static constexpr ShadowRule kShadowRule = ShadowRule::flat;
   std::int32_t corner[3] = {0, 0, 0};
@@ -36,7 +36,14 @@ struct TrianglePrim : PrimInfo {
   // identity, which is never multiplied; see smooth_normal).
   std::int32_t normal_matrix = kFlatTriangle;
 };
-static_assert(sizeof(TrianglePrim) == 24, "TrianglePrim is read per hit and stored per triangle: keep it small");
+static_assert(sizeof(TrianglePrim) == 16, "TrianglePrim is read per hit and stored per triangle: keep it small");
+
+// The material and object of the triangles from `first` up to the next owner's first: a mesh's,
+// or a lone triangle's.
+struct TriangleOwner {
+  std::int32_t first = 0;
+  PrimInfo info;
+};
 
 // Vertex 0 and the edges p1 − p0, p2 − p0 (72 bytes).
 struct TriangleGeom {
@@ -60,9 +67,15 @@ struct KindStore<TrianglePrim> {
   // 12 bytes an item where a TriangleGeom copy took 72 (mesh-1.3M: 16 MB instead of 94), for
   // ~2 % of mesh trace time (docs/benchmarks.md).
   std::vector<std::array<std::int32_t, 3>> leaf_corners;
-  // While compiling: the lone triangles, which go before every mesh's (the plan's triangle
-  // order, and so its BVH, is lone triangles in object order, then meshes in object order).
+  // Per object with triangles, in triangle order: where its triangles start, its material and
+  // object. Kept once a mesh instead of once a triangle (8 bytes a triangle: 10 MB at 1.3 M),
+  // and found by a binary search once a hit (info_item).
+  std::vector<TriangleOwner> owners;
+  // While compiling: the lone triangles and their owners, which go before every mesh's (the
+  // plan's triangle order, and so its BVH, is lone triangles in object order, then meshes in
+  // object order).
   std::vector<TrianglePrim> lone;
+  std::vector<TriangleOwner> lone_owners;
 };
 using TriangleStore = KindStore<TrianglePrim>;
 
@@ -119,8 +132,17 @@ inline void reserve(TriangleStore& s, const Budget& b) {
   reserve_huge(s.vertex_normals, b.vertices);
 }
 inline void finish(TriangleStore& s) {
+  for (TriangleOwner& o : s.owners) o.first += static_cast<std::int32_t>(s.lone.size());
+  s.owners.insert(s.owners.begin(), s.lone_owners.begin(), s.lone_owners.end());
   s.prims.insert(s.prims.begin(), s.lone.begin(), s.lone.end());
-  s.lone = {};
+  s.lone = std::vector<TrianglePrim>();
+  s.lone_owners = std::vector<TriangleOwner>();
+}
+// Triangle `index`'s material and object: its owner's, the last that starts at or before it.
+inline const PrimInfo& info_item(const TriangleStore& s, int index) {
+  const auto after = std::upper_bound(s.owners.begin(), s.owners.end(), index,
+                                      [](int i, const TriangleOwner& o) { return i < o.first; });
+  return std::prev(after)->info;
 }
 inline bool intersect_item(const TriangleStore& s, int, std::int32_t item, const Ray& ray, double t_min, Hit& hit) {
   return intersect(geometry_of(s, s.leaf_corners[static_cast<std::size_t>(item)]), ray, t_min, hit);
@@ -153,7 +175,7 @@ inline Budget budget_of(const Mesh& m) {
 // object-space normals differ (as POV-Ray's mesh2 decides, on the object's own data); flat
 // where they are equal, and always for lone triangles.
 bool make_triangle(const TriangleStore& s, std::int32_t c0, std::int32_t c1, std::int32_t c2,
-                   std::int32_t normal_matrix, int material, int object, TrianglePrim& t);
+                   std::int32_t normal_matrix, TrianglePrim& t);
 
 void compile_triangle(const Triangle& t, const Object& object, int id, TriangleStore& s);
 void compile_mesh(const Mesh& m, const Object& object, int id, TriangleStore& s);

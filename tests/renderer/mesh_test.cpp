@@ -165,5 +165,35 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
   EXPECT_EQ(normals_checked, hits);  // every hit's normal was compared with the file's blend
 }
 
+// Triangles keep their material and object per owner (a mesh, or a lone triangle), not per
+// triangle: every triangle must still find its own, with lone triangles first in the plan's
+// order, meshes after them, objects of other kinds between, and zero-area triangles (and a
+// mesh made only of them) dropped.
+TEST(Mesh, EveryTriangleFindsItsObjectsMaterial) {
+  Scene s;
+  const int m0 = test::add_material(s, Color(1, 0, 0), 0.1, 0.6, 0.3, 10);
+  const int m1 = test::add_material(s, Color(0, 1, 0), 0.1, 0.6, 0.3, 10);
+  const int m2 = test::add_material(s, Color(0, 0, 1), 0.1, 0.6, 0.3, 10);
+  const std::vector<Vec3> quad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  test::add_mesh(s, quad, {}, {{0, 1, 2}, {0, 0, 1}, {0, 2, 3}}, m1);     // object 0: 2 triangles
+  test::add_triangle(s, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, m2);             // 1
+  test::add_sphere(s, {5, 5, 5}, 1, m0);                                  // 2
+  test::add_triangle(s, {0, 0, 2}, {1, 0, 2}, {2, 0, 2}, m1);             // 3: zero area
+  test::add_mesh(s, quad, {}, {{0, 1, 1}, {2, 2, 2}}, m0);                // 4: zero area only
+  test::add_triangle(s, {0, 0, 3}, {1, 0, 3}, {0, 1, 3}, m0);             // 5
+  test::add_mesh(s, quad, {}, {{1, 2, 3}}, m2);                           // 6: 1 triangle
+  const RenderPlan plan = compile(s, s.output);
+  const TriangleStore& store = plan.store<TrianglePrim>();
+  // Lone triangles in object order (1, 5), then the meshes (0, 0, 6).
+  const std::vector<std::pair<int, int>> expected = {{m2, 1}, {m0, 5}, {m1, 0}, {m1, 0}, {m2, 6}};
+  ASSERT_EQ(store.prims.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const PrimInfo& info = info_item(store, static_cast<int>(i));
+    EXPECT_EQ(info.material, expected[i].first) << "triangle " << i;
+    EXPECT_EQ(info.object, expected[i].second) << "triangle " << i;
+  }
+  EXPECT_EQ(store.owners.size(), 4u);  // one per object that kept a triangle
+}
+
 }  // namespace
 }  // namespace phong
