@@ -123,7 +123,7 @@ inline TriangleGeom geometry_of(const TriangleStore& s, const TrianglePrim& t) {
 
 // ---- the per-item routines, on the store -------------------------------------------------------
 
-// The per-triangle and per-vertex arrays are big for big meshes (1.3 M triangles: 31 MB of
+// The per-triangle and per-vertex arrays are big for big meshes (1.3 M triangles: 21 MB of
 // TrianglePrim, 16 MB each of vertices and normals): reserved once and advised as huge pages
 // before anything is written (scene/huge_pages.h).
 inline void reserve(TriangleStore& s, const Budget& b) {
