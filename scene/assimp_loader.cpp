@@ -272,7 +272,7 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
   const std::string file = path.string();
   std::string bytes, reason;
   if (!read_text_file(path, bytes, reason)) {
-    result.errors.push_back({file, "cannot read file: " + reason});
+    result.errors.push_back(cannot_read_file(path, reason));
     return result;
   }
   CappedDiagnostics errors(file);

@@ -372,7 +372,7 @@ GltfFileResult read_gltf_file(const std::filesystem::path& path, MeshFormat form
   const std::string file = path.string();
   std::string bytes, reason;
   if (!read_text_file(path, bytes, reason)) {
-    result.errors.push_back({file, "cannot read file: " + reason});
+    result.errors.push_back(cannot_read_file(path, reason));
     return result;
   }
   tinygltf::TinyGLTF loader;

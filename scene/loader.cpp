@@ -690,9 +690,8 @@ class Loader : public json::Reader {
         loaded = load_mesh_file(absolute, *format);
       }
       if (*format != MeshFormat::obj) {
-        const std::string prefix = "cannot read file: ";
-        if (loaded.errors.size() == 1 && loaded.errors[0].message.rfind(prefix, 0) == 0)
-          loaded.errors[0] = cannot_read(loaded.errors[0].message.substr(prefix.size()));
+        if (loaded.errors.size() == 1 && loaded.errors[0].message.starts_with(kCannotReadFile))
+          loaded.errors[0] = cannot_read(loaded.errors[0].message.substr(kCannotReadFile.size()));
       }
       cached = meshes_.emplace(key, std::move(loaded)).first;
     }

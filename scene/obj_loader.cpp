@@ -20,6 +20,7 @@
 #include "scene/obj_loader.h"
 
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -34,10 +35,9 @@ ObjLoadResult load_obj_text(std::string_view text, const std::filesystem::path& 
 
 bool read_obj_file(const std::filesystem::path& path, ObjLoadResult& result, std::string& reason) {
   std::uintmax_t size = 0;
-  std::FILE* file = open_text_file(path, size, reason);
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(open_text_file(path, size, reason), &std::fclose);
   if (!file) return false;
-  std::optional<ObjLoadResult> fast = obj_detail::load_obj_file_fast(file, size, path, kObjPieceBytes);
-  std::fclose(file);
+  std::optional<ObjLoadResult> fast = obj_detail::load_obj_file_fast(file.get(), size, path, kObjPieceBytes);
   if (fast) {
     result = std::move(*fast);
     return true;
@@ -55,7 +55,7 @@ ObjLoadResult load_obj_file(const std::filesystem::path& path) {
   std::string reason;
   if (read_obj_file(path, result, reason)) return result;
   result.mesh.file = path;
-  result.errors.push_back({path.string(), "cannot read file: " + reason});
+  result.errors.push_back(cannot_read_file(path, reason));
   return result;
 }
 

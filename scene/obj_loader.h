@@ -31,7 +31,7 @@ struct ObjLoadResult {
 inline constexpr int max_obj_errors = static_cast<int>(kMaxReportedErrors);
 
 // Reads and parses the file; Mesh::file is set to `path`. A file that cannot be read gives one
-// error, "PATH: cannot read file: <reason>".
+// error, cannot_read_file's.
 ObjLoadResult load_obj_file(const std::filesystem::path& path);
 
 // The same, with a file that cannot be read told apart: false, with read_text_file's reason,
@@ -85,15 +85,22 @@ bool read_text_file(const std::filesystem::path& path, std::string& text, std::s
 // known; or null, with the reason.
 std::FILE* open_text_file(const std::filesystem::path& path, std::uintmax_t& size, std::string& reason);
 
+// The error of a file that cannot be read, "PATH: cannot read file: <reason>": every mesh
+// reader's (the scene loader finds it by kCannotReadFile and words it as its own).
+inline constexpr std::string_view kCannotReadFile = "cannot read file: ";
+inline Diagnostic cannot_read_file(const std::filesystem::path& path, const std::string& reason) {
+  return {path.string(), std::string(kCannotReadFile) + reason};
+}
+
 // Reads `path` and returns parse(text, path); a file that cannot be read gives a Result whose
-// one error is "PATH: error: cannot read file: <reason>", after name(result) recorded the path.
+// one error is cannot_read_file's, after name(result) recorded the path.
 template <class Result, class Parse, class Name>
 Result load_text_file(const std::filesystem::path& path, Parse&& parse, Name&& name) {
   std::string text, reason;
   if (read_text_file(path, text, reason)) return parse(text, path);
   Result result;
   name(result);
-  result.errors.push_back({path.string(), "cannot read file: " + reason});
+  result.errors.push_back(cannot_read_file(path, reason));
   return result;
 }
 
