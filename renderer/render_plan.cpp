@@ -177,7 +177,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   if (options.cull_lights) build_light_culling(plan);
   plan.occluder_hints = options.occluder_hints;
   compile_objects(scene, plan);
-  if (consumed != nullptr) consumed->objects = {};  // frees the arrays, unlike clear()
+  if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
   build_acceleration(plan, options.pool);
   return plan;
 }
