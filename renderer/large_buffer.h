@@ -1,15 +1,22 @@
-// Storage for the big per-pixel buffers (a 1080p RGB float layer is 24 MiB). Fresh memory is
-// mapped one page at a time on first touch, and on the VMs this project runs on a 4 KiB page
-// fault costs ~10 µs: filling one 1080p layer cost ~65 ms in faults alone, more than tracing
-// a simple scene (docs/benchmarks.md). Allocations of 2 MiB or more are therefore aligned to
-// 2 MiB and advised as transparent huge pages (Linux madvise(MADV_HUGEPAGE); a no-op where the
-// kernel has THP disabled), which turns ~6000 faults into ~12. Small ones use operator new.
+// Storage for the big per-pixel buffers (a 1080p RGB float layer is 24 MiB) and the BVH's
+// arrays. Fresh memory is mapped one page at a time on first touch, and on the VMs this project
+// runs on a 4 KiB page fault costs ~10 µs: filling one 1080p layer cost ~65 ms in faults alone,
+// more than tracing a simple scene (docs/benchmarks.md). Allocations of 2 MiB or more are
+// therefore mapped from the kernel on their own, aligned to 2 MiB and advised as transparent
+// huge pages (Linux madvise(MADV_HUGEPAGE); a no-op where the kernel has THP disabled), which
+// turns ~6000 faults into ~12; and unmapped when freed, so that their memory leaves the
+// process at once (glibc's malloc keeps a freed block resident while anything above it in its
+// heap is in use). Small ones use operator new, as do all under AddressSanitizer, so that it
+// still sees every access past a buffer's end.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <new>
 #include <vector>
+
+#include <sys/mman.h>
 
 #include "scene/huge_pages.h"
 
@@ -20,18 +27,37 @@ struct LargeBufferAllocator {
   using value_type = T;
   static constexpr std::size_t kHugePage = kHugePageBytes;
 
+  // Big blocks mapped from the kernel (else from operator new, under AddressSanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+  static constexpr bool kMapped = false;
+#else
+  static constexpr bool kMapped = true;
+#endif
+
   LargeBufferAllocator() = default;
   template <class U>
   LargeBufferAllocator(const LargeBufferAllocator<U>&) noexcept {}
 
   T* allocate(std::size_t n) {
     // No object is larger than PTRDIFF_MAX bytes, rounded up to whole huge pages included.
-    constexpr auto kMaxBytes = static_cast<std::size_t>(std::numeric_limits<std::ptrdiff_t>::max()) - kHugePage;
+    constexpr auto kMaxBytes = static_cast<std::size_t>(std::numeric_limits<std::ptrdiff_t>::max()) - 2 * kHugePage;
     if (n > kMaxBytes / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kHugePage) return static_cast<T*>(::operator new(bytes, std::align_val_t{alignof(T)}));
-    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void* p = ::operator new(rounded, std::align_val_t{kHugePage});
+    const std::size_t rounded = whole_huge_pages(bytes);
+    void* p = nullptr;
+    if constexpr (kMapped) {
+      // One huge page more than needed, then the ends beyond a 2 MiB-aligned range unmapped.
+      void* const mapped = ::mmap(nullptr, rounded + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (mapped == MAP_FAILED) throw std::bad_alloc();
+      auto* const first = static_cast<unsigned char*>(mapped);
+      const std::size_t head = (kHugePage - reinterpret_cast<std::uintptr_t>(first) % kHugePage) % kHugePage;
+      if (head > 0) ::munmap(first, head);
+      ::munmap(first + head + rounded, kHugePage - head);
+      p = first + head;
+    } else {
+      p = ::operator new(rounded, std::align_val_t{kHugePage});
+    }
     advise_huge_pages(p, rounded);  // advice only: failure leaves ordinary pages
     return static_cast<T*>(p);
   }
@@ -40,9 +66,15 @@ struct LargeBufferAllocator {
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kHugePage) {
       ::operator delete(p, std::align_val_t{alignof(T)});
+    } else if constexpr (kMapped) {
+      ::munmap(p, whole_huge_pages(bytes));
     } else {
       ::operator delete(p, std::align_val_t{kHugePage});
     }
+  }
+
+  static constexpr std::size_t whole_huge_pages(std::size_t bytes) {
+    return (bytes + kHugePage - 1) / kHugePage * kHugePage;
   }
 
   template <class U>

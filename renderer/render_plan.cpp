@@ -70,27 +70,37 @@ Aabb prim_bounds(const RenderPlan& plan, PrimRef ref) {
   });
 }
 
-// Lists bvh_prims in the order the BVH's leaves list them (so items[k] == k), and lets each
-// kind keep what its traversal reads in that same order (the triangles' corners, so a leaf's
-// triangles sit side by side in memory). The traversal visits the same primitives in the same
-// order, so every hit (and every image) is unchanged; the primitive arrays keep their order.
+// Puts every bounded kind's array in the order the BVH's leaves list its primitives, and lists
+// bvh_prims in that order (so items[k] == k): a leaf's primitives sit side by side in memory.
+// The traversal visits the same primitives in the same order, so every hit (and every image)
+// is unchanged; only the indices (Hit::prim) differ.
 void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs) {
   const std::size_t n = plan.bvh.items.size();
-  reserve_huge(plan.bvh_prims, n);
-  Kinds::for_each([&]<class P>(std::type_identity<P>) { begin_leaf_order(plan.store<P>(), n); });
-  // The items visit the primitives out of order: fetch a few ahead, so the misses overlap.
-  constexpr std::size_t kAhead = 8;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k + kAhead < n) {
-      const PrimRef ahead = refs[static_cast<std::size_t>(plan.bvh.items[k + kAhead])];
-      visit_kind(ahead.kind, [&]<class P>(std::type_identity<P>) { prefetch_item(plan.store<P>(), ahead.index); });
+  Kinds::for_each([&]<class P>(std::type_identity<P>) {
+    std::vector<P>& prims = plan.store<P>().prims;
+    if (!P::kBounded || prims.empty()) return;
+    // Gathered into a copy, then copied back: the array keeps its memory, and the copy's goes
+    // back to the system at once (renderer/large_buffer.h).
+    std::vector<P, LargeBufferAllocator<P>> ordered;
+    ordered.reserve(prims.size());
+    // The items visit the primitives out of order: fetch a few ahead, so the misses overlap.
+    constexpr std::size_t kAhead = 8;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k + kAhead < n) {
+        const PrimRef ahead = refs[static_cast<std::size_t>(plan.bvh.items[k + kAhead])];
+        if (ahead.kind == kind_of<P>) __builtin_prefetch(&prims[static_cast<std::size_t>(ahead.index)]);
+      }
+      const PrimRef ref = refs[static_cast<std::size_t>(plan.bvh.items[k])];
+      if (ref.kind == kind_of<P>) ordered.push_back(prims[static_cast<std::size_t>(ref.index)]);
     }
-    const PrimRef ref = refs[static_cast<std::size_t>(plan.bvh.items[k])];
-    Kinds::for_each([&]<class P>(std::type_identity<P>) {
-      add_leaf_item(plan.store<P>(), ref.kind == kind_of<P>, ref.index);
-    });
+    std::copy(ordered.begin(), ordered.end(), prims.begin());
+  });
+  reserve_huge(plan.bvh_prims, n);
+  std::array<int, Kinds::size> count{};
+  for (std::size_t k = 0; k < n; ++k) {
+    const PrimKind kind = refs[static_cast<std::size_t>(plan.bvh.items[k])].kind;
+    plan.bvh_prims.push_back({kind, count[index_of(kind)]++});
     plan.bvh.items[k] = static_cast<std::int32_t>(k);
-    plan.bvh_prims.push_back(ref);
   }
 }
 

@@ -56,9 +56,9 @@ struct RenderPlan {
   std::vector<LightPlan> lights;
 
   // One store per kind of renderer/kinds.h: store<P>().prims is the array of kind P (PrimRef
-  // and Hit index it); the triangles' store also holds the vertex arrays and the triangles'
-  // corners in BVH leaf order (renderer/kinds/triangle.h). Unbounded kinds (planes) are
-  // outside the BVH and tested by every ray.
+  // and Hit index it), in BVH leaf order for the bounded kinds; the triangles' store also holds
+  // the vertex arrays and the triangles' owners (renderer/kinds/triangle.h). Unbounded kinds
+  // (planes) are outside the BVH and tested by every ray, in object order.
   KindStores stores;
   template <class P>
   KindStore<P>& store() { return std::get<KindStore<P>>(stores); }

@@ -8,20 +8,18 @@ namespace phong {
 
 namespace {
 
-// One primitive of kind P: `item` is its BVH item (the position in bvh_prims), or -1 outside
-// the BVH.
+// One primitive of kind P.
 template <class P>
-bool intersect_one(const RenderPlan& plan, int index, std::int32_t item, const Ray& ray, double t_min, Hit& hit) {
-  if (!intersect_item(plan.store<P>(), index, item, ray, t_min, hit)) return false;
+bool intersect_one(const RenderPlan& plan, int index, const Ray& ray, double t_min, Hit& hit) {
+  if (!intersect_item(plan.store<P>(), index, ray, t_min, hit)) return false;
   hit.kind = kind_of<P>;
   hit.prim = index;
   return true;
 }
 
-bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, std::int32_t item, const Ray& ray, double t_min,
-                   Hit& hit) {
+bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, const Ray& ray, double t_min, Hit& hit) {
   return visit_kind(ref.kind, [&]<class P>(std::type_identity<P>) {
-    return intersect_one<P>(plan, ref.index, item, ray, t_min, hit);
+    return intersect_one<P>(plan, ref.index, ray, t_min, hit);
   });
 }
 
@@ -48,12 +46,12 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min) {
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, double t_min) {
   Hit hit;
   traverse<false>(plan.bvh, test, t_min, hit.t, [&](std::int32_t item, double& t_max) {
-    if (!intersect_ref(plan, plan.bvh_prims[static_cast<std::size_t>(item)], item, ray, t_min, hit)) return false;
+    if (!intersect_ref(plan, plan.bvh_prims[static_cast<std::size_t>(item)], ray, t_min, hit)) return false;
     t_max = hit.t;
     return true;
   });
   for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
-    intersect_one<P>(plan, i, -1, ray, t_min, hit);
+    intersect_one<P>(plan, i, ray, t_min, hit);
     return false;
   });
   return hit;
@@ -67,13 +65,13 @@ bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max
     if (skipped(ref.kind, ref.index)) return false;
     Hit hit;
     hit.t = t_max;
-    return intersect_ref(plan, ref, item, ray, t_min, hit);
+    return intersect_ref(plan, ref, ray, t_min, hit);
   };
   const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
     if (skipped(kind_of<P>, i)) return false;
     Hit hit;
     hit.t = t_max;
-    return intersect_one<P>(plan, i, -1, ray, t_min, hit);
+    return intersect_one<P>(plan, i, ray, t_min, hit);
   });
   if (unbounded) return true;
   const Bvh& bvh = plan.bvh;

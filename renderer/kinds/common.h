@@ -88,9 +88,8 @@ template <class P>
 void reserve(KindStore<P>&, const Budget&) {}
 template <class P>
 void finish(KindStore<P>&) {}
-// `item` is the BVH item (the position in RenderPlan::bvh_prims), or -1 outside the BVH.
 template <class P>
-bool intersect_item(const KindStore<P>& s, int index, std::int32_t, const Ray& ray, double t_min, Hit& hit) {
+bool intersect_item(const KindStore<P>& s, int index, const Ray& ray, double t_min, Hit& hit) {
   return intersect(s.prims[static_cast<std::size_t>(index)], ray, t_min, hit);
 }
 template <class P>
@@ -102,14 +101,6 @@ Normals normals_item(const KindStore<P>& s, int index, const Vec3& point, const 
   const Vec3 n = outward(s.prims[static_cast<std::size_t>(index)], point, hit);
   return {n, n};
 }
-// Leaf order (render_plan.cpp): called for every BVH item k in order, `mine` when item k is of
-// this kind; a kind keeping data the traversal reads per item (triangles) appends it.
-template <class P>
-void begin_leaf_order(KindStore<P>&, std::size_t /*items*/) {}
-template <class P>
-void add_leaf_item(KindStore<P>&, bool /*mine*/, int /*index*/) {}
-template <class P>
-void prefetch_item(const KindStore<P>&, int) {}
 
 // ---- helpers of several kinds -----------------------------------------------------------------
 

@@ -26,30 +26,22 @@ Normals normals_item(const TriangleStore& s, int index, const Vec3&, const Hit& 
   const TrianglePrim& t = s.prims[static_cast<std::size_t>(index)];
   const TriangleGeom g = geometry_of(s, t);
   const Vec3 face = geometric_normal(g);
-  if (t.normal_matrix == kFlatTriangle) return {face, face};
+  const std::int32_t matrix = s.owners[static_cast<std::size_t>(t.owner)].normal_matrix;
+  if (matrix == kFlatTriangle) return {face, face};
   const Vec3 n[3] = {s.vertex_normals[static_cast<std::size_t>(t.corner[0])],
                      s.vertex_normals[static_cast<std::size_t>(t.corner[1])],
                      s.vertex_normals[static_cast<std::size_t>(t.corner[2])]};
-  const glm::dmat3* to_world = t.normal_matrix == kUntransformedNormals
-                                   ? nullptr
-                                   : &s.normal_matrices[static_cast<std::size_t>(t.normal_matrix)];
+  const glm::dmat3* to_world =
+      matrix == kUntransformedNormals ? nullptr : &s.normal_matrices[static_cast<std::size_t>(matrix)];
   return {face, smooth_normal(g, n, hit.u, hit.v, to_world)};
 }
 
-bool make_triangle(const TriangleStore& s, std::int32_t c0, std::int32_t c1, std::int32_t c2,
-                   std::int32_t normal_matrix, TrianglePrim& t) {
+bool make_triangle(const TriangleStore& s, std::int32_t c0, std::int32_t c1, std::int32_t c2, TrianglePrim& t) {
   t.corner[0] = c0;
   t.corner[1] = c1;
   t.corner[2] = c2;
   const TriangleGeom g = geometry_of(s, t);
-  if (glm::dot(glm::cross(g.e1, g.e2), glm::cross(g.e1, g.e2)) == 0) return false;  // zero area
-  if (normal_matrix != kFlatTriangle) {
-    const auto& n = s.vertex_normals;
-    const Vec3 &n0 = n[static_cast<std::size_t>(c0)], &n1 = n[static_cast<std::size_t>(c1)],
-               &n2 = n[static_cast<std::size_t>(c2)];
-    if (!(n0 == n1 && n1 == n2)) t.normal_matrix = normal_matrix;
-  }
-  return true;
+  return glm::dot(glm::cross(g.e1, g.e2), glm::cross(g.e1, g.e2)) != 0;  // zero area: false
 }
 
 void compile_triangle(const Triangle& tri, const Object& object, int id, TriangleStore& s) {
@@ -59,8 +51,9 @@ void compile_triangle(const Triangle& tri, const Object& object, int id, Triangl
     s.vertex_normals.push_back(Vec3(0.0));  // lone triangles have none
   }
   TrianglePrim t;
-  if (!make_triangle(s, c, c + 1, c + 2, kFlatTriangle, t)) return;
-  s.lone_owners.push_back({static_cast<std::int32_t>(s.lone.size()), {object.material, id}});
+  if (!make_triangle(s, c, c + 1, c + 2, t)) return;
+  t.owner = static_cast<std::int32_t>(s.owners.size());
+  s.owners.push_back({.info = {object.material, id}});  // flat
   s.lone.push_back(t);
 }
 
@@ -70,25 +63,36 @@ void compile_mesh(const Mesh& m, const Object& object, int id, TriangleStore& s)
   // The normals stay in object space: the shading blends them there and maps the blend
   // (smooth_normal), as POV-Ray does. Mapping each normal to world space first would blend
   // different directions with different weights whenever A is not a similarity.
-  std::int32_t normals = kFlatTriangle;  // the triangles' index into s.normal_matrices
+  std::int32_t smooth_matrix = kUntransformedNormals;
   if (m.normals.empty()) {
     s.vertex_normals.resize(s.vertices.size(), Vec3(0.0));
   } else {
     s.vertex_normals.insert(s.vertex_normals.end(), m.normals.begin(), m.normals.end());
     const glm::dmat3 a = linear_part(object.transform);
-    if (a == glm::dmat3(1.0)) {
-      normals = kUntransformedNormals;
-    } else {
-      normals = static_cast<std::int32_t>(s.normal_matrices.size());
+    if (a != glm::dmat3(1.0)) {
+      smooth_matrix = static_cast<std::int32_t>(s.normal_matrices.size());
       s.normal_matrices.push_back(normal_matrix(a));
     }
   }
-  const auto first = static_cast<std::int32_t>(s.prims.size());
+  // The mesh's flat and smooth owners, made at their first triangle. A triangle is smooth where
+  // the mesh has normals and its corners' differ (as POV-Ray's mesh2 decides, on the object's
+  // own data), flat where they are equal.
+  std::int32_t owners[2] = {-1, -1};
   for (const glm::ivec3& f : m.indices) {
     TrianglePrim t;
-    if (make_triangle(s, base + f.x, base + f.y, base + f.z, normals, t)) s.prims.push_back(t);
+    if (!make_triangle(s, base + f.x, base + f.y, base + f.z, t)) continue;
+    const Vec3 &n0 = s.vertex_normals[static_cast<std::size_t>(t.corner[0])],
+               &n1 = s.vertex_normals[static_cast<std::size_t>(t.corner[1])],
+               &n2 = s.vertex_normals[static_cast<std::size_t>(t.corner[2])];
+    const bool smooth = !m.normals.empty() && !(n0 == n1 && n1 == n2);
+    std::int32_t& owner = owners[smooth];
+    if (owner < 0) {
+      owner = static_cast<std::int32_t>(s.owners.size());
+      s.owners.push_back({.info = {object.material, id}, .normal_matrix = smooth ? smooth_matrix : kFlatTriangle});
+    }
+    t.owner = owner;
+    s.prims.push_back(t);
   }
-  if (static_cast<std::int32_t>(s.prims.size()) > first) s.owners.push_back({first, {object.material, id}});
 }
 
 }  // namespace phong

@@ -1,12 +1,10 @@
 // The triangle kind: lone triangles and mesh faces, baked into world space. A triangle holds
-// indices into its store's vertex arrays (a mesh's shared vertices are stored once); the
-// traversal reads a copy of those indices per BVH item, kept in leaf order
-// (store.leaf_corners), so a leaf's triangles sit side by side in memory. A mesh's vertex
-// normals stay in its object space (smooth_normal maps the blend). Flat.
+// indices into its store's vertex arrays (a mesh's shared vertices are stored once) and its
+// owner's (its mesh's, or the lone triangle's own); like every bounded kind's, the array is in
+// BVH leaf order once compiled, so a leaf's triangles sit side by side in memory. A mesh's
+// vertex normals stay in its object space (smooth_normal maps the blend). Flat.
 #pragma once
 
-#include <algorithm>
-#include <array>
 #include <cstdint>
 #include <span>
 
@@ -19,30 +17,30 @@
 
 namespace phong {
 
-// How a triangle's shading normal is made (TrianglePrim::normal_matrix).
+// How the shading normal of an owner's triangles is made (TriangleOwner::normal_matrix).
 inline constexpr std::int32_t kFlatTriangle = -1;  // the face normal
 inline constexpr std::int32_t kUntransformedNormals = 0;  // smooth, object space is world space
 
 // A triangle as the shading reads it (16 bytes): its corners are indices into the store's
 // vertex arrays (KindStore<TrianglePrim>::vertices, world space, and ::vertex_normals, the
 // mesh's object space, read when smooth). What the intersection test reads is a TriangleGeom,
-// made from the corners. Its material and object are its mesh's (the store's owners).
+// made from the corners. Its material, object and shading normal are its owner's.
 struct TrianglePrim {
   static constexpr bool kBounded = true;
   static constexpr ShadowRule kShadowRule = ShadowRule::flat;
   std::int32_t corner[3] = {0, 0, 0};
-  // kFlatTriangle, or smooth: the index in the store's normal_matrices of the matrix that maps
-  // the blend of the corners' object-space normals to world space (kUntransformedNormals: the
-  // identity, which is never multiplied; see smooth_normal).
-  std::int32_t normal_matrix = kFlatTriangle;
+  std::int32_t owner = 0;  // index in the store's owners
 };
 static_assert(sizeof(TrianglePrim) == 16, "TrianglePrim is read per hit and stored per triangle: keep it small");
 
-// The material and object of the triangles from `first` up to the next owner's first: a mesh's,
-// or a lone triangle's.
+// What triangles of one object share: material and object, and how the shading normal is made:
+// kFlatTriangle, or smooth, with the index in the store's normal_matrices of the matrix that
+// maps the blend of the corners' object-space normals to world space (kUntransformedNormals:
+// the identity, which is never multiplied; see smooth_normal). A mesh has up to two owners, its
+// flat and its smooth triangles'; a lone triangle has its own.
 struct TriangleOwner {
-  std::int32_t first = 0;
   PrimInfo info;
+  std::int32_t normal_matrix = kFlatTriangle;
 };
 
 // Vertex 0 and the edges p1 − p0, p2 − p0 (72 bytes).
@@ -62,20 +60,13 @@ struct KindStore<TrianglePrim> {
   // kUntransformedNormals is the identity, for every mesh whose transform's linear part is
   // exactly the identity (applied as nothing); then one (A⁻¹)ᵀ per other mesh with normals.
   std::vector<glm::dmat3> normal_matrices{glm::dmat3(1.0)};
-  // The corners of the triangle at BVH item k (in leaf order): what the traversal reads,
-  // contiguous per leaf; zero at items of other kinds. Empty when there are no triangles.
-  // 12 bytes an item where a TriangleGeom copy took 72 (mesh-1.3M: 16 MB instead of 94), for
-  // ~2 % of mesh trace time (docs/benchmarks.md).
-  std::vector<std::array<std::int32_t, 3>> leaf_corners;
-  // Per object with triangles, in triangle order: where its triangles start, its material and
-  // object. Kept once a mesh instead of once a triangle (8 bytes a triangle: 10 MB at 1.3 M),
-  // and found by a binary search once a hit (info_item).
+  // In object order, one or two per object that kept a triangle: kept once a mesh instead of
+  // once a triangle (12 bytes a triangle: 16 MB at 1.3 M).
   std::vector<TriangleOwner> owners;
-  // While compiling: the lone triangles and their owners, which go before every mesh's (the
-  // plan's triangle order, and so its BVH, is lone triangles in object order, then meshes in
-  // object order).
+  // While compiling: the lone triangles, which go before every mesh's (the triangle order the
+  // BVH is built on, and so the tree, is lone triangles in object order, then meshes in object
+  // order).
   std::vector<TrianglePrim> lone;
-  std::vector<TriangleOwner> lone_owners;
 };
 using TriangleStore = KindStore<TrianglePrim>;
 
@@ -132,36 +123,20 @@ inline void reserve(TriangleStore& s, const Budget& b) {
   reserve_huge(s.vertex_normals, b.vertices);
 }
 inline void finish(TriangleStore& s) {
-  for (TriangleOwner& o : s.owners) o.first += static_cast<std::int32_t>(s.lone.size());
-  s.owners.insert(s.owners.begin(), s.lone_owners.begin(), s.lone_owners.end());
   s.prims.insert(s.prims.begin(), s.lone.begin(), s.lone.end());
   s.lone = std::vector<TrianglePrim>();
-  s.lone_owners = std::vector<TriangleOwner>();
 }
-// Triangle `index`'s material and object: its owner's, the last that starts at or before it.
+// Triangle `index`'s material and object: its owner's.
 inline const PrimInfo& info_item(const TriangleStore& s, int index) {
-  const auto after = std::upper_bound(s.owners.begin(), s.owners.end(), index,
-                                      [](int i, const TriangleOwner& o) { return i < o.first; });
-  return std::prev(after)->info;
+  return s.owners[s.prims[static_cast<std::size_t>(index)].owner].info;
 }
-inline bool intersect_item(const TriangleStore& s, int, std::int32_t item, const Ray& ray, double t_min, Hit& hit) {
-  return intersect(geometry_of(s, s.leaf_corners[static_cast<std::size_t>(item)]), ray, t_min, hit);
+inline bool intersect_item(const TriangleStore& s, int index, const Ray& ray, double t_min, Hit& hit) {
+  return intersect(geometry_of(s, s.prims[static_cast<std::size_t>(index)]), ray, t_min, hit);
 }
 inline Aabb bounds_item(const TriangleStore& s, int index) {
   return bounds_of(geometry_of(s, s.prims[static_cast<std::size_t>(index)]));
 }
 Normals normals_item(const TriangleStore& s, int index, const Vec3& point, const Hit& hit);
-inline void begin_leaf_order(TriangleStore& s, std::size_t items) {
-  if (!s.prims.empty()) reserve_huge(s.leaf_corners, items);
-}
-inline void add_leaf_item(TriangleStore& s, bool mine, int index) {
-  if (s.prims.empty()) return;
-  std::array<std::int32_t, 3> c{0, 0, 0};  // zero for the other kinds, which never read it
-  if (mine) std::copy_n(s.prims[static_cast<std::size_t>(index)].corner, 3, c.begin());
-  s.leaf_corners.push_back(c);
-}
-// The BVH items visit the triangles out of order: the leaf-order copy fetches a few ahead.
-inline void prefetch_item(const TriangleStore& s, int index) { __builtin_prefetch(&s.prims[static_cast<std::size_t>(index)]); }
 
 // ---- compile -----------------------------------------------------------------------------------
 
@@ -170,12 +145,8 @@ inline Budget budget_of(const Mesh& m) {
   return {.bounded = m.indices.size(), .triangles = m.indices.size(), .vertices = m.positions.size()};
 }
 
-// The triangle with corners c0, c1, c2 of s.vertices, or false if it has zero area. With
-// normal_matrix ≠ kFlatTriangle (the mesh has normals) it is smooth where the corners'
-// object-space normals differ (as POV-Ray's mesh2 decides, on the object's own data); flat
-// where they are equal, and always for lone triangles.
-bool make_triangle(const TriangleStore& s, std::int32_t c0, std::int32_t c1, std::int32_t c2,
-                   std::int32_t normal_matrix, TrianglePrim& t);
+// The triangle with corners c0, c1, c2 of s.vertices, or false if it has zero area.
+bool make_triangle(const TriangleStore& s, std::int32_t c0, std::int32_t c1, std::int32_t c2, TrianglePrim& t);
 
 void compile_triangle(const Triangle& t, const Object& object, int id, TriangleStore& s);
 void compile_mesh(const Mesh& m, const Object& object, int id, TriangleStore& s);

@@ -95,34 +95,52 @@ TEST(Bvh, ClosestHitEqualsBruteForceOnRandomScenes) {
   }
 }
 
-TEST(Bvh, LeafOrderCornersAreTheTrianglesOwn) {
-  // compile() lists bvh_prims in leaf order (items[k] == k) and copies each triangle's corner
-  // indices to its store's leaf_corners[k] (zero at other kinds' items): the traversal's
-  // triangle, made from them, must be the triangle's own, bit for bit.
+TEST(Bvh, EveryBoundedKindsArrayIsInLeafOrder) {
+  // compile() puts each bounded kind's array in the order the BVH's leaves list its primitives
+  // and lists bvh_prims in that order (items[k] == k): item k of kind P is the next element of
+  // P's array, and it must be the primitive the tree was built on, so its box lies in its
+  // leaf's. A primitive moved to another item's place leaves its leaf's box (the random scene's
+  // objects are spread far wider than any leaf).
   std::mt19937_64 rng(777);
   const Scene s = random_scene(rng, 600);
   const RenderPlan plan = compile(s, s.output);
   ASSERT_EQ(plan.bvh.items.size(), plan.bvh_prims.size());
-  const TriangleStore& triangles = plan.store<TrianglePrim>();
-  ASSERT_EQ(triangles.leaf_corners.size(), plan.bvh_prims.size());
-  int checked = 0;
-  for (std::size_t k = 0; k < plan.bvh.items.size(); ++k) {
-    ASSERT_EQ(plan.bvh.items[k], static_cast<std::int32_t>(k));
+  for (std::size_t k = 0; k < plan.bvh.items.size(); ++k) ASSERT_EQ(plan.bvh.items[k], static_cast<std::int32_t>(k));
+  std::array<int, Kinds::size> next{};
+  for (std::size_t k = 0; k < plan.bvh_prims.size(); ++k) {
     const PrimRef& ref = plan.bvh_prims[k];
-    const std::array<std::int32_t, 3>& c = triangles.leaf_corners[k];
-    if (ref.kind != kind_of<TrianglePrim>) {
-      EXPECT_EQ(c, (std::array<std::int32_t, 3>{0, 0, 0})) << "item " << k;
-      continue;
-    }
-    const TrianglePrim& prim = triangles.prims[static_cast<std::size_t>(ref.index)];
-    EXPECT_EQ(c, (std::array<std::int32_t, 3>{prim.corner[0], prim.corner[1], prim.corner[2]})) << "item " << k;
-    const TriangleGeom mine = geometry_of(triangles, c), own = geometry_of(plan, prim);
-    EXPECT_EQ(mine.p0, own.p0);
-    EXPECT_EQ(mine.e1, own.e1);
-    EXPECT_EQ(mine.e2, own.e2);
-    ++checked;
+    ASSERT_EQ(ref.index, next[index_of(ref.kind)]++) << "item " << k;
   }
-  EXPECT_GT(checked, 50) << "the random scene must have triangles for this to test anything";
+  std::vector<int> kinds_seen, primitives_of(s.objects.size(), 0);
+  int checked = 0;
+  for (const BvhNode& n : plan.bvh.nodes) {
+    if (n.count <= 0) continue;
+    const Aabb leaf = n.bounds();
+    for (std::int32_t i = n.offset; i < n.offset + n.count; ++i) {
+      const PrimRef& ref = plan.bvh_prims[static_cast<std::size_t>(i)];
+      visit_kind(ref.kind, [&]<class P>(std::type_identity<P>) {
+        if constexpr (P::kBounded) {
+          const Aabb b = bounds_item(plan.store<P>(), ref.index);
+          EXPECT_TRUE(b.lo.x >= leaf.lo.x && b.lo.y >= leaf.lo.y && b.lo.z >= leaf.lo.z && b.hi.x <= leaf.hi.x &&
+                      b.hi.y <= leaf.hi.y && b.hi.z <= leaf.hi.z)
+              << "item " << i << " lies outside its leaf";
+          ++primitives_of[static_cast<std::size_t>(info_item(plan.store<P>(), ref.index).object)];
+        }
+      });
+      kinds_seen.push_back(static_cast<int>(ref.kind));
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, static_cast<int>(plan.bvh_prims.size()));
+  std::sort(kinds_seen.begin(), kinds_seen.end());
+  kinds_seen.erase(std::unique(kinds_seen.begin(), kinds_seen.end()), kinds_seen.end());
+  EXPECT_GE(kinds_seen.size(), 5u) << "the random scene must mix kinds for this to test anything";
+  // Every object keeps its primitives: one each, a mesh its non-degenerate triangles.
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    if (!std::holds_alternative<Mesh>(s.objects[i].shape) && !std::holds_alternative<Plane>(s.objects[i].shape)) {
+      EXPECT_EQ(primitives_of[i], 1) << "object " << i;
+    }
+  }
 }
 
 // The straightforward builder bvh.cpp must match: each item's box rounded outwards to floats

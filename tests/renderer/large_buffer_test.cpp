@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <new>
 #include <numeric>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "renderer/bvh.h"
 #include "renderer/large_buffer.h"
@@ -108,6 +111,37 @@ TEST(LargeBuffer, AFilledLayerHoldsItsValueEverywhere) {
   const FloatBuffer layer(1920 * 1080 * 3, 0.5f);  // 24 MiB, the size of a 1080p RGB layer
   EXPECT_EQ(address_of(layer.data()) % kTwoMiB, 0u);
   EXPECT_EQ(std::count(layer.begin(), layer.end(), 0.5f), static_cast<std::ptrdiff_t>(layer.size()));
+}
+
+// The process's resident memory, from /proc/self/statm (its second field, in pages).
+std::size_t resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t size = 0, resident = 0;
+  statm >> size >> resident;
+  return resident * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+}
+
+// A big buffer's memory leaves the process when it is freed, wherever it lies. glibc's malloc
+// keeps a freed block resident below the top of its heap, and serves blocks up to 32 MiB from
+// the heap once a block that size has been freed (its sliding mmap threshold): a render meets
+// both (render_plan.cpp's leaf-order copy held 21 MB for the rest of a 1.3 M-triangle render).
+// So this raises the threshold as a render does, then frees a layer-sized buffer; through
+// operator new, nothing is returned.
+TEST(LargeBuffer, AFreedBigBufferLeavesTheResidentSetAtOnce) {
+  if (!LargeBufferAllocator<float>::kMapped) GTEST_SKIP() << "under AddressSanitizer big buffers come from operator new";
+  void* volatile raise = std::malloc(std::size_t{30} << 20);
+  std::free(raise);
+  constexpr std::size_t kBytes = std::size_t{24} << 20;
+  LargeBufferAllocator<unsigned char> allocator;
+  unsigned char* const buffer = allocator.allocate(kBytes);
+  const std::vector<int> after(300'000, 1);  // allocated after it, and kept
+  std::fill(buffer, buffer + kBytes, static_cast<unsigned char>(1));
+  const std::size_t filled = resident_bytes();
+  allocator.deallocate(buffer, kBytes);
+  const std::size_t freed = resident_bytes();
+  ASSERT_GT(filled, freed);
+  EXPECT_GE(filled - freed, kBytes / 10 * 9) << "resident " << filled << " bytes filled, " << freed << " freed";
+  EXPECT_EQ(after.back(), 1);
 }
 
 }  // namespace

@@ -173,7 +173,7 @@ TEST(MeshNormals, IdentityAndTranslationGiveTheObjectSpaceBlendBitForBit) {
     OctantMesh o(affine(glm::dmat3(1.0), offset));
     const RenderPlan plan = compile(o.scene, o.scene.output);
     ASSERT_EQ(plan.of<TrianglePrim>().size(), 1u);
-    EXPECT_EQ(plan.of<TrianglePrim>()[0].normal_matrix, kUntransformedNormals);
+    EXPECT_EQ(plan.store<TrianglePrim>().owners[0].normal_matrix, kUntransformedNormals);
     const Ray ray = o.ray_onto(0.25, 0.35);
     const Hit hit = closest_hit(plan, ray, 0);
     ASSERT_TRUE(hit.found());
@@ -190,7 +190,7 @@ TEST(MeshNormals, EqualObjectSpaceNormalsMakeAFlatTriangleUnderAnyTransform) {
   OctantMesh flat(affine(A, {0, 0, 0}), {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}});
   const RenderPlan plan = compile(flat.scene, flat.scene.output);
   ASSERT_EQ(plan.of<TrianglePrim>().size(), 1u);
-  EXPECT_EQ(plan.of<TrianglePrim>()[0].normal_matrix, kFlatTriangle);
+  EXPECT_EQ(plan.store<TrianglePrim>().owners[0].normal_matrix, kFlatTriangle);
   const Ray ray = flat.ray_onto(0.25, 0.35);
   const Hit hit = closest_hit(plan, ray, 0);
   ASSERT_TRUE(hit.found());
@@ -199,7 +199,7 @@ TEST(MeshNormals, EqualObjectSpaceNormalsMakeAFlatTriangleUnderAnyTransform) {
   OctantMesh smooth(affine(A, {0, 0, 0}));
   const RenderPlan smooth_plan = compile(smooth.scene, smooth.scene.output);
   ASSERT_EQ(smooth_plan.of<TrianglePrim>().size(), 1u);
-  EXPECT_GT(smooth_plan.of<TrianglePrim>()[0].normal_matrix, kUntransformedNormals);
+  EXPECT_GT(smooth_plan.store<TrianglePrim>().owners[0].normal_matrix, kUntransformedNormals);
 }
 
 }  // namespace

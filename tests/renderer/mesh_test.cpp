@@ -3,11 +3,13 @@
 // brute-force search, and the shading normal is the normalised barycentric blend of the file's
 // unit normals, computed here independently from the loaded Mesh. Without assimp-testmodels the
 // real-model test is skipped, except under CI=true, where that is a failure.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -166,9 +168,8 @@ TEST_F(RealModel, HitsEqualBruteForceAndNormalsAreTheFilesBlended) {
 }
 
 // Triangles keep their material and object per owner (a mesh, or a lone triangle), not per
-// triangle: every triangle must still find its own, with lone triangles first in the plan's
-// order, meshes after them, objects of other kinds between, and zero-area triangles (and a
-// mesh made only of them) dropped.
+// triangle: every triangle must still find its own, with lone triangles and meshes, objects of
+// other kinds between, and zero-area triangles (and a mesh made only of them) dropped.
 TEST(Mesh, EveryTriangleFindsItsObjectsMaterial) {
   Scene s;
   const int m0 = test::add_material(s, Color(1, 0, 0), 0.1, 0.6, 0.3, 10);
@@ -182,17 +183,33 @@ TEST(Mesh, EveryTriangleFindsItsObjectsMaterial) {
   test::add_mesh(s, quad, {}, {{0, 1, 1}, {2, 2, 2}}, m0);                // 4: zero area only
   test::add_triangle(s, {0, 0, 3}, {1, 0, 3}, {0, 1, 3}, m0);             // 5
   test::add_mesh(s, quad, {}, {{1, 2, 3}}, m2);                           // 6: 1 triangle
+  // 7: a flat triangle (three equal normals) and a smooth one: two owners, one object.
+  const std::vector<Vec3> quad4 = {{0, 0, 4}, {1, 0, 4}, {1, 1, 4}, {0, 1, 4}};
+  const Vec3 up(0, 0, 1), tilted = glm::normalize(Vec3(1, 0, 1));
+  test::add_mesh(s, quad4, {up, up, up, tilted}, {{0, 1, 2}, {0, 2, 3}}, m1);
   const RenderPlan plan = compile(s, s.output);
   const TriangleStore& store = plan.store<TrianglePrim>();
-  // Lone triangles in object order (1, 5), then the meshes (0, 0, 6).
-  const std::vector<std::pair<int, int>> expected = {{m2, 1}, {m0, 5}, {m1, 0}, {m1, 0}, {m2, 6}};
-  ASSERT_EQ(store.prims.size(), expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i) {
+  // The plan's array is in BVH leaf order: find each triangle's object by its corners, which
+  // differ between the kept triangles (z is the object's, and object 6's starts at x = 1).
+  ASSERT_EQ(store.prims.size(), 7u);
+  std::vector<int> seen;
+  for (std::size_t i = 0; i < store.prims.size(); ++i) {
+    const TriangleGeom g = geometry_of(plan, store.prims[i]);
+    const int object = g.p0.z == 1 ? 1 : g.p0.z == 3 ? 5 : g.p0.z == 4 ? 7 : g.p0.x == 1 ? 6 : 0;
+    const int material = object == 1 || object == 6 ? m2 : object == 5 ? m0 : m1;
     const PrimInfo& info = info_item(store, static_cast<int>(i));
-    EXPECT_EQ(info.material, expected[i].first) << "triangle " << i;
-    EXPECT_EQ(info.object, expected[i].second) << "triangle " << i;
+    EXPECT_EQ(info.material, material) << "triangle " << i;
+    EXPECT_EQ(info.object, object) << "triangle " << i;
+    // Object 7's first face (e1 = (1, 0, 0)) has equal normals, its second does not.
+    const std::int32_t matrix = store.owners[static_cast<std::size_t>(store.prims[i].owner)].normal_matrix;
+    const bool smooth = object == 7 && g.e1.y == 1;
+    EXPECT_EQ(matrix, smooth ? kUntransformedNormals : kFlatTriangle) << "triangle " << i;
+    seen.push_back(object);
   }
-  EXPECT_EQ(store.owners.size(), 4u);  // one per object that kept a triangle
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(seen, (std::vector<int>{0, 0, 1, 5, 6, 7, 7}));
+  // One per object that kept a triangle, and object 7's flat and smooth triangles one each.
+  EXPECT_EQ(store.owners.size(), 6u);
 }
 
 }  // namespace
