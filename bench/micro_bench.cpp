@@ -110,7 +110,9 @@ Scene lit_field(int lights, const Attenuation& model, double ks, bool shadows) {
 
 void run_render(benchmark::State& state, const Scene& s) {
   const int path = static_cast<int>(state.range(0));
-  const RenderPlan plan = compile(s, s.output, {.specialise = path >= 1, .cull_lights = path == 2, .occluder_hints = path == 3});
+  const RenderPlan plan = compile(
+      s, s.output,
+      {.specialise = path >= 1, .cull_lights = path == 2, .occluder_hints = path == 3, .one_kind_items = path >= 1});
   for (auto _ : state) benchmark::DoNotOptimize(render(plan, {.threads = 1}));
   state.SetItemsProcessed(state.iterations() * s.output.width * s.output.height);  // pixels/s
 }

@@ -28,7 +28,6 @@ namespace {
 
 constexpr int kBins = 16;
 constexpr int kMaxLeafItems = 4;
-constexpr double kTraversalCost = 1.0;  // relative to one primitive test
 // Below this many items a tree is built on one thread (a pool run costs a few microseconds).
 constexpr std::size_t kParallelBuildItems = 1 << 14;
 
@@ -284,6 +283,7 @@ struct Builder {
   decltype(Bvh::items)& items;  // items[i]: the item whose box is records[i]
   BinOfRecord& bin_of_record;   // per record, while its node splits
   Nodes& nodes;
+  double traversal_cost;  // BvhCosts::traversal
 
   // Bounds of records [begin, end) and of their centroids, grown in record order.
   void measure(std::int32_t begin, std::int32_t end, Aabb& node_bounds, Aabb& centroid_bounds) const {
@@ -306,6 +306,16 @@ struct Builder {
     if (!split(begin, end, depth, node_bounds, centroid_bounds, s)) return make_leaf(index, begin, end - begin);
     build(begin, s.mid, depth + 1, s.left, s.left_centroids);
     set_inner(index, build(s.mid, end, depth + 1, s.right, s.right_centroids), s.axis);
+    // The subtree's records are done with: their memory goes back as the build proceeds, so
+    // that the nodes, growing, take its place rather than adding to it (mesh-1.3M: 31 MB of
+    // records beside 48 MiB of nodes at the end of the build). Whole pages only, so a page
+    // shared with a neighbouring range, which may still be building, is kept; and only for
+    // subtrees of a huge page of records or more (a few dozen calls; smaller ones go with them).
+    const auto records_count = static_cast<std::size_t>(end - begin);
+    if (records_count * sizeof(Record) >= kHugePageBytes) {
+      release_pages(records, static_cast<std::size_t>(begin), records_count);
+      release_pages(bin_of_record, static_cast<std::size_t>(begin), records_count);
+    }
     return index;
   }
 
@@ -374,7 +384,7 @@ struct Builder {
     }
 
     const double leaf_cost = count;
-    const double split_cost = kTraversalCost + best_cost / node_bounds.half_area();
+    const double split_cost = traversal_cost + best_cost / node_bounds.half_area();
     if (count <= kMaxLeafItems && leaf_cost <= split_cost) return false;
 
     std::int32_t left_count = 0;
@@ -445,12 +455,13 @@ struct Builder {
 
 }  // namespace
 
-Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of, WorkerPool* pool) {
+Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of, WorkerPool* pool,
+              const BvhCosts& costs) {
   if (count == 0) return {};
   Bvh bvh;
   Records records;
   BinOfRecord bin_of_record;
-  Builder b{records, bvh.items, bin_of_record, bvh.nodes};
+  Builder b{records, bvh.items, bin_of_record, bvh.nodes, costs.traversal};
   records.reserve(count);
   bvh.items.reserve(count);
   Aabb exact_root, root, root_centroids;  // grown in item order, as measure() would
@@ -481,7 +492,7 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
   }
   Nodes right_nodes;
   right_nodes.reserve(2 * static_cast<std::size_t>(n - s.mid) - 1);
-  Builder right{records, bvh.items, bin_of_record, right_nodes};
+  Builder right{records, bvh.items, bin_of_record, right_nodes, costs.traversal};
   std::atomic<int> next{0};
   pool->run([&] {
     for (int task = next++; task < 2; task = next++) {
@@ -489,21 +500,30 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
       else right.build(s.mid, n, 1, s.right, s.right_centroids);
     }
   });
+  
   // The boxes are done with: freed before the right subtree's nodes are copied, which would
   // otherwise add their 32 B a node to the build's peak (mesh-1.3M: 24 MB).
   records = Records();
   bin_of_record = BinOfRecord();
+  // Copied a huge page at a time, each page of right_nodes handed back once copied, so that the
+  // copy adds one page to the build's peak rather than the whole subtree (mesh-1.3M: 25 MB).
   const auto base = static_cast<std::int32_t>(bvh.nodes.size());
-  for (BvhNode node : right_nodes) {
-    if (node.count < 0) node.offset += base;
-    bvh.nodes.push_back(node);
+  constexpr std::size_t kNodesPerPage = kHugePageBytes / sizeof(BvhNode);
+  for (std::size_t first = 0; first < right_nodes.size(); first += kNodesPerPage) {
+    const std::size_t end = std::min(right_nodes.size(), first + kNodesPerPage);
+    for (std::size_t i = first; i < end; ++i) {
+      BvhNode node = right_nodes[i];
+      if (node.count < 0) node.offset += base;
+      bvh.nodes.push_back(node);
+    }
+    release_pages(right_nodes, first, end - first);
   }
   b.set_inner(0, base, s.axis);
   return bvh;
 }
 
-Bvh build_bvh(std::span<const Aabb> item_bounds) {
-  return build_bvh(item_bounds.size(), [item_bounds](std::size_t i) { return item_bounds[i]; });
+Bvh build_bvh(std::span<const Aabb> item_bounds, const BvhCosts& costs) {
+  return build_bvh(item_bounds.size(), [item_bounds](std::size_t i) { return item_bounds[i]; }, nullptr, costs);
 }
 
 void BvhNode::set_bounds(const Aabb& exact) { round_outwards(exact, lo, hi); }

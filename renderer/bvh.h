@@ -49,20 +49,32 @@ static_assert(sizeof(BvhNode) == 32, "two nodes to a cache line");
 // building the tree.
 struct Bvh {
   std::vector<BvhNode, LargeBufferAllocator<BvhNode>> nodes;
-  std::vector<std::int32_t, LargeBufferAllocator<std::int32_t>> items;  // item indices, leaf ranges point into this
+  // The items in leaf order: leaf ranges point into this (a "slot" is a position in it). Empty
+  // where the owner has put its items in that order, so that slot k is item k (the render
+  // plan's tree, render_plan.h).
+  std::vector<std::int32_t, LargeBufferAllocator<std::int32_t>> items;
   Aabb bounds;  // the root's exact box: the union of every item's box, grown in item order
 
   bool empty() const { return nodes.empty(); }
 };
 
-// The tree is a function of the boxes and their order alone (see bvh.cpp for the exact rules);
-// the builder works on each box rounded outwards to floats, and Bvh::bounds is the exact union.
-Bvh build_bvh(std::span<const Aabb> item_bounds);
+// The surface area heuristic's cost of visiting a node, relative to testing one item: a node is
+// split where that saves more item tests than it costs. The render plan's trees use 1, and 2
+// where every item is a triangle (render_plan.cpp).
+struct BvhCosts {
+  double traversal = 1.0;
+};
+
+// The tree is a function of the boxes, their order and the costs alone (see bvh.cpp for the
+// exact rules); the builder works on each box rounded outwards to floats, and Bvh::bounds is
+// the exact union.
+Bvh build_bvh(std::span<const Aabb> item_bounds, const BvhCosts& costs = {});
 // The same tree over `count` items whose boxes bounds_of(i) returns, in item order, for callers
 // that would otherwise fill an array of boxes only to pass it here (the builder copies them).
 // With a pool of two threads or more, a big tree's two root subtrees are built at once: the
 // same tree, node for node.
-Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of, WorkerPool* pool = nullptr);
+Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_of, WorkerPool* pool = nullptr,
+              const BvhCosts& costs = {});
 
 // The ray's slab-test constants, computed once per ray.
 struct RayBoxTest {
@@ -127,14 +139,15 @@ inline constexpr int kBvhTraversalStack = 64;
 inline constexpr int kMaxBvhDepth = 60;
 static_assert(kMaxBvhDepth < kBvhTraversalStack, "a tree of kMaxBvhDepth levels must fit the traversal stack");
 
-// Where in the tree an item was met: the leaf node and the item's position in Bvh::items.
+// Where in the tree an item was met: the leaf node and the item's slot.
 struct BvhSlot {
   std::int32_t node = -1, slot = -1;
 };
 
-// Visits leaves in near-to-far order. hit_item(item, t_max&) tests one item and returns true
-// if it found a hit (lowering t_max to its distance); with any_hit the first hit ends the walk.
-// `found_at`, if given, receives the place of the last item that returned true.
+// Visits leaves in near-to-far order. hit_item(slot, t_max&) tests the item at that slot
+// (Bvh::items[slot], or the slot itself where items is empty) and returns true if it found a hit
+// (lowering t_max to its distance); with any_hit the first hit ends the walk. `found_at`, if
+// given, receives the place of the last item that returned true.
 template <bool any_hit, typename HitItem>
 bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max, HitItem&& hit_item,
               BvhSlot* found_at = nullptr) {
@@ -148,7 +161,7 @@ bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max
     if (test.hits(n, t_min, t_max)) {
       if (n.count > 0) {
         for (std::int32_t i = 0; i < n.count; ++i) {
-          if (hit_item(bvh.items[static_cast<std::size_t>(n.offset + i)], t_max)) {
+          if (hit_item(n.offset + i, t_max)) {
             found = true;
             if (found_at != nullptr) *found_at = {node, n.offset + i};
             if constexpr (any_hit) return true;

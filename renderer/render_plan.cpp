@@ -71,10 +71,11 @@ Aabb prim_bounds(const RenderPlan& plan, PrimRef ref) {
 }
 
 // Puts every bounded kind's array in the order the BVH's leaves list its primitives, and lists
-// bvh_prims in that order (so items[k] == k): a leaf's primitives sit side by side in memory.
+// bvh_prims in that order (where the items are of more than one kind), so that a slot is its
+// item and the tree keeps no item array: a leaf's primitives sit side by side in memory.
 // The traversal visits the same primitives in the same order, so every hit (and every image)
 // is unchanged; only the indices (Hit::prim) differ.
-void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs) {
+void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs, bool one_kind_items) {
   const std::size_t n = plan.bvh.items.size();
   Kinds::for_each([&]<class P>(std::type_identity<P>) {
     std::vector<P>& prims = plan.store<P>().prims;
@@ -95,21 +96,39 @@ void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs) {
     }
     std::copy(ordered.begin(), ordered.end(), prims.begin());
   });
-  reserve_huge(plan.bvh_prims, n);
-  std::array<int, Kinds::size> count{};
-  for (std::size_t k = 0; k < n; ++k) {
-    const PrimKind kind = refs[static_cast<std::size_t>(plan.bvh.items[k])].kind;
-    plan.bvh_prims.push_back({kind, count[index_of(kind)]++});
-    plan.bvh.items[k] = static_cast<std::int32_t>(k);
+  int kinds = 0;
+  PrimKind kind_of_all{};
+  Kinds::for_each([&]<class P>(std::type_identity<P>) {
+    if (P::kBounded && !plan.of<P>().empty()) {
+      kind_of_all = kind_of<P>;
+      ++kinds;
+    }
+  });
+  if (kinds == 1 && one_kind_items) {
+    plan.bvh_kind = kind_of_all;
+  } else {
+    reserve_huge(plan.bvh_prims, n);
+    std::array<int, Kinds::size> count{};
+    for (std::size_t k = 0; k < n; ++k) {
+      const PrimKind kind = refs[static_cast<std::size_t>(plan.bvh.items[k])].kind;
+      plan.bvh_prims.push_back({kind, count[index_of(kind)]++});
+    }
   }
+  plan.bvh.items = decltype(plan.bvh.items)();  // slot k is now item k (bvh.h)
 }
 
-void build_acceleration(RenderPlan& plan, WorkerPool* pool) {
+void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
   const ItemRefs refs(plan);
-  plan.bvh = build_bvh(refs.size(), [&](std::size_t item) { return prim_bounds(plan, refs[item]); }, pool);
+  // Triangles alone: a node's visit costs two triangle tests. Measured on the icosphere meshes
+  // against 1: the same trace (within 1 %), 28 % fewer nodes (mesh-1.3M: 13 MB) and a 10 %
+  // faster build; with other kinds it stays 1 (field-87, of spheres, boxes, cylinders and
+  // cones, traced 8 % slower with 2: their tests cost more than a triangle's).
+  const bool triangles_alone = !plan.of<TrianglePrim>().empty() && refs.size() == plan.of<TrianglePrim>().size();
+  plan.bvh = build_bvh(refs.size(), [&](std::size_t item) { return prim_bounds(plan, refs[item]); }, options.pool,
+                       {.traversal = triangles_alone ? 2.0 : 1.0});
   // The root's box is the union of every item's box, grown in item order.
   Aabb extent = plan.bvh.bounds;
-  store_in_leaf_order(plan, refs);
+  store_in_leaf_order(plan, refs, options.one_kind_items);
 
   extent.grow(plan.camera.origin);
   for (const LightPlan& l : plan.lights)
@@ -188,7 +207,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   plan.occluder_hints = options.occluder_hints;
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
-  build_acceleration(plan, options.pool);
+  build_acceleration(plan, options);
   return plan;
 }
 

@@ -4,6 +4,7 @@
 // culling radii, and the self-intersection tolerance derived from the scene's size.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "renderer/bvh.h"
@@ -38,6 +39,7 @@ struct CompileOptions {
   bool specialise = true;   // choose the shading path for the scene's features
   bool cull_lights = true;  // find windowed point lights in range through a light BVH
   bool occluder_hints = true;  // shadow rays try their light's last occluder first (trace.h)
+  bool one_kind_items = true;  // BVH items all of one kind: slots index its array (RenderPlan::bvh_kind)
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
 
@@ -67,8 +69,15 @@ struct RenderPlan {
   template <class P>
   const std::vector<P>& of() const { return store<P>().prims; }
 
+  // The BVH's items, in its leaf order: slot k of the tree is bvh_prims[k] (bvh.items is empty),
+  // or, where every item is of one kind (bvh_kind), that kind's primitive k, and bvh_prims is
+  // empty: a mesh's traversal then intersects triangles without a per-item lookup and dispatch.
   std::vector<PrimRef> bvh_prims;
+  std::optional<PrimKind> bvh_kind;
   Bvh bvh;
+  PrimRef item_at(std::int32_t slot) const {
+    return bvh_kind ? PrimRef{*bvh_kind, slot} : bvh_prims[static_cast<std::size_t>(slot)];
+  }
 
   SceneFeatures features;
   // Light culling (options.cull_lights and at least one windowed point light): the lights a

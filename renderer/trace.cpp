@@ -17,10 +17,74 @@ bool intersect_one(const RenderPlan& plan, int index, const Ray& ray, double t_m
   return true;
 }
 
-bool intersect_ref(const RenderPlan& plan, const PrimRef& ref, const Ray& ray, double t_min, Hit& hit) {
-  return visit_kind(ref.kind, [&]<class P>(std::type_identity<P>) {
-    return intersect_one<P>(plan, ref.index, ray, t_min, hit);
+// The BVH's items as the traversal meets them, by slot (RenderPlan::item_at): all of kind P,
+// slot k being P's primitive k, or of several kinds, looked up in bvh_prims and dispatched.
+template <class P>
+struct ItemsOfOneKind {
+  const RenderPlan& plan;
+  PrimRef ref(std::int32_t slot) const { return {kind_of<P>, slot}; }
+  bool intersect(std::int32_t slot, const Ray& ray, double t_min, Hit& hit) const {
+    return intersect_one<P>(plan, slot, ray, t_min, hit);
+  }
+};
+struct ItemsOfSeveralKinds {
+  const RenderPlan& plan;
+  PrimRef ref(std::int32_t slot) const { return plan.bvh_prims[static_cast<std::size_t>(slot)]; }
+  bool intersect(std::int32_t slot, const Ray& ray, double t_min, Hit& hit) const {
+    const PrimRef r = ref(slot);
+    return visit_kind(r.kind, [&]<class P>(std::type_identity<P>) {
+      return intersect_one<P>(plan, r.index, ray, t_min, hit);
+    });
+  }
+};
+
+// f(items) with the plan's items seen as one of the two above.
+template <class F>
+decltype(auto) with_items(const RenderPlan& plan, F&& f) {
+  if (!plan.bvh_kind) return f(ItemsOfSeveralKinds{plan});
+  return visit_kind(*plan.bvh_kind, [&]<class P>(std::type_identity<P>) {
+    if constexpr (P::kBounded) return f(ItemsOfOneKind<P>{plan});
+    else return f(ItemsOfSeveralKinds{plan});  // never: an unbounded kind is not in the BVH
   });
+}
+
+// The two queries' walks of the BVH, compiled once for each kind of items, each a function of its
+// own: inlined into the queries, the eight walks each made GCC inline less of the one a scene
+// takes (field-87 traced 3–4 % slower; as functions, 1 %).
+template <class Items>
+[[gnu::noinline]] void closest_in_bvh(const Items& items, const Bvh& bvh, const Ray& ray, const RayBoxTest& test,
+                                      double t_min, Hit& hit) {
+  traverse<false>(bvh, test, t_min, hit.t, [&](std::int32_t slot, double& t_max) {
+    if (!items.intersect(slot, ray, t_min, hit)) return false;
+    t_max = hit.t;
+    return true;
+  });
+}
+
+template <class Items>
+[[gnu::noinline]] bool occluded_in_bvh(const Items& items, const Bvh& bvh, const Ray& ray, double t_min, double t_max,
+                                       const ShadowOrigin& origin, OccluderHint* hint) {
+  auto blocks = [&](std::int32_t slot) {
+    const PrimRef ref = items.ref(slot);
+    if (origin.skip && ref.kind == origin.kind && ref.index == origin.prim) return false;
+    Hit hit;
+    hit.t = t_max;
+    return items.intersect(slot, ray, t_min, hit);
+  };
+  const RayBoxTest test(ray);
+  if (hint != nullptr && hint->at.node >= 0 && static_cast<std::size_t>(hint->at.node) < bvh.nodes.size()) {
+    const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
+    if (leaf.count > 0 && hint->at.slot >= leaf.offset && hint->at.slot < leaf.offset + leaf.count &&
+        test.hits(leaf, t_min, t_max) && blocks(hint->at.slot)) {
+      ++hint->answered;
+      return true;
+    }
+  }
+  BvhSlot at;
+  const bool found = traverse<true>(bvh, test, t_min, t_max, [&](std::int32_t slot, double&) { return blocks(slot); }, &at);
+  // Lit: forget the hint, so that rays in the light do not pay for trying it.
+  if (hint != nullptr) hint->at = at;
+  return found;
 }
 
 // f(kind, index) for every primitive of the unbounded kinds (outside the BVH), in list order
@@ -45,11 +109,8 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min) {
 
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, double t_min) {
   Hit hit;
-  traverse<false>(plan.bvh, test, t_min, hit.t, [&](std::int32_t item, double& t_max) {
-    if (!intersect_ref(plan, plan.bvh_prims[static_cast<std::size_t>(item)], ray, t_min, hit)) return false;
-    t_max = hit.t;
-    return true;
-  });
+  if (!plan.bvh.empty())
+    with_items(plan, [&](const auto& items) { closest_in_bvh(items, plan.bvh, ray, test, t_min, hit); });
   for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
     intersect_one<P>(plan, i, ray, t_min, hit);
     return false;
@@ -59,37 +120,15 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, 
 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
               OccluderHint* hint) {
-  auto skipped = [&](PrimKind kind, int index) { return origin.skip && kind == origin.kind && index == origin.prim; };
-  auto blocks = [&](std::int32_t item) {
-    const PrimRef& ref = plan.bvh_prims[static_cast<std::size_t>(item)];
-    if (skipped(ref.kind, ref.index)) return false;
-    Hit hit;
-    hit.t = t_max;
-    return intersect_ref(plan, ref, ray, t_min, hit);
-  };
   const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
-    if (skipped(kind_of<P>, i)) return false;
+    if (origin.skip && kind_of<P> == origin.kind && i == origin.prim) return false;
     Hit hit;
     hit.t = t_max;
     return intersect_one<P>(plan, i, ray, t_min, hit);
   });
   if (unbounded) return true;
-  const Bvh& bvh = plan.bvh;
-  if (bvh.empty()) return false;
-  const RayBoxTest test(ray);
-  if (hint != nullptr && hint->at.node >= 0 && static_cast<std::size_t>(hint->at.node) < bvh.nodes.size()) {
-    const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
-    if (leaf.count > 0 && hint->at.slot >= leaf.offset && hint->at.slot < leaf.offset + leaf.count &&
-        test.hits(leaf, t_min, t_max) && blocks(bvh.items[static_cast<std::size_t>(hint->at.slot)])) {
-      ++hint->answered;
-      return true;
-    }
-  }
-  BvhSlot at;
-  const bool found = traverse<true>(bvh, test, t_min, t_max, [&](std::int32_t item, double&) { return blocks(item); }, &at);
-  // Lit: forget the hint, so that rays in the light do not pay for trying it.
-  if (hint != nullptr) hint->at = at;
-  return found;
+  if (plan.bvh.empty()) return false;
+  return with_items(plan, [&](const auto& items) { return occluded_in_bvh(items, plan.bvh, ray, t_min, t_max, origin, hint); });
 }
 
 Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {

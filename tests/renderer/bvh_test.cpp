@@ -97,15 +97,20 @@ TEST(Bvh, ClosestHitEqualsBruteForceOnRandomScenes) {
 
 TEST(Bvh, EveryBoundedKindsArrayIsInLeafOrder) {
   // compile() puts each bounded kind's array in the order the BVH's leaves list its primitives
-  // and lists bvh_prims in that order (items[k] == k): item k of kind P is the next element of
+  // and lists bvh_prims in that order (slot k is item k): item k of kind P is the next element of
   // P's array, and it must be the primitive the tree was built on, so its box lies in its
   // leaf's. A primitive moved to another item's place leaves its leaf's box (the random scene's
   // objects are spread far wider than any leaf).
   std::mt19937_64 rng(777);
   const Scene s = random_scene(rng, 600);
   const RenderPlan plan = compile(s, s.output);
-  ASSERT_EQ(plan.bvh.items.size(), plan.bvh_prims.size());
-  for (std::size_t k = 0; k < plan.bvh.items.size(); ++k) ASSERT_EQ(plan.bvh.items[k], static_cast<std::int32_t>(k));
+  EXPECT_TRUE(plan.bvh.items.empty()) << "the plan's slots are its items";
+  std::size_t bounded = 0;
+  Kinds::for_each([&]<class P>(std::type_identity<P>) {
+    if constexpr (P::kBounded) bounded += plan.of<P>().size();
+  });
+  ASSERT_EQ(plan.bvh_prims.size(), bounded);
+  ASSERT_FALSE(plan.bvh_kind.has_value()) << "several kinds";
   std::array<int, Kinds::size> next{};
   for (std::size_t k = 0; k < plan.bvh_prims.size(); ++k) {
     const PrimRef& ref = plan.bvh_prims[k];
@@ -154,6 +159,7 @@ struct ReferenceBuilder {
   std::vector<BvhNode> nodes;
   Aabb root;        // of the rounded boxes: the tree's
   Aabb exact_root;  // of the items' own boxes, in item order: Bvh::bounds
+  double traversal = 1;  // BvhCosts::traversal
 
   int bin_of(std::int32_t item, int axis, const Aabb& cb, double k) const {
     const int b = static_cast<int>((centroids[static_cast<std::size_t>(item)][axis] - cb.lo[axis]) * k);
@@ -214,7 +220,7 @@ struct ReferenceBuilder {
     std::size_t best = 0;
     for (std::size_t s = 1; s < 15; ++s)
       if (cost[s] < cost[best]) best = s;
-    if (count <= 4 && count <= 1.0 + cost[best] / nb.half_area()) return leaf();
+    if (count <= 4 && count <= traversal + cost[best] / nb.half_area()) return leaf();
     const auto first = items.begin() + begin, last = items.begin() + end;
     auto mid = std::partition(first, last, [&](std::int32_t item) {
       return bin_of(item, axis, cb, k) <= static_cast<int>(best);
@@ -249,8 +255,9 @@ Aabb rounded_outwards(const Aabb& b) {
   return n.bounds();
 }
 
-ReferenceBuilder reference_bvh(std::span<const Aabb> bounds) {
+ReferenceBuilder reference_bvh(std::span<const Aabb> bounds, double traversal = 1) {
   ReferenceBuilder r;
+  r.traversal = traversal;
   for (const Aabb& b : bounds) {
     r.bounds.push_back(rounded_outwards(b));
     r.centroids.push_back(r.bounds.back().center());
@@ -326,17 +333,30 @@ TEST(Bvh, NodeBoxIsTheTightestFloatBoxAround) {
 }
 
 // Also on two and three threads (above kParallelBuildItems the root's subtrees are built at
-// once): the same tree.
+// once), with both traversal costs the render plan uses, and at a size whose records span many
+// huge pages (which the builder hands back as subtrees finish): the same tree.
 TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
   std::mt19937_64 rng(2024);
   WorkerPool two(2), three(3);
-  for (int shape = 0; shape < 5; ++shape) {
-    for (const int count : {1, 2, 3, 5, 16, 17, 100, 1000, 20000, 40000}) {
-      const std::vector<Aabb> boxes = random_boxes(rng, count, shape);
-      const ReferenceBuilder expected = reference_bvh(boxes);
+  std::vector<std::pair<int, int>> cases;  // shape, count
+  for (int shape = 0; shape < 5; ++shape)
+    for (const int count : {1, 2, 3, 5, 16, 17, 100, 1000, 20000, 40000}) cases.emplace_back(shape, count);
+  cases.emplace_back(0, 400000);
+  cases.emplace_back(2, 400000);
+  int fewer_nodes = 0;  // cases where cost 2 made a smaller tree than cost 1, as it should
+  for (const auto& [shape, count] : cases) {
+    const std::vector<Aabb> boxes = random_boxes(rng, count, shape);
+    std::size_t nodes_at_cost_1 = 0;
+    for (const double traversal : {1.0, 2.0}) {
+      SCOPED_TRACE("traversal cost " + std::to_string(traversal));
+      const ReferenceBuilder expected = reference_bvh(boxes, traversal);
+      if (traversal == 1) nodes_at_cost_1 = expected.nodes.size();
+      else fewer_nodes += expected.nodes.size() < nodes_at_cost_1;
       for (WorkerPool* pool : {static_cast<WorkerPool*>(nullptr), &two, &three}) {
       SCOPED_TRACE(pool == nullptr ? "one thread" : std::to_string(pool->threads()) + " threads");
-      const Bvh bvh = pool == nullptr ? build_bvh(boxes) : build_bvh(boxes.size(), [&](std::size_t i) { return boxes[i]; }, pool);
+      const Bvh bvh = pool == nullptr ? build_bvh(boxes, {.traversal = traversal})
+                                      : build_bvh(boxes.size(), [&](std::size_t i) { return boxes[i]; }, pool,
+                                                  {.traversal = traversal});
       ASSERT_EQ(bvh.nodes.size(), expected.nodes.size()) << "shape " << shape << ", " << count << " boxes";
       // Bit for bit, so a bound's sign of zero counts too.
       ASSERT_EQ(std::memcmp(&bvh.bounds, &expected.exact_root, sizeof(Aabb)), 0) << "shape " << shape;
@@ -351,6 +371,7 @@ TEST(Bvh, BuildsTheReferenceTreeNodeForNode) {
       }
     }
   }
+  EXPECT_GT(fewer_nodes, 20) << "the traversal cost must change the trees for this to test it";
 }
 
 // Both overloads are checked below against properties that do not come from the builder: a
@@ -572,7 +593,8 @@ TEST(Bvh, TraversalFindsTheBruteForceNearestBoxOnRandomRays) {
           if (t && (!expected || *t < *expected)) expected = t;
         }
         std::optional<double> found;
-        auto hit_item = [&](std::int32_t item, double& t_far) {
+        auto hit_item = [&](std::int32_t slot, double& t_far) {
+          const std::int32_t item = bvh.items[static_cast<std::size_t>(slot)];
           const std::optional<double> t = entry_distance(boxes[static_cast<std::size_t>(item)], ray, 0, t_far);
           if (!t) return false;
           t_far = *t;

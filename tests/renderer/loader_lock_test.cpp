@@ -60,7 +60,7 @@ TEST(LoaderLock, RenderDoesNotWaitForADlopenOnAnotherThread) {
   // The loader lock is held now, until a byte is written to `release`.
   for (const bool windowed : {false, true})
     for (const CompileOptions options : {CompileOptions{}, CompileOptions{.specialise = false, .cull_lights = false,
-                                                                           .occluder_hints = false}}) {
+                                                                           .occluder_hints = false, .one_kind_items = false}}) {
       const Scene s = scene(windowed);
       const ImageLayers image = render(compile(s, s.output, options), {.pool = &pool});
       EXPECT_EQ(image.color.size(), 48u * 32u * 3u);

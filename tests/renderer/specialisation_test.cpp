@@ -1,6 +1,6 @@
 // Every compile-time skip gives the identical image: each scene is rendered through the
-// generic path (CompileOptions{.specialise = false, .cull_lights = false, .occluder_hints =
-// false}: every light, every term, every shadow ray walks the tree) and through the fast paths
+// generic path (kGeneric, every switch of CompileOptions off: every light, every term, every
+// shadow ray walks the tree, every BVH item is looked up by kind) and through the fast paths
 // (the default options, and each switch on alone), and
 // every layer, id included, must be equal bit for bit. Each scene is first checked to take the
 // specialisation it is named for, so a test cannot pass by comparing the generic path with
@@ -20,7 +20,8 @@
 namespace phong {
 namespace {
 
-constexpr CompileOptions kGeneric{.specialise = false, .cull_lights = false, .occluder_hints = false};
+constexpr CompileOptions kGeneric{
+    .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false};
 
 ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
   return render(compile(s, s.output, options), {.threads = threads, .layers = true});
@@ -42,7 +43,7 @@ void expect_bits_equal(const FloatBuffer& generic, const FloatBuffer& specialise
 // Which specialisation a scene must take under the default options (checked, so that the
 // comparison is between two different shading paths).
 struct Expect {
-  bool specular = true, attenuation = true, shadows = true, cull_lights = false;
+  bool specular = true, attenuation = true, shadows = true, cull_lights = false, one_kind = false;
 };
 
 void expect_identical_to_generic(const Scene& s, const Expect& expect) {
@@ -54,6 +55,8 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   ASSERT_EQ(plan.features.attenuation, expect.attenuation) << "the scene does not take the path under test";
   ASSERT_EQ(plan.features.shadows, expect.shadows) << "the scene does not take the path under test";
   ASSERT_EQ(plan.cull_lights, expect.cull_lights) << "the scene does not take the path under test";
+  ASSERT_EQ(plan.bvh_kind.has_value(), expect.one_kind) << "the scene does not take the path under test";
+  ASSERT_FALSE(generic_plan.bvh_kind.has_value());
 
   const ImageLayers generic = render(generic_plan, {.threads = 2, .layers = true});
   // The scene must show something of every layer, or equal layers prove little.
@@ -67,16 +70,26 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   // feature present, specialising alone picks the generic path itself, so that pair is not
   // compared).
   const bool specialised_shading = !(expect.specular && expect.attenuation && expect.shadows);
-  ASSERT_TRUE(specialised_shading || expect.cull_lights || expect.shadows)
+  ASSERT_TRUE(specialised_shading || expect.cull_lights || expect.shadows || expect.one_kind)
       << "the default options would take the generic path";
   std::vector<CompileOptions> specialised{CompileOptions{}};
-  if (specialised_shading) specialised.push_back({.specialise = true, .cull_lights = false, .occluder_hints = false});
-  if (expect.cull_lights) specialised.push_back({.specialise = false, .cull_lights = true, .occluder_hints = false});
-  if (expect.shadows) specialised.push_back({.specialise = false, .cull_lights = false, .occluder_hints = true});
+  auto alone = [](CompileOptions o) {
+    CompileOptions off = kGeneric;
+    off.specialise = o.specialise;
+    off.cull_lights = o.cull_lights;
+    off.occluder_hints = o.occluder_hints;
+    off.one_kind_items = o.one_kind_items;
+    return off;
+  };
+  if (specialised_shading) specialised.push_back(alone({.specialise = true, .cull_lights = false, .occluder_hints = false, .one_kind_items = false}));
+  if (expect.cull_lights) specialised.push_back(alone({.specialise = false, .cull_lights = true, .occluder_hints = false, .one_kind_items = false}));
+  if (expect.shadows) specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = true, .one_kind_items = false}));
+  if (expect.one_kind) specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = true}));
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
     const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
-                             (options.cull_lights ? "on" : "off") + ", hints " + (options.occluder_hints ? "on" : "off");
+                             (options.cull_lights ? "on" : "off") + ", hints " + (options.occluder_hints ? "on" : "off") +
+                             ", one kind " + (options.one_kind_items ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
@@ -87,7 +100,8 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   }
 }
 
-// A field of spheres on a plane, seen from above at an angle; `offset` moves the whole scene
+// A field of spheres on a plane (so the BVH's items are all spheres: Expect::one_kind), seen
+// from above at an angle; `offset` moves the whole scene
 // (camera and lights too) to large coordinates, where rounding of |P − c| is coarsest. Every
 // light has `model`'s attenuation; windowed ones get `radius` and a random exponent.
 Scene field(int lights, const Attenuation& model, bool shadows, double ks, Vec3 offset = Vec3(0), double radius = 1.2) {
@@ -115,35 +129,35 @@ Scene field(int lights, const Attenuation& model, bool shadows, double ks, Vec3 
 TEST(Specialisation, NoSpecularAnywhereGivesTheGenericImage) {
   // Every ks = 0: the specular code is dropped; attenuation none: so is the attenuation code.
   expect_identical_to_generic(field(3, NoAttenuation{}, true, 0.0),
-                              {.specular = false, .attenuation = false, .shadows = true});
+                              {.specular = false, .attenuation = false, .shadows = true, .one_kind = true});
 }
 
 TEST(Specialisation, NoSpecularWithAttenuationGivesTheGenericImage) {
   // Only the specular code dropped (pov_fade keeps the attenuation code).
   expect_identical_to_generic(field(3, PovFade{}, true, 0.0),
-                              {.specular = false, .attenuation = true, .shadows = true});
+                              {.specular = false, .attenuation = true, .shadows = true, .one_kind = true});
 }
 
 TEST(Specialisation, NoAttenuationGivesTheGenericImage) {
   expect_identical_to_generic(field(3, NoAttenuation{}, true, 0.5),
-                              {.specular = true, .attenuation = false, .shadows = true});
+                              {.specular = true, .attenuation = false, .shadows = true, .one_kind = true});
 }
 
 TEST(Specialisation, NoShadowsGiveTheGenericImage) {
   // No light casts shadows: the shadow code is dropped; inverse-square keeps attenuation.
   expect_identical_to_generic(field(3, InverseSquare{}, false, 0.5),
-                              {.specular = true, .attenuation = true, .shadows = false});
+                              {.specular = true, .attenuation = true, .shadows = false, .one_kind = true});
 }
 
 TEST(Specialisation, NoAttenuationAndNoShadowsGiveTheGenericImage) {
   expect_identical_to_generic(field(3, NoAttenuation{}, false, 0.5),
-                              {.specular = true, .attenuation = false, .shadows = false});
+                              {.specular = true, .attenuation = false, .shadows = false, .one_kind = true});
 }
 
 TEST(Specialisation, NothingButDiffuseGivesTheGenericImage) {
   // Every skip at once: no specular, no attenuation, no shadows.
   expect_identical_to_generic(field(3, NoAttenuation{}, false, 0.0),
-                              {.specular = false, .attenuation = false, .shadows = false});
+                              {.specular = false, .attenuation = false, .shadows = false, .one_kind = true});
 }
 
 TEST(Specialisation, EveryAttenuationModelGivesTheGenericImage) {
@@ -151,7 +165,7 @@ TEST(Specialisation, EveryAttenuationModelGivesTheGenericImage) {
   // feature takes the generic path itself); windowed lights are culled too.
   for (const Attenuation& m : {Attenuation{InverseSquare{}}, Attenuation{Windowed{}}, Attenuation{PovFade{}}})
     expect_identical_to_generic(field(4, m, true, 0.0),
-                                {.specular = false, .cull_lights = std::holds_alternative<Windowed>(m)});
+                                {.specular = false, .cull_lights = std::holds_alternative<Windowed>(m), .one_kind = true});
 }
 
 TEST(Specialisation, CulledWindowedLightsGiveTheGenericImage) {
@@ -162,20 +176,20 @@ TEST(Specialisation, CulledWindowedLightsGiveTheGenericImage) {
   Light& l = test::add_point_light(s, {0, 6, 0}, Color(3));
   l.attenuation = InverseSquare{};
   std::swap(s.lights.front(), s.lights.back());  // an unbounded light first, one last
-  expect_identical_to_generic(s, {.cull_lights = true});
+  expect_identical_to_generic(s, {.cull_lights = true, .one_kind = true});
 }
 
 TEST(Specialisation, CulledWindowedLightsWithoutSpecularOrShadowsGiveTheGenericImage) {
   // Culling together with the other skips.
   expect_identical_to_generic(field(150, Windowed{}, false, 0.0),
-                              {.specular = false, .attenuation = true, .shadows = false, .cull_lights = true});
+                              {.specular = false, .attenuation = true, .shadows = false, .cull_lights = true, .one_kind = true});
 }
 
 TEST(Specialisation, CulledWindowedLightsAtLargeCoordinatesGiveTheGenericImage) {
   // Far from the origin |P − c| rounds coarsest relative to a small radius: the culling box's
   // padding must cover it.
   expect_identical_to_generic(field(120, Windowed{}, true, 0.3, Vec3(3e4, -2e4, 5e4), 0.9),
-                              {.cull_lights = true});
+                              {.cull_lights = true, .one_kind = true});
 }
 
 // Shadows cast by meshes (several triangles to a BVH leaf), spheres and boxes, from point and
@@ -206,6 +220,59 @@ Scene occluder_scene(std::uint64_t seed) {
     test::add_box(s, lo, lo + Vec3(c(rng), c(rng), c(rng)), grey);
   }
   return s;
+}
+
+TEST(Specialisation, ItemsOfOneKindGiveTheGenericImage) {
+  // Meshes alone over the floor (the plane is outside the BVH): every item a triangle, whose
+  // slot indexes the triangles without bvh_prims; and a lone triangle beside them (still one
+  // kind). The spheres of field() take the same path in every test above.
+  Scene s = occluder_scene(7);
+  std::erase_if(s.objects, [](const Object& o) {
+    return std::holds_alternative<Sphere>(o.shape) || std::holds_alternative<Box>(o.shape);
+  });
+  test::add_triangle(s, {-2, -0.5, -2}, {-1, -0.2, -2}, {-2, 0.1, -1}, 0);
+  expect_identical_to_generic(s, {.attenuation = false, .one_kind = true});
+}
+
+// A shadow ray's own primitive (ShadowOrigin) is skipped by index on both item paths: a ray
+// leaving a sphere's surface into it, which would meet the sphere's far side, and a ray
+// leaving a mesh triangle through the mesh, which would meet the far triangles. Skipping must
+// drop that primitive alone: the others still occlude. Images rarely show a missed skip (the
+// distance tolerance hides most self-hits), so this asks occluded() directly.
+TEST(Specialisation, ItemsOfOneKindSkipTheShadowRaysOwnPrimitive) {
+  Scene spheres;
+  test::add_material(spheres, Color(1), 0.1, 0.7, 0, 1);
+  test::add_sphere(spheres, {0, 0, 0}, 1, 0);
+  test::add_sphere(spheres, {5, 0, 0}, 1, 0);
+  Scene mesh;
+  test::add_material(mesh, Color(1), 0.1, 0.7, 0, 1);
+  // Two parallel squares at x = 0 and x = 2, two triangles each.
+  test::add_mesh(mesh, {{0, -1, -1}, {0, 1, -1}, {0, 1, 1}, {0, -1, 1}, {2, -1, -1}, {2, 1, -1}, {2, 1, 1}, {2, -1, 1}},
+                 {}, {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}}, 0);
+  for (const bool one_kind : {true, false}) {
+    SCOPED_TRACE(one_kind ? "one kind" : "several kinds");
+    CompileOptions options;
+    options.one_kind_items = one_kind;
+    for (const Scene* s : {&spheres, &mesh}) {
+      const RenderPlan plan = compile(*s, s->output, options);
+      ASSERT_EQ(plan.bvh_kind.has_value(), one_kind);
+      // From a point on the first sphere, along +x into it; or from just behind the first
+      // square (as a rounded hit point may lie), through it: either way the own primitive lies
+      // ahead, at t = 2 or t = 1e-6, and the others beyond.
+      const Ray ray{s == &spheres ? Vec3(-1, 0, 0) : Vec3(-1e-6, 0.2, -0.5), {1, 0, 0}};
+      const Hit own = closest_hit(plan, {ray.origin - ray.direction, ray.direction}, 0);
+      ASSERT_TRUE(own.found());
+      const ShadowOrigin self{own.kind, own.prim, true};
+      EXPECT_TRUE(occluded(plan, ray, 1e-9, s == &spheres ? 2.5 : 1.5, {})) << "unskipped, the own primitive occludes";
+      if (s == &spheres) {
+        EXPECT_FALSE(occluded(plan, ray, 1e-9, 2.5, self)) << "the own sphere must be skipped";
+        EXPECT_TRUE(occluded(plan, ray, 1e-9, 10, self)) << "the other sphere still occludes";
+      } else {
+        EXPECT_TRUE(occluded(plan, ray, 1e-9, 2.5, self)) << "the far square still occludes";
+        EXPECT_FALSE(occluded(plan, ray, 1e-9, 1.5, self)) << "the own triangle must be skipped";
+      }
+    }
+  }
 }
 
 TEST(Specialisation, OccluderHintsGiveTheGenericImage) {
