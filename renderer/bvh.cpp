@@ -462,22 +462,49 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
   Records records;
   BinOfRecord bin_of_record;
   Builder b{records, bvh.items, bin_of_record, bvh.nodes, costs.traversal};
-  records.reserve(count);
-  bvh.items.reserve(count);
-  Aabb exact_root, root, root_centroids;  // grown in item order, as measure() would
-  for (std::size_t i = 0; i < count; ++i) {
-    const Aabb exact = bounds_of(i);
-    exact_root.grow(exact);
-    const Aabb box = records.emplace_back(Record::around(exact)).box();
-    root.grow(box);
-    root_centroids.grow(box.center());
-    bvh.items.push_back(static_cast<std::int32_t>(i));
+  const bool parallel = pool != nullptr && pool->threads() >= 2 && count >= kParallelBuildItems;
+  records.resize(count);
+  bvh.items.resize(count);
+  // The records of items [begin, end), and the unions of their exact boxes, their rounded boxes
+  // and their centroids, grown in item order, as measure() would.
+  struct Unions {
+    Aabb exact, boxes, centroids;
+  };
+  auto fill = [&](std::size_t begin, std::size_t end, Unions& u) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Aabb exact = bounds_of(i);
+      u.exact.grow(exact);
+      records[i] = Record::around(exact);
+      const Aabb box = records[i].box();
+      u.boxes.grow(box);
+      u.centroids.grow(box.center());
+      bvh.items[i] = static_cast<std::int32_t>(i);
+    }
+  };
+  // With a pool, the two halves at once, their unions then grown in order: a union keeps the
+  // first of equal bounds (see above), so the halves' first ones, the left's first, are the
+  // bounds grown over all the items in order.
+  Unions all, halves[2];
+  if (!parallel) {
+    fill(0, count, all);
+  } else {
+    std::atomic<int> next{0};
+    pool->run([&] {
+      for (int half = next++; half < 2; half = next++)
+        fill(half == 0 ? 0 : count / 2, half == 0 ? count / 2 : count, halves[half]);
+    });
+    for (const Unions& h : halves) {
+      all.exact.grow(h.exact);
+      all.boxes.grow(h.boxes);
+      all.centroids.grow(h.centroids);
+    }
   }
+  const Aabb &root = all.boxes, &root_centroids = all.centroids;
   bin_of_record.resize(count);
   bvh.nodes.reserve(2 * count - 1);  // a binary tree with at most `count` leaves
-  bvh.bounds = exact_root;
+  bvh.bounds = all.exact;
   const auto n = static_cast<std::int32_t>(count);
-  if (pool == nullptr || pool->threads() < 2 || count < kParallelBuildItems) {
+  if (!parallel) {
     b.build(0, n, 0, root, root_centroids);
     return bvh;
   }
