@@ -75,9 +75,6 @@ struct RenderPlan {
   std::vector<PrimRef> bvh_prims;
   std::optional<PrimKind> bvh_kind;
   Bvh bvh;
-  PrimRef item_at(std::int32_t slot) const {
-    return bvh_kind ? PrimRef{*bvh_kind, slot} : bvh_prims[static_cast<std::size_t>(slot)];
-  }
 
   SceneFeatures features;
   // Light culling (options.cull_lights and at least one windowed point light): the lights a

@@ -17,7 +17,7 @@ bool intersect_one(const RenderPlan& plan, int index, const Ray& ray, double t_m
   return true;
 }
 
-// The BVH's items as the traversal meets them, by slot (RenderPlan::item_at): all of kind P,
+// The BVH's items as the traversal meets them, by slot (RenderPlan::bvh_kind): all of kind P,
 // slot k being P's primitive k, or of several kinds, looked up in bvh_prims and dispatched.
 template <class P>
 struct ItemsOfOneKind {
@@ -66,7 +66,7 @@ template <class Items>
                                        const ShadowOrigin& origin, OccluderHint* hint) {
   auto blocks = [&](std::int32_t slot) {
     const PrimRef ref = items.ref(slot);
-    if (origin.skip && ref.kind == origin.kind && ref.index == origin.prim) return false;
+    if (origin.skips(ref.kind, ref.index)) return false;
     Hit hit;
     hit.t = t_max;
     return items.intersect(slot, ray, t_min, hit);
@@ -121,7 +121,7 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
               OccluderHint* hint) {
   const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
-    if (origin.skip && kind_of<P> == origin.kind && i == origin.prim) return false;
+    if (origin.skips(kind_of<P>, i)) return false;
     Hit hit;
     hit.t = t_max;
     return intersect_one<P>(plan, i, ray, t_min, hit);

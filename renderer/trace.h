@@ -20,6 +20,8 @@ struct ShadowOrigin {
   PrimKind kind{};
   int prim = -1;
   bool skip = false;  // true: ignore every hit on this primitive
+
+  bool skips(PrimKind k, int index) const { return skip && k == kind && index == prim; }
 };
 
 // The last occluder the shadow rays toward one light met, which the next shadow ray toward it
