@@ -224,7 +224,8 @@ RenderPlan compile(Scene&& scene, const Output& output, const CompileOptions& op
 PlanStats stats_of(const RenderPlan& plan) {
   return {.triangles = plan.of<TrianglePrim>().size(),
           .bvh_nodes = plan.bvh.nodes.size(),
-          .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh.items.size() * sizeof(std::int32_t),
+          .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh.items.size() * sizeof(std::int32_t) +
+                       plan.bvh_prims.size() * sizeof(PrimRef),
           .lights = plan.lights.size(),
           .culled_lights = plan.culled_lights.size(),
           .features = plan.features};
