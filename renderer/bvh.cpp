@@ -527,7 +527,6 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
       else right.build(s.mid, n, 1, s.right, s.right_centroids);
     }
   });
-  
   // The boxes are done with: freed before the right subtree's nodes are copied, which would
   // otherwise add their 32 B a node to the build's peak (mesh-1.3M: 24 MB).
   records = Records();

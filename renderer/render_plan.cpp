@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -53,6 +54,14 @@ class ItemRefs {
     for (std::size_t j = 1; j < ends_.size(); ++j) ends_[j] += ends_[j - 1];
   }
   std::size_t size() const { return ends_.back(); }
+  // The kind of every item, where they are all of one kind (and there is at least one).
+  std::optional<PrimKind> sole_kind() const {
+    for (std::size_t k = 0; k < ends_.size(); ++k) {
+      const std::size_t count = ends_[k] - (k > 0 ? ends_[k - 1] : 0);
+      if (count > 0) return count == size() ? std::optional(kBoundedKinds[k]) : std::nullopt;
+    }
+    return std::nullopt;
+  }
   PrimRef operator[](std::size_t item) const {
     std::size_t k = 0;
     while (item >= ends_[k]) ++k;
@@ -71,11 +80,11 @@ Aabb prim_bounds(const RenderPlan& plan, PrimRef ref) {
 }
 
 // Puts every bounded kind's array in the order the BVH's leaves list its primitives, and lists
-// bvh_prims in that order (where the items are of more than one kind), so that a slot is its
-// item and the tree keeps no item array: a leaf's primitives sit side by side in memory.
+// bvh_prims in that order (unless `one_kind` names the kind of every item), so that a slot is
+// its item and the tree keeps no item array: a leaf's primitives sit side by side in memory.
 // The traversal visits the same primitives in the same order, so every hit (and every image)
 // is unchanged; only the indices (Hit::prim) differ.
-void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs, bool one_kind_items) {
+void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs, std::optional<PrimKind> one_kind) {
   const std::size_t n = plan.bvh.items.size();
   Kinds::for_each([&]<class P>(std::type_identity<P>) {
     std::vector<P>& prims = plan.store<P>().prims;
@@ -96,16 +105,8 @@ void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs, bool one_kind_i
     }
     std::copy(ordered.begin(), ordered.end(), prims.begin());
   });
-  int kinds = 0;
-  PrimKind kind_of_all{};
-  Kinds::for_each([&]<class P>(std::type_identity<P>) {
-    if (P::kBounded && !plan.of<P>().empty()) {
-      kind_of_all = kind_of<P>;
-      ++kinds;
-    }
-  });
-  if (kinds == 1 && one_kind_items) {
-    plan.bvh_kind = kind_of_all;
+  if (one_kind) {
+    plan.bvh_kind = one_kind;
   } else {
     reserve_huge(plan.bvh_prims, n);
     std::array<int, Kinds::size> count{};
@@ -123,12 +124,12 @@ void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
   // against 1: the same trace (within 1 %), 28 % fewer nodes (mesh-1.3M: 13 MB) and a 10 %
   // faster build; with other kinds it stays 1 (field-87, of spheres, boxes, cylinders and
   // cones, traced 8 % slower with 2: their tests cost more than a triangle's).
-  const bool triangles_alone = !plan.of<TrianglePrim>().empty() && refs.size() == plan.of<TrianglePrim>().size();
+  const std::optional<PrimKind> sole = refs.sole_kind();
   plan.bvh = build_bvh(refs.size(), [&](std::size_t item) { return prim_bounds(plan, refs[item]); }, options.pool,
-                       {.traversal = triangles_alone ? 2.0 : 1.0});
+                       {.traversal = sole == kind_of<TrianglePrim> ? 2.0 : 1.0});
   // The root's box is the union of every item's box, grown in item order.
   Aabb extent = plan.bvh.bounds;
-  store_in_leaf_order(plan, refs, options.one_kind_items);
+  store_in_leaf_order(plan, refs, options.one_kind_items ? sole : std::nullopt);
 
   extent.grow(plan.camera.origin);
   for (const LightPlan& l : plan.lights)
@@ -224,8 +225,7 @@ RenderPlan compile(Scene&& scene, const Output& output, const CompileOptions& op
 PlanStats stats_of(const RenderPlan& plan) {
   return {.triangles = plan.of<TrianglePrim>().size(),
           .bvh_nodes = plan.bvh.nodes.size(),
-          .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh.items.size() * sizeof(std::int32_t) +
-                       plan.bvh_prims.size() * sizeof(PrimRef),
+          .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh_prims.size() * sizeof(PrimRef),
           .lights = plan.lights.size(),
           .culled_lights = plan.culled_lights.size(),
           .features = plan.features};

@@ -110,7 +110,7 @@ RenderPlan compile(Scene&& scene, const Output& output, const CompileOptions& op
 struct PlanStats {
   std::size_t triangles = 0;
   std::size_t bvh_nodes = 0;
-  std::size_t bvh_bytes = 0;      // nodes, item indices and item references (bvh_prims)
+  std::size_t bvh_bytes = 0;      // nodes and item references (bvh_prims; the tree keeps no item array)
   std::size_t lights = 0;
   std::size_t culled_lights = 0;  // windowed lights in the light BVH
   SceneFeatures features;
