@@ -531,18 +531,10 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
   // otherwise add their 32 B a node to the build's peak (mesh-1.3M: 24 MB).
   records = Records();
   bin_of_record = BinOfRecord();
-  // Copied a huge page at a time, each page of right_nodes handed back once copied, so that the
-  // copy adds one page to the build's peak rather than the whole subtree (mesh-1.3M: 25 MB).
   const auto base = static_cast<std::int32_t>(bvh.nodes.size());
-  constexpr std::size_t kNodesPerPage = kHugePageBytes / sizeof(BvhNode);
-  for (std::size_t first = 0; first < right_nodes.size(); first += kNodesPerPage) {
-    const std::size_t end = std::min(right_nodes.size(), first + kNodesPerPage);
-    for (std::size_t i = first; i < end; ++i) {
-      BvhNode node = right_nodes[i];
-      if (node.count < 0) node.offset += base;
-      bvh.nodes.push_back(node);
-    }
-    release_pages(right_nodes, first, end - first);
+  for (BvhNode node : right_nodes) {
+    if (node.count < 0) node.offset += base;
+    bvh.nodes.push_back(node);
   }
   b.set_inner(0, base, s.axis);
   return bvh;
