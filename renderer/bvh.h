@@ -90,10 +90,14 @@ struct RayBoxTest {
   int dir_neg[3];
   PairMask neg_xy;  // dir_neg of x and y as lane masks: all ones where negative
   explicit RayBoxTest(const Ray& ray)
+      : RayBoxTest(ray, {1.0 / ray.direction.x, 1.0 / ray.direction.y, 1.0 / ray.direction.z}) {}
+  // With `inverse` = (1 / direction.x, 1 / direction.y, 1 / direction.z), divided by the caller
+  // (camera rays divide two rays' at once: render.h).
+  RayBoxTest(const Ray& ray, const Vec3& inverse)
       : origin_xy{ray.origin.x, ray.origin.y},
-        inv_xy{1.0 / ray.direction.x, 1.0 / ray.direction.y},
+        inv_xy{inverse.x, inverse.y},
         origin_z(ray.origin.z),
-        inv_z(1.0 / ray.direction.z) {
+        inv_z(inverse.z) {
     for (int a = 0; a < 3; ++a) dir_neg[a] = std::signbit(ray.direction[a]);
     neg_xy = PairMask{-static_cast<long long>(dir_neg[0]), -static_cast<long long>(dir_neg[1])};
   }

@@ -56,14 +56,11 @@ class Renderer {
     for (int j = y0; j < y1; ++j) {
       if (n > kRowRaysSide) {  // a pixel's own samples are many enough to overlap
         for (int i = x0; i < x1; ++i)
-          render_pixel(i, j, [&](int k, int l) { return primary_ray(plan_, i, j, k, l); }, scratch.shade);
+          render_pixel(i, j, [&](int k, int l) { return PrimaryRay(plan_, i, j, k, l); }, scratch.shade);
         continue;
       }
       // The row's camera rays first (PrimaryRay), then each pixel's samples traced and shaded.
-      scratch.rays.clear();
-      for (int i = x0; i < x1; ++i)
-        for (int l = 0; l < n; ++l)
-          for (int k = 0; k < n; ++k) scratch.rays.push_back(primary_ray(plan_, i, j, k, l));
+      primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
       for (int i = x0; i < x1; ++i) {
         const PrimaryRay* rays = scratch.rays.data() + static_cast<std::size_t>((i - x0) * n * n);
         render_pixel(i, j, [&](int k, int l) -> const PrimaryRay& { return rays[l * n + k]; }, scratch.shade);
@@ -106,6 +103,36 @@ class Renderer {
 };
 
 }  // namespace
+
+void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vector<PrimaryRay>& rays) {
+  const int n = plan.samples;
+  const double nw = static_cast<double>(n) * plan.width, nh = static_cast<double>(n) * plan.height;
+  rays.clear();
+  // Sample (i, k, l) walks the row in order; each lane's coordinates are made in registers (a
+  // lane written to memory and read back as a pair stalls the load).
+  int i = x0, k = 0, l = 0;
+  const auto advance = [&] {
+    if (++k < n) return;
+    k = 0;
+    if (++l < n) return;
+    l = 0;
+    ++i;
+  };
+  const int count = (x1 - x0) * n * n;
+  for (int e = 0; e < count; e += 2) {
+    const int ia = i, ka = k, la = l;
+    advance();
+    const bool two = e + 1 < count;  // else lane 1 repeats lane 0, and is dropped
+    const int ib = two ? i : ia, kb = two ? k : ka, lb = two ? l : la;
+    advance();
+    const Lanes px{sample_coordinate(n, ia, ka), sample_coordinate(n, ib, kb)};
+    const Lanes py{sample_coordinate(n, j, la), sample_coordinate(n, j, lb)};
+    const CameraRays r = camera_rays(plan.camera, px / nw, py / nh);
+    const Lanes inverse[3] = {1.0 / r.direction[0], 1.0 / r.direction[1], 1.0 / r.direction[2]};
+    rays.emplace_back(r.lane(0), Vec3{inverse[0][0], inverse[1][0], inverse[2][0]});
+    if (two) rays.emplace_back(r.lane(1), Vec3{inverse[0][1], inverse[1][1], inverse[2][1]});
+  }
+}
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {
   const PixelWindow window = settings.crop.value_or(PixelWindow{0, 0, plan.width, plan.height});

@@ -75,19 +75,41 @@ struct ImageLayers {
 // The result does not depend on it.
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled = {});
 
+// Two samples' camera rays at once, a lane each (RayBoxTest::Pair, SSE2): each lane does the
+// scalar operations of the one-ray form in the same order (glm's normalize: v · (1 / sqrt(v·v)),
+// v·v summed x, y then z; this project never compiles with FMA), so a lane's ray is bit for bit
+// the ray camera_ray() makes alone. Sharing the square root and the division of two rays
+// halves the time the divider is busy (tests/renderer/render_test.cpp compares them).
+using Lanes = RayBoxTest::Pair;
+struct CameraRays {
+  Lanes origin[3], direction[3];
+  Ray lane(int i) const {
+    return {{origin[0][i], origin[1][i], origin[2][i]}, {direction[0][i], direction[1][i], direction[2][i]}};
+  }
+};
+inline CameraRays camera_rays(const CameraFrame& camera, Lanes fx, Lanes fy) {
+  const Lanes x0 = fx - 0.5, y0 = 0.5 - fy;
+  CameraRays rays;
+  Lanes v[3];
+  for (int a = 0; a < 3; ++a) {
+    if (camera.orthographic) {
+      rays.origin[a] = camera.origin[a] + x0 * camera.R[a] + y0 * camera.U[a];
+      v[a] = Lanes{} + camera.D[a];
+    } else {
+      rays.origin[a] = Lanes{} + camera.origin[a];
+      v[a] = camera.D[a] + x0 * camera.R[a] + y0 * camera.U[a];
+    }
+  }
+  const Lanes length2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const Lanes scale = 1.0 / Lanes{std::sqrt(length2[0]), std::sqrt(length2[1])};
+  for (int a = 0; a < 3; ++a) rays.direction[a] = v[a] * scale;
+  return rays;
+}
+
 // The camera ray through continuous image position (px, py) ∈ [0, W] × [0, H], given as the
 // fractions px/W and py/H.
 inline Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
-  const double x0 = fx - 0.5, y0 = 0.5 - fy;
-  Ray ray;
-  if (camera.orthographic) {
-    ray.origin = camera.origin + x0 * camera.R + y0 * camera.U;
-    ray.direction = glm::normalize(camera.D);
-  } else {
-    ray.origin = camera.origin;
-    ray.direction = glm::normalize(camera.D + x0 * camera.R + y0 * camera.U);
-  }
-  return ray;
+  return camera_rays(camera, Lanes{fx, fx}, Lanes{fy, fy}).lane(0);
 }
 
 // ---- one pixel, as render() forms it (shared with explain_pixel, renderer/explain.h) ----------
@@ -98,10 +120,12 @@ inline Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
 struct SamplePosition {
   double fx = 0, fy = 0;
 };
+// The numerator, exact: sample k of pixel i's centre in the N× larger image (N·i + k + 0.5).
+inline double sample_coordinate(int n, int i, int k) { return static_cast<double>(n) * i + k + 0.5; }
 inline SamplePosition sample_position(const RenderPlan& plan, int i, int j, int k, int l) {
   const int n = plan.samples;
   const double nw = static_cast<double>(n) * plan.width, nh = static_cast<double>(n) * plan.height;
-  return {(static_cast<double>(n) * i + k + 0.5) / nw, (static_cast<double>(n) * j + l + 0.5) / nh};
+  return {sample_coordinate(n, i, k) / nw, sample_coordinate(n, j, l) / nh};
 }
 
 struct PixelSums {
@@ -111,15 +135,27 @@ struct PixelSums {
 // Sample (k, l)'s camera ray and its slab-test constants, which render() makes for a tile row
 // at a time, before tracing any of them: the square roots and divisions of independent rays
 // then overlap, where one ray's chain of them would stall its own trace.
+// Made by a constructor where it is kept (emplace_back): copied from a temporary, its sign
+// words, written one int at a time, were read back as one 16-byte load that the CPU could not
+// forward from the stores (~11 % of sphere-plane's trace).
 struct PrimaryRay {
   Ray ray;
   RayBoxTest test;
+  PrimaryRay(const RenderPlan& plan, int i, int j, int k, int l) : ray(sample_ray(plan, i, j, k, l)), test(ray) {}
+  // `inverse`: 1 / each component of ray.direction (RayBoxTest).
+  PrimaryRay(const Ray& r, const Vec3& inverse) : ray(r), test(ray, inverse) {}
+
+ private:
+  static Ray sample_ray(const RenderPlan& plan, int i, int j, int k, int l) {
+    const SamplePosition p = sample_position(plan, i, j, k, l);
+    return camera_ray(plan.camera, p.fx, p.fy);
+  }
 };
-inline PrimaryRay primary_ray(const RenderPlan& plan, int i, int j, int k, int l) {
-  const SamplePosition p = sample_position(plan, i, j, k, l);
-  const Ray ray = camera_ray(plan.camera, p.fx, p.fy);
-  return {ray, RayBoxTest(ray)};
-}
+
+// Replaces `rays` with the PrimaryRay of every sample of pixels x0 … x1−1 of row j, pixel by
+// pixel, each pixel's in sum_samples_of's order (rows l, then columns k): two at a time
+// (camera_rays), each bit for bit PrimaryRay(plan, i, j, k, l).
+void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vector<PrimaryRay>& rays);
 
 // Every sample of a pixel, rows l then columns k, summed in that order: ray_of(k, l) gives
 // sample (k, l)'s PrimaryRay; a sample that hits has the value ambient + diffuse + specular of
@@ -129,14 +165,16 @@ inline PrimaryRay primary_ray(const RenderPlan& plan, int i, int j, int k, int l
 template <class RayOf, class ShadeFn, class Observe>
 inline PixelSums sum_samples_of(const RenderPlan& plan, RayOf&& ray_of, ShadeFn&& shade_fn, Observe&& observe) {
   const int n = plan.samples;
-  PixelSums sum;
+  // Summed in locals, returned at the end: a zero-initialised PixelSums on the stack was
+  // cleared with `rep stos` (~8 % of sphere-plane's trace) and summed through memory.
+  Color color{0}, ambient{0}, diffuse{0}, specular{0};
   for (int l = 0; l < n; ++l) {
     for (int k = 0; k < n; ++k) {
       const PrimaryRay& primary = ray_of(k, l);
       const Ray& ray = primary.ray;
       const Hit hit = closest_hit(plan, ray, primary.test, plan.epsilon);
       if (!hit.found()) {
-        sum.color += plan.background;
+        color += plan.background;
         observe(k, l, ray, hit, static_cast<const Surface*>(nullptr), static_cast<const Terms*>(nullptr),
                 plan.background);
         continue;
@@ -144,21 +182,21 @@ inline PixelSums sum_samples_of(const RenderPlan& plan, RayOf&& ray_of, ShadeFn&
       const Surface surface = surface_at(plan, ray, hit);
       const Terms t = shade_fn(ray, hit, surface);
       const Color value = t.ambient + t.diffuse + t.specular;
-      sum.color += value;
-      sum.ambient += t.ambient;
-      sum.diffuse += t.diffuse;
-      sum.specular += t.specular;
+      color += value;
+      ambient += t.ambient;
+      diffuse += t.diffuse;
+      specular += t.specular;
       observe(k, l, ray, hit, &surface, &t, value);
     }
   }
-  return sum;
+  return {color, ambient, diffuse, specular};
 }
 
 // sum_samples_of over pixel (i, j)'s samples, each ray made as it is traced.
 template <class ShadeFn, class Observe>
 inline PixelSums sum_samples(const RenderPlan& plan, int i, int j, ShadeFn&& shade_fn, Observe&& observe) {
   return sum_samples_of(
-      plan, [&](int k, int l) { return primary_ray(plan, i, j, k, l); }, shade_fn, observe);
+      plan, [&](int k, int l) { return PrimaryRay(plan, i, j, k, l); }, shade_fn, observe);
 }
 
 // The mean of N×N sample sums with equal weights, as render() forms it.

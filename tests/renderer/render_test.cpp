@@ -2,8 +2,12 @@
 // grid averaging, determinism across thread counts, and the auxiliary layers.
 #include <algorithm>
 #include <atomic>
+#include <bit>
+#include <cstdint>
 #include <cmath>
+#include <random>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -30,6 +34,68 @@ TEST(Camera, PixelCentreRayMatchesPovRayMapping) {
   EXPECT_NEAR(r.direction.x, expected.x, 1e-15);
   EXPECT_NEAR(r.direction.y, expected.y, 1e-15);
   EXPECT_NEAR(r.direction.z, expected.z, 1e-15);
+}
+
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+}
+
+// camera_ray() computes two rays' lanes at once (render.h, camera_rays); a lane must be bit for
+// bit glm's scalar form of docs/model.md's ray, o + normalize(D + x0·R + y0·U), and a row's
+// rays made two at a time (primary_rays_of_row) each ray and slab constants made alone
+// (PrimaryRay). Random cameras of both types, sizes, sample counts and row spans, odd ones
+// leaving a lane unpaired.
+TEST(Camera, RaysMadeTwoAtATimeAreTheRaysMadeAlone) {
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> coord(-50, 50), unit(0, 1);
+  int rays = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Scene s;
+    s.camera.type = trial % 3 == 0 ? CameraType::orthographic : CameraType::perspective;
+    s.camera.position = {coord(rng), coord(rng), coord(rng)};
+    s.camera.look_at = s.camera.position + Vec3(coord(rng), coord(rng), coord(rng));
+    s.camera.fov = 1 + 170 * unit(rng);
+    s.camera.height = 0.01 + 100 * unit(rng);
+    s.output = {1 + static_cast<int>(rng() % 97), 1 + static_cast<int>(rng() % 61), 1 + static_cast<int>(rng() % 4)};
+    test::add_sphere(s, {0, 0, 0}, 1, test::add_material(s, Color(1), 1, 0, 0, 1));
+    const RenderPlan plan = compile(s, s.output);
+    const int x0 = static_cast<int>(rng() % static_cast<unsigned>(plan.width));
+    const int x1 = x0 + 1 + static_cast<int>(rng() % static_cast<unsigned>(plan.width - x0));
+    const int j = static_cast<int>(rng() % static_cast<unsigned>(plan.height));
+    std::vector<PrimaryRay> row;
+    primary_rays_of_row(plan, x0, x1, j, row);
+    const int n = plan.samples;
+    ASSERT_EQ(row.size(), static_cast<std::size_t>((x1 - x0) * n * n));
+    std::size_t e = 0;
+    for (int i = x0; i < x1; ++i)
+      for (int l = 0; l < n; ++l)
+        for (int k = 0; k < n; ++k, ++e, ++rays) {
+          const PrimaryRay alone(plan, i, j, k, l);
+          const PrimaryRay& paired = row[e];
+          ASSERT_TRUE(same_bits(paired.ray.origin, alone.ray.origin) &&
+                      same_bits(paired.ray.direction, alone.ray.direction))
+              << "trial " << trial << " sample " << i << "," << j << "," << k << "," << l;
+          for (int lane = 0; lane < 2; ++lane) {
+            ASSERT_TRUE(same_bits(paired.test.inv_xy[lane], alone.test.inv_xy[lane]));
+            ASSERT_EQ(paired.test.neg_xy[lane], alone.test.neg_xy[lane]);
+          }
+          ASSERT_TRUE(same_bits(paired.test.inv_z, alone.test.inv_z));
+          ASSERT_EQ(std::vector<int>(alone.test.dir_neg, alone.test.dir_neg + 3),
+                    std::vector<int>(paired.test.dir_neg, paired.test.dir_neg + 3));
+          // The scalar form, with glm's own vector operations.
+          const SamplePosition p = sample_position(plan, i, j, k, l);
+          const double sx = p.fx - 0.5, sy = 0.5 - p.fy;
+          const CameraFrame& c = plan.camera;
+          const Ray scalar = c.orthographic
+                                 ? Ray{c.origin + sx * c.R + sy * c.U, glm::normalize(c.D)}
+                                 : Ray{c.origin, glm::normalize(c.D + sx * c.R + sy * c.U)};
+          ASSERT_TRUE(same_bits(alone.ray.origin, scalar.origin) && same_bits(alone.ray.direction, scalar.direction))
+              << "trial " << trial;
+          ASSERT_TRUE(same_bits(alone.test.inv_z, 1.0 / scalar.direction.z));
+        }
+  }
+  EXPECT_GT(rays, 10000);
 }
 
 // A scene whose upper half-space is a bright plane seen from below... simpler: an
