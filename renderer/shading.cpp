@@ -101,7 +101,7 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
     if (m.ks > 0) {
       const Vec3 R = 2.0 * NdotL * N - L;                          // L mirrored about N
       const double VdotR = std::clamp(glm::dot(V, R), 0.0, 1.0);  // clamped before pow
-      const Color specular = Ip * (m.ks * std::pow(VdotR, m.n));  // Ip·f_att·Ks·max(V·R,0)^n
+      const Color specular = Ip * (m.ks * highlight_power(VdotR, m.n));  // Ip·f_att·Ks·max(V·R,0)^n
       terms.specular += specular;
       if constexpr (kRecord) {
         rec->v_dot_r = VdotR;

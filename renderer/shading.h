@@ -4,6 +4,7 @@
 // the renderer can write each as its own layer.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "renderer/trace.h"
@@ -15,6 +16,21 @@ struct Terms {
   Color diffuse{0, 0, 0};
   Color specular{0, 0, 0};
 };
+
+// base^n for the highlight, base = max(V·R, 0) in [0, 1]. A whole exponent up to 1024 (those of
+// every bench scene and of most written by hand) by repeated squaring: at most 20
+// multiplications instead of a call to pow (field-87 and spheres100 trace 2.5–4 % faster).
+// Squaring doubles the relative error it is given, so the result is within (n − 1)·2^−53 of
+// the exact power (1.1e-13 at n = 1024, against the 1e-12 this project allows), where pow is
+// within an ulp; other exponents take pow. 0^0 = 1, as pow has it.
+inline double highlight_power(double base, double n) {
+  if (!(n >= 0 && n <= 1024) || n != static_cast<int>(n)) return std::pow(base, n);
+  double result = 1;
+  for (unsigned e = static_cast<unsigned>(n);; base *= base) {
+    if (e & 1u) result *= base;
+    if ((e >>= 1) == 0) return result;
+  }
+}
 
 // f_att(d) is the scene's attenuation_factor (scene/scene.h), for point lights only.
 

@@ -5,11 +5,13 @@
 // The common set-up (docs/model.md, "A worked example"): the ray starts at (0,0,5) heading
 // −z and hits the plane z = 0 at P = (0,0,0), N = (0,0,1), V = (0,0,1). A light at (3,0,4)
 // gives d = 5, L = (0.6, 0, 0.8), L·N = 0.8, R = 2(L·N)N − L = (−0.6, 0, 0.8), V·R = 0.8.
+#include <algorithm>
 #include <cmath>
 
 #include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 
+#include "renderer/shading.h"
 #include "scene_builder.h"
 
 namespace phong {
@@ -62,6 +64,28 @@ TEST(Phong, SpecularOnlyTakesTheLightColourNotTheObjects) {
   EXPECT_NEAR(im.color[0], 0.2 * 0.0536870912, kFloat);
   EXPECT_NEAR(im.color[1], 0.0536870912, kFloat);
   EXPECT_NEAR(im.specular[2], 0.0536870912, kFloat);
+}
+
+// The highlight's power (shading.h): whole exponents 0…1024 by squaring, within (n − 1)·2^−53
+// relative of the exact power (each squaring doubles the relative error it is given; a long
+// double powl is the reference, its own error ~1e-19), and bit for bit pow elsewhere.
+TEST(Phong, HighlightPowerIsThePowerToItsBound) {
+  const double u = std::ldexp(1.0, -53);
+  for (int n = 0; n <= 1024; ++n)
+    for (double base : {0.0, 1e-3, 0.1, 0.3, 0.5, 0.8, 0.9, 0.987654321, 0.999999, 1 - u, 1.0}) {
+      const long double exact = std::pow(static_cast<long double>(base), static_cast<long double>(n));
+      const double got = highlight_power(base, n);
+      if (exact < 1e-290L) {  // where the exact power underflows, an absolute bound
+        EXPECT_LE(got, 1e-289) << base << "^" << n;
+        continue;
+      }
+      const double bound = std::max(n - 1, 1) * u;
+      const double error = static_cast<double>(std::abs((got - exact) / exact));
+      EXPECT_LE(error, bound) << base << "^" << n;
+    }
+  EXPECT_EQ(highlight_power(0, 0), 1.0);
+  for (double n : {0.5, 12.25, 1024.5, 1025.0, 4096.0, 1e9})
+    for (double base : {0.0, 0.3, 0.8, 1.0}) EXPECT_EQ(highlight_power(base, n), std::pow(base, n)) << base << "^" << n;
 }
 
 TEST(Phong, AllTermsAddUp) {
