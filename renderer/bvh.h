@@ -137,6 +137,38 @@ struct RayBoxTest {
   }
 };
 
+// Two rays' slab tests at once, a ray a lane, for rays whose directions have the same sign bits
+// on every axis (so that the walk visits children in one order for both). Each lane does
+// RayBoxTest::hits's operations in its order, so its answer is that ray's own.
+struct RayPairBoxTest {
+  using Pair = RayBoxTest::Pair;
+  using PairMask = RayBoxTest::PairMask;
+  Pair origin[3], inv[3];
+  int dir_neg[3];
+  RayPairBoxTest(const RayBoxTest& a, const RayBoxTest& b)
+      : origin{{a.origin_xy[0], b.origin_xy[0]}, {a.origin_xy[1], b.origin_xy[1]}, {a.origin_z, b.origin_z}},
+        inv{{a.inv_xy[0], b.inv_xy[0]}, {a.inv_xy[1], b.inv_xy[1]}, {a.inv_z, b.inv_z}},
+        dir_neg{a.dir_neg[0], a.dir_neg[1], a.dir_neg[2]} {}
+  static bool same_signs(const RayBoxTest& a, const RayBoxTest& b) {
+    return a.dir_neg[0] == b.dir_neg[0] && a.dir_neg[1] == b.dir_neg[1] && a.dir_neg[2] == b.dir_neg[2];
+  }
+  // Lane masks (all ones where that ray meets the box in [t_min, t_max[lane]]).
+  PairMask hits(const BvhNode& n, double t_min, Pair t_max) const {
+    Pair lo_t = Pair{} + t_min, hi_t = t_max;
+    const int order[3] = {2, 0, 1};
+    for (int a : order) {
+      const double lo = dir_neg[a] ? n.hi[a] : n.lo[a], hi = dir_neg[a] ? n.lo[a] : n.hi[a];
+      const Pair t0 = (lo - origin[a]) * inv[a];
+      Pair t1 = (hi - origin[a]) * inv[a];
+      const Pair abs_t1 = std::bit_cast<Pair>(std::bit_cast<PairMask>(t1) & (PairMask{} + 0x7fffffffffffffffLL));
+      t1 += abs_t1 * (4 * std::numeric_limits<double>::epsilon());
+      lo_t = t0 > lo_t ? t0 : lo_t;
+      hi_t = t1 < hi_t ? t1 : hi_t;
+    }
+    return lo_t <= hi_t;
+  }
+};
+
 // The traversal keeps the far children it has yet to visit on a fixed stack: one entry per level
 // at most, so the builder stops splitting at kMaxBvhDepth.
 inline constexpr int kBvhTraversalStack = 64;
@@ -185,6 +217,43 @@ bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max
     node = stack[--top];
   }
   return found;
+}
+
+// traverse<false> for two rays at once (RayPairBoxTest): hit_item(lane, slot, t_max[lane]) as
+// traverse's, for each ray that meets the leaf. Each ray meets the nodes its own walk would, in
+// its order, with its own t_max: a ray that misses a node misses every node below it (the
+// slab test is monotone in the box and in t_max), so testing both lanes everywhere is exact.
+template <typename HitItem>
+void traverse_pair(const Bvh& bvh, const RayPairBoxTest& test, double t_min, RayBoxTest::Pair& t_max,
+                   HitItem&& hit_item) {
+  if (bvh.empty()) return;
+  std::int32_t stack[kBvhTraversalStack];
+  int top = 0;
+  std::int32_t node = 0;
+  for (;;) {
+    const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
+    const RayBoxTest::PairMask m = test.hits(n, t_min, t_max);
+    if (m[0] | m[1]) {
+      if (n.count > 0) {
+        for (int lane = 0; lane < 2; ++lane) {
+          if (!m[lane]) continue;
+          double t = t_max[lane];
+          for (std::int32_t i = 0; i < n.count; ++i) hit_item(lane, n.offset + i, t);
+          t_max[lane] = t;
+        }
+      } else if (test.dir_neg[n.axis()]) {
+        stack[top++] = node + 1;
+        node = n.offset;
+        continue;
+      } else {
+        stack[top++] = n.offset;
+        node = node + 1;
+        continue;
+      }
+    }
+    if (top == 0) break;
+    node = stack[--top];
+  }
 }
 
 template <bool any_hit, typename HitItem>

@@ -42,8 +42,11 @@ class Renderer {
   struct ThreadState {
     ShadeScratch shade;
     std::vector<PrimaryRay> rays;
+    std::vector<Hit> hits;  // of `rays`
     explicit ThreadState(const RenderPlan& plan) : shade(plan) {
-      if (plan.samples <= kRowRaysSide) rays.reserve(static_cast<std::size_t>(kTileSize * plan.samples * plan.samples));
+      if (plan.samples > kRowRaysSide) return;
+      rays.reserve(static_cast<std::size_t>(kTileSize * plan.samples * plan.samples));
+      hits.reserve(rays.capacity());
     }
   };
 
@@ -55,25 +58,29 @@ class Renderer {
     const int n = plan_.samples;
     for (int j = y0; j < y1; ++j) {
       if (n > kRowRaysSide) {  // a pixel's own samples are many enough to overlap
-        for (int i = x0; i < x1; ++i)
-          render_pixel(i, j, [&](int k, int l) { return PrimaryRay(plan_, i, j, k, l); }, scratch.shade);
+        for (int i = x0; i < x1; ++i) render_pixel(i, j, SampleTracer(plan_, i, j), scratch.shade);
         continue;
       }
-      // The row's camera rays first (PrimaryRay), then each pixel's samples traced and shaded.
+      // The row's camera rays first (PrimaryRay), then their closest hits, then each pixel's
+      // samples shaded.
       primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
+      closest_hits_of_row(plan_, scratch.rays, scratch.hits);
       for (int i = x0; i < x1; ++i) {
-        const PrimaryRay* rays = scratch.rays.data() + static_cast<std::size_t>((i - x0) * n * n);
-        render_pixel(i, j, [&](int k, int l) -> const PrimaryRay& { return rays[l * n + k]; }, scratch.shade);
+        const auto first = static_cast<std::size_t>((i - x0) * n * n);
+        const PrimaryRay* rays = scratch.rays.data() + first;
+        const Hit* hits = scratch.hits.data() + first;
+        render_pixel(
+            i, j, [&](int k, int l) { return TracedSample{rays[l * n + k].ray, hits[l * n + k]}; }, scratch.shade);
       }
     }
   }
 
  private:
-  // ray_of(k, l): the PrimaryRay of sample (k, l) (sum_samples_of).
-  template <class RayOf>
-  void render_pixel(int i, int j, RayOf&& ray_of, ShadeScratch& scratch) {
+  // sample_of(k, l): the TracedSample of sample (k, l) (sum_samples_of).
+  template <class SampleOf>
+  void render_pixel(int i, int j, SampleOf&& sample_of, ShadeScratch& scratch) {
     const PixelSums sum = sum_samples_of(
-        plan_, ray_of,
+        plan_, sample_of,
         [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_(plan_, ray, hit, s, scratch); },
         [](int, int, const Ray&, const Hit&, const Surface*, const Terms*, const Color&) {});
     const auto pixel = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width()) +
@@ -132,6 +139,15 @@ void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vec
     rays.emplace_back(r.lane(0), Vec3{inverse[0][0], inverse[1][0], inverse[2][0]});
     if (two) rays.emplace_back(r.lane(1), Vec3{inverse[0][1], inverse[1][1], inverse[2][1]});
   }
+}
+
+void closest_hits_of_row(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::vector<Hit>& hits) {
+  hits.resize(rays.size());
+  std::size_t e = 0;
+  if (plan.ray_pairs)
+    for (; e + 1 < rays.size(); e += 2)
+      closest_hits(plan, rays[e].ray, rays[e].test, rays[e + 1].ray, rays[e + 1].test, plan.epsilon, hits[e], hits[e + 1]);
+  for (; e < rays.size(); ++e) hits[e] = closest_hit(plan, rays[e].ray, rays[e].test, plan.epsilon);
 }
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {

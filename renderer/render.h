@@ -156,23 +156,32 @@ struct PrimaryRay {
 // pixel, each pixel's in sum_samples_of's order (rows l, then columns k): two at a time
 // (camera_rays), each bit for bit PrimaryRay(plan, i, j, k, l).
 void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vector<PrimaryRay>& rays);
+// Replaces `hits` with the closest hit of each of `rays`, in order: consecutive rays two at a
+// time where plan.ray_pairs (closest_hits), else each alone; the same hits either way.
+void closest_hits_of_row(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::vector<Hit>& hits);
 
-// Every sample of a pixel, rows l then columns k, summed in that order: ray_of(k, l) gives
-// sample (k, l)'s PrimaryRay; a sample that hits has the value ambient + diffuse + specular of
+// A sample's camera ray and its closest hit (closest_hit, or closest_hits two at a time).
+struct TracedSample {
+  const Ray& ray;
+  const Hit& hit;
+};
+
+// Every sample of a pixel, rows l then columns k, summed in that order: sample_of(k, l) gives
+// sample (k, l)'s TracedSample; a sample that hits has the value ambient + diffuse + specular of
 // shade_fn(ray, hit, surface) (which returns Terms), one that misses the background.
 // observe(k, l, ray, hit, surface, terms, value) follows each sample, with null surface and
 // terms where it missed.
-template <class RayOf, class ShadeFn, class Observe>
-inline PixelSums sum_samples_of(const RenderPlan& plan, RayOf&& ray_of, ShadeFn&& shade_fn, Observe&& observe) {
+template <class SampleOf, class ShadeFn, class Observe>
+inline PixelSums sum_samples_of(const RenderPlan& plan, SampleOf&& sample_of, ShadeFn&& shade_fn, Observe&& observe) {
   const int n = plan.samples;
   // Summed in locals, returned at the end: a zero-initialised PixelSums on the stack was
   // cleared with `rep stos` (~8 % of sphere-plane's trace) and summed through memory.
   Color color{0}, ambient{0}, diffuse{0}, specular{0};
   for (int l = 0; l < n; ++l) {
     for (int k = 0; k < n; ++k) {
-      const PrimaryRay& primary = ray_of(k, l);
-      const Ray& ray = primary.ray;
-      const Hit hit = closest_hit(plan, ray, primary.test, plan.epsilon);
+      const TracedSample sample = sample_of(k, l);
+      const Ray& ray = sample.ray;
+      const Hit& hit = sample.hit;
       if (!hit.found()) {
         color += plan.background;
         observe(k, l, ray, hit, static_cast<const Surface*>(nullptr), static_cast<const Terms*>(nullptr),
@@ -192,11 +201,27 @@ inline PixelSums sum_samples_of(const RenderPlan& plan, RayOf&& ray_of, ShadeFn&
   return {color, ambient, diffuse, specular};
 }
 
-// sum_samples_of over pixel (i, j)'s samples, each ray made as it is traced.
+// sample_of for sum_samples_of that makes each sample's ray and traces it alone when asked.
+class SampleTracer {
+ public:
+  SampleTracer(const RenderPlan& plan, int i, int j) : plan_(plan), i_(i), j_(j) {}
+  TracedSample operator()(int k, int l) {
+    primary_.emplace(plan_, i_, j_, k, l);
+    hit_ = closest_hit(plan_, primary_->ray, primary_->test, plan_.epsilon);
+    return {primary_->ray, hit_};
+  }
+
+ private:
+  const RenderPlan& plan_;
+  int i_, j_;
+  std::optional<PrimaryRay> primary_;
+  Hit hit_;
+};
+
+// sum_samples_of over pixel (i, j)'s samples, each ray made and traced alone.
 template <class ShadeFn, class Observe>
 inline PixelSums sum_samples(const RenderPlan& plan, int i, int j, ShadeFn&& shade_fn, Observe&& observe) {
-  return sum_samples_of(
-      plan, [&](int k, int l) { return PrimaryRay(plan, i, j, k, l); }, shade_fn, observe);
+  return sum_samples_of(plan, SampleTracer(plan, i, j), shade_fn, observe);
 }
 
 // The mean of N×N sample sums with equal weights, as render() forms it.

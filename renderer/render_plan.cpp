@@ -206,6 +206,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   plan.features = options.specialise ? features_of(plan) : SceneFeatures{};
   if (options.cull_lights) build_light_culling(plan);
   plan.occluder_hints = options.occluder_hints;
+  plan.ray_pairs = options.ray_pairs;
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
   build_acceleration(plan, options);

@@ -40,6 +40,7 @@ struct CompileOptions {
   bool cull_lights = true;  // find windowed point lights in range through a light BVH
   bool occluder_hints = true;  // shadow rays try their light's last occluder first (trace.h)
   bool one_kind_items = true;  // BVH items all of one kind: slots index its array (RenderPlan::bvh_kind)
+  bool ray_pairs = true;  // camera rays traced two at a time where their signs agree (trace.h closest_hits)
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
 
@@ -82,6 +83,7 @@ struct RenderPlan {
   // visited in ascending index order so the sum is formed exactly as over every light.
   bool cull_lights = false;
   bool occluder_hints = false;  // CompileOptions::occluder_hints
+  bool ray_pairs = false;       // CompileOptions::ray_pairs
   std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
   std::vector<int> culled_lights;  // light index per item of light_bvh
   Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence

@@ -61,6 +61,17 @@ template <class Items>
   });
 }
 
+// closest_in_bvh for two rays whose directions' signs agree, in one walk (traverse_pair).
+template <class Items>
+[[gnu::noinline]] void closest_pair_in_bvh(const Items& items, const Bvh& bvh, const Ray* const rays[2],
+                                           const RayBoxTest& a, const RayBoxTest& b, double t_min, Hit* const hits[2]) {
+  RayBoxTest::Pair t_max{hits[0]->t, hits[1]->t};
+  traverse_pair(bvh, RayPairBoxTest(a, b), t_min, t_max, [&](int lane, std::int32_t slot, double& t) {
+    if (!items.intersect(slot, *rays[lane], t_min, *hits[lane])) return;
+    t = hits[lane]->t;
+  });
+}
+
 template <class Items>
 [[gnu::noinline]] bool occluded_in_bvh(const Items& items, const Bvh& bvh, const Ray& ray, double t_min, double t_max,
                                        const ShadowOrigin& origin, OccluderHint* hint) {
@@ -116,6 +127,26 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, 
     return false;
   });
   return hit;
+}
+
+void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a, const Ray& b,
+                  const RayBoxTest& test_b, double t_min, Hit& hit_a, Hit& hit_b) {
+  if (!RayPairBoxTest::same_signs(test_a, test_b)) {
+    hit_a = closest_hit(plan, a, test_a, t_min);
+    hit_b = closest_hit(plan, b, test_b, t_min);
+    return;
+  }
+  Hit* const hits[2] = {&hit_a, &hit_b};
+  const Ray* const rays[2] = {&a, &b};
+  hit_a = Hit{};
+  hit_b = Hit{};
+  if (!plan.bvh.empty())
+    with_items(plan, [&](const auto& items) { closest_pair_in_bvh(items, plan.bvh, rays, test_a, test_b, t_min, hits); });
+  for (int lane = 0; lane < 2; ++lane)
+    for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
+      intersect_one<P>(plan, i, *rays[lane], t_min, *hits[lane]);
+      return false;
+    });
 }
 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,

@@ -12,6 +12,12 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min);
 // it can make many rays' ahead of tracing them (render.cpp).
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, double t_min);
 
+// closest_hit of two rays, with their slab-test constants: where their directions have the same
+// sign bits, one walk of the BVH tests both rays' boxes at once (traverse_pair, bvh.h); else
+// one walk each. Each hit is bit for bit the one closest_hit gives its ray.
+void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a, const Ray& b,
+                  const RayBoxTest& test_b, double t_min, Hit& hit_a, Hit& hit_b);
+
 // The primitive a shadow ray leaves from. A ray leaving a planar primitive can never hit it
 // again, nor can one leaving a convex primitive outwards (its kind's ShadowRule,
 // renderer/kinds/common.h); such self-hits are skipped outright, which is exact at every scale,

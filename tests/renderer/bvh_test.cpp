@@ -4,6 +4,7 @@
 // for bit, the tree of the straightforward binned-SAH builder it replaced (kept below).
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -556,6 +557,123 @@ TEST(Bvh, PairedSlabTestAnswersAsTheScalarOne) {
   }
   EXPECT_GT(hits, 20000);
   EXPECT_GT(misses, 20000);
+}
+
+// RayPairBoxTest (two rays whose directions' signs agree, a ray a lane) answers for each lane
+// what that ray's own RayBoxTest answers with its own t_max: on rays from a few exact values
+// (origins on faces, zero components of either sign), infinite box sides and t ranges.
+TEST(Bvh, PairSlabTestAnswersAsEachRaysOwn) {
+  std::mt19937_64 rng(31415);
+  std::uniform_real_distribution<double> u(-2, 2);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double picks[] = {-1.0, -0.0, 0.0, 0.5, 1.0};
+  auto coordinate = [&](bool exact) { return exact ? picks[rng() % 5] : u(rng); };
+  int disagreements = 0, pairs = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const bool exact = k % 2 == 0;
+    Ray a{{coordinate(exact), coordinate(exact), coordinate(exact)},
+          {coordinate(exact), coordinate(exact), coordinate(exact)}};
+    Ray b{{coordinate(exact), coordinate(exact), coordinate(exact)},
+          {coordinate(exact), coordinate(exact), coordinate(exact)}};
+    // b's direction given a's sign bits (so that the pair test applies).
+    for (int axis = 0; axis < 3; ++axis) b.direction[axis] = std::copysign(b.direction[axis], a.direction[axis]);
+    const RayBoxTest ta(a), tb(b);
+    ASSERT_TRUE(RayPairBoxTest::same_signs(ta, tb));
+    BvhNode n;
+    Aabb box;
+    for (int axis = 0; axis < 3; ++axis) {
+      double lo = coordinate(exact), hi = coordinate(exact);
+      if (lo > hi) std::swap(lo, hi);
+      if (k % 7 == 0) lo = -inf;
+      if (k % 11 == 0) hi = inf;
+      box.lo[axis] = lo;
+      box.hi[axis] = hi;
+    }
+    n.set_bounds(box);
+    const double t_min = k % 3 == 0 ? 0.0 : u(rng);
+    const double t_max_a = k % 5 == 0 ? inf : t_min + std::abs(u(rng)), t_max_b = k % 13 == 0 ? inf : t_min + std::abs(u(rng));
+    const RayBoxTest::PairMask m = RayPairBoxTest(ta, tb).hits(n, t_min, RayBoxTest::Pair{t_max_a, t_max_b});
+    const bool hit_a = ta.hits(n, t_min, t_max_a), hit_b = tb.hits(n, t_min, t_max_b);
+    ASSERT_EQ(m[0] != 0, hit_a) << "lane 0, k " << k;
+    ASSERT_EQ(m[1] != 0, hit_b) << "lane 1, k " << k;
+    ASSERT_TRUE((m[0] == 0 || m[0] == -1) && (m[1] == 0 || m[1] == -1));  // whole-lane masks
+    disagreements += hit_a != hit_b;
+    ++pairs;
+  }
+  EXPECT_GT(disagreements, pairs / 10);  // the lanes are really tested apart
+}
+
+// A grid mesh of unit squares, two triangles each, in the plane y = 0 over [0, w] × [0, w],
+// raised into hills by `height` (0: flat), so rays aimed at grid lines and corners meet
+// triangles at equal distances along shared edges and vertices: the ties the closest hit
+// resolves by each ray's own visiting order.
+void add_grid_mesh(Scene& s, int w, double height, int material) {
+  std::vector<Vec3> positions;
+  std::vector<glm::ivec3> indices;
+  for (int z = 0; z <= w; ++z)
+    for (int x = 0; x <= w; ++x) positions.emplace_back(x, height * std::sin(x * 0.7) * std::cos(z * 0.9), z);
+  for (int z = 0; z < w; ++z)
+    for (int x = 0; x < w; ++x) {
+      const int v = z * (w + 1) + x;
+      indices.emplace_back(v, v + 1, v + w + 2);
+      indices.emplace_back(v, v + w + 2, v + w + 1);
+    }
+  test::add_mesh(s, std::move(positions), {}, std::move(indices), material);
+}
+
+// closest_hits (two rays, one walk where their signs agree) gives each ray bit for bit the hit
+// closest_hit gives it alone: random scenes of every kind, a grid mesh (its items all triangles:
+// the one-kind walk) and both together; neighbouring rays as a camera makes them (one origin,
+// directions a pixel apart, some through the grid's lines and corners), random pairs, and pairs
+// whose signs differ.
+TEST(Bvh, ClosestHitsOfTwoRaysAreEachRaysOwn) {
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+  auto expect_same = [](const Hit& pair, const Hit& alone, const std::string& what) {
+    ASSERT_EQ(pair.found(), alone.found()) << what;
+    ASSERT_EQ(std::memcmp(&pair.t, &alone.t, sizeof(double)), 0) << what;
+    ASSERT_EQ(static_cast<int>(pair.kind), static_cast<int>(alone.kind)) << what;
+    ASSERT_EQ(pair.prim, alone.prim) << what;
+    ASSERT_EQ(std::memcmp(&pair.u, &alone.u, sizeof(double)), 0) << what;
+    ASSERT_EQ(std::memcmp(&pair.v, &alone.v, sizeof(double)), 0) << what;
+    ASSERT_EQ(pair.face, alone.face) << what;
+  };
+  int paired = 0, edge_ties = 0;
+  for (int scene_index = 0; scene_index < 6; ++scene_index) {
+    Scene s;
+    if (scene_index % 3 != 1) s = random_scene(rng, 30 + 200 * scene_index);
+    if (scene_index % 3 != 0) add_grid_mesh(s, 24, scene_index > 3 ? 1.5 : 0.0, test::add_material(s, Color(1), 0.1, 0.6, 0, 1));
+    test::add_plane(s, {0, -12, 0}, {0, 1, 0}, 0);
+    const RenderPlan plan = compile(s, s.output);
+    ASSERT_EQ(plan.bvh_kind.has_value(), scene_index % 3 == 1);
+    for (int r = 0; r < 4000; ++r) {
+      Ray a, b;
+      if (r % 2 == 0) {  // a camera's neighbouring rays, half of them aimed at the grid's lattice
+        a.origin = b.origin = Vec3(12 + 20 * u(rng), 8 + 6 * unit(rng), 12 + 20 * u(rng));
+        const Vec3 target = r % 4 == 0 ? Vec3(std::floor(24 * unit(rng)), 0, std::floor(24 * unit(rng)))
+                                       : Vec3(12 + 15 * u(rng), 15 * u(rng), 12 + 15 * u(rng));
+        a.direction = glm::normalize(target - a.origin);
+        b.direction = glm::normalize(target + Vec3(r % 8 == 0 ? 0.0 : 0.01, 0, 0.01 * u(rng)) - b.origin);
+      } else {
+        a = {Vec3(u(rng), u(rng), u(rng)) * 15.0, glm::normalize(Vec3(u(rng), u(rng), u(rng)))};
+        b = {Vec3(u(rng), u(rng), u(rng)) * 15.0, glm::normalize(Vec3(u(rng), u(rng), u(rng)))};
+      }
+      const RayBoxTest ta(a), tb(b);
+      paired += RayPairBoxTest::same_signs(ta, tb);
+      Hit pa, pb;
+      closest_hits(plan, a, ta, b, tb, 1e-9, pa, pb);
+      const Hit sa = closest_hit(plan, a, ta, 1e-9), sb = closest_hit(plan, b, tb, 1e-9);
+      const std::string what = "scene " + std::to_string(scene_index) + " pair " + std::to_string(r);
+      expect_same(pa, sa, what + " ray a");
+      expect_same(pb, sb, what + " ray b");
+      // A lattice ray that hits the mesh at one of its triangles' edges (u, v or 1 − u − v zero).
+      if (r % 4 == 0 && sa.found() && plan.of<TrianglePrim>().size() > 0 && sa.kind == kind_of<TrianglePrim> &&
+          (sa.u == 0 || sa.v == 0 || sa.u + sa.v == 1))
+        ++edge_ties;
+    }
+  }
+  EXPECT_GT(paired, 8000);     // most pairs take the paired walk
+  EXPECT_GT(edge_ties, 100);   // and rays meet the mesh's shared edges
 }
 
 // Where the ray enters the box, by the slab method written out on its own (not RayBoxTest):

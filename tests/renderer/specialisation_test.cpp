@@ -21,7 +21,7 @@ namespace phong {
 namespace {
 
 constexpr CompileOptions kGeneric{
-    .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false};
+    .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false};
 
 ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
   return render(compile(s, s.output, options), {.threads = threads, .layers = true});
@@ -79,17 +79,22 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
     off.cull_lights = o.cull_lights;
     off.occluder_hints = o.occluder_hints;
     off.one_kind_items = o.one_kind_items;
+    off.ray_pairs = o.ray_pairs;
     return off;
   };
   if (specialised_shading) specialised.push_back(alone({.specialise = true, .cull_lights = false, .occluder_hints = false, .one_kind_items = false}));
   if (expect.cull_lights) specialised.push_back(alone({.specialise = false, .cull_lights = true, .occluder_hints = false, .one_kind_items = false}));
   if (expect.shadows) specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = true, .one_kind_items = false}));
   if (expect.one_kind) specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = true}));
+  // Ray pairs: camera rays are traced two at a time for up to 4 samples a side (render.cpp).
+  ASSERT_LE(plan.samples, 4) << "the scene's camera rays would not be traced in pairs";
+  specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = true}));
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
     const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
                              (options.cull_lights ? "on" : "off") + ", hints " + (options.occluder_hints ? "on" : "off") +
-                             ", one kind " + (options.one_kind_items ? "on" : "off");
+                             ", one kind " + (options.one_kind_items ? "on" : "off") + ", ray pairs " +
+                             (options.ray_pairs ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
