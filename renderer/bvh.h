@@ -180,30 +180,20 @@ struct BvhSlot {
   std::int32_t node = -1, slot = -1;
 };
 
-// Visits leaves in near-to-far order. hit_item(slot, t_max&) tests the item at that slot
-// (Bvh::items[slot], or the slot itself where items is empty) and returns true if it found a hit
-// (lowering t_max to its distance); with any_hit the first hit ends the walk. `found_at`, if
-// given, receives the place of the last item that returned true.
-template <bool any_hit, typename HitItem>
-bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max, HitItem&& hit_item,
-              BvhSlot* found_at = nullptr) {
-  if (bvh.empty()) return false;
+// The depth-first walk every ray query takes, near child first (by the sign bit of the ray's
+// direction on the node's split axis, `dir_neg`): enters(node) tests a node's box; at a leaf it
+// entered, leaf(node) tests its items and returns true to end the walk.
+template <typename Enters, typename Leaf>
+void walk_near_to_far(const Bvh& bvh, const int (&dir_neg)[3], Enters&& enters, Leaf&& leaf) {
   std::int32_t stack[kBvhTraversalStack];
   int top = 0;
   std::int32_t node = 0;
-  bool found = false;
   for (;;) {
     const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
-    if (test.hits(n, t_min, t_max)) {
+    if (enters(n)) {
       if (n.count > 0) {
-        for (std::int32_t i = 0; i < n.count; ++i) {
-          if (hit_item(n.offset + i, t_max)) {
-            found = true;
-            if (found_at != nullptr) *found_at = {node, n.offset + i};
-            if constexpr (any_hit) return true;
-          }
-        }
-      } else if (test.dir_neg[n.axis()]) {
+        if (leaf(node, n)) return;
+      } else if (dir_neg[n.axis()]) {
         stack[top++] = node + 1;
         node = n.offset;
         continue;
@@ -213,9 +203,32 @@ bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max
         continue;
       }
     }
-    if (top == 0) break;
+    if (top == 0) return;
     node = stack[--top];
   }
+}
+
+// Visits leaves in near-to-far order. hit_item(slot, t_max&) tests the item at that slot
+// (Bvh::items[slot], or the slot itself where items is empty) and returns true if it found a hit
+// (lowering t_max to its distance); with any_hit the first hit ends the walk. `found_at`, if
+// given, receives the place of the last item that returned true.
+template <bool any_hit, typename HitItem>
+bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max, HitItem&& hit_item,
+              BvhSlot* found_at = nullptr) {
+  if (bvh.empty()) return false;
+  bool found = false;
+  walk_near_to_far(
+      bvh, test.dir_neg, [&](const BvhNode& n) { return test.hits(n, t_min, t_max); },
+      [&](std::int32_t node, const BvhNode& n) {
+        for (std::int32_t i = 0; i < n.count; ++i) {
+          if (hit_item(n.offset + i, t_max)) {
+            found = true;
+            if (found_at != nullptr) *found_at = {node, n.offset + i};
+            if constexpr (any_hit) return true;
+          }
+        }
+        return false;
+      });
   return found;
 }
 
@@ -227,33 +240,22 @@ template <typename HitItem>
 void traverse_pair(const Bvh& bvh, const RayPairBoxTest& test, double t_min, RayBoxTest::Pair& t_max,
                    HitItem&& hit_item) {
   if (bvh.empty()) return;
-  std::int32_t stack[kBvhTraversalStack];
-  int top = 0;
-  std::int32_t node = 0;
-  for (;;) {
-    const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
-    const RayBoxTest::PairMask m = test.hits(n, t_min, t_max);
-    if (m[0] | m[1]) {
-      if (n.count > 0) {
+  RayBoxTest::PairMask met{};
+  walk_near_to_far(
+      bvh, test.dir_neg,
+      [&](const BvhNode& n) {
+        met = test.hits(n, t_min, t_max);
+        return (met[0] | met[1]) != 0;
+      },
+      [&](std::int32_t, const BvhNode& n) {
         for (int lane = 0; lane < 2; ++lane) {
-          if (!m[lane]) continue;
+          if (!met[lane]) continue;
           double t = t_max[lane];
           for (std::int32_t i = 0; i < n.count; ++i) hit_item(lane, n.offset + i, t);
           t_max[lane] = t;
         }
-      } else if (test.dir_neg[n.axis()]) {
-        stack[top++] = node + 1;
-        node = n.offset;
-        continue;
-      } else {
-        stack[top++] = n.offset;
-        node = node + 1;
-        continue;
-      }
-    }
-    if (top == 0) break;
-    node = stack[--top];
-  }
+        return false;
+      });
 }
 
 template <bool any_hit, typename HitItem>
