@@ -525,30 +525,43 @@ bool scalar_slab_test(const Ray& ray, const BvhNode& n, double t_min, double t_m
   return t_min <= t_max;
 }
 
-TEST(Bvh, PairedSlabTestAnswersAsTheScalarOne) {
-  std::mt19937_64 rng(2718);
-  std::uniform_real_distribution<double> u(-2, 2);
-  const double inf = std::numeric_limits<double>::infinity();
-  // Coordinates drawn from a few values, so that origins land on box faces and components are 0.
-  const double picks[] = {-1.0, -0.0, 0.0, 0.5, 1.0};
-  auto coordinate = [&](bool exact) { return exact ? picks[rng() % 5] : u(rng); };
-  int hits = 0, misses = 0;
-  for (int k = 0; k < 200000; ++k) {
-    const bool exact = k % 2 == 0;
-    Ray ray{{coordinate(exact), coordinate(exact), coordinate(exact)},
-            {coordinate(exact), coordinate(exact), coordinate(exact)}};
-    BvhNode n;
+// Adversarial slab-test cases, case k of a run: on even k, coordinates drawn from a few values,
+// so that origins land on box faces and direction components are ±0; box sides infinite on
+// some k.
+struct SlabCases {
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> u{-2, 2};
+  static constexpr double kPicks[] = {-1.0, -0.0, 0.0, 0.5, 1.0};
+  explicit SlabCases(std::uint64_t seed) : rng(seed) {}
+  double coordinate(int k) { return k % 2 == 0 ? kPicks[rng() % 5] : u(rng); }
+  Ray ray(int k) { return {{coordinate(k), coordinate(k), coordinate(k)}, {coordinate(k), coordinate(k), coordinate(k)}}; }
+  BvhNode node(int k) {
+    const double inf = std::numeric_limits<double>::infinity();
     Aabb box;
     for (int a = 0; a < 3; ++a) {
-      double lo = coordinate(exact), hi = coordinate(exact);
+      double lo = coordinate(k), hi = coordinate(k);
       if (lo > hi) std::swap(lo, hi);
-      if (k % 7 == 0) lo = -inf;
-      if (k % 11 == 0) hi = inf;
-      box.lo[a] = lo;
-      box.hi[a] = hi;
+      box.lo[a] = k % 7 == 0 ? -inf : lo;
+      box.hi[a] = k % 11 == 0 ? inf : hi;
     }
+    BvhNode n;
     n.set_bounds(box);
-    const double t_min = k % 3 == 0 ? 0.0 : u(rng), t_max = k % 5 == 0 ? inf : t_min + std::abs(u(rng));
+    return n;
+  }
+  double t_min(int k) { return k % 3 == 0 ? 0.0 : u(rng); }
+  // infinite on every `every`-th k
+  double t_max(int k, double t_min, int every) {
+    return k % every == 0 ? std::numeric_limits<double>::infinity() : t_min + std::abs(u(rng));
+  }
+};
+
+TEST(Bvh, PairedSlabTestAnswersAsTheScalarOne) {
+  SlabCases cases(2718);
+  int hits = 0, misses = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const Ray ray = cases.ray(k);
+    const BvhNode n = cases.node(k);
+    const double t_min = cases.t_min(k), t_max = cases.t_max(k, t_min, 5);
     const bool expected = scalar_slab_test(ray, n, t_min, t_max);
     ASSERT_EQ(RayBoxTest(ray).hits(n, t_min, t_max), expected)
         << "ray (" << ray.origin.x << ", " << ray.origin.y << ", " << ray.origin.z << ") + t (" << ray.direction.x
@@ -563,35 +576,18 @@ TEST(Bvh, PairedSlabTestAnswersAsTheScalarOne) {
 // what that ray's own RayBoxTest answers with its own t_max: on rays from a few exact values
 // (origins on faces, zero components of either sign), infinite box sides and t ranges.
 TEST(Bvh, PairSlabTestAnswersAsEachRaysOwn) {
-  std::mt19937_64 rng(31415);
-  std::uniform_real_distribution<double> u(-2, 2);
-  const double inf = std::numeric_limits<double>::infinity();
-  const double picks[] = {-1.0, -0.0, 0.0, 0.5, 1.0};
-  auto coordinate = [&](bool exact) { return exact ? picks[rng() % 5] : u(rng); };
+  SlabCases cases(31415);
   int disagreements = 0, pairs = 0;
   for (int k = 0; k < 200000; ++k) {
-    const bool exact = k % 2 == 0;
-    Ray a{{coordinate(exact), coordinate(exact), coordinate(exact)},
-          {coordinate(exact), coordinate(exact), coordinate(exact)}};
-    Ray b{{coordinate(exact), coordinate(exact), coordinate(exact)},
-          {coordinate(exact), coordinate(exact), coordinate(exact)}};
+    const Ray a = cases.ray(k);
+    Ray b = cases.ray(k);
     // b's direction given a's sign bits (so that the pair test applies).
     for (int axis = 0; axis < 3; ++axis) b.direction[axis] = std::copysign(b.direction[axis], a.direction[axis]);
     const RayBoxTest ta(a), tb(b);
     ASSERT_TRUE(RayPairBoxTest::same_signs(ta, tb));
-    BvhNode n;
-    Aabb box;
-    for (int axis = 0; axis < 3; ++axis) {
-      double lo = coordinate(exact), hi = coordinate(exact);
-      if (lo > hi) std::swap(lo, hi);
-      if (k % 7 == 0) lo = -inf;
-      if (k % 11 == 0) hi = inf;
-      box.lo[axis] = lo;
-      box.hi[axis] = hi;
-    }
-    n.set_bounds(box);
-    const double t_min = k % 3 == 0 ? 0.0 : u(rng);
-    const double t_max_a = k % 5 == 0 ? inf : t_min + std::abs(u(rng)), t_max_b = k % 13 == 0 ? inf : t_min + std::abs(u(rng));
+    const BvhNode n = cases.node(k);
+    const double t_min = cases.t_min(k);
+    const double t_max_a = cases.t_max(k, t_min, 5), t_max_b = cases.t_max(k, t_min, 13);
     const RayBoxTest::PairMask m = RayPairBoxTest(ta, tb).hits(n, t_min, RayBoxTest::Pair{t_max_a, t_max_b});
     const bool hit_a = ta.hits(n, t_min, t_max_a), hit_b = tb.hits(n, t_min, t_max_b);
     ASSERT_EQ(m[0] != 0, hit_a) << "lane 0, k " << k;
