@@ -3,8 +3,9 @@
 // into the last one's buffers as a batch does (renderer/render.h), with no image written and
 // no OpenImageIO in the process: what bench/run.py reports as "phong trace" beside POV-Ray's
 // own Trace Time. Prints one JSON line: every render's seconds, the first one included (it
-// alone faults in its image's memory).
-//   trace_bench SCENE.json [--renders N] [--threads T]
+// alone faults in its image's memory). --layers also fills every layer (as `phong render
+// --layers` and `phong validate` do).
+//   trace_bench SCENE.json [--renders N] [--threads T] [--layers 1]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -17,14 +18,16 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: trace_bench SCENE.json [--renders N] [--threads T]\n");
+    std::fprintf(stderr, "usage: trace_bench SCENE.json [--renders N] [--threads T] [--layers 1]\n");
     return 2;
   }
   int renders = 3, threads = 2;
+  bool layers = false;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--renders") renders = std::atoi(argv[i + 1]);
     else if (flag == "--threads") threads = std::atoi(argv[i + 1]);
+    else if (flag == "--layers") layers = std::atoi(argv[i + 1]) != 0;
   }
   const phong::LoadResult loaded = phong::load_scene_file(argv[1]);
   if (!loaded.ok()) {
@@ -37,7 +40,7 @@ int main(int argc, char** argv) {
   std::string seconds;
   for (int k = 0; k < renders; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
-    image = phong::render(plan, {.pool = &pool}, std::move(image));
+    image = phong::render(plan, {.layers = layers, .pool = &pool}, std::move(image));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     seconds += (k ? ", " : "") + std::to_string(s);
   }

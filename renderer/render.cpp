@@ -90,16 +90,25 @@ class Renderer {
     store(out_.ambient, pixel, pixel_mean(plan_, sum.ambient));
     store(out_.diffuse, pixel, pixel_mean(plan_, sum.diffuse));
     store(out_.specular, pixel, pixel_mean(plan_, sum.specular));
-    const Ray centre = camera_ray(plan_.camera, (i + 0.5) / plan_.width, (j + 0.5) / plan_.height);
-    const Hit hit = closest_hit(plan_, centre, plan_.epsilon);
-    if (hit.found()) {
+    // The ray through the pixel centre: with one sample a pixel, that sample's ray and hit (its
+    // fractions are the centre's, (i + 0.5)/W, to the bit), else traced here.
+    const auto centre_layers = [&](const Ray& centre, const Hit& hit) {
+      if (!hit.found()) {
+        out_.id[pixel] = -1.0f;
+        return;
+      }
       const Surface s = surface_at(plan_, centre, hit);
       store(out_.normal, pixel, s.normal);
       out_.depth[pixel] = static_cast<float>(hit.t);
       out_.id[pixel] = static_cast<float>(s.object);
-    } else {
-      out_.id[pixel] = -1.0f;
+    };
+    if (plan_.samples == 1) {
+      const TracedSample sample = sample_of(0, 0);
+      centre_layers(sample.ray, sample.hit);
+      return;
     }
+    const Ray centre = camera_ray(plan_.camera, (i + 0.5) / plan_.width, (j + 0.5) / plan_.height);
+    centre_layers(centre, closest_hit(plan_, centre, plan_.epsilon));
   }
 
   const RenderPlan& plan_;

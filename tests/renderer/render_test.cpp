@@ -4,6 +4,7 @@
 #include <atomic>
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -268,6 +269,54 @@ TEST(Render, IdNormalAndDepthLayersDescribeTheCentreRay) {
   EXPECT_EQ(im.id[1], -1.0f);
   EXPECT_EQ(im.depth[1], 0.0f);
   EXPECT_FLOAT_EQ(im.color[3], 0.5f);
+}
+
+// With one sample a pixel the normal, depth and id layers reuse the sample's ray and hit
+// (render.cpp); they must be what the pixel centre's own ray gives, traced alone: a field of
+// spheres, boxes and triangles on a plane, an odd size (a row's last ray has no partner), a
+// perspective and an orthographic camera, every pixel bit for bit.
+TEST(Render, CentreLayersAtOneSampleAreThePixelCentresRays) {
+  std::mt19937 rng(1224);
+  std::uniform_real_distribution<double> u(-3, 3), r(0.2, 0.8);
+  for (const CameraType type : {CameraType::perspective, CameraType::orthographic}) {
+    Scene s;
+    s.output = {37, 23, 1};
+    s.camera.type = type;
+    s.camera.position = {1, 4, 7};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.height = 8;
+    const int m = test::add_material(s, Color(0.8), 0.2, 0.7, 0.3, 20);
+    test::add_plane(s, {0, -1, 0}, {0, 1, 0}, m);
+    for (int k = 0; k < 12; ++k) {
+      const Vec3 c(u(rng), r(rng) - 1, u(rng));
+      if (k % 3 == 0) test::add_sphere(s, c, r(rng), m);
+      else if (k % 3 == 1) test::add_box(s, c, c + Vec3(r(rng)), m);
+      else test::add_triangle(s, c, c + Vec3(r(rng), 0, 0), c + Vec3(0, r(rng), r(rng)), m);
+    }
+    test::add_point_light(s, {2, 6, 3});
+    const RenderPlan plan = compile(s, s.output);
+    const ImageLayers im = render(plan, {.threads = 2, .layers = true});
+    int hits = 0;
+    for (int j = 0; j < plan.height; ++j)
+      for (int i = 0; i < plan.width; ++i) {
+        const std::size_t p = static_cast<std::size_t>(j) * static_cast<std::size_t>(plan.width) + static_cast<std::size_t>(i);
+        const Ray centre = camera_ray(plan.camera, (i + 0.5) / plan.width, (j + 0.5) / plan.height);
+        const Hit hit = closest_hit(plan, centre, plan.epsilon);
+        float normal[3] = {0, 0, 0}, depth = 0, id = -1;
+        if (hit.found()) {
+          const Surface surface = surface_at(plan, centre, hit);
+          const std::array<float, 3> n = as_stored(surface.normal);
+          std::copy(n.begin(), n.end(), normal);
+          depth = static_cast<float>(hit.t);
+          id = static_cast<float>(surface.object);
+          ++hits;
+        }
+        ASSERT_EQ(std::memcmp(&im.normal[3 * p], normal, sizeof normal), 0) << i << "," << j;
+        ASSERT_EQ(std::memcmp(&im.depth[p], &depth, sizeof depth), 0) << i << "," << j;
+        ASSERT_EQ(std::memcmp(&im.id[p], &id, sizeof id), 0) << i << "," << j;
+      }
+    EXPECT_GT(hits, plan.width * plan.height / 2);
+  }
 }
 
 }  // namespace
