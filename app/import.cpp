@@ -21,7 +21,7 @@ std::shared_ptr<ImportCommand> add_import_command(CLI::App& app) {
   c->cmd->add_option("gltf", c->gltf, "the glTF file")->required();
   c->cmd->add_option("-o,--output", c->output, "the phong scene to write (JSON)")->required();
   c->cmd->add_option("--camera", c->options.camera,
-                     "the camera to use, by its name or its node's (default: the first in node order)");
+                     "the camera to use, by its name or its node's, or by its number in the file's cameras (default: the first in node order)");
   return c;
 }
 

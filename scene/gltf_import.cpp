@@ -529,15 +529,26 @@ class Importer {
           picked = &c;
           break;
         }
+      // No such name: a whole number is a camera's number, as the list below gives it (so that
+      // an unnamed camera on an unnamed node can be picked); its first node in node order.
+      const std::string& text = options.camera;
+      if (picked == nullptr && text.size() <= 9 && std::all_of(text.begin(), text.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
+        const int number = std::stoi(text);
+        for (const CameraNode& c : cameras_)
+          if (c.camera == number) {
+            picked = &c;
+            break;
+          }
+      }
       if (picked == nullptr) {
         std::vector<std::string> names;
         for (const CameraNode& c : cameras_) names.push_back(camera_label(c));
         return error("", "no camera or camera node is named " + in_quotes(options.camera) + " in scene " +
-                             std::to_string(scene_) + "; its cameras: " + list(names, 20));
+                             std::to_string(scene_) + ", nor is it a camera's number; its cameras: " + list(names, 20));
       }
     } else if (cameras_.size() > 1) {
       note("", "the scene has " + std::to_string(cameras_.size()) + " cameras; the first in node order, " +
-                   camera_label(*picked) + ", is used (--camera NAME picks another)");
+                   camera_label(*picked) + ", is used (--camera NAME or NUMBER picks another)");
     }
     const CameraNode& c = *picked;
     const tinygltf::Camera& cam = model_.cameras[static_cast<std::size_t>(c.camera)];

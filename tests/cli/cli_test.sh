@@ -196,9 +196,15 @@ PY
     echo precious > "$work/out/keep.json"
     "$phong" import "$m/cameras/Cameras.gltf" -o "$work/out/keep.json" --camera nope 2> "$work/err"
     [ $? -eq 1 ] || fail "unknown camera: exit code"
-    grep -qF "Cameras.gltf: error: no camera or camera node is named \"nope\" in scene 0; its cameras: camera 0 at node 1 and camera 1 at node 2" \
+    grep -qF "Cameras.gltf: error: no camera or camera node is named \"nope\" in scene 0, nor is it a camera's number; its cameras: camera 0 at node 1 and camera 1 at node 2" \
       "$work/err" || fail "message: $(cat "$work/err")"
     [ "$(cat "$work/out/keep.json")" = precious ] || fail "existing output was touched"
+    # Its cameras and their nodes have no names: the second is picked by its number.
+    "$phong" import "$m/cameras/Cameras.gltf" -o "$work/out/cam1.json" --camera 1 2> "$work/err" || fail "camera 1: $(cat "$work/err")"
+    "$phong" import "$m/cameras/Cameras.gltf" -o "$work/out/cam0.json" 2> "$work/err" || fail "camera 0: $(cat "$work/err")"
+    /usr/bin/python3 -c 'import json, sys; a, b = (json.load(open(f))["camera"] for f in sys.argv[1:]); assert a != b, a' \
+      "$work/out/cam0.json" "$work/out/cam1.json" || fail "camera 1 is camera 0"
+    rm "$work/out/cam0.json" "$work/out/cam1.json"
     "$phong" import "$m/MissingBin/BoxTextured.gltf" -o "$work/out/missing.json" 2> "$work/err" && fail "missing .bin: exit 0"
     grep -qF "MissingBin/BoxTextured.gltf: error: the glTF reader (tinygltf) cannot read it: File not found" "$work/err" ||
       fail "message: $(cat "$work/err")"

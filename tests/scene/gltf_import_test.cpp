@@ -276,14 +276,20 @@ TEST_F(GltfImport, CameraByNameOrNodeNameAndItsOrientation) {
   expect_vec(c["look_at"], {5 - std::sqrt(29.0), 0, -2}, 1e-14, "look_at");
   expect_vec(c["up"], {0, 1, 0}, 1e-15, "up");
   EXPECT_NEAR(c["fov"].get<double>(), 0.5 * 180 / kPi, 1e-13);
-  // An unknown name lists the scene's cameras.
-  const ImportResult none = import(gltf, "nope");
-  ASSERT_EQ(none.errors.size(), 1u);
-  EXPECT_EQ(none.errors[0].location, gltf.string());
-  EXPECT_EQ(none.errors[0].message,
-            "no camera or camera node is named \"nope\" in scene 0; its cameras: \"persp\" (camera 0) at node 2 "
-            "\"cam persp\", \"ortho\" (camera 1) at node 3 \"cam ortho\" and camera 2 at node 4 \"side\"");
-  EXPECT_TRUE(none.text.empty());
+  // By its number, as the list below gives it: camera 2 is "side"'s, camera 1 "ortho".
+  EXPECT_EQ(Json::parse(import(gltf, "2").text)["camera"], c);
+  EXPECT_EQ(Json::parse(import(gltf, "1").text)["camera"], so["camera"]);
+  // An unknown name, or a number no camera has, lists the scene's cameras.
+  for (const std::string& unknown : {"nope", "3", "-1", "1.0"}) {
+    const ImportResult none = import(gltf, unknown);
+    ASSERT_EQ(none.errors.size(), 1u) << unknown;
+    EXPECT_EQ(none.errors[0].location, gltf.string());
+    EXPECT_EQ(none.errors[0].message,
+              "no camera or camera node is named \"" + unknown +
+                  "\" in scene 0, nor is it a camera's number; its cameras: \"persp\" (camera 0) at node 2 "
+                  "\"cam persp\", \"ortho\" (camera 1) at node 3 \"cam ortho\" and camera 2 at node 4 \"side\"");
+    EXPECT_TRUE(none.text.empty());
+  }
 }
 
 // The render of the imported scene: under the perspective camera the quad's edges fall on the
