@@ -7,6 +7,7 @@
 #include "scene/gltf_import.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -532,8 +533,9 @@ class Importer {
       // No such name: a whole number is a camera's number, as the list below gives it (so that
       // an unnamed camera on an unnamed node can be picked); its first node in node order.
       const std::string& text = options.camera;
-      if (picked == nullptr && text.size() <= 9 && std::all_of(text.begin(), text.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
-        const int number = std::stoi(text);
+      int number = -1;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), number);
+      if (picked == nullptr && ec == std::errc() && end == text.data() + text.size() && number >= 0) {
         for (const CameraNode& c : cameras_)
           if (c.camera == number) {
             picked = &c;
