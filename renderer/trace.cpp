@@ -112,6 +112,14 @@ bool for_each_unbounded(const RenderPlan& plan, F&& f) {
   return stop;
 }
 
+// The closest hit's last step, after the BVH: every primitive of the unbounded kinds.
+void closest_unbounded(const RenderPlan& plan, const Ray& ray, double t_min, Hit& hit) {
+  for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
+    intersect_one<P>(plan, i, ray, t_min, hit);
+    return false;
+  });
+}
+
 }  // namespace
 
 Hit closest_hit(const RenderPlan& plan, const Ray& ray, double t_min) {
@@ -122,10 +130,7 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, 
   Hit hit;
   if (!plan.bvh.empty())
     with_items(plan, [&](const auto& items) { closest_in_bvh(items, plan.bvh, ray, test, t_min, hit); });
-  for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
-    intersect_one<P>(plan, i, ray, t_min, hit);
-    return false;
-  });
+  closest_unbounded(plan, ray, t_min, hit);
   return hit;
 }
 
@@ -142,11 +147,8 @@ void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a
   hit_b = Hit{};
   if (!plan.bvh.empty())
     with_items(plan, [&](const auto& items) { closest_pair_in_bvh(items, plan.bvh, rays, test_a, test_b, t_min, hits); });
-  for (int lane = 0; lane < 2; ++lane)
-    for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
-      intersect_one<P>(plan, i, *rays[lane], t_min, *hits[lane]);
-      return false;
-    });
+  closest_unbounded(plan, a, t_min, hit_a);
+  closest_unbounded(plan, b, t_min, hit_b);
 }
 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
