@@ -102,6 +102,14 @@ struct RayBoxTest {
     neg_xy = PairMask{-static_cast<long long>(dir_neg[0]), -static_cast<long long>(dir_neg[1])};
   }
 
+  // A slab's far side t widened by a few ULP, t + |t|·4ε, so that rounding cannot lose a
+  // grazing hit (pbrt-v4 §6.8): for one double, and for a pair of lanes (each lane the same).
+  static double widened(double t) { return t + std::abs(t) * (4 * std::numeric_limits<double>::epsilon()); }
+  static Pair widened(Pair t) {
+    const Pair abs_t = std::bit_cast<Pair>(std::bit_cast<PairMask>(t) & (PairMask{} + 0x7fffffffffffffffLL));
+    return t + abs_t * (4 * std::numeric_limits<double>::epsilon());
+  }
+
   // True if the ray meets the node's box at some t in [t_min, t_max]. Inline and branch-free:
   // the three slabs are intersected without early exit (t_min only grows and t_max only
   // shrinks, so the answer is the same), and a NaN from 0·inf (a zero direction component on a
@@ -118,15 +126,11 @@ struct RayBoxTest {
     const PairMask near_bits = (hi_bits & neg_xy) | (lo_bits & ~neg_xy);
     const PairMask far_bits = (lo_bits & neg_xy) | (hi_bits & ~neg_xy);
     const Pair t0 = (std::bit_cast<Pair>(near_bits) - origin_xy) * inv_xy;
-    Pair t1 = (std::bit_cast<Pair>(far_bits) - origin_xy) * inv_xy;
-    // Widen the far side by a few ULP so rounding cannot lose a grazing hit (pbrt-v4 §6.8).
-    const Pair abs_t1 = std::bit_cast<Pair>(std::bit_cast<PairMask>(t1) & (PairMask{} + 0x7fffffffffffffffLL));
-    t1 += abs_t1 * (4 * std::numeric_limits<double>::epsilon());
+    const Pair t1 = widened((std::bit_cast<Pair>(far_bits) - origin_xy) * inv_xy);
     // z: the same operations on one double.
     const double lo_z = dir_neg[2] ? n.hi.z : n.lo.z, hi_z = dir_neg[2] ? n.lo.z : n.hi.z;
     const double t0_z = (lo_z - origin_z) * inv_z;
-    double t1_z = (hi_z - origin_z) * inv_z;
-    t1_z += std::abs(t1_z) * (4 * std::numeric_limits<double>::epsilon());
+    const double t1_z = widened((hi_z - origin_z) * inv_z);
     t_min = t0_z > t_min ? t0_z : t_min;
     t_max = t1_z < t_max ? t1_z : t_max;
     t_min = t0[0] > t_min ? t0[0] : t_min;
@@ -159,9 +163,7 @@ struct RayPairBoxTest {
     for (int a : order) {
       const double lo = dir_neg[a] ? n.hi[a] : n.lo[a], hi = dir_neg[a] ? n.lo[a] : n.hi[a];
       const Pair t0 = (lo - origin[a]) * inv[a];
-      Pair t1 = (hi - origin[a]) * inv[a];
-      const Pair abs_t1 = std::bit_cast<Pair>(std::bit_cast<PairMask>(t1) & (PairMask{} + 0x7fffffffffffffffLL));
-      t1 += abs_t1 * (4 * std::numeric_limits<double>::epsilon());
+      const Pair t1 = RayBoxTest::widened((hi - origin[a]) * inv[a]);
       lo_t = t0 > lo_t ? t0 : lo_t;
       hi_t = t1 < hi_t ? t1 : hi_t;
     }
