@@ -109,6 +109,8 @@ void print_render_stats(const RenderFigures& f, bool json) {
         {"bvh_bytes", st.bvh_bytes},
         {"lights", st.lights},
         {"lights_in_light_bvh", st.culled_lights},
+        {"light_buffers", st.light_buffers},
+        {"light_buffer_bytes", st.light_buffer_bytes},
         {"specular", st.features.specular},
         {"attenuation", st.features.attenuation},
         {"shadows", st.features.shadows},
@@ -124,11 +126,12 @@ void print_render_stats(const RenderFigures& f, bool json) {
   }
   std::fprintf(stderr,
                "phong: %s: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the "
-               "light BVH), shading: specular %s, attenuation %s, shadows %s\n"
+               "light BVH, %zu with light buffers of %.1f MiB), shading: specular %s, attenuation %s, shadows %s\n"
                "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s; waited %.4f s for "
                "OpenImageIO to load\n",
                f.path.c_str(), f.width, f.height, f.samples, f.samples, st.triangles, st.bvh_nodes, bvh_mib,
-               st.lights, st.culled_lights, st.features.specular ? "on" : "off",
+               st.lights, st.culled_lights, st.light_buffers,
+               static_cast<double>(st.light_buffer_bytes) / (1 << 20), st.features.specular ? "on" : "off",
                st.features.attenuation ? "on" : "off", st.features.shadows ? "on" : "off", f.load_s, f.build_s,
                f.trace_s, f.write_s, total, f.wait_s);
 }

@@ -11,6 +11,7 @@ add_library(phong_renderer
   kinds/cone.cpp
   kinds/disc.cpp
   bvh.cpp
+  light_buffer.cpp
   render_plan.cpp
   trace.cpp
   shading.cpp

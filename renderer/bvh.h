@@ -183,13 +183,14 @@ struct BvhSlot {
 };
 
 // The depth-first walk every ray query takes, near child first (by the sign bit of the ray's
-// direction on the node's split axis, `dir_neg`): enters(node) tests a node's box; at a leaf it
-// entered, leaf(node) tests its items and returns true to end the walk.
+// direction on the node's split axis, `dir_neg`), of the subtree under `root` (the whole tree
+// by default): enters(node) tests a node's box; at a leaf it entered, leaf(node) tests its
+// items and returns true to end the walk.
 template <typename Enters, typename Leaf>
-void walk_near_to_far(const Bvh& bvh, const int (&dir_neg)[3], Enters&& enters, Leaf&& leaf) {
+void walk_near_to_far(const Bvh& bvh, const int (&dir_neg)[3], Enters&& enters, Leaf&& leaf, std::int32_t root = 0) {
   std::int32_t stack[kBvhTraversalStack];
   int top = 0;
-  std::int32_t node = 0;
+  std::int32_t node = root;
   for (;;) {
     const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
     if (enters(n)) {
@@ -213,10 +214,10 @@ void walk_near_to_far(const Bvh& bvh, const int (&dir_neg)[3], Enters&& enters, 
 // Visits leaves in near-to-far order. hit_item(slot, t_max&) tests the item at that slot
 // (Bvh::items[slot], or the slot itself where items is empty) and returns true if it found a hit
 // (lowering t_max to its distance); with any_hit the first hit ends the walk. `found_at`, if
-// given, receives the place of the last item that returned true.
+// given, receives the place of the last item that returned true. `root`: the subtree to walk.
 template <bool any_hit, typename HitItem>
 bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max, HitItem&& hit_item,
-              BvhSlot* found_at = nullptr) {
+              BvhSlot* found_at = nullptr, std::int32_t root = 0) {
   if (bvh.empty()) return false;
   bool found = false;
   walk_near_to_far(
@@ -230,7 +231,8 @@ bool traverse(const Bvh& bvh, const RayBoxTest& test, double t_min, double t_max
           }
         }
         return false;
-      });
+      },
+      root);
   return found;
 }
 

@@ -2,11 +2,13 @@
 // step (renderer/kinds/), so the hot loop sees world-space primitives wherever the transform
 // allows it; then the BVH over the bounded ones, the light culling and the scene's size.
 #include "renderer/render_plan.h"
+#include "renderer/worker_pool.h"
 #include "scene/huge_pages.h"
 #include "scene/vector_math.h"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -143,6 +145,48 @@ void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
   plan.epsilon = kEpsilonRelative * plan.scene_size;
 }
 
+// Light buffers for the shadow-casting point lights (light_buffer.h), built on the pool's
+// threads a light at a time. Chosen on the bench scenes (trace_bench, 1 thread): 64, 96 or 128
+// cells a side and 4 to 32 leaves a cell trace field-87, spheres100 and growth-spheres-10000
+// within 2 % of one another, 16 a side 10 % slower. Meshes gain nothing: a cell over a surface
+// holds too many small leaves (mesh-1.3M: 1 % faster trace for twice the build; a 20 k-triangle
+// icosphere: the same trace, +5 ms of build), so where every item is a triangle, or there are
+// more than kMaxLeaves leaves, there are none. A tree of one leaf gains nothing either
+// (sphere-plane). There the rays walk the tree as before.
+void build_light_buffers(RenderPlan& plan, WorkerPool* pool) {
+  constexpr std::size_t kMinLeaves = 2;           // leaves of the BVH below which none are built
+  constexpr std::size_t kMaxLeaves = 1 << 15;     // leaves of the BVH, beyond which none are built
+  constexpr std::size_t kMaxCells = 1 << 20;      // cells of all lights together (4 MiB of offsets)
+  constexpr int kSide = 96;                       // cells a face side, halved while kMaxCells is exceeded
+  constexpr std::size_t kMaxLeavesPerCell = 8;    // a cell of more lists the root
+  constexpr std::size_t kMaxEntriesPerCell = 16;  // a light's cells covered by leaves, on average
+  if (plan.bvh.empty()) return;
+  std::size_t leaves = 0, items = 0;
+  for (const BvhNode& n : plan.bvh.nodes) {
+    leaves += n.count > 0;
+    items += static_cast<std::size_t>(std::max(n.count, 0));
+  }
+  if (items == plan.of<TrianglePrim>().size()) return;  // meshes alone: as for big meshes, below
+  std::vector<LightPlan*> lights;
+  for (LightPlan& l : plan.lights)
+    if (l.type == LightType::point && l.shadows) lights.push_back(&l);
+  if (leaves < kMinLeaves || leaves > kMaxLeaves || lights.empty()) return;
+  int side = kSide;
+  auto cells = [&] { return 6 * static_cast<std::size_t>(side) * static_cast<std::size_t>(side); };
+  while (side > 4 && cells() * lights.size() > kMaxCells) side /= 2;
+  std::atomic<std::size_t> next{0};
+  auto build = [&] {
+    for (std::size_t i = next++; i < lights.size(); i = next++) {
+      LightPlan& l = *lights[i];
+      const Vec3& c = l.position;
+      const double scale = plan.scene_size + 2 * std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z)});
+      l.cells = LightBuffer(plan.bvh, c, side, scale, kMaxLeavesPerCell, kMaxEntriesPerCell * cells());
+    }
+  };
+  if (pool != nullptr && lights.size() > 1) pool->run(build);
+  else build();
+}
+
 SceneFeatures features_of(const RenderPlan& plan) {
   SceneFeatures f;
   f.specular = false;
@@ -210,6 +254,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
   build_acceleration(plan, options);
+  if (options.light_buffers) build_light_buffers(plan, options.pool);
   return plan;
 }
 
@@ -224,12 +269,17 @@ RenderPlan compile(Scene&& scene, const Output& output, const CompileOptions& op
 }
 
 PlanStats stats_of(const RenderPlan& plan) {
-  return {.triangles = plan.of<TrianglePrim>().size(),
-          .bvh_nodes = plan.bvh.nodes.size(),
-          .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh_prims.size() * sizeof(PrimRef),
-          .lights = plan.lights.size(),
-          .culled_lights = plan.culled_lights.size(),
-          .features = plan.features};
+  PlanStats st{.triangles = plan.of<TrianglePrim>().size(),
+               .bvh_nodes = plan.bvh.nodes.size(),
+               .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh_prims.size() * sizeof(PrimRef),
+               .lights = plan.lights.size(),
+               .culled_lights = plan.culled_lights.size(),
+               .features = plan.features};
+  for (const LightPlan& l : plan.lights) {
+    st.light_buffers += !l.cells.empty();
+    st.light_buffer_bytes += l.cells.bytes();
+  }
+  return st;
 }
 
 }  // namespace phong

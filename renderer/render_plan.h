@@ -9,6 +9,7 @@
 
 #include "renderer/bvh.h"
 #include "renderer/kinds.h"
+#include "renderer/light_buffer.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
 
@@ -21,6 +22,9 @@ struct LightPlan {
   Color intensity{1, 1, 1};
   Attenuation attenuation;
   bool shadows = true;
+  // Shadow-casting point lights (CompileOptions::light_buffers): the BVH's leaves by direction
+  // from the light, which its shadow rays test instead of walking the tree (light_buffer.h).
+  LightBuffer cells;
 };
 
 // What the scene uses, decided once at compile time so the shading loop can be specialised
@@ -41,6 +45,7 @@ struct CompileOptions {
   bool occluder_hints = true;  // shadow rays try their light's last occluder first (trace.h)
   bool one_kind_items = true;  // BVH items all of one kind: slots index its array (RenderPlan::bvh_kind)
   bool ray_pairs = true;  // camera rays traced two at a time where their signs agree (trace.h closest_hits)
+  bool light_buffers = true;  // point lights' shadow rays test the leaves in their direction (light_buffer.h)
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
 
@@ -115,6 +120,8 @@ struct PlanStats {
   std::size_t bvh_bytes = 0;      // nodes and item references (bvh_prims; the tree keeps no item array)
   std::size_t lights = 0;
   std::size_t culled_lights = 0;  // windowed lights in the light BVH
+  std::size_t light_buffers = 0;  // lights with a light buffer (LightPlan::cells)
+  std::size_t light_buffer_bytes = 0;
   SceneFeatures features;
 };
 PlanStats stats_of(const RenderPlan& plan);

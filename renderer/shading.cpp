@@ -30,8 +30,9 @@ namespace {
 // the code is exactly the unrecorded form.
 //
 // `hint` (the fast paths, where plan.occluder_hints): the light's last occluder, tried first by
-// its shadow ray (exact: trace.h); null on the generic path.
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kRecord = false>
+// its shadow ray (exact: trace.h); null on the generic path. kCells (the fast paths, where some
+// light has a light buffer): the shadow ray tests its cell's subtrees (exact: light_buffer.h).
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kRecord = false, bool kCells = false>
 inline void add_light(const RenderPlan& plan, const LightPlan& light, const Material& m, const Vec3& P,
                       const Vec3& N, const Vec3& V, const Hit& hit, const Surface& surface, Terms& terms,
                       [[maybe_unused]] LightRecord* rec = nullptr, [[maybe_unused]] OccluderHint* hint = nullptr) {
@@ -84,7 +85,9 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
         rec->shadow_t_max = t_max;
         rec->shadow_origin = origin;
       }
-      if (occluded(plan, {P, L}, plan.epsilon, t_max, origin, hint)) {  // S_i = 0
+      const LightBuffer* cells = nullptr;
+      if constexpr (kCells) cells = light.cells.empty() ? nullptr : &light.cells;
+      if (occluded(plan, {P, L}, plan.epsilon, t_max, origin, hint, cells)) {  // S_i = 0
         if constexpr (kRecord) rec->outcome = LightOutcome::shadowed;
         return;
       }
@@ -126,7 +129,8 @@ const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P, s
   return lights;
 }
 
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord, bool kHints = false>
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord, bool kHints = false,
+          bool kCells = false>
 inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
                         [[maybe_unused]] ShadeScratch* scratch, [[maybe_unused]] std::vector<LightRecord>* records) {
   const Material& m = plan.materials[static_cast<std::size_t>(surface.material)];
@@ -140,8 +144,9 @@ inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, 
   if constexpr (kHints) hints = scratch->hints.data();
   if constexpr (kCull) {
     for (int i : lights_in_range(plan, P, scratch->lights))
-      add_light<kSpecular, kAttenuation, kShadows>(plan, plan.lights[static_cast<std::size_t>(i)], m, P, N, V, hit,
-                                                   surface, terms, nullptr, kHints ? hints + i : nullptr);
+      add_light<kSpecular, kAttenuation, kShadows, false, kCells>(plan, plan.lights[static_cast<std::size_t>(i)], m, P,
+                                                                  N, V, hit, surface, terms, nullptr,
+                                                                  kHints ? hints + i : nullptr);
   } else if constexpr (kRecord) {
     static_assert(kSpecular && kAttenuation && kShadows, "only the generic path records");
     records->assign(plan.lights.size(), LightRecord{});
@@ -152,42 +157,47 @@ inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, 
     }
   } else {
     for (std::size_t i = 0; i < plan.lights.size(); ++i)
-      add_light<kSpecular, kAttenuation, kShadows>(plan, plan.lights[i], m, P, N, V, hit, surface, terms, nullptr,
-                                                   kHints ? hints + i : nullptr);
+      add_light<kSpecular, kAttenuation, kShadows, false, kCells>(plan, plan.lights[i], m, P, N, V, hit, surface,
+                                                                  terms, nullptr, kHints ? hints + i : nullptr);
   }
   return terms;
 }
 
 // The ShadeFunction of each path (no recording).
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kHints = false>
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kHints = false, bool kCells = false>
 Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
                  ShadeScratch& scratch) {
-  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false, kHints>(plan, ray, hit, surface, &scratch,
-                                                                             nullptr);
+  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false, kHints, kCells>(plan, ray, hit, surface, &scratch,
+                                                                                     nullptr);
 }
 
-// Occluder hints only where there are shadow rays to use them.
+// Occluder hints and light buffers only where there are shadow rays to use them.
 template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull>
-ShadeFunction pick_hints(bool hints) {
-  if constexpr (kShadows)
-    if (hints) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, true>;
-  return &shade_with<kSpecular, kAttenuation, kShadows, kCull, false>;
+ShadeFunction pick_shadow_paths(bool hints, bool cells) {
+  if constexpr (kShadows) {
+    if (hints && cells) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, true, true>;
+    if (hints) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, true, false>;
+    if (cells) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, false, true>;
+  }
+  return &shade_with<kSpecular, kAttenuation, kShadows, kCull, false, false>;
 }
 
 template <bool kSpecular, bool kAttenuation, bool kShadows>
-ShadeFunction pick(bool cull, bool hints) {
-  return cull ? pick_hints<kSpecular, kAttenuation, kShadows, true>(hints)
-              : pick_hints<kSpecular, kAttenuation, kShadows, false>(hints);
+ShadeFunction pick(bool cull, bool hints, bool cells) {
+  return cull ? pick_shadow_paths<kSpecular, kAttenuation, kShadows, true>(hints, cells)
+              : pick_shadow_paths<kSpecular, kAttenuation, kShadows, false>(hints, cells);
 }
 
 template <bool kSpecular, bool kAttenuation>
-ShadeFunction pick(bool shadows, bool cull, bool hints) {
-  return shadows ? pick<kSpecular, kAttenuation, true>(cull, hints) : pick<kSpecular, kAttenuation, false>(cull, hints);
+ShadeFunction pick(bool shadows, bool cull, bool hints, bool cells) {
+  return shadows ? pick<kSpecular, kAttenuation, true>(cull, hints, cells)
+                 : pick<kSpecular, kAttenuation, false>(cull, hints, cells);
 }
 
 template <bool kSpecular>
-ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints) {
-  return attenuation ? pick<kSpecular, true>(shadows, cull, hints) : pick<kSpecular, false>(shadows, cull, hints);
+ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints, bool cells) {
+  return attenuation ? pick<kSpecular, true>(shadows, cull, hints, cells)
+                     : pick<kSpecular, false>(shadows, cull, hints, cells);
 }
 
 }  // namespace
@@ -218,8 +228,10 @@ const char* to_string(LightOutcome outcome) {
 
 ShadeFunction shade_function(const RenderPlan& plan) {
   const SceneFeatures& f = plan.features;
-  return f.specular ? pick<true>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints)
-                    : pick<false>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints);
+  const bool cells =
+      std::any_of(plan.lights.begin(), plan.lights.end(), [](const LightPlan& l) { return !l.cells.empty(); });
+  return f.specular ? pick<true>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints, cells)
+                    : pick<false>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints, cells);
 }
 
 }  // namespace phong

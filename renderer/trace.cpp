@@ -72,28 +72,64 @@ template <class Items>
   });
 }
 
+// The shadow ray's own primitive skipped (ShadowOrigin), whether the item at `slot` lies on the
+// ray at t in (t_min, t_max).
+template <class Items>
+[[gnu::always_inline]] inline bool blocks(const Items& items, std::int32_t slot, const Ray& ray, double t_min, double t_max,
+            const ShadowOrigin& origin) {
+  const PrimRef ref = items.ref(slot);
+  if (origin.skips(ref.kind, ref.index)) return false;
+  Hit hit;
+  hit.t = t_max;
+  return items.intersect(slot, ray, t_min, hit);
+}
+
+// The hint's occluder, if it blocks the ray and the walk would reach it (trace.h). Inlined, as
+// it was written in the walk before the light buffers shared it (out of line, sphere-plane
+// traced 1–4 % slower).
+template <class Items>
+[[gnu::always_inline]] inline bool hint_blocks(const Items& items, const Bvh& bvh, const Ray& ray, const RayBoxTest& test, double t_min,
+                 double t_max, const ShadowOrigin& origin, OccluderHint* hint) {
+  if (hint == nullptr || hint->at.node < 0 || static_cast<std::size_t>(hint->at.node) >= bvh.nodes.size()) return false;
+  const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
+  if (leaf.count > 0 && hint->at.slot >= leaf.offset && hint->at.slot < leaf.offset + leaf.count &&
+      test.hits(leaf, t_min, t_max) && blocks(items, hint->at.slot, ray, t_min, t_max, origin)) {
+    ++hint->answered;
+    return true;
+  }
+  return false;
+}
+
 template <class Items>
 [[gnu::noinline]] bool occluded_in_bvh(const Items& items, const Bvh& bvh, const Ray& ray, double t_min, double t_max,
                                        const ShadowOrigin& origin, OccluderHint* hint) {
-  auto blocks = [&](std::int32_t slot) {
-    const PrimRef ref = items.ref(slot);
-    if (origin.skips(ref.kind, ref.index)) return false;
-    Hit hit;
-    hit.t = t_max;
-    return items.intersect(slot, ray, t_min, hit);
-  };
   const RayBoxTest test(ray);
-  if (hint != nullptr && hint->at.node >= 0 && static_cast<std::size_t>(hint->at.node) < bvh.nodes.size()) {
-    const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
-    if (leaf.count > 0 && hint->at.slot >= leaf.offset && hint->at.slot < leaf.offset + leaf.count &&
-        test.hits(leaf, t_min, t_max) && blocks(hint->at.slot)) {
-      ++hint->answered;
-      return true;
-    }
-  }
+  if (hint_blocks(items, bvh, ray, test, t_min, t_max, origin, hint)) return true;
   BvhSlot at;
-  const bool found = traverse<true>(bvh, test, t_min, t_max, [&](std::int32_t slot, double&) { return blocks(slot); }, &at);
+  const bool found = traverse<true>(
+      bvh, test, t_min, t_max,
+      [&](std::int32_t slot, double&) { return blocks(items, slot, ray, t_min, t_max, origin); }, &at);
   // Lit: forget the hint, so that rays in the light do not pay for trying it.
+  if (hint != nullptr) hint->at = at;
+  return found;
+}
+
+// occluded_in_bvh with the light's cells: the subtrees of the ray's cell walked instead of the
+// whole tree, which gives the same answer (light_buffer.h).
+template <class Items>
+[[gnu::noinline]] bool occluded_in_cells(const Items& items, const Bvh& bvh, const LightBuffer& cells, const Ray& ray,
+                                         double t_min, double t_max, const ShadowOrigin& origin, OccluderHint* hint) {
+  const RayBoxTest test(ray);
+  if (hint_blocks(items, bvh, ray, test, t_min, t_max, origin, hint)) return true;
+  BvhSlot at;
+  bool found = false;
+  const Vec3 inverse(test.inv_xy[0], test.inv_xy[1], test.inv_z);
+  for (const std::int32_t root : cells.subtrees_toward(ray.direction, inverse)) {
+    found = traverse<true>(
+        bvh, test, t_min, t_max,
+        [&](std::int32_t slot, double&) { return blocks(items, slot, ray, t_min, t_max, origin); }, &at, root);
+    if (found) break;
+  }
   if (hint != nullptr) hint->at = at;
   return found;
 }
@@ -152,7 +188,7 @@ void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a
 }
 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
-              OccluderHint* hint) {
+              OccluderHint* hint, const LightBuffer* cells) {
   const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
     if (origin.skips(kind_of<P>, i)) return false;
     Hit hit;
@@ -161,7 +197,10 @@ bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max
   });
   if (unbounded) return true;
   if (plan.bvh.empty()) return false;
-  return with_items(plan, [&](const auto& items) { return occluded_in_bvh(items, plan.bvh, ray, t_min, t_max, origin, hint); });
+  return with_items(plan, [&](const auto& items) {
+    if (cells != nullptr) return occluded_in_cells(items, plan.bvh, *cells, ray, t_min, t_max, origin, hint);
+    return occluded_in_bvh(items, plan.bvh, ray, t_min, t_max, origin, hint);
+  });
 }
 
 Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {

@@ -3,6 +3,7 @@ add_executable(renderer_tests
   shading_test.cpp
   render_test.cpp
   bvh_test.cpp
+  light_buffer_test.cpp
   mesh_test.cpp
   mesh_normal_test.cpp
   specialisation_test.cpp

@@ -21,7 +21,8 @@ namespace phong {
 namespace {
 
 constexpr CompileOptions kGeneric{
-    .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false};
+    .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false,
+    .light_buffers = false};
 
 ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
   return render(compile(s, s.output, options), {.threads = threads, .layers = true});
@@ -44,6 +45,7 @@ void expect_bits_equal(const FloatBuffer& generic, const FloatBuffer& specialise
 // comparison is between two different shading paths).
 struct Expect {
   bool specular = true, attenuation = true, shadows = true, cull_lights = false, one_kind = false;
+  bool light_buffers = true;  // where shadows: some light has a light buffer
 };
 
 void expect_identical_to_generic(const Scene& s, const Expect& expect) {
@@ -73,28 +75,29 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   ASSERT_TRUE(specialised_shading || expect.cull_lights || expect.shadows || expect.one_kind)
       << "the default options would take the generic path";
   std::vector<CompileOptions> specialised{CompileOptions{}};
-  auto alone = [](CompileOptions o) {
-    CompileOptions off = kGeneric;
-    off.specialise = o.specialise;
-    off.cull_lights = o.cull_lights;
-    off.occluder_hints = o.occluder_hints;
-    off.one_kind_items = o.one_kind_items;
-    off.ray_pairs = o.ray_pairs;
-    return off;
+  auto alone = [](bool CompileOptions::*on) {
+    CompileOptions o = kGeneric;
+    o.*on = true;
+    return o;
   };
-  if (specialised_shading) specialised.push_back(alone({.specialise = true, .cull_lights = false, .occluder_hints = false, .one_kind_items = false}));
-  if (expect.cull_lights) specialised.push_back(alone({.specialise = false, .cull_lights = true, .occluder_hints = false, .one_kind_items = false}));
-  if (expect.shadows) specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = true, .one_kind_items = false}));
-  if (expect.one_kind) specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = true}));
+  if (specialised_shading) specialised.push_back(alone(&CompileOptions::specialise));
+  if (expect.cull_lights) specialised.push_back(alone(&CompileOptions::cull_lights));
+  if (expect.shadows) specialised.push_back(alone(&CompileOptions::occluder_hints));
+  if (expect.one_kind) specialised.push_back(alone(&CompileOptions::one_kind_items));
   // Ray pairs: camera rays are traced two at a time for up to 4 samples a side (render.cpp).
   ASSERT_LE(plan.samples, 4) << "the scene's camera rays would not be traced in pairs";
-  specialised.push_back(alone({.specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = true}));
+  specialised.push_back(alone(&CompileOptions::ray_pairs));
+  const bool light_buffers =
+      std::any_of(plan.lights.begin(), plan.lights.end(), [](const LightPlan& l) { return !l.cells.empty(); });
+  ASSERT_EQ(light_buffers, expect.shadows && expect.light_buffers) << "the scene does not take the path under test";
+  if (light_buffers) specialised.push_back(alone(&CompileOptions::light_buffers));
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
     const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
                              (options.cull_lights ? "on" : "off") + ", hints " + (options.occluder_hints ? "on" : "off") +
                              ", one kind " + (options.one_kind_items ? "on" : "off") + ", ray pairs " +
-                             (options.ray_pairs ? "on" : "off");
+                             (options.ray_pairs ? "on" : "off") + ", light buffers " +
+                             (options.light_buffers ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
@@ -236,7 +239,7 @@ TEST(Specialisation, ItemsOfOneKindGiveTheGenericImage) {
     return std::holds_alternative<Sphere>(o.shape) || std::holds_alternative<Box>(o.shape);
   });
   test::add_triangle(s, {-2, -0.5, -2}, {-1, -0.2, -2}, {-2, 0.1, -1}, 0);
-  expect_identical_to_generic(s, {.attenuation = false, .one_kind = true});
+  expect_identical_to_generic(s, {.attenuation = false, .one_kind = true, .light_buffers = false});
 }
 
 // A shadow ray's own primitive (ShadowOrigin) is skipped by index on both item paths: a ray

@@ -1,0 +1,213 @@
+// The light buffer (renderer/light_buffer.h) must give every shadow ray the tree walk's answer:
+// checked on random scenes (every bounded kind, transformed, at large coordinates, lights inside
+// and at the corners of objects), on rays that graze box edges lying exactly on cell
+// boundaries, and directly on the cells (every direction through a leaf's box finds that leaf).
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "renderer/light_buffer.h"
+#include "renderer/shading.h"
+#include "renderer/trace.h"
+#include "scene_builder.h"
+
+namespace phong {
+namespace {
+
+// A random scene of `n` objects of every bounded kind (some rotated) around `offset`, with
+// point lights: at random places, at the centre of the first box (inside it), at the corner of
+// the second box, right at the surface of the first sphere, and far away.
+Scene random_scene(std::uint64_t seed, int n, Vec3 offset) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-4, 4), size(0.05, 1.2), unit(-1, 1);
+  Scene s;
+  const int m = test::add_material(s, Color(0.8), 0.1, 0.7, 0.3, 20);
+  test::add_plane(s, offset + Vec3(0, -5, 0), {0, 1, 0}, m);
+  std::vector<Box> boxes;
+  std::vector<Sphere> spheres;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 c = offset + Vec3(u(rng), u(rng), u(rng));
+    const double r = size(rng);
+    switch (i % 6) {
+      case 0: spheres.push_back(test::add_sphere(s, c, r, m)); break;
+      case 1: boxes.push_back(test::add_box(s, c - Vec3(r, 0.5 * r, r), c + Vec3(r, 0.7 * r, 0.3 * r), m)); break;
+      case 2:
+        test::add_triangle(s, c, c + Vec3(r, 0, 0.3 * r), c + Vec3(0.2 * r, r, unit(rng) * r), m);
+        break;
+      case 3: test::add_object(s, Cylinder{c, c + Vec3(unit(rng), unit(rng), unit(rng)) * r, 0.3 * r, i % 4 == 0}, m); break;
+      case 4: test::add_object(s, Cone{c, 0.5 * r, c + Vec3(0, r, unit(rng) * r), 0.1 * r, false}, m); break;
+      default:
+        test::add_box(s, Vec3(-r), Vec3(r), m);
+        test::last_object(s).transform = glm::translate(Mat4(1.0), c) *
+                                         glm::rotate(Mat4(1.0), 3 * unit(rng), glm::normalize(Vec3(unit(rng), 1, unit(rng))));
+        break;
+    }
+  }
+  for (int i = 0; i < 3; ++i) test::add_point_light(s, offset + Vec3(u(rng), u(rng), u(rng)));
+  if (!boxes.empty()) {
+    test::add_point_light(s, 0.5 * (boxes[0].min + boxes[0].max));
+    if (boxes.size() > 1) test::add_point_light(s, boxes[1].max);
+  }
+  if (!spheres.empty()) test::add_point_light(s, spheres[0].center + Vec3(spheres[0].radius, 0, 0));
+  test::add_point_light(s, offset + Vec3(300, 200, -100));
+  s.camera.position = offset + Vec3(0, 2, 12);
+  s.camera.look_at = offset;
+  s.output = {32, 24, 1};
+  return s;
+}
+
+// occluded() with the light's cells and without, for the shadow ray from P toward the light as
+// shading makes it (trace t in (ε, d − ε), L = (c − P) / d); counts each outcome.
+struct Tally {
+  int occluded = 0, lit = 0;
+};
+void expect_same_answer(const RenderPlan& plan, const LightPlan& light, const LightBuffer& cells, const Vec3& P,
+                        const ShadowOrigin& origin, Tally& tally, const char* what) {
+  const Vec3 to_light = light.position - P;
+  const double d = glm::length(to_light);
+  if (!(d > 0)) return;
+  const Ray ray{P, to_light / d};
+  const bool walk = occluded(plan, ray, plan.epsilon, d - plan.epsilon, origin);
+  const bool buffered = occluded(plan, ray, plan.epsilon, d - plan.epsilon, origin, nullptr, &cells);
+  ASSERT_EQ(buffered, walk) << what << ": P = (" << P.x << ", " << P.y << ", " << P.z << "), light at ("
+                            << light.position.x << ", " << light.position.y << ", " << light.position.z << ")";
+  ++(walk ? tally.occluded : tally.lit);
+}
+
+TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
+  Tally tally;
+  std::size_t listed = 0, cells_seen = 0, leaves_seen = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const Vec3 offset = seed % 3 == 0 ? Vec3(1e5, -2e5, 3e5) : Vec3(0);
+    const Scene s = random_scene(seed, 24 + static_cast<int>(seed) * 8, offset);
+    const RenderPlan plan = compile(s, s.output);
+    std::mt19937_64 rng(seed * 7919);
+    std::uniform_real_distribution<double> u(-6, 6), unit(-1, 1);
+    for (const LightPlan& light : plan.lights) {
+      ASSERT_FALSE(light.cells.empty()) << "seed " << seed << ": a shadow-casting point light without cells";
+      // Free points anywhere around.
+      for (int i = 0; i < 400; ++i)
+        expect_same_answer(plan, light, light.cells, offset + Vec3(u(rng), u(rng), u(rng)), {}, tally, "free point");
+      // Surface points, shadow rays leaving them as shading sends them.
+      for (int i = 0; i < 400; ++i) {
+        const Ray probe{offset + Vec3(u(rng), u(rng), 12), glm::normalize(Vec3(unit(rng), unit(rng), -1.5))};
+        const Hit hit = closest_hit(plan, probe, plan.epsilon);
+        if (!hit.found()) continue;
+        const Surface surface = surface_at(plan, probe, hit);
+        const Vec3 L = glm::normalize(light.position - surface.point);
+        expect_same_answer(plan, light, light.cells, surface.point, shadow_origin(hit, surface, L), tally,
+                           "surface point");
+      }
+      // Points on the lines from the light through the corners of every leaf's box, beyond it:
+      // rays that graze the boxes' edges.
+      for (const BvhNode& n : plan.bvh.nodes) {
+        if (n.count <= 0) continue;
+        for (int k = 0; k < 8; ++k) {
+          const Vec3 corner(k & 1 ? n.hi.x : n.lo.x, k & 2 ? n.hi.y : n.lo.y, k & 4 ? n.hi.z : n.lo.z);
+          expect_same_answer(plan, light, light.cells, light.position + (1.5 + 0.5 * unit(rng)) * (corner - light.position),
+                             {}, tally, "past a leaf's corner");
+        }
+      }
+      for (std::size_t c = 0; c < light.cells.cells(); ++c) listed += light.cells.subtrees_of(c).size();
+      cells_seen += light.cells.cells();
+    }
+    for (const BvhNode& n : plan.bvh.nodes) leaves_seen += n.count > 0;
+  }
+  // Both answers occur often, and the cells list far fewer subtrees than the tree has leaves
+  // (else the comparison proves little and the buffer saves nothing).
+  EXPECT_GT(tally.occluded, 5000);
+  EXPECT_GT(tally.lit, 5000);
+  EXPECT_LT(static_cast<double>(listed) / static_cast<double>(cells_seen), 3.0);
+  EXPECT_GT(leaves_seen / 12, 10u);
+}
+
+// Every direction from the light through a point of a leaf's box (its corners, the middles of
+// its edges and faces, random points) looks up a cell that lists that leaf or the root; where
+// the light is inside a box, every cell lists it or the root.
+TEST(LightBuffer, EveryDirectionThroughALeafsBoxListsIt) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const Scene s = random_scene(seed, 60, seed % 2 == 0 ? Vec3(-3e4, 1e4, 7e4) : Vec3(0));
+    const RenderPlan plan = compile(s, s.output);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> t01(0, 1);
+    for (const LightPlan& light : plan.lights) {
+      const LightBuffer& cells = light.cells;
+      ASSERT_FALSE(cells.empty());
+      for (std::size_t i = 0; i < plan.bvh.nodes.size(); ++i) {
+        const BvhNode& n = plan.bvh.nodes[i];
+        if (n.count <= 0) continue;
+        const Aabb b = n.bounds();
+        auto expect_listed = [&](const Vec3& q) {
+          const Vec3 d = q - light.position;
+          if (d == Vec3(0)) return;
+          const auto listed = cells.subtrees_of(cells.cell_of(d));
+          ASSERT_TRUE(std::find(listed.begin(), listed.end(), static_cast<std::int32_t>(i)) != listed.end() ||
+                      std::find(listed.begin(), listed.end(), 0) != listed.end())
+              << "seed " << seed << ": leaf " << i << " not listed for a direction through its box";
+        };
+        for (int k = 0; k < 27; ++k) {  // corners, edge and face middles, centre
+          const double w[3] = {0.5 * (k % 3), 0.5 * (k / 3 % 3), 0.5 * (k / 9)};
+          expect_listed(b.lo + Vec3(w[0], w[1], w[2]) * (b.hi - b.lo));
+        }
+        for (int k = 0; k < 20; ++k) expect_listed(b.lo + Vec3(t01(rng), t01(rng), t01(rng)) * (b.hi - b.lo));
+      }
+    }
+  }
+}
+
+// Boxes whose edges lie, seen from the light, exactly on the boundaries between cells (side 8:
+// u = −1 + k/4), and shadow rays from points on the lines through those edges, so that the ray
+// grazes the edge and the rounding of its direction decides which side of the boundary it looks
+// up: the cells must list the box on both sides.
+TEST(LightBuffer, RaysGrazingEdgesOnCellBoundaries) {
+  // The light at the origin; on face +x, the edge x = 4, y = 1 is at u = y/x = 0.25 and the
+  // edge x = 4, y = −2 at u = −0.5, both boundaries, and the z edges at v = 0.25, −0.5, 0.5.
+  // The last box's edge x = 49, y = 12.25 is at u = 0.25 too, but its direction's u, computed
+  // as 12.25 · (1/49), rounds below that, into the cell under the boundary.
+  ASSERT_LT(12.25 * (1.0 / 49), 0.25);
+  const std::vector<Box> boxes{{Vec3(2, 1, 1), Vec3(4, 3, 2)},
+                               {Vec3(4, -2, -2), Vec3(6, -1, 2)},
+                               {Vec3(-8, 2, -4), Vec3(-4, 4, -1)},  // face −x
+                               {Vec3(-1, 8, -2), Vec3(2, 10, 4)},   // face +y
+                               {Vec3(1, 12.25, 1), Vec3(49, 20, 2)}};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> t01(0, 1);
+  Tally tally;
+  for (const Box& b : boxes) {
+    // Each box alone, so that its leaf's box is the box itself.
+    Scene s;
+    test::add_box(s, b.min, b.max, test::add_material(s, Color(0.8), 0.1, 0.7, 0.0, 1));
+    test::add_point_light(s, Vec3(0));
+    s.camera.position = Vec3(0, 0, 60);
+    s.output = {8, 8, 1};
+    const RenderPlan plan = compile(s, s.output, {.light_buffers = false});
+    const LightPlan& light = plan.lights[0];
+    ASSERT_TRUE(light.cells.empty());
+    ASSERT_EQ(plan.bvh.nodes.size(), 1u);
+    const LightBuffer cells(plan.bvh, light.position, 8, plan.scene_size, 8, 1 << 20);
+    ASSERT_FALSE(cells.empty());
+    // Random points of each of the box's 12 edges: the edge's direction must find the box, and
+    // shadow rays from points on the lines from the light past them graze the edge.
+    for (int e = 0; e < 12; ++e) {
+      const int axis = e / 4, ua = (axis + 1) % 3, va = (axis + 2) % 3;
+      for (int k = 0; k < 200; ++k) {
+        Vec3 q;
+        q[axis] = b.min[axis] + t01(rng) * (b.max[axis] - b.min[axis]);
+        q[ua] = e & 1 ? b.max[ua] : b.min[ua];
+        q[va] = e & 2 ? b.max[va] : b.min[va];
+        ASSERT_EQ(cells.subtrees_of(cells.cell_of(q)).size(), 1u)
+            << "the box is not listed for the direction of (" << q.x << ", " << q.y << ", " << q.z << ")";
+        expect_same_answer(plan, light, cells, (1.2 + t01(rng)) * q, {}, tally, "grazing an edge");
+      }
+    }
+  }
+  EXPECT_GT(tally.occluded, 100);
+  EXPECT_GT(tally.lit, 100);
+}
+
+}  // namespace
+}  // namespace phong
