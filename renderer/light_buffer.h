@@ -38,41 +38,35 @@ class LightBuffer {
   int side() const { return side_; }
   std::size_t cells() const { return first_.empty() ? 0 : first_.size() - 1; }
   // The subtrees (node indices) to test for a shadow ray whose direction, from its point toward
-  // the light, is `to_light`, with `inverse` its components' reciprocals (as RayBoxTest holds
-  // them): the cell of −to_light, the direction from the light to the ray.
-  std::span<const std::int32_t> subtrees_toward(const Vec3& to_light, const Vec3& inverse) const {
-    return subtrees_of(cell_of(-to_light, inverse));
-  }
+  // the light, is `to_light`: the cell of −to_light, the direction from the light to the ray.
+  std::span<const std::int32_t> subtrees_toward(const Vec3& to_light) const { return subtrees_of(cell_of(-to_light)); }
   std::span<const std::int32_t> subtrees_of(std::size_t cell) const {
     return {nodes_.data() + first_[cell], nodes_.data() + first_[cell + 1]};
   }
   // The cell of a direction from the light (not zero, finite): the face of its largest
-  // component (the first of equal ones), then its position on that face.
-  std::size_t cell_of(const Vec3& from_light) const {
-    return cell_of(from_light, Vec3(1 / from_light.x, 1 / from_light.y, 1 / from_light.z));
-  }
-  // The same with the components' reciprocals given (their signs do not matter): the face's
-  // coordinates are the other two components times the largest one's reciprocal magnitude.
-  std::size_t cell_of(const Vec3& d, const Vec3& inverse) const {
+  // component (the first of equal ones), then its position on that face, the other two
+  // components over that one's magnitude.
+  std::size_t cell_of(const Vec3& d) const {
     const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
     int face;
-    double u, v, scale;
+    double u, v, major;
     if (ax >= ay && ax >= az) {
       face = d.x < 0;
-      scale = std::abs(inverse.x);
+      major = ax;
       u = d.y;
       v = d.z;
     } else if (ay >= az) {
       face = 2 + (d.y < 0);
-      scale = std::abs(inverse.y);
+      major = ay;
       u = d.z;
       v = d.x;
     } else {
       face = 4 + (d.z < 0);
-      scale = std::abs(inverse.z);
+      major = az;
       u = d.x;
       v = d.y;
     }
+    const double scale = 1 / major;
     const auto side = static_cast<std::size_t>(side_);
     return (static_cast<std::size_t>(face) * side + static_cast<std::size_t>(index(v * scale))) * side +
            static_cast<std::size_t>(index(u * scale));

@@ -119,12 +119,14 @@ template <class Items>
 template <class Items>
 [[gnu::noinline]] bool occluded_in_cells(const Items& items, const Bvh& bvh, const LightBuffer& cells, const Ray& ray,
                                          double t_min, double t_max, const ShadowOrigin& origin, OccluderHint* hint) {
+  const std::span<const std::int32_t> subtrees = cells.subtrees_toward(ray.direction);
+  // Most shadow rays meet nothing, and an empty cell tells so without the slab constants.
+  if (subtrees.empty() && (hint == nullptr || hint->at.node < 0)) return false;
   const RayBoxTest test(ray);
   if (hint_blocks(items, bvh, ray, test, t_min, t_max, origin, hint)) return true;
   BvhSlot at;
   bool found = false;
-  const Vec3 inverse(test.inv_xy[0], test.inv_xy[1], test.inv_z);
-  for (const std::int32_t root : cells.subtrees_toward(ray.direction, inverse)) {
+  for (const std::int32_t root : subtrees) {
     found = traverse<true>(
         bvh, test, t_min, t_max,
         [&](std::int32_t slot, double&) { return blocks(items, slot, ray, t_min, t_max, origin); }, &at, root);
