@@ -1,14 +1,37 @@
 // Building the light buffer's cells (see light_buffer.h for why testing a cell's leaves gives
 // the tree walk's answer).
+//
+// The bounds the padding rests on, with ε the double's epsilon, S the scene's size and M the
+// largest magnitude of the coordinates (the root box's and the light's). A shadow ray from
+// within the reach R = 100·S of the anchor has t below √3·R (below R toward a point light,
+// whose rays are looked up only up to that length), so where its line meets a leaf's
+// box within the slab test's widening (4ε·t) it lies within ~ε·(11·R + 4·M) of the box, the
+// rounding of its origin's coordinates included. Around a point light, a box farther than
+// `near` = 2·10⁻⁴·S + 10⁻⁶·M from it then holds the ray's direction to within ~10⁻⁹ (at least
+// ten times less than the 10⁻⁸ that would need): the face ranges are padded by 10⁻⁷. Along a
+// directional light the projections are off by ~ε·(10³·S + 4·M) at most (the plane's axes are
+// across the direction to a few ε): they are padded by 10⁻⁹·(S + M).
 #include "renderer/light_buffer.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace phong {
 
 namespace {
+
+constexpr double kReach = 100;      // rays from within kReach·S of the anchor use the cells
+constexpr double kPadFace = 1e-7;   // around a point light, on each face coordinate
+constexpr double kPadPlane = 1e-9;  // along a directional light, times S + M
+
+double largest(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+// M: the largest magnitude of the root box's and `point`'s coordinates.
+double magnitude(const Bvh& bvh, const Vec3& point) {
+  const Aabb root = bvh.nodes[0].bounds();
+  return std::max({largest(root.lo), largest(root.hi), largest(point)});
+}
 
 // A face of the cube: directions whose largest component (by magnitude) is on `axis`, with
 // that component's sign `negative`; positions on it are u = d[axis + 1] / |d[axis]| and
@@ -19,8 +42,18 @@ struct Face {
 };
 constexpr std::array<Face, 6> kFaces{{{0, false}, {0, true}, {1, false}, {1, true}, {2, false}, {2, true}}};
 
-// A box's cells on one face, both ends included; none where lo > hi.
-struct CellRange {
+// The leaves of the tree (node indices), in node order.
+std::vector<std::int32_t> leaves_of(const Bvh& bvh) {
+  std::vector<std::int32_t> leaves;
+  for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
+    if (bvh.nodes[i].count > 0) leaves.push_back(static_cast<std::int32_t>(i));
+  return leaves;
+}
+
+}  // namespace
+
+// Both ends included; none where lo > hi.
+struct LightBuffer::CellRange {
   int u_lo = 0, u_hi = -1, v_lo = 0, v_hi = -1;
   bool empty() const { return u_lo > u_hi || v_lo > v_hi; }
   std::size_t count() const {
@@ -28,91 +61,131 @@ struct CellRange {
   }
 };
 
-}  // namespace
-
-LightBuffer::LightBuffer(const Bvh& bvh, const Vec3& centre, int side, double scale, std::size_t max_leaves,
-                         std::size_t max_entries) {
-  if (bvh.empty() || side <= 0) return;
-  side_ = side;
-  half_side_ = 0.5 * side;
-  // Where the directions of a box's points are well-conditioned: a box that comes within
-  // `near` of the light is listed in every cell. Beyond it, the direction a shadow ray looks up
-  // and the directions of the points where its line meets the box (within the slab test's
-  // widening) differ by at most ~8ε·scale / near ≈ 1e-9 (ε the double's epsilon): the cells'
-  // ranges are padded by ten times that. A direction of face F has |d[axis]| ≥ |d| / √3, so the
-  // points of a box that are farther than `near` from the light and lie in F's directions have
-  // their face coordinate above near / 2: only those count.
-  const double near = 1e-6 * scale;
-  constexpr double kPad = 1e-8;
-
-  // The cells of leaf node n's box, per face (all of them where the box is near the light).
-  auto ranges_of = [&](const BvhNode& n, std::array<CellRange, 6>& out) {
-    const Aabb b = n.bounds();
-    const bool near_light = centre.x >= b.lo.x - near && centre.x <= b.hi.x + near && centre.y >= b.lo.y - near &&
-                            centre.y <= b.hi.y + near && centre.z >= b.lo.z - near && centre.z <= b.hi.z + near;
-    for (std::size_t f = 0; f < kFaces.size(); ++f) {
-      CellRange& r = out[f];
-      r = CellRange{};
-      if (near_light) {
-        r = {0, side_ - 1, 0, side_ - 1};
-        continue;
-      }
-      const int a = kFaces[f].axis, ua = (a + 1) % 3, va = (a + 2) % 3;
-      double x0 = kFaces[f].negative ? centre[a] - b.hi[a] : b.lo[a] - centre[a];
-      const double x1 = kFaces[f].negative ? centre[a] - b.lo[a] : b.hi[a] - centre[a];
-      if (!(x1 >= near / 2)) continue;  // none of the box's points is in this face's directions
-      x0 = std::max(x0, near / 2);
-      // Over x in [x0, x1] and y in [y0, y1], y / x is least at y0 / x0 or y0 / x1, greatest at
-      // y1 / x0 or y1 / x1.
-      auto range = [&](int axis, int& lo, int& hi) {
-        const double y0 = b.lo[axis] - centre[axis], y1 = b.hi[axis] - centre[axis];
-        const double r0 = std::min(y0 / x0, y0 / x1) - kPad, r1 = std::max(y1 / x0, y1 / x1) + kPad;
-        if (r0 > 1 || r1 < -1) return false;
-        lo = index(r0);
-        hi = index(r1);
-        return true;
-      };
-      CellRange c;
-      if (range(ua, c.u_lo, c.u_hi) && range(va, c.v_lo, c.v_hi)) r = c;
-    }
-  };
-
-  const std::size_t cells = kFaces.size() * static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
-  std::vector<std::int32_t> leaves;
-  std::vector<std::array<CellRange, 6>> ranges;
+LightBuffer LightBuffer::around_point(const Bvh& bvh, const Vec3& centre, int side, double size,
+                                      std::size_t max_leaves, std::size_t max_entries) {
+  LightBuffer b;
+  if (bvh.empty() || side <= 0) return b;
+  b.side_ = side;
+  b.origin_[0] = b.origin_[1] = -1;
+  b.per_unit_[0] = b.per_unit_[1] = 0.5 * side;
+  b.anchor_ = centre;
+  b.reach_ = kReach * size;
+  // A direction of face F has |d[axis]| ≥ |d| / √3, so the points of a box that are farther
+  // than `near` from the light and lie in F's directions have their face coordinate above
+  // near / 2: only those count.
+  const double near = 2e-4 * size + 1e-6 * magnitude(bvh, centre);
+  const std::vector<std::int32_t> leaves = leaves_of(bvh);
+  std::vector<CellRange> ranges(leaves.size() * kFaces.size());
   std::size_t entries = 0;
-  for (std::size_t i = 0; i < bvh.nodes.size(); ++i) {
-    if (bvh.nodes[i].count <= 0) continue;
-    leaves.push_back(static_cast<std::int32_t>(i));
-    ranges_of(bvh.nodes[i], ranges.emplace_back());
-    for (const CellRange& r : ranges.back()) entries += r.count();
-    if (entries > max_entries) {
-      side_ = 0;
-      half_side_ = 0;
-      return;
+  for (std::size_t l = 0; l < leaves.size(); ++l) {
+    const Aabb box = bvh.nodes[static_cast<std::size_t>(leaves[l])].bounds();
+    const bool near_light = centre.x >= box.lo.x - near && centre.x <= box.hi.x + near &&
+                            centre.y >= box.lo.y - near && centre.y <= box.hi.y + near &&
+                            centre.z >= box.lo.z - near && centre.z <= box.hi.z + near;
+    for (std::size_t f = 0; f < kFaces.size(); ++f) {
+      CellRange& r = ranges[l * kFaces.size() + f];
+      if (near_light) {
+        r = {0, side - 1, 0, side - 1};
+      } else {
+        const int a = kFaces[f].axis;
+        double x0 = kFaces[f].negative ? centre[a] - box.hi[a] : box.lo[a] - centre[a];
+        const double x1 = kFaces[f].negative ? centre[a] - box.lo[a] : box.hi[a] - centre[a];
+        if (!(x1 >= near / 2)) continue;  // none of the box's points is in this face's directions
+        x0 = std::max(x0, near / 2);
+        // Over x in [x0, x1] and y in [y0, y1], y / x is least at y0 / x0 or y0 / x1, greatest
+        // at y1 / x0 or y1 / x1.
+        auto range = [&](int axis, int which, int& lo, int& hi) {
+          const double y0 = box.lo[axis] - centre[axis], y1 = box.hi[axis] - centre[axis];
+          const double r0 = std::min(y0 / x0, y0 / x1) - kPadFace, r1 = std::max(y1 / x0, y1 / x1) + kPadFace;
+          if (r0 > 1 || r1 < -1) return false;
+          lo = b.index(r0, which);
+          hi = b.index(r1, which);
+          return true;
+        };
+        CellRange c;
+        if (range((a + 1) % 3, 0, c.u_lo, c.u_hi) && range((a + 2) % 3, 1, c.v_lo, c.v_hi)) r = c;
+      }
+      entries += r.count();
     }
+    if (entries > max_entries) return LightBuffer();
   }
-  std::vector<std::uint32_t> count(cells, 0);
-  auto for_each_cell = [&](const std::array<CellRange, 6>& rs, auto&& f) {
-    for (std::size_t face = 0; face < rs.size(); ++face) {
-      const CellRange& r = rs[face];
-      for (int v = r.v_lo; v <= r.v_hi; ++v)
-        for (int u = r.u_lo; u <= r.u_hi; ++u)
-          f((face * static_cast<std::size_t>(side) + static_cast<std::size_t>(v)) * static_cast<std::size_t>(side) +
-            static_cast<std::size_t>(u));
+  b.fill(leaves, ranges, static_cast<int>(kFaces.size()), max_leaves);
+  return b;
+}
+
+LightBuffer LightBuffer::along_direction(const Bvh& bvh, const Vec3& to_light, int side, double size,
+                                         std::size_t max_leaves, std::size_t max_entries) {
+  LightBuffer b;
+  if (bvh.empty() || side <= 0) return b;
+  b.parallel_ = true;
+  b.side_ = side;
+  // Two unit vectors across the direction: from the axis it is least along.
+  const Vec3 a = glm::abs(to_light);
+  const Vec3 axis = a.x <= a.y && a.x <= a.z ? Vec3(1, 0, 0) : (a.y <= a.z ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
+  b.u_axis_ = glm::normalize(glm::cross(to_light, axis));
+  b.v_axis_ = glm::normalize(glm::cross(to_light, b.u_axis_));
+  const double pad = kPadPlane * (size + magnitude(bvh, Vec3(0)));
+  // A box's projection: the least and greatest of its corners' (a box projects into the hull of
+  // its corners), padded.
+  auto projection = [&](const Aabb& box, double lo[2], double hi[2]) {
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = std::numeric_limits<double>::infinity();
+      hi[k] = -lo[k];
+    }
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner(c & 1 ? box.hi.x : box.lo.x, c & 2 ? box.hi.y : box.lo.y, c & 4 ? box.hi.z : box.lo.z);
+      const double x[2] = {glm::dot(corner, b.u_axis_), glm::dot(corner, b.v_axis_)};
+      for (int k = 0; k < 2; ++k) {
+        lo[k] = std::min(lo[k], x[k] - pad);
+        hi[k] = std::max(hi[k], x[k] + pad);
+      }
     }
   };
-  for (const auto& rs : ranges) for_each_cell(rs, [&](std::size_t c) { ++count[c]; });
+  const Aabb root = bvh.nodes[0].bounds();
+  double lo[2], hi[2];
+  projection(root, lo, hi);
+  for (int k = 0; k < 2; ++k) {
+    b.origin_[k] = lo[k];
+    b.per_unit_[k] = side / (hi[k] - lo[k]);
+  }
+  b.anchor_ = 0.5 * (root.lo + root.hi);
+  b.reach_ = kReach * size;
+  const std::vector<std::int32_t> leaves = leaves_of(bvh);
+  std::vector<CellRange> ranges(leaves.size());
+  std::size_t entries = 0;
+  for (std::size_t l = 0; l < leaves.size(); ++l) {
+    projection(bvh.nodes[static_cast<std::size_t>(leaves[l])].bounds(), lo, hi);
+    ranges[l] = {b.index(lo[0], 0), b.index(hi[0], 0), b.index(lo[1], 1), b.index(hi[1], 1)};
+    entries += ranges[l].count();
+    if (entries > max_entries) return LightBuffer();
+  }
+  b.fill(leaves, ranges, 1, max_leaves);
+  return b;
+}
+
+void LightBuffer::fill(const std::vector<std::int32_t>& leaves, const std::vector<CellRange>& ranges, int faces,
+                       std::size_t max_leaves) {
+  const std::size_t cells = static_cast<std::size_t>(faces) * static_cast<std::size_t>(side_) *
+                            static_cast<std::size_t>(side_);
+  auto for_each_cell = [&](std::size_t leaf, auto&& f) {
+    for (int face = 0; face < faces; ++face) {
+      const CellRange& r = ranges[leaf * static_cast<std::size_t>(faces) + static_cast<std::size_t>(face)];
+      for (int v = r.v_lo; v <= r.v_hi; ++v)
+        for (int u = r.u_lo; u <= r.u_hi; ++u) f(cell(face, u, v));
+    }
+  };
+  std::vector<std::uint32_t> count(cells, 0);
+  for (std::size_t l = 0; l < leaves.size(); ++l) for_each_cell(l, [&](std::size_t c) { ++count[c]; });
   // A cell of too many leaves lists the root alone.
   first_.assign(cells + 1, 0);
   for (std::size_t c = 0; c < cells; ++c) first_[c + 1] = first_[c] + (count[c] > max_leaves ? 1u : count[c]);
   nodes_.resize(first_[cells]);
   std::vector<std::uint32_t> next(first_.begin(), first_.end() - 1);
   for (std::size_t c = 0; c < cells; ++c)
-    if (count[c] > max_leaves) nodes_[next[c]++] = 0;
-  for (std::size_t i = 0; i < leaves.size(); ++i)
-    for_each_cell(ranges[i], [&](std::size_t c) {
-      if (count[c] <= max_leaves) nodes_[next[c]++] = leaves[i];
+    if (count[c] > max_leaves) nodes_[next[c]++] = kRoot;
+  for (std::size_t l = 0; l < leaves.size(); ++l)
+    for_each_cell(l, [&](std::size_t c) {
+      if (count[c] <= max_leaves) nodes_[next[c]++] = leaves[l];
     });
 }
 

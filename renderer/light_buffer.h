@@ -1,23 +1,31 @@
 // The light buffer (Haines and Greenberg, "The Light Buffer: A Shadow-Testing Accelerator",
-// 1986): a cube of direction cells around a point light, each listing the BVH leaves whose box
-// some direction of the cell meets. A shadow ray runs from its point straight at the light, so
-// every point of it lies in one direction from the light: only the leaves of that direction's
-// cell can hold its occluder, and they are tested instead of walking the tree from the root.
+// 1986): for a point light, a cube of direction cells around it, each listing the BVH leaves
+// whose box some direction of the cell meets. A shadow ray runs from its point straight at the
+// light, so every point of it lies in one direction from the light: only the leaves of that
+// direction's cell can hold its occluder, and they are tested instead of walking the tree from
+// the root. For a directional light, the same over a grid across its direction: a shadow ray
+// lies on one line along it, and the cell its origin projects into lists every leaf whose box
+// the cell's lines meet.
 //
 // Exact: the answer is the walk's. The walk finds an occluder only in a leaf whose box the ray
-// passes (the widened slab test), and every such box is listed in the ray's cell (the cells'
-// ranges are padded far beyond the rounding of the ray's direction and of the slab test, and a
-// box within a small distance of the light, where directions are ill-conditioned, is listed
-// everywhere). Each listed leaf is tested as the walk tests it: its box with the ray's slab test
-// first, then its items; as the ancestors' boxes hold the leaf's and the slab test is monotone
-// in the box, the walk reaches every leaf that passes. A cell that would list more than a few
-// leaves lists the root instead, i.e. its rays walk the whole tree.
+// passes (the widened slab test), and every such box is listed in the ray's cell: the cells'
+// ranges are padded far beyond the rounding of the lookup and of the slab test for any ray
+// whose origin lies within the cells' reach (a distance from the light, or from the scene for a
+// directional light); a ray from farther away walks the whole tree. A box within a small
+// distance of a point light, where directions are ill-conditioned, is listed everywhere. Each
+// listed leaf is tested as the walk tests it: its box with the ray's slab test first, then its
+// items; as the ancestors' boxes hold the leaf's and the slab test is monotone in the box, the
+// walk reaches every leaf that passes. A cell that would list more than a few leaves lists the
+// root instead, i.e. its rays walk the whole tree.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "renderer/bvh.h"
 
@@ -26,26 +34,41 @@ namespace phong {
 class LightBuffer {
  public:
   LightBuffer() = default;
-  // Cells of `side` × `side` on each cube face around `centre`, over the leaves of `bvh`.
-  // `scale` bounds the magnitude of the coordinates the rays and boxes are computed at (the
-  // scene's size plus the light's distance from the origin). A cell lists at most
-  // `max_leaves` leaves, else the root. Left empty (every ray walks the tree) where the
-  // leaves' cells would add up to more than `max_entries`.
-  LightBuffer(const Bvh& bvh, const Vec3& centre, int side, double scale, std::size_t max_leaves,
-              std::size_t max_entries);
+  // A point light at `centre`: `side` × `side` cells on each face of the cube, over the leaves
+  // of `bvh`. `size`: the scene's (RenderPlan::scene_size, which spans the objects, the camera
+  // and the point lights); the cells hold for rays from within 100 sizes of the light. A cell
+  // lists at most `max_leaves` leaves, else the root. Left empty (every ray walks the tree)
+  // where the leaves' cells would add up to more than `max_entries`.
+  static LightBuffer around_point(const Bvh& bvh, const Vec3& centre, int side, double size, std::size_t max_leaves,
+                                  std::size_t max_entries);
+  // A directional light whose shadow rays run along `to_light` (unit): `side` × `side` cells
+  // over the root box's projection on the plane across it, for rays from within 100 sizes of
+  // the root box's middle; the rest as above.
+  static LightBuffer along_direction(const Bvh& bvh, const Vec3& to_light, int side, double size,
+                                     std::size_t max_leaves, std::size_t max_entries);
 
   bool empty() const { return side_ == 0; }
   int side() const { return side_; }
   std::size_t cells() const { return first_.empty() ? 0 : first_.size() - 1; }
-  // The subtrees (node indices) to test for a shadow ray whose direction, from its point toward
-  // the light, is `to_light`: the cell of −to_light, the direction from the light to the ray.
-  std::span<const std::int32_t> subtrees_toward(const Vec3& to_light) const { return subtrees_of(cell_of(-to_light)); }
+
+  // The subtrees (node indices) to walk for a shadow ray toward the light (its direction the
+  // unit vector toward it, t up to t_max): its cell's, or the root alone where its origin lies
+  // beyond the cells' reach (for a point light, where the ray is longer than that).
+  std::span<const std::int32_t> subtrees_for(const Ray& ray, double t_max) const {
+    if (!parallel_) {
+      if (!(t_max <= reach_)) return {&kRoot, 1};
+      return subtrees_of(cell_of(-ray.direction));
+    }
+    const Vec3 offset = glm::abs(ray.origin - anchor_);
+    if (!(std::max({offset.x, offset.y, offset.z}) <= reach_)) return {&kRoot, 1};
+    return subtrees_of(cell_at(ray.origin));
+  }
   std::span<const std::int32_t> subtrees_of(std::size_t cell) const {
     return {nodes_.data() + first_[cell], nodes_.data() + first_[cell + 1]};
   }
-  // The cell of a direction from the light (not zero, finite): the face of its largest
-  // component (the first of equal ones), then its position on that face, the other two
-  // components over that one's magnitude.
+  // Around a point light, the cell of a direction from the light (not zero, finite): the face
+  // of its largest component (the first of equal ones), then its position on that face, the
+  // other two components over that one's magnitude.
   std::size_t cell_of(const Vec3& d) const {
     const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
     int face;
@@ -67,24 +90,43 @@ class LightBuffer {
       v = d.y;
     }
     const double scale = 1 / major;
-    const auto side = static_cast<std::size_t>(side_);
-    return (static_cast<std::size_t>(face) * side + static_cast<std::size_t>(index(v * scale))) * side +
-           static_cast<std::size_t>(index(u * scale));
+    return cell(face, index(u * scale, 0), index(v * scale, 1));
+  }
+  // Along a directional light, the cell of a point: where it projects on the plane across the
+  // light's direction.
+  std::size_t cell_at(const Vec3& p) const {
+    return cell(0, index(glm::dot(p, u_axis_), 0), index(glm::dot(p, v_axis_), 1));
   }
   // Memory held, for --stats.
   std::size_t bytes() const { return first_.size() * sizeof(std::uint32_t) + nodes_.size() * sizeof(std::int32_t); }
 
  private:
-  // The cell row or column of a position u on a face (u in [−1, 1] for a direction of the face;
-  // any u, NaN too, maps to some cell): monotone in u, so a range of u maps to a range of cells.
-  int index(double u) const {
-    u = u > -2 ? (u < 2 ? u : 2) : -2;
-    const int i = static_cast<int>((u + 1) * half_side_);
+  static constexpr std::int32_t kRoot = 0;
+  struct CellRange;  // a leaf's cells on one face (light_buffer.cpp)
+
+  std::size_t cell(int face, int u, int v) const {
+    const auto side = static_cast<std::size_t>(side_);
+    return (static_cast<std::size_t>(face) * side + static_cast<std::size_t>(v)) * side + static_cast<std::size_t>(u);
+  }
+  // The cell column (axis 0) or row (axis 1) of a face coordinate (any value, NaN too, maps to
+  // one): monotone in it, so a range of coordinates maps to a range of cells.
+  int index(double x, int axis) const {
+    double c = (x - origin_[axis]) * per_unit_[axis];
+    c = c > -1 ? (c < side_ ? c : side_) : -1;
+    const int i = static_cast<int>(c);
     return i < 0 ? 0 : (i < side_ ? i : side_ - 1);
   }
+  // The cells from each leaf's face ranges (`faces` per leaf, in the leaves' order).
+  void fill(const std::vector<std::int32_t>& leaves, const std::vector<CellRange>& ranges, int faces,
+            std::size_t max_leaves);
 
+  bool parallel_ = false;
   int side_ = 0;
-  double half_side_ = 0;
+  // A face coordinate's cell is (x − origin) · per_unit; around a point light x is in [−1, 1].
+  double origin_[2] = {0, 0}, per_unit_[2] = {0, 0};
+  Vec3 u_axis_{0}, v_axis_{0};  // a directional light's plane: two unit vectors across it
+  Vec3 anchor_{0};              // the light, or the middle of the scene for a directional one
+  double reach_ = 0;  // the cells hold for rays from within this of anchor_ (max-norm; a point light's: length)
   std::vector<std::uint32_t> first_;  // cell c lists nodes_[first_[c], first_[c + 1])
   std::vector<std::int32_t> nodes_;
 };

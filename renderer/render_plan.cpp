@@ -145,8 +145,8 @@ void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
   plan.epsilon = kEpsilonRelative * plan.scene_size;
 }
 
-// Light buffers for the shadow-casting point lights (light_buffer.h), built on the pool's
-// threads a light at a time. Chosen on the bench scenes (trace_bench, 1 thread): 64, 96 or 128
+// Light buffers for the shadow-casting lights (light_buffer.h), built on the pool's threads a
+// light at a time. Chosen on the bench scenes (trace_bench, 1 thread): 64, 96 or 128
 // cells a side and 4 to 32 leaves a cell trace field-87, spheres100 and growth-spheres-10000
 // within 2 % of one another, 16 a side 10 % slower. Meshes gain nothing: a cell over a surface
 // holds too many small leaves (mesh-1.3M: 1 % faster trace for twice the build; a 20 k-triangle
@@ -169,18 +169,29 @@ void build_light_buffers(RenderPlan& plan, WorkerPool* pool) {
   if (items == plan.of<TrianglePrim>().size()) return;  // meshes alone: as for big meshes, below
   std::vector<LightPlan*> lights;
   for (LightPlan& l : plan.lights)
-    if (l.type == LightType::point && l.shadows) lights.push_back(&l);
+    if (l.shadows) lights.push_back(&l);
   if (leaves < kMinLeaves || leaves > kMaxLeaves || lights.empty()) return;
+  // A point light's cube has 6 faces of side², a directional light's plane (2·side)².
   int side = kSide;
-  auto cells = [&] { return 6 * static_cast<std::size_t>(side) * static_cast<std::size_t>(side); };
-  while (side > 4 && cells() * lights.size() > kMaxCells) side /= 2;
+  auto cells = [&](const LightPlan& l) {
+    return (l.type == LightType::point ? 6 : 4) * static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
+  };
+  auto all_cells = [&] {
+    std::size_t n = 0;
+    for (const LightPlan* l : lights) n += cells(*l);
+    return n;
+  };
+  while (side > 4 && all_cells() > kMaxCells) side /= 2;
   std::atomic<std::size_t> next{0};
   auto build = [&] {
     for (std::size_t i = next++; i < lights.size(); i = next++) {
       LightPlan& l = *lights[i];
-      const Vec3& c = l.position;
-      const double scale = plan.scene_size + 2 * std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z)});
-      l.cells = LightBuffer(plan.bvh, c, side, scale, kMaxLeavesPerCell, kMaxEntriesPerCell * cells());
+      const std::size_t max_entries = kMaxEntriesPerCell * cells(l);
+      l.cells = l.type == LightType::point ? LightBuffer::around_point(plan.bvh, l.position, side, plan.scene_size,
+                                                                       kMaxLeavesPerCell, max_entries)
+                                           : LightBuffer::along_direction(plan.bvh, l.to_light, 2 * side,
+                                                                          plan.scene_size, kMaxLeavesPerCell,
+                                                                          max_entries);
     }
   };
   if (pool != nullptr && lights.size() > 1) pool->run(build);

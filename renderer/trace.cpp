@@ -119,7 +119,7 @@ template <class Items>
 template <class Items>
 [[gnu::noinline]] bool occluded_in_cells(const Items& items, const Bvh& bvh, const LightBuffer& cells, const Ray& ray,
                                          double t_min, double t_max, const ShadowOrigin& origin, OccluderHint* hint) {
-  const std::span<const std::int32_t> subtrees = cells.subtrees_toward(ray.direction);
+  const std::span<const std::int32_t> subtrees = cells.subtrees_for(ray, t_max);
   // Most shadow rays meet nothing, and an empty cell tells so without the slab constants.
   if (subtrees.empty() && (hint == nullptr || hint->at.node < 0)) return false;
   const RayBoxTest test(ray);

@@ -43,9 +43,9 @@ struct OccluderHint {
 
 // True if something lies on the ray at t in (t_min, t_max). With a hint: tried before the tree
 // walk, and then set to the occluder the walk finds, or to none when the ray is not occluded.
-// With `cells`, the light buffer of the point light the ray runs straight at (its direction
-// the unit vector toward it): only the subtrees of the ray's cell are walked, which gives the
-// same answer (light_buffer.h).
+// With `cells`, the light buffer of the light the ray runs straight at (its direction the unit
+// vector toward it): only the subtrees of the ray's cell are walked, which gives the same
+// answer (light_buffer.h).
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
               OccluderHint* hint = nullptr, const LightBuffer* cells = nullptr);
 

@@ -1,9 +1,11 @@
 // The light buffer (renderer/light_buffer.h) must give every shadow ray the tree walk's answer:
-// checked on random scenes (every bounded kind, transformed, at large coordinates, lights inside
-// and at the corners of objects), on rays that graze box edges lying exactly on cell
-// boundaries, and directly on the cells (every direction through a leaf's box finds that leaf).
+// checked on random scenes (every bounded kind, transformed, at large coordinates, point lights
+// inside and at the corners of objects, directional lights, rays from far away), on rays that
+// graze box edges lying exactly on cell boundaries, and directly on the cells (every direction
+// through a leaf's box, or every line along a directional light, finds that leaf).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -19,8 +21,9 @@ namespace phong {
 namespace {
 
 // A random scene of `n` objects of every bounded kind (some rotated) around `offset`, with
-// point lights: at random places, at the centre of the first box (inside it), at the corner of
-// the second box, right at the surface of the first sphere, and far away.
+// point lights at random places, at the centre of the first box (inside it), at the corner of
+// the second box, right at the surface of the first sphere, and far away; and two directional
+// lights, one of them along an axis.
 Scene random_scene(std::uint64_t seed, int n, Vec3 offset) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-4, 4), size(0.05, 1.2), unit(-1, 1);
@@ -54,6 +57,8 @@ Scene random_scene(std::uint64_t seed, int n, Vec3 offset) {
   }
   if (!spheres.empty()) test::add_point_light(s, spheres[0].center + Vec3(spheres[0].radius, 0, 0));
   test::add_point_light(s, offset + Vec3(300, 200, -100));
+  test::add_directional_light(s, Vec3(unit(rng), -1, unit(rng)));
+  test::add_directional_light(s, Vec3(0, 0, -1));
   s.camera.position = offset + Vec3(0, 2, 12);
   s.camera.look_at = offset;
   s.output = {32, 24, 1};
@@ -61,18 +66,24 @@ Scene random_scene(std::uint64_t seed, int n, Vec3 offset) {
 }
 
 // occluded() with the light's cells and without, for the shadow ray from P toward the light as
-// shading makes it (trace t in (ε, d − ε), L = (c − P) / d); counts each outcome.
+// shading makes it (t in (ε, d − ε), L = (c − P) / d; for a directional light, t in (ε, ∞));
+// counts each outcome.
 struct Tally {
   int occluded = 0, lit = 0;
 };
 void expect_same_answer(const RenderPlan& plan, const LightPlan& light, const LightBuffer& cells, const Vec3& P,
                         const ShadowOrigin& origin, Tally& tally, const char* what) {
-  const Vec3 to_light = light.position - P;
-  const double d = glm::length(to_light);
-  if (!(d > 0)) return;
-  const Ray ray{P, to_light / d};
-  const bool walk = occluded(plan, ray, plan.epsilon, d - plan.epsilon, origin);
-  const bool buffered = occluded(plan, ray, plan.epsilon, d - plan.epsilon, origin, nullptr, &cells);
+  Ray ray{P, light.to_light};
+  double t_max = std::numeric_limits<double>::infinity();
+  if (light.type == LightType::point) {
+    const Vec3 to_light = light.position - P;
+    const double d = glm::length(to_light);
+    if (!(d > 0)) return;
+    ray.direction = to_light / d;
+    t_max = d - plan.epsilon;
+  }
+  const bool walk = occluded(plan, ray, plan.epsilon, t_max, origin);
+  const bool buffered = occluded(plan, ray, plan.epsilon, t_max, origin, nullptr, &cells);
   ASSERT_EQ(buffered, walk) << what << ": P = (" << P.x << ", " << P.y << ", " << P.z << "), light at ("
                             << light.position.x << ", " << light.position.y << ", " << light.position.z << ")";
   ++(walk ? tally.occluded : tally.lit);
@@ -98,7 +109,7 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
         const Hit hit = closest_hit(plan, probe, plan.epsilon);
         if (!hit.found()) continue;
         const Surface surface = surface_at(plan, probe, hit);
-        const Vec3 L = glm::normalize(light.position - surface.point);
+        const Vec3 L = light.type == LightType::point ? glm::normalize(light.position - surface.point) : light.to_light;
         expect_same_answer(plan, light, light.cells, surface.point, shadow_origin(hit, surface, L), tally,
                            "surface point");
       }
@@ -108,9 +119,21 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
         if (n.count <= 0) continue;
         for (int k = 0; k < 8; ++k) {
           const Vec3 corner(k & 1 ? n.hi.x : n.lo.x, k & 2 ? n.hi.y : n.lo.y, k & 4 ? n.hi.z : n.lo.z);
-          expect_same_answer(plan, light, light.cells, light.position + (1.5 + 0.5 * unit(rng)) * (corner - light.position),
-                             {}, tally, "past a leaf's corner");
+          const Vec3 P = light.type == LightType::point
+                             ? light.position + (1.5 + 0.5 * unit(rng)) * (corner - light.position)
+                             : corner - (0.5 + 8 * (unit(rng) + 1)) * light.to_light;
+          expect_same_answer(plan, light, light.cells, P, {}, tally, "past a leaf's corner");
         }
+      }
+      // Points beyond the cells' reach (10³ scene sizes): their rays walk the whole tree.
+      for (int i = 0; i < 50; ++i) {
+        const Vec3 far = offset + 1e6 * plan.scene_size * glm::normalize(Vec3(unit(rng), unit(rng), unit(rng)));
+        const Ray ray{far, light.type == LightType::point ? glm::normalize(light.position - far) : light.to_light};
+        const auto listed = light.cells.subtrees_for(ray, light.type == LightType::point
+                                                              ? glm::length(light.position - far) - plan.epsilon
+                                                              : std::numeric_limits<double>::infinity());
+        ASSERT_TRUE(listed.size() == 1 && listed[0] == 0) << "a ray from beyond the reach must walk the tree";
+        expect_same_answer(plan, light, light.cells, far, {}, tally, "from far away");
       }
       for (std::size_t c = 0; c < light.cells.cells(); ++c) listed += light.cells.subtrees_of(c).size();
       cells_seen += light.cells.cells();
@@ -126,8 +149,9 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
 }
 
 // Every direction from the light through a point of a leaf's box (its corners, the middles of
-// its edges and faces, random points) looks up a cell that lists that leaf or the root; where
-// the light is inside a box, every cell lists it or the root.
+// its edges and faces, random points), or every line along a directional light through one,
+// looks up a cell that lists that leaf or the root; where a point light is inside a box, every
+// cell lists it or the root.
 TEST(LightBuffer, EveryDirectionThroughALeafsBoxListsIt) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const Scene s = random_scene(seed, 60, seed % 2 == 0 ? Vec3(-3e4, 1e4, 7e4) : Vec3(0));
@@ -141,10 +165,14 @@ TEST(LightBuffer, EveryDirectionThroughALeafsBoxListsIt) {
         const BvhNode& n = plan.bvh.nodes[i];
         if (n.count <= 0) continue;
         const Aabb b = n.bounds();
+        // Around a point light, the direction from it through q; along a directional light, the
+        // lines through q, looked up from points before and beyond it.
         auto expect_listed = [&](const Vec3& q) {
           const Vec3 d = q - light.position;
-          if (d == Vec3(0)) return;
-          const auto listed = cells.subtrees_of(cells.cell_of(d));
+          if (light.type == LightType::point && d == Vec3(0)) return;
+          const double s = 20 * t01(rng) - 10;
+          const auto listed = cells.subtrees_of(light.type == LightType::point ? cells.cell_of(d)
+                                                                              : cells.cell_at(q + s * light.to_light));
           ASSERT_TRUE(std::find(listed.begin(), listed.end(), static_cast<std::int32_t>(i)) != listed.end() ||
                       std::find(listed.begin(), listed.end(), 0) != listed.end())
               << "seed " << seed << ": leaf " << i << " not listed for a direction through its box";
@@ -188,7 +216,7 @@ TEST(LightBuffer, RaysGrazingEdgesOnCellBoundaries) {
     const LightPlan& light = plan.lights[0];
     ASSERT_TRUE(light.cells.empty());
     ASSERT_EQ(plan.bvh.nodes.size(), 1u);
-    const LightBuffer cells(plan.bvh, light.position, 8, plan.scene_size, 8, 1 << 20);
+    const LightBuffer cells = LightBuffer::around_point(plan.bvh, light.position, 8, plan.scene_size, 8, 1 << 20);
     ASSERT_FALSE(cells.empty());
     // Random points of each of the box's 12 edges: the edge's direction must find the box, and
     // shadow rays from points on the lines from the light past them graze the edge.
