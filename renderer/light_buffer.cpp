@@ -1,4 +1,4 @@
-// Building the light buffer's cells (see light_buffer.h for why testing a cell's leaves gives
+// Building the light buffer's cells (see light_buffer.h for why walking a cell's subtrees gives
 // the tree walk's answer).
 //
 // The bounds the padding rests on, with ε the double's epsilon, S the scene's size and M the
@@ -42,14 +42,6 @@ struct Face {
 };
 constexpr std::array<Face, 6> kFaces{{{0, false}, {0, true}, {1, false}, {1, true}, {2, false}, {2, true}}};
 
-// The leaves of the tree (node indices), in node order.
-std::vector<std::int32_t> leaves_of(const Bvh& bvh) {
-  std::vector<std::int32_t> leaves;
-  for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
-    if (bvh.nodes[i].count > 0) leaves.push_back(static_cast<std::int32_t>(i));
-  return leaves;
-}
-
 }  // namespace
 
 // Both ends included; none where lo > hi.
@@ -61,61 +53,56 @@ struct LightBuffer::CellRange {
   }
 };
 
-LightBuffer LightBuffer::around_point(const Bvh& bvh, const Vec3& centre, int side, double size,
-                                      std::size_t max_leaves, std::size_t max_entries) {
+LightBuffer LightBuffer::around_point(const Bvh& bvh, const Vec3& centre, const Sizes& sizes) {
   LightBuffer b;
+  const int side = sizes.side;
   if (bvh.empty() || side <= 0) return b;
   b.side_ = side;
   b.origin_[0] = b.origin_[1] = -1;
   b.per_unit_[0] = b.per_unit_[1] = 0.5 * side;
   b.anchor_ = centre;
-  b.reach_ = kReach * size;
+  b.reach_ = kReach * sizes.scene;
   // A direction of face F has |d[axis]| ≥ |d| / √3, so the points of a box that are farther
   // than `near` from the light and lie in F's directions have their face coordinate above
   // near / 2: only those count.
-  const double near = 2e-4 * size + 1e-6 * magnitude(bvh, centre);
-  const std::vector<std::int32_t> leaves = leaves_of(bvh);
-  std::vector<CellRange> ranges(leaves.size() * kFaces.size());
-  std::size_t entries = 0;
-  for (std::size_t l = 0; l < leaves.size(); ++l) {
-    const Aabb box = bvh.nodes[static_cast<std::size_t>(leaves[l])].bounds();
+  const double near = 2e-4 * sizes.scene + 1e-6 * magnitude(bvh, centre);
+  auto ranges_of = [&](const Aabb& box, CellRange* out) {
     const bool near_light = centre.x >= box.lo.x - near && centre.x <= box.hi.x + near &&
                             centre.y >= box.lo.y - near && centre.y <= box.hi.y + near &&
                             centre.z >= box.lo.z - near && centre.z <= box.hi.z + near;
     for (std::size_t f = 0; f < kFaces.size(); ++f) {
-      CellRange& r = ranges[l * kFaces.size() + f];
+      CellRange& r = out[f];
+      r = CellRange{};
       if (near_light) {
         r = {0, side - 1, 0, side - 1};
-      } else {
-        const int a = kFaces[f].axis;
-        double x0 = kFaces[f].negative ? centre[a] - box.hi[a] : box.lo[a] - centre[a];
-        const double x1 = kFaces[f].negative ? centre[a] - box.lo[a] : box.hi[a] - centre[a];
-        if (!(x1 >= near / 2)) continue;  // none of the box's points is in this face's directions
-        x0 = std::max(x0, near / 2);
-        // Over x in [x0, x1] and y in [y0, y1], y / x is least at y0 / x0 or y0 / x1, greatest
-        // at y1 / x0 or y1 / x1.
-        auto range = [&](int axis, int which, int& lo, int& hi) {
-          const double y0 = box.lo[axis] - centre[axis], y1 = box.hi[axis] - centre[axis];
-          const double r0 = std::min(y0 / x0, y0 / x1) - kPadFace, r1 = std::max(y1 / x0, y1 / x1) + kPadFace;
-          if (r0 > 1 || r1 < -1) return false;
-          lo = b.index(r0, which);
-          hi = b.index(r1, which);
-          return true;
-        };
-        CellRange c;
-        if (range((a + 1) % 3, 0, c.u_lo, c.u_hi) && range((a + 2) % 3, 1, c.v_lo, c.v_hi)) r = c;
+        continue;
       }
-      entries += r.count();
+      const int a = kFaces[f].axis;
+      double x0 = kFaces[f].negative ? centre[a] - box.hi[a] : box.lo[a] - centre[a];
+      const double x1 = kFaces[f].negative ? centre[a] - box.lo[a] : box.hi[a] - centre[a];
+      if (!(x1 >= near / 2)) continue;  // none of the box's points is in this face's directions
+      x0 = std::max(x0, near / 2);
+      // Over x in [x0, x1] and y in [y0, y1], y / x is least at y0 / x0 or y0 / x1, greatest at
+      // y1 / x0 or y1 / x1.
+      auto range = [&](int axis, int which, int& lo, int& hi) {
+        const double y0 = box.lo[axis] - centre[axis], y1 = box.hi[axis] - centre[axis];
+        const double r0 = std::min(y0 / x0, y0 / x1) - kPadFace, r1 = std::max(y1 / x0, y1 / x1) + kPadFace;
+        if (r0 > 1 || r1 < -1) return false;
+        lo = b.index(r0, which);
+        hi = b.index(r1, which);
+        return true;
+      };
+      CellRange c;
+      if (range((a + 1) % 3, 0, c.u_lo, c.u_hi) && range((a + 2) % 3, 1, c.v_lo, c.v_hi)) r = c;
     }
-    if (entries > max_entries) return LightBuffer();
-  }
-  b.fill(leaves, ranges, static_cast<int>(kFaces.size()), max_leaves);
+  };
+  if (!b.build(bvh, static_cast<int>(kFaces.size()), ranges_of, sizes)) return LightBuffer();
   return b;
 }
 
-LightBuffer LightBuffer::along_direction(const Bvh& bvh, const Vec3& to_light, int side, double size,
-                                         std::size_t max_leaves, std::size_t max_entries) {
+LightBuffer LightBuffer::along_direction(const Bvh& bvh, const Vec3& to_light, const Sizes& sizes) {
   LightBuffer b;
+  const int side = sizes.side;
   if (bvh.empty() || side <= 0) return b;
   b.parallel_ = true;
   b.side_ = side;
@@ -124,7 +111,7 @@ LightBuffer LightBuffer::along_direction(const Bvh& bvh, const Vec3& to_light, i
   const Vec3 axis = a.x <= a.y && a.x <= a.z ? Vec3(1, 0, 0) : (a.y <= a.z ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
   b.u_axis_ = glm::normalize(glm::cross(to_light, axis));
   b.v_axis_ = glm::normalize(glm::cross(to_light, b.u_axis_));
-  const double pad = kPadPlane * (size + magnitude(bvh, Vec3(0)));
+  const double pad = kPadPlane * (sizes.scene + magnitude(bvh, Vec3(0)));
   // A box's projection: the least and greatest of its corners' (a box projects into the hull of
   // its corners), padded.
   auto projection = [&](const Aabb& box, double lo[2], double hi[2]) {
@@ -149,43 +136,68 @@ LightBuffer LightBuffer::along_direction(const Bvh& bvh, const Vec3& to_light, i
     b.per_unit_[k] = side / (hi[k] - lo[k]);
   }
   b.anchor_ = 0.5 * (root.lo + root.hi);
-  b.reach_ = kReach * size;
-  const std::vector<std::int32_t> leaves = leaves_of(bvh);
-  std::vector<CellRange> ranges(leaves.size());
-  std::size_t entries = 0;
-  for (std::size_t l = 0; l < leaves.size(); ++l) {
-    projection(bvh.nodes[static_cast<std::size_t>(leaves[l])].bounds(), lo, hi);
-    ranges[l] = {b.index(lo[0], 0), b.index(hi[0], 0), b.index(lo[1], 1), b.index(hi[1], 1)};
-    entries += ranges[l].count();
-    if (entries > max_entries) return LightBuffer();
-  }
-  b.fill(leaves, ranges, 1, max_leaves);
+  b.reach_ = kReach * sizes.scene;
+  auto ranges_of = [&](const Aabb& box, CellRange* out) {
+    projection(box, lo, hi);
+    *out = {b.index(lo[0], 0), b.index(hi[0], 0), b.index(lo[1], 1), b.index(hi[1], 1)};
+  };
+  if (!b.build(bvh, 1, ranges_of, sizes)) return LightBuffer();
   return b;
 }
 
-void LightBuffer::fill(const std::vector<std::int32_t>& leaves, const std::vector<CellRange>& ranges, int faces,
-                       std::size_t max_leaves) {
+// The subtrees the cells list, found top-down from the root: a node whose box covers more than
+// sizes.subtree_cells cells is replaced by its children, else it is listed in every cell it covers
+// (a leaf always is). Every leaf is then under a listed node on each of its cells: the node's
+// box holds the leaf's, so its cells do too.
+bool LightBuffer::build(const Bvh& bvh, int faces, const std::function<void(const Aabb&, CellRange*)>& ranges_of,
+                        const Sizes& sizes) {
+  std::vector<std::int32_t> subtrees, stack{0};
+  std::vector<CellRange> ranges, node_ranges(static_cast<std::size_t>(faces));
+  std::size_t entries = 0;
+  while (!stack.empty()) {
+    const std::int32_t n = stack.back();
+    stack.pop_back();
+    const BvhNode& node = bvh.nodes[static_cast<std::size_t>(n)];
+    ranges_of(node.bounds(), node_ranges.data());
+    std::size_t covered = 0;
+    for (const CellRange& r : node_ranges) covered += r.count();
+    if (node.count < 0 && covered > sizes.subtree_cells) {
+      stack.push_back(node.offset);  // the right child, walked after the left one
+      stack.push_back(n + 1);
+      continue;
+    }
+    subtrees.push_back(n);
+    ranges.insert(ranges.end(), node_ranges.begin(), node_ranges.end());
+    entries += covered;
+    if (entries > sizes.max_entries) return false;
+  }
+  fill(subtrees, ranges, faces, sizes.max_subtrees);
+  return true;
+}
+
+void LightBuffer::fill(const std::vector<std::int32_t>& subtrees, const std::vector<CellRange>& ranges, int faces,
+                       std::size_t max_subtrees) {
   const std::size_t cells = static_cast<std::size_t>(faces) * static_cast<std::size_t>(side_) *
                             static_cast<std::size_t>(side_);
-  auto for_each_cell = [&](std::size_t leaf, auto&& f) {
+  auto for_each_cell = [&](std::size_t subtree, auto&& f) {
     for (int face = 0; face < faces; ++face) {
-      const CellRange& r = ranges[leaf * static_cast<std::size_t>(faces) + static_cast<std::size_t>(face)];
+      const CellRange& r = ranges[subtree * static_cast<std::size_t>(faces) + static_cast<std::size_t>(face)];
       for (int v = r.v_lo; v <= r.v_hi; ++v)
         for (int u = r.u_lo; u <= r.u_hi; ++u) f(cell(face, u, v));
     }
   };
   std::vector<std::uint32_t> count(cells, 0);
-  for (std::size_t l = 0; l < leaves.size(); ++l) for_each_cell(l, [&](std::size_t c) { ++count[c]; });
-  // A cell of too many leaves lists the root alone.
+  for (std::size_t l = 0; l < subtrees.size(); ++l) for_each_cell(l, [&](std::size_t c) { ++count[c]; });
+  // A cell of too many subtrees lists the root alone.
   first_.assign(cells + 1, 0);
-  for (std::size_t c = 0; c < cells; ++c) first_[c + 1] = first_[c] + (count[c] > max_leaves ? 1u : count[c]);
+  for (std::size_t c = 0; c < cells; ++c) first_[c + 1] = first_[c] + (count[c] > max_subtrees ? 1u : count[c]);
   nodes_.resize(first_[cells]);
   std::vector<std::uint32_t> next(first_.begin(), first_.end() - 1);
   for (std::size_t c = 0; c < cells; ++c)
-    if (count[c] > max_leaves) nodes_[next[c]++] = kRoot;
-  for (std::size_t l = 0; l < leaves.size(); ++l)
+    if (count[c] > max_subtrees) nodes_[next[c]++] = kRoot;
+  for (std::size_t l = 0; l < subtrees.size(); ++l)
     for_each_cell(l, [&](std::size_t c) {
-      if (count[c] <= max_leaves) nodes_[next[c]++] = leaves[l];
+      if (count[c] <= max_subtrees) nodes_[next[c]++] = subtrees[l];
     });
 }
 

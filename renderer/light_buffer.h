@@ -1,27 +1,31 @@
 // The light buffer (Haines and Greenberg, "The Light Buffer: A Shadow-Testing Accelerator",
-// 1986): for a point light, a cube of direction cells around it, each listing the BVH leaves
+// 1986): for a point light, a cube of direction cells around it, each listing the BVH subtrees
 // whose box some direction of the cell meets. A shadow ray runs from its point straight at the
-// light, so every point of it lies in one direction from the light: only the leaves of that
-// direction's cell can hold its occluder, and they are tested instead of walking the tree from
-// the root. For a directional light, the same over a grid across its direction: a shadow ray
-// lies on one line along it, and the cell its origin projects into lists every leaf whose box
-// the cell's lines meet.
+// light, so every point of it lies in one direction from the light: only the subtrees of that
+// direction's cell can hold its occluder, and they are walked instead of the tree from the
+// root. For a directional light, the same over a grid across its direction: a shadow ray lies
+// on one line along it, and the cell its origin projects into lists every subtree whose box the
+// cell's lines meet. The subtrees are found top-down: a node whose box covers more than a few
+// cells is listed through its children, so a cell lists leaves where the objects are large
+// against it, and small subtrees of a mesh's triangles where they are not.
 //
 // Exact: the answer is the walk's. The walk finds an occluder only in a leaf whose box the ray
-// passes (the widened slab test), and every such box is listed in the ray's cell: the cells'
-// ranges are padded far beyond the rounding of the lookup and of the slab test for any ray
-// whose origin lies within the cells' reach (a distance from the light, or from the scene for a
-// directional light); a ray from farther away walks the whole tree. A box within a small
-// distance of a point light, where directions are ill-conditioned, is listed everywhere. Each
-// listed leaf is tested as the walk tests it: its box with the ray's slab test first, then its
-// items; as the ancestors' boxes hold the leaf's and the slab test is monotone in the box, the
-// walk reaches every leaf that passes. A cell that would list more than a few leaves lists the
-// root instead, i.e. its rays walk the whole tree.
+// passes (the widened slab test), and every such box is under a subtree listed in the ray's
+// cell: the cells' ranges are padded far beyond the rounding of the lookup and of the slab test
+// for any ray whose origin lies within the cells' reach (a distance from the light, or from the
+// scene for a directional light; a ray from farther away walks the whole tree), a subtree's box
+// holds its leaves' boxes, so its cells hold theirs, and a box within a small distance of a
+// point light, where directions are ill-conditioned, is listed everywhere. Each listed subtree
+// is walked as the whole walk would walk it, with the ray's own slab test; as the ancestors'
+// boxes hold the subtree's and the slab test is monotone in the box, the whole walk reaches
+// every leaf that passes. A cell that would list more than a few subtrees lists the root
+// instead, i.e. its rays walk the whole tree.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -34,18 +38,23 @@ namespace phong {
 class LightBuffer {
  public:
   LightBuffer() = default;
-  // A point light at `centre`: `side` × `side` cells on each face of the cube, over the leaves
-  // of `bvh`. `size`: the scene's (RenderPlan::scene_size, which spans the objects, the camera
-  // and the point lights); the cells hold for rays from within 100 sizes of the light. A cell
-  // lists at most `max_leaves` leaves, else the root. Left empty (every ray walks the tree)
-  // where the leaves' cells would add up to more than `max_entries`.
-  static LightBuffer around_point(const Bvh& bvh, const Vec3& centre, int side, double size, std::size_t max_leaves,
-                                  std::size_t max_entries);
-  // A directional light whose shadow rays run along `to_light` (unit): `side` × `side` cells
-  // over the root box's projection on the plane across it, for rays from within 100 sizes of
-  // the root box's middle; the rest as above.
-  static LightBuffer along_direction(const Bvh& bvh, const Vec3& to_light, int side, double size,
-                                     std::size_t max_leaves, std::size_t max_entries);
+  // How a light buffer is cut.
+  struct Sizes {
+    int side = 96;  // cells along a face's side
+    // The scene's size (RenderPlan::scene_size, which spans the objects, the camera and the
+    // point lights): the cells hold for rays from within 100 sizes of the light.
+    double scene = 1;
+    std::size_t subtree_cells = 4;  // a subtree covering more cells is listed through its children
+    std::size_t max_subtrees = 8;   // a cell of more lists the root instead
+    // Left empty (every ray walks the tree) where the subtrees' cells add up to more.
+    std::size_t max_entries = std::size_t{1} << 20;
+  };
+  // A point light at `centre`: side × side cells on each face of the cube, over the tree `bvh`.
+  static LightBuffer around_point(const Bvh& bvh, const Vec3& centre, const Sizes& sizes);
+  // A directional light whose shadow rays run along `to_light` (unit): side × side cells over
+  // the root box's projection on the plane across it, for rays from within 100 sizes of the
+  // root box's middle.
+  static LightBuffer along_direction(const Bvh& bvh, const Vec3& to_light, const Sizes& sizes);
 
   bool empty() const { return side_ == 0; }
   int side() const { return side_; }
@@ -116,9 +125,13 @@ class LightBuffer {
     const int i = static_cast<int>(c);
     return i < 0 ? 0 : (i < side_ ? i : side_ - 1);
   }
-  // The cells from each leaf's face ranges (`faces` per leaf, in the leaves' order).
-  void fill(const std::vector<std::int32_t>& leaves, const std::vector<CellRange>& ranges, int faces,
-            std::size_t max_leaves);
+  // The cells, from the tree's nodes' face ranges (`faces` of them, filled by ranges_of(box)):
+  // false where they would add up to more than max_entries.
+  bool build(const Bvh& bvh, int faces, const std::function<void(const Aabb&, CellRange*)>& ranges_of,
+             const Sizes& sizes);
+  // The cells from the listed subtrees' face ranges (`faces` per subtree, in their order).
+  void fill(const std::vector<std::int32_t>& subtrees, const std::vector<CellRange>& ranges, int faces,
+            std::size_t max_subtrees);
 
   bool parallel_ = false;
   int side_ = 0;

@@ -146,31 +146,24 @@ void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
 }
 
 // Light buffers for the shadow-casting lights (light_buffer.h), built on the pool's threads a
-// light at a time. Chosen on the bench scenes (trace_bench, 1 thread): 64, 96 or 128
-// cells a side and 4 to 32 leaves a cell trace field-87, spheres100 and growth-spheres-10000
-// within 2 % of one another, 16 a side 10 % slower. Meshes gain nothing: a cell over a surface
-// holds too many small leaves (mesh-1.3M: 1 % faster trace for twice the build; a 20 k-triangle
-// icosphere: the same trace, +5 ms of build), so where every item is a triangle, or there are
-// more than kMaxLeaves leaves, there are none. A tree of one leaf gains nothing either
-// (sphere-plane). There the rays walk the tree as before.
+// light at a time. Chosen on the bench scenes (trace_bench, 1 thread): 64, 96 or 128 cells a
+// side and 4 to 32 subtrees a cell trace field-87, spheres100 and growth-spheres-10000 within
+// 2 % of one another, 16 a side 10 % slower. Subtrees are cut at 4 cells (growth-spheres-10000
+// traced 4 % slower at 16, 8 % at 64), or at 64 where every item is a triangle (mesh-327k 5 %
+// faster than without light buffers, 1 % more than at 4). A tree of one leaf gains nothing
+// (sphere-plane), and has none.
 void build_light_buffers(RenderPlan& plan, WorkerPool* pool) {
-  constexpr std::size_t kMinLeaves = 2;           // leaves of the BVH below which none are built
-  constexpr std::size_t kMaxLeaves = 1 << 15;     // leaves of the BVH, beyond which none are built
   constexpr std::size_t kMaxCells = 1 << 20;      // cells of all lights together (4 MiB of offsets)
   constexpr int kSide = 96;                       // cells a face side, halved while kMaxCells is exceeded
-  constexpr std::size_t kMaxLeavesPerCell = 8;    // a cell of more lists the root
-  constexpr std::size_t kMaxEntriesPerCell = 16;  // a light's cells covered by leaves, on average
-  if (plan.bvh.empty()) return;
-  std::size_t leaves = 0, items = 0;
-  for (const BvhNode& n : plan.bvh.nodes) {
-    leaves += n.count > 0;
-    items += static_cast<std::size_t>(std::max(n.count, 0));
-  }
-  if (items == plan.of<TrianglePrim>().size()) return;  // meshes alone: as for big meshes, below
+  constexpr std::size_t kMaxEntriesPerCell = 16;  // a light's cells covered by subtrees, on average
+  if (plan.bvh.empty() || plan.bvh.nodes[0].count > 0) return;
   std::vector<LightPlan*> lights;
   for (LightPlan& l : plan.lights)
     if (l.shadows) lights.push_back(&l);
-  if (leaves < kMinLeaves || leaves > kMaxLeaves || lights.empty()) return;
+  if (lights.empty()) return;
+  std::size_t items = 0;
+  for (const BvhNode& n : plan.bvh.nodes) items += static_cast<std::size_t>(std::max(n.count, 0));
+  const bool triangles_alone = items == plan.of<TrianglePrim>().size();
   // A point light's cube has 6 faces of side², a directional light's plane (2·side)².
   int side = kSide;
   auto cells = [&](const LightPlan& l) {
@@ -186,12 +179,14 @@ void build_light_buffers(RenderPlan& plan, WorkerPool* pool) {
   auto build = [&] {
     for (std::size_t i = next++; i < lights.size(); i = next++) {
       LightPlan& l = *lights[i];
-      const std::size_t max_entries = kMaxEntriesPerCell * cells(l);
-      l.cells = l.type == LightType::point ? LightBuffer::around_point(plan.bvh, l.position, side, plan.scene_size,
-                                                                       kMaxLeavesPerCell, max_entries)
-                                           : LightBuffer::along_direction(plan.bvh, l.to_light, 2 * side,
-                                                                          plan.scene_size, kMaxLeavesPerCell,
-                                                                          max_entries);
+      const bool point = l.type == LightType::point;
+      const LightBuffer::Sizes sizes{.side = point ? side : 2 * side,
+                                     .scene = plan.scene_size,
+                                     .subtree_cells = triangles_alone ? 64u : 4u,
+                                     .max_subtrees = 8,
+                                     .max_entries = kMaxEntriesPerCell * cells(l)};
+      l.cells = point ? LightBuffer::around_point(plan.bvh, l.position, sizes)
+                      : LightBuffer::along_direction(plan.bvh, l.to_light, sizes);
     }
   };
   if (pool != nullptr && lights.size() > 1) pool->run(build);

@@ -75,8 +75,8 @@ template <class Items>
 // The shadow ray's own primitive skipped (ShadowOrigin), whether the item at `slot` lies on the
 // ray at t in (t_min, t_max).
 template <class Items>
-[[gnu::always_inline]] inline bool blocks(const Items& items, std::int32_t slot, const Ray& ray, double t_min, double t_max,
-            const ShadowOrigin& origin) {
+[[gnu::always_inline]] inline bool blocks(const Items& items, std::int32_t slot, const Ray& ray, double t_min,
+                                          double t_max, const ShadowOrigin& origin) {
   const PrimRef ref = items.ref(slot);
   if (origin.skips(ref.kind, ref.index)) return false;
   Hit hit;
@@ -88,8 +88,9 @@ template <class Items>
 // it was written in the walk before the light buffers shared it (out of line, sphere-plane
 // traced 1–4 % slower).
 template <class Items>
-[[gnu::always_inline]] inline bool hint_blocks(const Items& items, const Bvh& bvh, const Ray& ray, const RayBoxTest& test, double t_min,
-                 double t_max, const ShadowOrigin& origin, OccluderHint* hint) {
+[[gnu::always_inline]] inline bool hint_blocks(const Items& items, const Bvh& bvh, const Ray& ray,
+                                               const RayBoxTest& test, double t_min, double t_max,
+                                               const ShadowOrigin& origin, OccluderHint* hint) {
   if (hint == nullptr || hint->at.node < 0 || static_cast<std::size_t>(hint->at.node) >= bvh.nodes.size()) return false;
   const BvhNode& leaf = bvh.nodes[static_cast<std::size_t>(hint->at.node)];
   if (leaf.count > 0 && hint->at.slot >= leaf.offset && hint->at.slot < leaf.offset + leaf.count &&

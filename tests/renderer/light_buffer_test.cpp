@@ -41,12 +41,15 @@ Scene random_scene(std::uint64_t seed, int n, Vec3 offset) {
       case 2:
         test::add_triangle(s, c, c + Vec3(r, 0, 0.3 * r), c + Vec3(0.2 * r, r, unit(rng) * r), m);
         break;
-      case 3: test::add_object(s, Cylinder{c, c + Vec3(unit(rng), unit(rng), unit(rng)) * r, 0.3 * r, i % 4 == 0}, m); break;
+      case 3:
+        test::add_object(s, Cylinder{c, c + Vec3(unit(rng), unit(rng), unit(rng)) * r, 0.3 * r, i % 4 == 0}, m);
+        break;
       case 4: test::add_object(s, Cone{c, 0.5 * r, c + Vec3(0, r, unit(rng) * r), 0.1 * r, false}, m); break;
       default:
         test::add_box(s, Vec3(-r), Vec3(r), m);
-        test::last_object(s).transform = glm::translate(Mat4(1.0), c) *
-                                         glm::rotate(Mat4(1.0), 3 * unit(rng), glm::normalize(Vec3(unit(rng), 1, unit(rng))));
+        test::last_object(s).transform =
+            glm::translate(Mat4(1.0), c) *
+            glm::rotate(Mat4(1.0), 3 * unit(rng), glm::normalize(Vec3(unit(rng), 1, unit(rng))));
         break;
     }
   }
@@ -150,12 +153,17 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
 
 // Every direction from the light through a point of a leaf's box (its corners, the middles of
 // its edges and faces, random points), or every line along a directional light through one,
-// looks up a cell that lists that leaf or the root; where a point light is inside a box, every
-// cell lists it or the root.
+// looks up a cell that lists a subtree holding that leaf (the leaf, an ancestor, the root).
 TEST(LightBuffer, EveryDirectionThroughALeafsBoxListsIt) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const Scene s = random_scene(seed, 60, seed % 2 == 0 ? Vec3(-3e4, 1e4, 7e4) : Vec3(0));
     const RenderPlan plan = compile(s, s.output);
+    // The nodes are in depth-first order: node a's subtree is nodes [a, end[a]).
+    std::vector<std::size_t> end(plan.bvh.nodes.size());
+    for (std::size_t a = plan.bvh.nodes.size(); a-- > 0;) {
+      const BvhNode& n = plan.bvh.nodes[a];
+      end[a] = n.count > 0 ? a + 1 : end[static_cast<std::size_t>(n.offset)];
+    }
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> t01(0, 1);
     for (const LightPlan& light : plan.lights) {
@@ -173,9 +181,9 @@ TEST(LightBuffer, EveryDirectionThroughALeafsBoxListsIt) {
           const double s = 20 * t01(rng) - 10;
           const auto listed = cells.subtrees_of(light.type == LightType::point ? cells.cell_of(d)
                                                                               : cells.cell_at(q + s * light.to_light));
-          ASSERT_TRUE(std::find(listed.begin(), listed.end(), static_cast<std::int32_t>(i)) != listed.end() ||
-                      std::find(listed.begin(), listed.end(), 0) != listed.end())
-              << "seed " << seed << ": leaf " << i << " not listed for a direction through its box";
+          ASSERT_TRUE(std::any_of(listed.begin(), listed.end(), [&](std::int32_t a) {
+            return static_cast<std::size_t>(a) <= i && i < end[static_cast<std::size_t>(a)];
+          })) << "seed " << seed << ": leaf " << i << " not under a listed subtree for a direction through its box";
         };
         for (int k = 0; k < 27; ++k) {  // corners, edge and face middles, centre
           const double w[3] = {0.5 * (k % 3), 0.5 * (k / 3 % 3), 0.5 * (k / 9)};
@@ -216,7 +224,7 @@ TEST(LightBuffer, RaysGrazingEdgesOnCellBoundaries) {
     const LightPlan& light = plan.lights[0];
     ASSERT_TRUE(light.cells.empty());
     ASSERT_EQ(plan.bvh.nodes.size(), 1u);
-    const LightBuffer cells = LightBuffer::around_point(plan.bvh, light.position, 8, plan.scene_size, 8, 1 << 20);
+    const LightBuffer cells = LightBuffer::around_point(plan.bvh, light.position, {.side = 8, .scene = plan.scene_size});
     ASSERT_FALSE(cells.empty());
     // Random points of each of the box's 12 edges: the edge's direction must find the box, and
     // shadow rays from points on the lines from the light past them graze the edge.

@@ -45,7 +45,6 @@ void expect_bits_equal(const FloatBuffer& generic, const FloatBuffer& specialise
 // comparison is between two different shading paths).
 struct Expect {
   bool specular = true, attenuation = true, shadows = true, cull_lights = false, one_kind = false;
-  bool light_buffers = true;  // where shadows: some light has a light buffer
 };
 
 void expect_identical_to_generic(const Scene& s, const Expect& expect) {
@@ -89,7 +88,7 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   specialised.push_back(alone(&CompileOptions::ray_pairs));
   const bool light_buffers =
       std::any_of(plan.lights.begin(), plan.lights.end(), [](const LightPlan& l) { return !l.cells.empty(); });
-  ASSERT_EQ(light_buffers, expect.shadows && expect.light_buffers) << "the scene does not take the path under test";
+  ASSERT_EQ(light_buffers, expect.shadows) << "the scene does not take the path under test";
   if (light_buffers) specialised.push_back(alone(&CompileOptions::light_buffers));
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
@@ -239,7 +238,7 @@ TEST(Specialisation, ItemsOfOneKindGiveTheGenericImage) {
     return std::holds_alternative<Sphere>(o.shape) || std::holds_alternative<Box>(o.shape);
   });
   test::add_triangle(s, {-2, -0.5, -2}, {-1, -0.2, -2}, {-2, 0.1, -1}, 0);
-  expect_identical_to_generic(s, {.attenuation = false, .one_kind = true, .light_buffers = false});
+  expect_identical_to_generic(s, {.attenuation = false, .one_kind = true});
 }
 
 // A shadow ray's own primitive (ShadowOrigin) is skipped by index on both item paths: a ray
