@@ -22,9 +22,9 @@ struct LightPlan {
   Color intensity{1, 1, 1};
   Attenuation attenuation;
   bool shadows = true;
-  // Shadow-casting lights (CompileOptions::light_buffers): the BVH's leaves by direction from
-  // the light, or by line along a directional one, which its shadow rays test instead of
-  // walking the tree (light_buffer.h).
+  // Shadow-casting lights (CompileOptions::light_buffers): the BVH's subtrees by direction from
+  // the light, or by line along a directional one, which its shadow rays walk instead of the
+  // whole tree (light_buffer.h).
   LightBuffer cells;
 };
 
@@ -46,7 +46,7 @@ struct CompileOptions {
   bool occluder_hints = true;  // shadow rays try their light's last occluder first (trace.h)
   bool one_kind_items = true;  // BVH items all of one kind: slots index its array (RenderPlan::bvh_kind)
   bool ray_pairs = true;  // camera rays traced two at a time where their signs agree (trace.h closest_hits)
-  bool light_buffers = true;  // shadow rays test only the leaves in their light's cell (light_buffer.h)
+  bool light_buffers = true;  // shadow rays walk only the subtrees in their light's cell (light_buffer.h)
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
 
