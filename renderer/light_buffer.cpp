@@ -26,11 +26,10 @@ constexpr double kReach = 100;      // rays from within kReach·S of the anchor 
 constexpr double kPadFace = 1e-7;   // around a point light, on each face coordinate
 constexpr double kPadPlane = 1e-9;  // along a directional light, times S + M
 
-double largest(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 // M: the largest magnitude of the root box's and `point`'s coordinates.
 double magnitude(const Bvh& bvh, const Vec3& point) {
   const Aabb root = bvh.nodes[0].bounds();
-  return std::max({largest(root.lo), largest(root.hi), largest(point)});
+  return std::max({max_abs_component(root.lo), max_abs_component(root.hi), max_abs_component(point)});
 }
 
 // A face of the cube: directions whose largest component (by magnitude) is on `axis`, with

@@ -22,7 +22,6 @@
 // instead, i.e. its rays walk the whole tree.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -32,6 +31,7 @@
 #include <glm/geometric.hpp>
 
 #include "renderer/bvh.h"
+#include "scene/vector_math.h"
 
 namespace phong {
 
@@ -57,7 +57,6 @@ class LightBuffer {
   static LightBuffer along_direction(const Bvh& bvh, const Vec3& to_light, const Sizes& sizes);
 
   bool empty() const { return side_ == 0; }
-  int side() const { return side_; }
   std::size_t cells() const { return first_.empty() ? 0 : first_.size() - 1; }
 
   // The subtrees (node indices) to walk for a shadow ray toward the light (its direction the
@@ -68,8 +67,7 @@ class LightBuffer {
       if (!(t_max <= reach_)) return {&kRoot, 1};
       return subtrees_of(cell_of(-ray.direction));
     }
-    const Vec3 offset = glm::abs(ray.origin - anchor_);
-    if (!(std::max({offset.x, offset.y, offset.z}) <= reach_)) return {&kRoot, 1};
+    if (!(max_abs_component(ray.origin - anchor_) <= reach_)) return {&kRoot, 1};
     return subtrees_of(cell_at(ray.origin));
   }
   std::span<const std::int32_t> subtrees_of(std::size_t cell) const {
@@ -111,7 +109,7 @@ class LightBuffer {
 
  private:
   static constexpr std::int32_t kRoot = 0;
-  struct CellRange;  // a leaf's cells on one face (light_buffer.cpp)
+  struct CellRange;  // a node's cells on one face (light_buffer.cpp)
 
   std::size_t cell(int face, int u, int v) const {
     const auto side = static_cast<std::size_t>(side_);

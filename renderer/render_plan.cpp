@@ -1,6 +1,7 @@
 // Compiles a Scene into a RenderPlan: transforms are applied here, once, by each kind's compile
 // step (renderer/kinds/), so the hot loop sees world-space primitives wherever the transform
-// allows it; then the BVH over the bounded ones, the light culling and the scene's size.
+// allows it; then the BVH over the bounded ones, the light culling, the scene's size and the
+// lights' light buffers.
 #include "renderer/render_plan.h"
 #include "renderer/worker_pool.h"
 #include "scene/huge_pages.h"
@@ -15,6 +16,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -120,6 +122,54 @@ void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs, std::optional<P
   plan.bvh.items = decltype(plan.bvh.items)();  // slot k is now item k (bvh.h)
 }
 
+// Light buffers for the shadow-casting lights (light_buffer.h), built on the pool's threads a
+// light at a time. Chosen on the bench scenes (trace_bench, 1 thread): 64, 96 or 128 cells a
+// side and 4 to 32 subtrees a cell trace field-87, spheres100 and growth-spheres-10000 within
+// 2 % of one another, 16 a side 10 % slower. Subtrees are cut at 4 cells (growth-spheres-10000
+// traced 4 % slower at 16, 8 % at 64), or at 64 where every item is a triangle (mesh-327k 5 %
+// faster than without light buffers, 1 % more than at 4). A tree of one leaf gains nothing
+// (sphere-plane), and has none.
+void build_light_buffers(RenderPlan& plan, bool triangles_alone, WorkerPool* pool) {
+  constexpr std::size_t kMaxCells = 1 << 20;      // cells of all lights together (4 MiB of offsets)
+  constexpr int kSide = 96;                       // cells a face side, halved while kMaxCells is exceeded
+  constexpr std::size_t kMaxEntriesPerCell = 16;  // a light's cells covered by subtrees, on average
+  if (plan.bvh.empty() || plan.bvh.nodes[0].count > 0) return;
+  std::vector<LightPlan*> lights;
+  for (LightPlan& l : plan.lights)
+    if (l.shadows) lights.push_back(&l);
+  if (lights.empty()) return;
+  // A point light's cube has 6 faces of side², a directional light's plane (2·side)².
+  int side = kSide;
+  auto sizes_of = [&](const LightPlan& l) {
+    const bool point = l.type == LightType::point;
+    const int s = point ? side : 2 * side;
+    const std::size_t cells = (point ? 6u : 1u) * static_cast<std::size_t>(s) * static_cast<std::size_t>(s);
+    return std::pair(LightBuffer::Sizes{.side = s,
+                                        .scene = plan.scene_size,
+                                        .subtree_cells = triangles_alone ? 64u : 4u,
+                                        .max_subtrees = 8,
+                                        .max_entries = kMaxEntriesPerCell * cells},
+                     cells);
+  };
+  auto all_cells = [&] {
+    std::size_t n = 0;
+    for (const LightPlan* l : lights) n += sizes_of(*l).second;
+    return n;
+  };
+  while (side > 4 && all_cells() > kMaxCells) side /= 2;
+  std::atomic<std::size_t> next{0};
+  auto build = [&] {
+    for (std::size_t i = next++; i < lights.size(); i = next++) {
+      LightPlan& l = *lights[i];
+      const LightBuffer::Sizes sizes = sizes_of(l).first;
+      l.cells = l.type == LightType::point ? LightBuffer::around_point(plan.bvh, l.position, sizes)
+                                           : LightBuffer::along_direction(plan.bvh, l.to_light, sizes);
+    }
+  };
+  if (pool != nullptr && lights.size() > 1) pool->run(build);
+  else build();
+}
+
 void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
   const ItemRefs refs(plan);
   // Triangles alone: a node's visit costs two triangle tests. Measured on the icosphere meshes
@@ -143,54 +193,7 @@ void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
   const double size = glm::length(extent.hi - extent.lo);
   plan.scene_size = size > 0 && std::isfinite(size) ? size : 1.0;
   plan.epsilon = kEpsilonRelative * plan.scene_size;
-}
-
-// Light buffers for the shadow-casting lights (light_buffer.h), built on the pool's threads a
-// light at a time. Chosen on the bench scenes (trace_bench, 1 thread): 64, 96 or 128 cells a
-// side and 4 to 32 subtrees a cell trace field-87, spheres100 and growth-spheres-10000 within
-// 2 % of one another, 16 a side 10 % slower. Subtrees are cut at 4 cells (growth-spheres-10000
-// traced 4 % slower at 16, 8 % at 64), or at 64 where every item is a triangle (mesh-327k 5 %
-// faster than without light buffers, 1 % more than at 4). A tree of one leaf gains nothing
-// (sphere-plane), and has none.
-void build_light_buffers(RenderPlan& plan, WorkerPool* pool) {
-  constexpr std::size_t kMaxCells = 1 << 20;      // cells of all lights together (4 MiB of offsets)
-  constexpr int kSide = 96;                       // cells a face side, halved while kMaxCells is exceeded
-  constexpr std::size_t kMaxEntriesPerCell = 16;  // a light's cells covered by subtrees, on average
-  if (plan.bvh.empty() || plan.bvh.nodes[0].count > 0) return;
-  std::vector<LightPlan*> lights;
-  for (LightPlan& l : plan.lights)
-    if (l.shadows) lights.push_back(&l);
-  if (lights.empty()) return;
-  std::size_t items = 0;
-  for (const BvhNode& n : plan.bvh.nodes) items += static_cast<std::size_t>(std::max(n.count, 0));
-  const bool triangles_alone = items == plan.of<TrianglePrim>().size();
-  // A point light's cube has 6 faces of side², a directional light's plane (2·side)².
-  int side = kSide;
-  auto cells = [&](const LightPlan& l) {
-    return (l.type == LightType::point ? 6 : 4) * static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
-  };
-  auto all_cells = [&] {
-    std::size_t n = 0;
-    for (const LightPlan* l : lights) n += cells(*l);
-    return n;
-  };
-  while (side > 4 && all_cells() > kMaxCells) side /= 2;
-  std::atomic<std::size_t> next{0};
-  auto build = [&] {
-    for (std::size_t i = next++; i < lights.size(); i = next++) {
-      LightPlan& l = *lights[i];
-      const bool point = l.type == LightType::point;
-      const LightBuffer::Sizes sizes{.side = point ? side : 2 * side,
-                                     .scene = plan.scene_size,
-                                     .subtree_cells = triangles_alone ? 64u : 4u,
-                                     .max_subtrees = 8,
-                                     .max_entries = kMaxEntriesPerCell * cells(l)};
-      l.cells = point ? LightBuffer::around_point(plan.bvh, l.position, sizes)
-                      : LightBuffer::along_direction(plan.bvh, l.to_light, sizes);
-    }
-  };
-  if (pool != nullptr && lights.size() > 1) pool->run(build);
-  else build();
+  if (options.light_buffers) build_light_buffers(plan, sole == kind_of<TrianglePrim>, options.pool);
 }
 
 SceneFeatures features_of(const RenderPlan& plan) {
@@ -220,7 +223,7 @@ void build_light_culling(RenderPlan& plan) {
     }
     const Vec3& c = l.position;
     const double r = windowed->radius;
-    const double magnitude = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z), r});
+    const double magnitude = std::max(max_abs_component(c), r);
     const double pad = 1e-9 * magnitude + std::numeric_limits<double>::min();
     Aabb b;
     b.grow(c - Vec3(r + pad));
@@ -260,7 +263,6 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
   build_acceleration(plan, options);
-  if (options.light_buffers) build_light_buffers(plan, options.pool);
   return plan;
 }
 

@@ -14,9 +14,12 @@
 
 namespace phong {
 
+// The largest magnitude of v's components (its max-norm).
+inline double max_abs_component(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
 // |v|, exact to rounding for any finite v (0 for the zero vector).
 inline double safe_length(const Vec3& v) {
-  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  const double m = max_abs_component(v);
   if (!(m > 0)) return 0;
   if (m > 1e-150 && m < 1e150) return glm::length(v);  // the squares can neither underflow nor overflow
   return m * glm::length(v / m);
@@ -24,7 +27,7 @@ inline double safe_length(const Vec3& v) {
 
 // The unit vector along v, or nothing for a zero or non-finite v.
 inline std::optional<Vec3> unit(Vec3 v) {
-  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  const double m = max_abs_component(v);
   if (!(m > 0) || !std::isfinite(m)) return std::nullopt;
   v /= m;
   return v / glm::length(v);
