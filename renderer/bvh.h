@@ -116,7 +116,7 @@ struct RayBoxTest {
   // slab plane) fails its comparison and leaves the bound as it was, i.e. counts as inside.
   // x and y go as one pair of lanes, each doing the operations of the scalar z; as a NaN is
   // never taken, the order the slabs are combined in does not change the answer.
-  bool hits(const BvhNode& n, double t_min, double t_max) const {
+  [[gnu::always_inline]] bool hits(const BvhNode& n, double t_min, double t_max) const {
     // x and y: the near and far side of each slab, chosen by the direction's sign bit.
     FloatPair lo_f, hi_f;
     __builtin_memcpy(&lo_f, &n.lo, sizeof lo_f);
@@ -168,6 +168,66 @@ struct RayPairBoxTest {
       hi_t = t1 < hi_t ? t1 : hi_t;
     }
     return lo_t <= hi_t;
+  }
+};
+
+// One slab test for a packet of rays whose directions have the same sign bits on every axis (so
+// that the walk visits children in one order for all of them): may_hit(n, t_min, t_max) is true
+// if any ray's own RayBoxTest::hits(n, t_min, t_max_r) is, for every t_max_r ≤ t_max. It
+// bounds each ray's slab values without computing them: a ray's near − origin lies between
+// near − (largest origin) and near − (smallest origin), as rounding is monotone; the real
+// product of that difference and the ray's inverse lies between the four corner products of
+// the two ranges (a product is bilinear), so its rounding lies between theirs; and `widened`
+// is monotone (its |t|·4ε is exact, a power of two). So the smallest corner is at most every
+// ray's near t, and the widened largest at least every ray's far t. An axis where some inverse
+// is not finite (a zero direction component, whose 0·inf the ray's own test ignores as a NaN)
+// bounds nothing.
+struct RayPacketBoxTest {
+  using Pair = RayBoxTest::Pair;
+  Pair origin_hi_lo[3];  // per axis (largest origin, smallest origin)
+  double inv_min[3], inv_max[3];
+  bool bounded[3];
+  int dir_neg[3];
+
+  static double origin_of(const RayBoxTest& t, int a) { return a == 2 ? t.origin_z : t.origin_xy[a]; }
+  static double inverse_of(const RayBoxTest& t, int a) { return a == 2 ? t.inv_z : t.inv_xy[a]; }
+  static bool same_signs(const RayBoxTest* const* tests, int count) {
+    for (int r = 1; r < count; ++r)
+      for (int a = 0; a < 3; ++a)
+        if (tests[r]->dir_neg[a] != tests[0]->dir_neg[a]) return false;
+    return true;
+  }
+  RayPacketBoxTest(const RayBoxTest* const* tests, int count) {
+    for (int a = 0; a < 3; ++a) {
+      dir_neg[a] = tests[0]->dir_neg[a];
+      double o_lo = origin_of(*tests[0], a), o_hi = o_lo, i_lo = inverse_of(*tests[0], a), i_hi = i_lo;
+      for (int r = 1; r < count; ++r) {
+        const double o = origin_of(*tests[r], a), i = inverse_of(*tests[r], a);
+        o_lo = o < o_lo ? o : o_lo;
+        o_hi = o > o_hi ? o : o_hi;
+        i_lo = i < i_lo ? i : i_lo;
+        i_hi = i > i_hi ? i : i_hi;
+      }
+      bounded[a] = std::isfinite(o_lo) && std::isfinite(o_hi) && std::isfinite(i_lo) && std::isfinite(i_hi);
+      origin_hi_lo[a] = Pair{o_hi, o_lo};
+      inv_min[a] = i_lo;
+      inv_max[a] = i_hi;
+    }
+  }
+  [[gnu::always_inline]] bool may_hit(const BvhNode& n, double t_min, double t_max) const {
+    for (int a = 0; a < 3; ++a) {
+      if (!bounded[a]) continue;
+      const double lo = dir_neg[a] ? n.hi[a] : n.lo[a], hi = dir_neg[a] ? n.lo[a] : n.hi[a];
+      const Pair near = lo - origin_hi_lo[a], far = hi - origin_hi_lo[a];
+      const Pair near_lo = near * inv_min[a], near_hi = near * inv_max[a];
+      const Pair far_lo = far * inv_min[a], far_hi = far * inv_max[a];
+      const Pair t0s = near_lo < near_hi ? near_lo : near_hi, t1s = far_lo > far_hi ? far_lo : far_hi;
+      const double t0 = t0s[0] < t0s[1] ? t0s[0] : t0s[1];
+      const double t1 = RayBoxTest::widened(t1s[0] > t1s[1] ? t1s[0] : t1s[1]);
+      t_min = t0 > t_min ? t0 : t_min;
+      t_max = t1 < t_max ? t1 : t_max;
+    }
+    return t_min <= t_max;
   }
 };
 
@@ -260,6 +320,65 @@ void traverse_pair(const Bvh& bvh, const RayPairBoxTest& test, double t_min, Ray
         }
         return false;
       });
+}
+
+// traverse() for a packet of rays, tests[0 … count−1] (RayPacketBoxTest `packet` over them), in
+// one walk: hit_item(ray, slot, t_max[ray]) as traverse's, for each ray whose own slab test
+// passes the leaf with its own t_max. For any-hit queries, hit_item sets a ray's t_max to −∞
+// at its first hit: no box passes then, so the ray drops out (and when all have, so does
+// every node). A node is entered with the first ray that may meet it: where that ray's own
+// test fails, `packet` first tells whether any later one can, and if so the first whose test
+// passes is found. Rays before it miss the node, so they miss every node below it (the pair
+// walk's argument), and are not tested there. So each ray tests the items of exactly the
+// leaves its own walk would, in its order (the children's order is the sign bits', shared),
+// with its own t_max.
+template <typename HitItem>
+void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet, const RayBoxTest* const* tests, int count,
+                     double t_min, double* t_max, HitItem&& hit_item) {
+  if (bvh.empty()) return;
+  const auto largest = [&] {
+    double m = t_max[0];
+    for (int r = 1; r < count; ++r) m = t_max[r] > m ? t_max[r] : m;
+    return m;
+  };
+  double t_far = largest();
+  struct Entry {
+    std::int32_t node;
+    int first;  // the rays before it miss the node
+  };
+  Entry stack[kBvhTraversalStack];
+  int top = 0;
+  Entry at{0, 0};
+  for (;;) {
+    const BvhNode& n = bvh.nodes[static_cast<std::size_t>(at.node)];
+    int first = at.first;
+    bool met = tests[first]->hits(n, t_min, t_max[first]);
+    if (!met && first + 1 < count && packet.may_hit(n, t_min, t_far))
+      while (!met && ++first < count) met = tests[first]->hits(n, t_min, t_max[first]);
+    if (met) {
+      if (n.count > 0) {
+        bool lowered = false;
+        for (int r = first; r < count; ++r) {
+          if (r != first && !tests[r]->hits(n, t_min, t_max[r])) continue;
+          double t = t_max[r];
+          for (std::int32_t i = 0; i < n.count; ++i) hit_item(r, n.offset + i, t);
+          lowered |= t != t_max[r];
+          t_max[r] = t;
+        }
+        if (lowered) t_far = largest();
+      } else if (packet.dir_neg[n.axis()]) {
+        stack[top++] = {at.node + 1, first};
+        at = {n.offset, first};
+        continue;
+      } else {
+        stack[top++] = {n.offset, first};
+        at = {at.node + 1, first};
+        continue;
+      }
+    }
+    if (top == 0) return;
+    at = stack[--top];
+  }
 }
 
 template <bool any_hit, typename HitItem>

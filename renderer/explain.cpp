@@ -53,7 +53,9 @@ PixelExplanation explain_pixel(const RenderPlan& plan, int x, int y) {
   std::vector<LightRecord> records;
   const PixelSums sums = sum_samples(
       plan, x, y,
-      [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_recorded(plan, ray, hit, s, records); },
+      [&](const TracedSample& sample, const Surface& s) {
+        return shade_recorded(plan, sample.ray, sample.hit, s, records);
+      },
       [&](int k, int l, const Ray& ray, const Hit& hit, const Surface* s, const Terms* t, const Color& value) {
         SampleExplanation se;
         se.k = k;

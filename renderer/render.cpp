@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -43,6 +44,13 @@ class Renderer {
     ShadeScratch shade;
     std::vector<PrimaryRay> rays;
     std::vector<Hit> hits;  // of `rays`
+    // Where plan.shadow_packets: the surface at each of `hits`, and each light's shadow answer
+    // for each (kNoShadowRay where none was asked), ray by ray; one light's rays at a time.
+    std::vector<Surface> surfaces;
+    std::vector<std::uint8_t> shadowed;
+    std::vector<ShadowRay> shadow_rays;
+    std::vector<std::uint32_t> shadow_owners;  // the index in `rays` of each of shadow_rays
+    std::vector<std::uint8_t> answers;         // of shadow_rays
     explicit ThreadState(const RenderPlan& plan) : shade(plan) {
       if (plan.samples > kRowRaysSide) return;
       rays.reserve(static_cast<std::size_t>(kTileSize * plan.samples * plan.samples));
@@ -65,23 +73,67 @@ class Renderer {
       // samples shaded.
       primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
       closest_hits_of_row(plan_, scratch.rays, scratch.hits);
+      if (plan_.shadow_packets) shadows_of_row(scratch);
+      const std::size_t lights = plan_.lights.size();
       for (int i = x0; i < x1; ++i) {
         const auto first = static_cast<std::size_t>((i - x0) * n * n);
         const PrimaryRay* rays = scratch.rays.data() + first;
         const Hit* hits = scratch.hits.data() + first;
         render_pixel(
-            i, j, [&](int k, int l) { return TracedSample{rays[l * n + k].ray, hits[l * n + k]}; }, scratch.shade);
+            i, j,
+            [&](int k, int l) {
+              const auto e = static_cast<std::size_t>(l * n + k);
+              if (!plan_.shadow_packets) return TracedSample{rays[e].ray, hits[e]};
+              return TracedSample{rays[e].ray, hits[e], &scratch.surfaces[first + e],
+                                  &scratch.shadowed[(first + e) * lights]};
+            },
+            scratch.shade);
       }
     }
   }
 
  private:
+  // The surfaces at a row's hits, and every light's shadow answer at each, a light at a time:
+  // each light's rays in the row's order, traced kPacketRays at a time (occluded_rays), exactly
+  // the rays the shading would trace (shadow_ray).
+  void shadows_of_row(ThreadState& scratch) const {
+    const std::size_t count = scratch.rays.size(), lights = plan_.lights.size();
+    scratch.surfaces.resize(count);
+    scratch.shadowed.assign(count * lights, kNoShadowRay);
+    // Each made in its place (an assigned copy would be read back in wide loads: shadow_ray).
+    for (std::size_t e = 0; e < count; ++e)
+      if (scratch.hits[e].found())
+        ::new (&scratch.surfaces[e]) Surface(surface_at(plan_, scratch.rays[e].ray, scratch.hits[e]));
+    for (std::size_t l = 0; l < lights; ++l) {
+      const LightPlan& light = plan_.lights[l];
+      if (!light.shadows) continue;
+      scratch.shadow_rays.clear();
+      scratch.shadow_owners.clear();
+      for (std::size_t e = 0; e < count; ++e) {
+        if (!scratch.hits[e].found()) continue;
+        // Made where it is kept (a copy would be read back in wide loads: shadow_ray).
+        if (shadow_ray(plan_, light, scratch.hits[e], scratch.surfaces[e], scratch.shadow_rays.emplace_back()))
+          scratch.shadow_owners.push_back(static_cast<std::uint32_t>(e));
+        else
+          scratch.shadow_rays.pop_back();
+      }
+      scratch.answers.resize(scratch.shadow_rays.size());
+      occluded_rays(plan_, scratch.shadow_rays, plan_.epsilon, light.cells.empty() ? nullptr : &light.cells,
+                    scratch.answers.data());
+      for (std::size_t k = 0; k < scratch.shadow_rays.size(); ++k)
+        scratch.shadowed[scratch.shadow_owners[k] * lights + l] = scratch.answers[k];
+    }
+  }
+
   // sample_of(k, l): the TracedSample of sample (k, l) (sum_samples_of).
   template <class SampleOf>
   void render_pixel(int i, int j, SampleOf&& sample_of, ShadeScratch& scratch) {
     const PixelSums sum = sum_samples_of(
         plan_, sample_of,
-        [&](const Ray& ray, const Hit& hit, const Surface& s) { return shade_(plan_, ray, hit, s, scratch); },
+        [&](const TracedSample& sample, const Surface& s) {
+          scratch.shadowed = sample.shadowed;
+          return shade_(plan_, sample.ray, sample.hit, s, scratch);
+        },
         [](int, int, const Ray&, const Hit&, const Surface*, const Terms*, const Color&) {});
     const auto pixel = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width()) +
                        static_cast<std::size_t>(i - window_.x0);
@@ -152,11 +204,30 @@ void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vec
 
 void closest_hits_of_row(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::vector<Hit>& hits) {
   hits.resize(rays.size());
+  // Rays e … end−1 in pairs where plan.ray_pairs, else each alone.
+  const auto pairs_or_single = [&](std::size_t e, std::size_t end) {
+    if (plan.ray_pairs)
+      for (; e + 1 < end; e += 2)
+        closest_hits(plan, rays[e].ray, rays[e].test, rays[e + 1].ray, rays[e + 1].test, plan.epsilon, hits[e],
+                     hits[e + 1]);
+    for (; e < end; ++e) hits[e] = closest_hit(plan, rays[e].ray, rays[e].test, plan.epsilon);
+  };
   std::size_t e = 0;
-  if (plan.ray_pairs)
-    for (; e + 1 < rays.size(); e += 2)
-      closest_hits(plan, rays[e].ray, rays[e].test, rays[e + 1].ray, rays[e + 1].test, plan.epsilon, hits[e], hits[e + 1]);
-  for (; e < rays.size(); ++e) hits[e] = closest_hit(plan, rays[e].ray, rays[e].test, plan.epsilon);
+  if (plan.ray_packets) {
+    for (; e + kPacketRays <= rays.size(); e += kPacketRays) {
+      const Ray* packet_rays[kPacketRays];
+      const RayBoxTest* tests[kPacketRays];
+      for (int r = 0; r < kPacketRays; ++r) {
+        packet_rays[r] = &rays[e + static_cast<std::size_t>(r)].ray;
+        tests[r] = &rays[e + static_cast<std::size_t>(r)].test;
+      }
+      if (RayPacketBoxTest::same_signs(tests, kPacketRays))
+        closest_hits_of_packet(plan, kPacketRays, packet_rays, tests, plan.epsilon, &hits[e]);
+      else
+        pairs_or_single(e, e + kPacketRays);
+    }
+  }
+  pairs_or_single(e, rays.size());
 }
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {

@@ -160,15 +160,19 @@ void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vec
 // time where plan.ray_pairs (closest_hits), else each alone; the same hits either way.
 void closest_hits_of_row(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::vector<Hit>& hits);
 
-// A sample's camera ray and its closest hit (closest_hit, or closest_hits two at a time).
+// A sample's camera ray and its closest hit (closest_hit, or closest_hits two at a time), and
+// where render() made them ahead, the surface at the hit and the lights' shadow answers
+// (ShadeScratch::shadowed).
 struct TracedSample {
   const Ray& ray;
   const Hit& hit;
+  const Surface* surface = nullptr;       // null: surface_at(ray, hit)
+  const std::uint8_t* shadowed = nullptr;  // null: each shadow ray traced as the shading comes to it
 };
 
 // Every sample of a pixel, rows l then columns k, summed in that order: sample_of(k, l) gives
 // sample (k, l)'s TracedSample; a sample that hits has the value ambient + diffuse + specular of
-// shade_fn(ray, hit, surface) (which returns Terms), one that misses the background.
+// shade_fn(sample, surface) (which returns Terms), one that misses the background.
 // observe(k, l, ray, hit, surface, terms, value) follows each sample, with null surface and
 // terms where it missed.
 template <class SampleOf, class ShadeFn, class Observe>
@@ -188,14 +192,19 @@ inline PixelSums sum_samples_of(const RenderPlan& plan, SampleOf&& sample_of, Sh
                 plan.background);
         continue;
       }
-      const Surface surface = surface_at(plan, ray, hit);
-      const Terms t = shade_fn(ray, hit, surface);
-      const Color value = t.ambient + t.diffuse + t.specular;
-      color += value;
-      ambient += t.ambient;
-      diffuse += t.diffuse;
-      specular += t.specular;
-      observe(k, l, ray, hit, &surface, &t, value);
+      const auto shade_at = [&](const Surface& surface) {
+        const Terms t = shade_fn(sample, surface);
+        const Color value = t.ambient + t.diffuse + t.specular;
+        color += value;
+        ambient += t.ambient;
+        diffuse += t.diffuse;
+        specular += t.specular;
+        observe(k, l, ray, hit, &surface, &t, value);
+      };
+      if (sample.surface != nullptr)
+        shade_at(*sample.surface);
+      else
+        shade_at(surface_at(plan, ray, hit));
     }
   }
   return {color, ambient, diffuse, specular};

@@ -194,6 +194,12 @@ void build_acceleration(RenderPlan& plan, const CompileOptions& options) {
   plan.scene_size = size > 0 && std::isfinite(size) ? size : 1.0;
   plan.epsilon = kEpsilonRelative * plan.scene_size;
   if (options.light_buffers) build_light_buffers(plan, sole == kind_of<TrianglePrim>, options.pool);
+  // Shadow rays traced ahead in packets: where every item is a triangle, whose shadow rays'
+  // walks are long (the meshes traced 9–11 % faster). Elsewhere most are short, or answered by
+  // an empty light-buffer cell, and tracing ahead cost more than it saved (field-87,
+  // spheres100, growth-spheres-10000: 14–19 % slower).
+  plan.shadow_packets = options.shadow_packets && sole == kind_of<TrianglePrim> && !plan.cull_lights &&
+                        std::any_of(plan.lights.begin(), plan.lights.end(), [](const LightPlan& l) { return l.shadows; });
 }
 
 SceneFeatures features_of(const RenderPlan& plan) {
@@ -260,6 +266,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   if (options.cull_lights) build_light_culling(plan);
   plan.occluder_hints = options.occluder_hints;
   plan.ray_pairs = options.ray_pairs;
+  plan.ray_packets = options.ray_packets;
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
   build_acceleration(plan, options);

@@ -46,7 +46,11 @@ struct CompileOptions {
   bool occluder_hints = true;  // shadow rays try their light's last occluder first (trace.h)
   bool one_kind_items = true;  // BVH items all of one kind: slots index its array (RenderPlan::bvh_kind)
   bool ray_pairs = true;  // camera rays traced two at a time where their signs agree (trace.h closest_hits)
+  bool ray_packets = true;  // and kPacketRays at a time (trace.h closest_hits_of_packet)
   bool light_buffers = true;  // shadow rays walk only the subtrees in their light's cell (light_buffer.h)
+  // a tile row's shadow rays traced ahead, a light at a time, kPacketRays at a time (trace.h
+  // occluded_rays), where the lights are not culled
+  bool shadow_packets = true;
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
 
@@ -90,6 +94,8 @@ struct RenderPlan {
   bool cull_lights = false;
   bool occluder_hints = false;  // CompileOptions::occluder_hints
   bool ray_pairs = false;       // CompileOptions::ray_pairs
+  bool ray_packets = false;     // CompileOptions::ray_packets
+  bool shadow_packets = false;  // CompileOptions::shadow_packets, where some light casts shadows and none is culled
   std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
   std::vector<int> culled_lights;  // light index per item of light_bvh
   Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence

@@ -2,21 +2,15 @@
 #include "renderer/shading.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
 #include "scene/vector_math.h"
 
 namespace phong {
-
-ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L) {
-  ShadowOrigin o;
-  o.kind = hit.kind;
-  o.prim = hit.prim;
-  o.skip = shadow_rule(hit.kind) == ShadowRule::flat || glm::dot(surface.outward, L) > 0;
-  return o;
-}
 
 namespace {
 
@@ -32,25 +26,24 @@ namespace {
 // `hint` (the fast paths, where plan.occluder_hints): the light's last occluder, tried first by
 // its shadow ray (exact: trace.h); null on the generic path. kCells (the fast paths, where some
 // light has a light buffer): the shadow ray tests its cell's subtrees (exact: light_buffer.h).
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kRecord = false, bool kCells = false>
+// kAnswered (the fast paths, where plan.shadow_packets): `answer` is the light's shadow answer
+// for this sample, traced ahead with the row's (render.cpp); where it is null or no ray was
+// asked for, the ray is traced here (the same answer either way).
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kRecord = false, bool kCells = false,
+          bool kAnswered = false>
 inline void add_light(const RenderPlan& plan, const LightPlan& light, const Material& m, const Vec3& P,
                       const Vec3& N, const Vec3& V, const Hit& hit, const Surface& surface, Terms& terms,
-                      [[maybe_unused]] LightRecord* rec = nullptr, [[maybe_unused]] OccluderHint* hint = nullptr) {
+                      [[maybe_unused]] LightRecord* rec = nullptr, [[maybe_unused]] OccluderHint* hint = nullptr,
+                      [[maybe_unused]] const std::uint8_t* answer = nullptr) {
   const Color& O = m.color;
   Vec3 L;
   double d;
-  if (light.type == LightType::point) {
-    const Vec3 to_light = light.position - P;
-    d = safe_length(to_light);
-    if constexpr (kRecord) rec->d = d;
-    if (d == 0) {  // the light sits on the surface: no direction to it
-      if constexpr (kRecord) rec->outcome = LightOutcome::on_surface;
-      return;
+  if (!toward_light(light, P, L, d)) {  // the light sits on the surface: no direction to it
+    if constexpr (kRecord) {
+      rec->d = 0;
+      rec->outcome = LightOutcome::on_surface;
     }
-    L = to_light / d;
-  } else {
-    L = light.to_light;
-    d = std::numeric_limits<double>::infinity();
+    return;
   }
   const double NdotL = std::min(glm::dot(N, L), 1.0);
   if constexpr (kRecord) {
@@ -78,16 +71,25 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
   }
   if constexpr (kShadows) {
     if (light.shadows) {
-      const double t_max = light.type == LightType::point ? d - plan.epsilon : d;
-      const ShadowOrigin origin = shadow_origin(hit, surface, L);
+      ShadowRay shadow;
+      shadow_ray_along(plan, light, L, d, hit, surface, shadow);
       if constexpr (kRecord) {
         rec->shadow_traced = true;
-        rec->shadow_t_max = t_max;
-        rec->shadow_origin = origin;
+        rec->shadow_t_max = shadow.t_max;
+        rec->shadow_origin = shadow.origin;
       }
       const LightBuffer* cells = nullptr;
-      if constexpr (kCells) cells = light.cells.empty() ? nullptr : &light.cells;
-      if (occluded(plan, {P, L}, plan.epsilon, t_max, origin, hint, cells)) {  // S_i = 0
+      if constexpr (kCells || kAnswered) cells = light.cells.empty() ? nullptr : &light.cells;
+      bool shadowed;
+      if constexpr (kAnswered) {
+        assert(answer == nullptr || *answer != kNoShadowRay);  // shadow_ray() decides as above
+        shadowed = answer != nullptr && *answer != kNoShadowRay
+                       ? *answer != 0
+                       : occluded(plan, shadow.ray, plan.epsilon, shadow.t_max, shadow.origin, nullptr, cells);
+      } else {
+        shadowed = occluded(plan, shadow.ray, plan.epsilon, shadow.t_max, shadow.origin, hint, cells);
+      }
+      if (shadowed) {  // S_i = 0
         if constexpr (kRecord) rec->outcome = LightOutcome::shadowed;
         return;
       }
@@ -130,7 +132,7 @@ const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P, s
 }
 
 template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord, bool kHints = false,
-          bool kCells = false>
+          bool kCells = false, bool kAnswered = false>
 inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
                         [[maybe_unused]] ShadeScratch* scratch, [[maybe_unused]] std::vector<LightRecord>* records) {
   const Material& m = plan.materials[static_cast<std::size_t>(surface.material)];
@@ -156,24 +158,32 @@ inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, 
       add_light<true, true, true, true>(plan, plan.lights[i], m, P, N, V, hit, surface, terms, &rec);
     }
   } else {
+    [[maybe_unused]] const std::uint8_t* answers = nullptr;
+    if constexpr (kAnswered) answers = scratch->shadowed;
     for (std::size_t i = 0; i < plan.lights.size(); ++i)
-      add_light<kSpecular, kAttenuation, kShadows, false, kCells>(plan, plan.lights[i], m, P, N, V, hit, surface,
-                                                                  terms, nullptr, kHints ? hints + i : nullptr);
+      add_light<kSpecular, kAttenuation, kShadows, false, kCells, kAnswered>(
+          plan, plan.lights[i], m, P, N, V, hit, surface, terms, nullptr, kHints ? hints + i : nullptr,
+          kAnswered && answers != nullptr ? answers + i : nullptr);
   }
   return terms;
 }
 
 // The ShadeFunction of each path (no recording).
-template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kHints = false, bool kCells = false>
+template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kHints = false, bool kCells = false,
+          bool kAnswered = false>
 Terms shade_with(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
                  ShadeScratch& scratch) {
-  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false, kHints, kCells>(plan, ray, hit, surface, &scratch,
-                                                                                     nullptr);
+  return shade_impl<kSpecular, kAttenuation, kShadows, kCull, false, kHints, kCells, kAnswered>(plan, ray, hit, surface,
+                                                                                                &scratch, nullptr);
 }
 
-// Occluder hints and light buffers only where there are shadow rays to use them.
+// Occluder hints and light buffers only where there are shadow rays to use them; answers
+// traced ahead (plan.shadow_packets, never with culled lights) take the place of both.
 template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull>
-ShadeFunction pick_shadow_paths(bool hints, bool cells) {
+ShadeFunction pick_shadow_paths(bool hints, bool cells, bool answered) {
+  if constexpr (kShadows && !kCull) {
+    if (answered) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, false, false, true>;
+  }
   if constexpr (kShadows) {
     if (hints && cells) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, true, true>;
     if (hints) return &shade_with<kSpecular, kAttenuation, kShadows, kCull, true, false>;
@@ -183,21 +193,21 @@ ShadeFunction pick_shadow_paths(bool hints, bool cells) {
 }
 
 template <bool kSpecular, bool kAttenuation, bool kShadows>
-ShadeFunction pick(bool cull, bool hints, bool cells) {
-  return cull ? pick_shadow_paths<kSpecular, kAttenuation, kShadows, true>(hints, cells)
-              : pick_shadow_paths<kSpecular, kAttenuation, kShadows, false>(hints, cells);
+ShadeFunction pick(bool cull, bool hints, bool cells, bool answered) {
+  return cull ? pick_shadow_paths<kSpecular, kAttenuation, kShadows, true>(hints, cells, answered)
+              : pick_shadow_paths<kSpecular, kAttenuation, kShadows, false>(hints, cells, answered);
 }
 
 template <bool kSpecular, bool kAttenuation>
-ShadeFunction pick(bool shadows, bool cull, bool hints, bool cells) {
-  return shadows ? pick<kSpecular, kAttenuation, true>(cull, hints, cells)
-                 : pick<kSpecular, kAttenuation, false>(cull, hints, cells);
+ShadeFunction pick(bool shadows, bool cull, bool hints, bool cells, bool answered) {
+  return shadows ? pick<kSpecular, kAttenuation, true>(cull, hints, cells, answered)
+                 : pick<kSpecular, kAttenuation, false>(cull, hints, cells, answered);
 }
 
 template <bool kSpecular>
-ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints, bool cells) {
-  return attenuation ? pick<kSpecular, true>(shadows, cull, hints, cells)
-                     : pick<kSpecular, false>(shadows, cull, hints, cells);
+ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints, bool cells, bool answered) {
+  return attenuation ? pick<kSpecular, true>(shadows, cull, hints, cells, answered)
+                     : pick<kSpecular, false>(shadows, cull, hints, cells, answered);
 }
 
 }  // namespace
@@ -230,8 +240,9 @@ ShadeFunction shade_function(const RenderPlan& plan) {
   const SceneFeatures& f = plan.features;
   const bool cells =
       std::any_of(plan.lights.begin(), plan.lights.end(), [](const LightPlan& l) { return !l.cells.empty(); });
-  return f.specular ? pick<true>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints, cells)
-                    : pick<false>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints, cells);
+  return f.specular
+             ? pick<true>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints, cells, plan.shadow_packets)
+             : pick<false>(f.attenuation, f.shadows, plan.cull_lights, plan.occluder_hints, cells, plan.shadow_packets);
 }
 
 }  // namespace phong

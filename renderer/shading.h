@@ -5,9 +5,17 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <vector>
 
+#include <algorithm>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
 #include "renderer/trace.h"
+#include "scene/vector_math.h"
 
 namespace phong {
 
@@ -37,7 +45,59 @@ inline double highlight_power(double base, double n) {
 // The shadow ray toward L leaving the surface of `hit`: a ray leaving a planar primitive, or a
 // convex one outwards, cannot meet it again, so every hit on it is skipped (the kind's
 // ShadowRule).
-ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L);
+inline ShadowOrigin shadow_origin(const Hit& hit, const Surface& surface, const Vec3& L) {
+  ShadowOrigin o;
+  o.kind = hit.kind;
+  o.prim = hit.prim;
+  o.skip = shadow_rule(hit.kind) == ShadowRule::flat || glm::dot(surface.outward, L) > 0;
+  return o;
+}
+
+// The unit vector L from P toward the light and the distance d to it (∞ for a directional
+// light); false where a point light sits at P (d = 0: no direction to it).
+inline bool toward_light(const LightPlan& light, const Vec3& P, Vec3& L, double& d) {
+  if (light.type == LightType::point) {
+    const Vec3 to_light = light.position - P;
+    d = safe_length(to_light);
+    if (d == 0) return false;
+    L = to_light / d;
+  } else {
+    L = light.to_light;
+    d = std::numeric_limits<double>::infinity();
+  }
+  return true;
+}
+
+// The shadow ray along L (at distance d from the light) leaving the surface, written field by
+// field where it is kept: a ShadowRay made apart and copied in is read back in wide loads the
+// CPU cannot forward from the narrow stores that made it (a third of field-87's trace).
+inline void shadow_ray_along(const RenderPlan& plan, const LightPlan& light, const Vec3& L, double d, const Hit& hit,
+                             const Surface& surface, ShadowRay& ray) {
+  ray.ray.origin = surface.point;
+  ray.ray.direction = L;
+  ray.t_max = light.type == LightType::point ? d - plan.epsilon : d;
+  ray.origin = shadow_origin(hit, surface, L);
+}
+
+// The shadow ray the shading traces toward `light` from the surface of `hit`, by its decisions
+// in its order (add_light, shading.cpp), or none where it traces none: the light sits on the
+// surface, lies behind it (N·L ≤ 0), is beyond a windowed light's reach (f_att = 0) or casts
+// no shadows. render.cpp traces a tile row's at once (occluded_rays) and hands the shading
+// the answers (ShadeScratch::shadowed).
+inline bool shadow_ray(const RenderPlan& plan, const LightPlan& light, const Hit& hit, const Surface& surface,
+                       ShadowRay& ray) {
+  Vec3 L;
+  double d;
+  if (!light.shadows || !toward_light(light, surface.point, L, d)) return false;
+  if (!(std::min(glm::dot(surface.normal, L), 1.0) > 0)) return false;  // N·L ≤ 0
+  if (plan.features.attenuation && light.type == LightType::point && attenuation_factor(light.attenuation, d) == 0)
+    return false;
+  shadow_ray_along(plan, light, L, d, hit, surface, ray);
+  return true;
+}
+// A light's shadow answer for a sample (ShadeScratch::shadowed): traced lit (0), traced
+// shadowed (1), or no ray asked for.
+inline constexpr std::uint8_t kNoShadowRay = 2;
 
 // Shades the surface seen by `ray` (V = −ray.direction), with shadow rays as lights require.
 // The generic path: every light, every term (the reference the specialised paths must equal).
@@ -91,6 +151,9 @@ Terms shade_recorded(const RenderPlan& plan, const Ray& ray, const Hit& hit, con
 struct ShadeScratch {
   std::vector<int> lights;           // the lights in range of the current point (plan.cull_lights)
   std::vector<OccluderHint> hints;   // each light's last occluder, indexed like RenderPlan::lights
+  // Where plan.shadow_packets: the sample's shadow answers, indexed like RenderPlan::lights, as
+  // render.cpp traced them ahead; null where it did not (each ray is then traced as it comes).
+  const std::uint8_t* shadowed = nullptr;
   explicit ShadeScratch(const RenderPlan& plan);
 };
 using ShadeFunction = Terms (*)(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,

@@ -2,6 +2,9 @@
 // kinds (planes). Every per-kind step is one visit_kind over renderer/kinds.h's list.
 #include "renderer/trace.h"
 
+#include <limits>
+#include <new>
+
 #include <glm/geometric.hpp>
 
 namespace phong {
@@ -72,6 +75,19 @@ template <class Items>
   });
 }
 
+// closest_in_bvh for a packet of rays whose directions' signs agree, in one walk (traverse_packet).
+template <class Items>
+[[gnu::noinline]] void closest_packet_in_bvh(const Items& items, const Bvh& bvh, int count, const Ray* const* rays,
+                                             const RayBoxTest* const* tests, double t_min, Hit* hits) {
+  double t_max[kPacketRays];
+  for (int r = 0; r < count; ++r) t_max[r] = hits[r].t;
+  traverse_packet(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
+                  [&](int r, std::int32_t slot, double& t) {
+                    if (!items.intersect(slot, *rays[r], t_min, hits[r])) return;
+                    t = hits[r].t;
+                  });
+}
+
 // The shadow ray's own primitive skipped (ShadowOrigin), whether the item at `slot` lies on the
 // ray at t in (t_min, t_max).
 template <class Items>
@@ -137,6 +153,23 @@ template <class Items>
   return found;
 }
 
+// occluded_in_bvh for a packet of rays whose directions' signs agree, in one walk
+// (traverse_packet): shadowed[r] for each.
+template <class Items>
+[[gnu::noinline]] void occluded_packet_in_bvh(const Items& items, const Bvh& bvh, int count,
+                                              const ShadowRay* const* rays, const RayBoxTest* const* tests,
+                                              double t_min, std::uint8_t* shadowed) {
+  constexpr double kBlocked = -std::numeric_limits<double>::infinity();
+  double t_max[kPacketRays];
+  for (int r = 0; r < count; ++r) t_max[r] = rays[r]->t_max;
+  traverse_packet(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
+                  [&](int r, std::int32_t slot, double& t) {
+                    if (t == kBlocked) return;
+                    if (blocks(items, slot, rays[r]->ray, t_min, rays[r]->t_max, rays[r]->origin)) t = kBlocked;
+                  });
+  for (int r = 0; r < count; ++r) shadowed[r] = t_max[r] == kBlocked;
+}
+
 // f(kind, index) for every primitive of the unbounded kinds (outside the BVH), in list order
 // then array order, with the kind as a type; stops and returns true at the first f that does.
 template <class F>
@@ -149,6 +182,18 @@ bool for_each_unbounded(const RenderPlan& plan, F&& f) {
     }
   });
   return stop;
+}
+
+// The any-hit query's first step, before the BVH: whether a primitive of the unbounded kinds
+// (but the ray's own) lies on the ray at t in (t_min, t_max).
+bool occluded_unbounded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max,
+                        const ShadowOrigin& origin) {
+  return for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
+    if (origin.skips(kind_of<P>, i)) return false;
+    Hit hit;
+    hit.t = t_max;
+    return intersect_one<P>(plan, i, ray, t_min, hit);
+  });
 }
 
 // The closest hit's last step, after the BVH: every primitive of the unbounded kinds.
@@ -190,20 +235,63 @@ void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a
   closest_unbounded(plan, b, t_min, hit_b);
 }
 
+void closest_hits_of_packet(const RenderPlan& plan, int count, const Ray* const* rays, const RayBoxTest* const* tests,
+                            double t_min, Hit* hits) {
+  for (int r = 0; r < count; ++r) hits[r] = Hit{};
+  if (!plan.bvh.empty())
+    with_items(plan, [&](const auto& items) { closest_packet_in_bvh(items, plan.bvh, count, rays, tests, t_min, hits); });
+  for (int r = 0; r < count; ++r) closest_unbounded(plan, *rays[r], t_min, hits[r]);
+}
+
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
               OccluderHint* hint, const LightBuffer* cells) {
-  const bool unbounded = for_each_unbounded(plan, [&]<class P>(std::type_identity<P>, int i) {
-    if (origin.skips(kind_of<P>, i)) return false;
-    Hit hit;
-    hit.t = t_max;
-    return intersect_one<P>(plan, i, ray, t_min, hit);
-  });
-  if (unbounded) return true;
+  if (occluded_unbounded(plan, ray, t_min, t_max, origin)) return true;
   if (plan.bvh.empty()) return false;
   return with_items(plan, [&](const auto& items) {
     if (cells != nullptr) return occluded_in_cells(items, plan.bvh, *cells, ray, t_min, t_max, origin, hint);
     return occluded_in_bvh(items, plan.bvh, ray, t_min, t_max, origin, hint);
   });
+}
+
+void occluded_rays(const RenderPlan& plan, std::span<const ShadowRay> rays, double t_min, const LightBuffer* cells,
+                   std::uint8_t* shadowed) {
+  // The rays the BVH must answer, a packet at a time (their indices in `rays`).
+  int pending[kPacketRays];
+  int waiting = 0;
+  const auto trace_pending = [&] {
+    const ShadowRay* packet[kPacketRays];
+    union Tests {  // made in place, as RayBoxTest has no default
+      RayBoxTest of[kPacketRays];
+      Tests() {}
+    } tests;
+    const RayBoxTest* test_of[kPacketRays];
+    for (int r = 0; r < waiting; ++r) {
+      packet[r] = &rays[static_cast<std::size_t>(pending[r])];
+      test_of[r] = new (&tests.of[r]) RayBoxTest(packet[r]->ray);
+    }
+    std::uint8_t answers[kPacketRays];
+    if (waiting > 1 && RayPacketBoxTest::same_signs(test_of, waiting)) {
+      with_items(plan, [&](const auto& items) {
+        occluded_packet_in_bvh(items, plan.bvh, waiting, packet, test_of, t_min, answers);
+      });
+    } else {
+      for (int r = 0; r < waiting; ++r)
+        answers[r] = with_items(plan, [&](const auto& items) {
+          return occluded_in_bvh(items, plan.bvh, packet[r]->ray, t_min, packet[r]->t_max, packet[r]->origin, nullptr);
+        });
+    }
+    for (int r = 0; r < waiting; ++r) shadowed[pending[r]] = answers[r];
+    waiting = 0;
+  };
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    const ShadowRay& r = rays[k];
+    shadowed[k] = occluded_unbounded(plan, r.ray, t_min, r.t_max, r.origin);
+    if (shadowed[k] != 0 || plan.bvh.empty()) continue;
+    if (cells != nullptr && cells->subtrees_for(r.ray, r.t_max).empty()) continue;  // nothing in its direction
+    pending[waiting++] = static_cast<int>(k);
+    if (waiting == kPacketRays) trace_pending();
+  }
+  if (waiting > 0) trace_pending();
 }
 
 Surface surface_at(const RenderPlan& plan, const Ray& ray, const Hit& hit) {

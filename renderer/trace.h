@@ -2,6 +2,9 @@
 // rays, which stop at the first occluder), then the surface at a hit, computed once.
 #pragma once
 
+#include <cstdint>
+#include <span>
+
 #include "renderer/render_plan.h"
 
 namespace phong {
@@ -17,6 +20,14 @@ Hit closest_hit(const RenderPlan& plan, const Ray& ray, const RayBoxTest& test, 
 // one walk each. Each hit is bit for bit the one closest_hit gives its ray.
 void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a, const Ray& b,
                   const RayBoxTest& test_b, double t_min, Hit& hit_a, Hit& hit_b);
+
+// closest_hit of `count` (2 … kPacketRays) rays, rays[r] with its slab-test constants tests[r],
+// into hits[r], for rays whose directions have the same sign bits (RayPacketBoxTest::
+// same_signs): one walk of the BVH tests each node once for all of them (traverse_packet,
+// bvh.h). Each hit is bit for bit the one closest_hit gives its ray.
+inline constexpr int kPacketRays = 16;
+void closest_hits_of_packet(const RenderPlan& plan, int count, const Ray* const* rays, const RayBoxTest* const* tests,
+                            double t_min, Hit* hits);
 
 // The primitive a shadow ray leaves from. A ray leaving a planar primitive can never hit it
 // again, nor can one leaving a convex primitive outwards (its kind's ShadowRule,
@@ -48,6 +59,21 @@ struct OccluderHint {
 // answer (light_buffer.h).
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
               OccluderHint* hint = nullptr, const LightBuffer* cells = nullptr);
+
+// One shadow ray as occluded() takes it.
+struct ShadowRay {
+  Ray ray;
+  double t_max = 0;
+  ShadowOrigin origin;
+};
+
+// occluded(plan, r.ray, t_min, r.t_max, r.origin, nullptr, cells) of each of `rays`, into
+// shadowed[k] (1 or 0), for rays toward one light (`cells`: its light buffer, or null): a ray
+// whose cell is empty is answered there, and the rest are traced kPacketRays at a time, in
+// order, in one walk of the BVH where their signs agree (traverse_packet, bvh.h). The same
+// answers as occluded()'s, which depend on no order of walking.
+void occluded_rays(const RenderPlan& plan, std::span<const ShadowRay> rays, double t_min, const LightBuffer* cells,
+                   std::uint8_t* shadowed);
 
 struct Surface {
   Vec3 point{0, 0, 0};

@@ -15,6 +15,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "renderer/shading.h"
 #include "renderer/trace.h"
 #include "renderer/worker_pool.h"
 #include "scene_builder.h"
@@ -617,6 +618,28 @@ void add_grid_mesh(Scene& s, int w, double height, int material) {
   test::add_mesh(s, std::move(positions), {}, std::move(indices), material);
 }
 
+// A hit found with other rays is bit for bit the one found alone.
+void expect_same_hit(const Hit& together, const Hit& alone, const std::string& what) {
+  ASSERT_EQ(together.found(), alone.found()) << what;
+  ASSERT_EQ(std::memcmp(&together.t, &alone.t, sizeof(double)), 0) << what;
+  ASSERT_EQ(static_cast<int>(together.kind), static_cast<int>(alone.kind)) << what;
+  ASSERT_EQ(together.prim, alone.prim) << what;
+  ASSERT_EQ(std::memcmp(&together.u, &alone.u, sizeof(double)), 0) << what;
+  ASSERT_EQ(std::memcmp(&together.v, &alone.v, sizeof(double)), 0) << what;
+  ASSERT_EQ(together.face, alone.face) << what;
+}
+
+// Scene `index` (0 … 5) of the ray-group tests, over a plane: random objects of every kind (index
+// % 3 ≠ 1), the 24 × 24 grid mesh (index % 3 ≠ 0: alone its items are all triangles, the
+// one-kind walk), flat, or in hills for index > 3.
+Scene objects_and_grid(std::mt19937_64& rng, int index) {
+  Scene s;
+  if (index % 3 != 1) s = random_scene(rng, 30 + 200 * index);
+  if (index % 3 != 0) add_grid_mesh(s, 24, index > 3 ? 1.5 : 0.0, test::add_material(s, Color(1), 0.1, 0.6, 0, 1));
+  test::add_plane(s, {0, -12, 0}, {0, 1, 0}, 0);
+  return s;
+}
+
 // closest_hits (two rays, one walk where their signs agree) gives each ray bit for bit the hit
 // closest_hit gives it alone: random scenes of every kind, a grid mesh (its items all triangles:
 // the one-kind walk) and both together; neighbouring rays as a camera makes them (one origin,
@@ -625,21 +648,9 @@ void add_grid_mesh(Scene& s, int w, double height, int material) {
 TEST(Bvh, ClosestHitsOfTwoRaysAreEachRaysOwn) {
   std::mt19937_64 rng(4242);
   std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
-  auto expect_same = [](const Hit& pair, const Hit& alone, const std::string& what) {
-    ASSERT_EQ(pair.found(), alone.found()) << what;
-    ASSERT_EQ(std::memcmp(&pair.t, &alone.t, sizeof(double)), 0) << what;
-    ASSERT_EQ(static_cast<int>(pair.kind), static_cast<int>(alone.kind)) << what;
-    ASSERT_EQ(pair.prim, alone.prim) << what;
-    ASSERT_EQ(std::memcmp(&pair.u, &alone.u, sizeof(double)), 0) << what;
-    ASSERT_EQ(std::memcmp(&pair.v, &alone.v, sizeof(double)), 0) << what;
-    ASSERT_EQ(pair.face, alone.face) << what;
-  };
   int paired = 0, edge_ties = 0;
   for (int scene_index = 0; scene_index < 6; ++scene_index) {
-    Scene s;
-    if (scene_index % 3 != 1) s = random_scene(rng, 30 + 200 * scene_index);
-    if (scene_index % 3 != 0) add_grid_mesh(s, 24, scene_index > 3 ? 1.5 : 0.0, test::add_material(s, Color(1), 0.1, 0.6, 0, 1));
-    test::add_plane(s, {0, -12, 0}, {0, 1, 0}, 0);
+    Scene s = objects_and_grid(rng, scene_index);
     const RenderPlan plan = compile(s, s.output);
     ASSERT_EQ(plan.bvh_kind.has_value(), scene_index % 3 == 1);
     for (int r = 0; r < 4000; ++r) {
@@ -660,8 +671,8 @@ TEST(Bvh, ClosestHitsOfTwoRaysAreEachRaysOwn) {
       closest_hits(plan, a, ta, b, tb, 1e-9, pa, pb);
       const Hit sa = closest_hit(plan, a, ta, 1e-9), sb = closest_hit(plan, b, tb, 1e-9);
       const std::string what = "scene " + std::to_string(scene_index) + " pair " + std::to_string(r);
-      expect_same(pa, sa, what + " ray a");
-      expect_same(pb, sb, what + " ray b");
+      expect_same_hit(pa, sa, what + " ray a");
+      expect_same_hit(pb, sb, what + " ray b");
       // A lattice ray that hits the mesh at one of its triangles' edges (u, v or 1 − u − v zero).
       if (r % 4 == 0 && sa.found() && plan.of<TrianglePrim>().size() > 0 && sa.kind == kind_of<TrianglePrim> &&
           (sa.u == 0 || sa.v == 0 || sa.u + sa.v == 1))
@@ -670,6 +681,180 @@ TEST(Bvh, ClosestHitsOfTwoRaysAreEachRaysOwn) {
   }
   EXPECT_GT(paired, 8000);     // most pairs take the paired walk
   EXPECT_GT(edge_ties, 100);   // and rays meet the mesh's shared edges
+}
+
+// RayPacketBoxTest bounds every ray's own slab test: wherever some ray's RayBoxTest passes a node
+// with its own t_max, the packet's test passes it with the largest t_max. Packets of 2 … 16
+// rays whose directions share their sign bits, from SlabCases' exact values (origins on faces,
+// zero components of either sign, infinite box sides), some aimed at a corner of the box (the
+// slabs' ends then meet at one t, which rounding may split): some with one origin, as a
+// camera's, some of rays an ulp or so apart (where the bounds are tightest, so that their
+// rounding counts). Where no ray passes, the packet's test must still fail often (it culls).
+TEST(Bvh, PacketSlabTestPassesWhereAnyRaysOwnDoes) {
+  SlabCases cases(8080);
+  std::mt19937_64 rng(77);
+  int some_pass = 0, none_pass = 0, culled = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const int count = 2 + k % 15;
+    BvhNode n = cases.node(k);
+    std::vector<Ray> rays{cases.ray(k)};
+    if (k % 5 == 2) {  // aimed at a corner of the box, flat on one axis half the time
+      if (k % 10 == 2) n.hi[k % 3] = n.lo[k % 3];
+      Vec3 corner;
+      for (int a = 0; a < 3; ++a) corner[a] = (rng() % 2 ? n.hi : n.lo)[a];
+      if (std::isfinite(corner.x) && std::isfinite(corner.y) && std::isfinite(corner.z))
+        rays[0].direction = corner - rays[0].origin;
+    }
+    for (int r = 1; r < count; ++r) {
+      Ray b = cases.ray(k);
+      if (k % 4 == 1) {  // a neighbour: each coordinate a few ulps from the first ray's
+        b = rays[0];
+        for (int a = 0; a < 3; ++a) {
+          for (int step = static_cast<int>(rng() % 4); step > 0; --step) {
+            b.origin[a] = std::nextafter(b.origin[a], rng() % 2 ? 1e300 : -1e300);
+            b.direction[a] = std::nextafter(b.direction[a], rng() % 2 ? 1e300 : -1e300);
+          }
+        }
+      }
+      if (k % 3 == 0) b.origin = rays[0].origin;
+      for (int a = 0; a < 3; ++a) b.direction[a] = std::copysign(b.direction[a], rays[0].direction[a]);
+      rays.push_back(b);
+    }
+    std::vector<RayBoxTest> tests;
+    std::vector<double> t_max;
+    const double t_min = cases.t_min(k);
+    for (int r = 0; r < count; ++r) {
+      tests.emplace_back(rays[static_cast<std::size_t>(r)]);
+      t_max.push_back(cases.t_max(k, t_min, 5 + r));
+    }
+    std::vector<const RayBoxTest*> packet_of;
+    for (const RayBoxTest& t : tests) packet_of.push_back(&t);
+    ASSERT_TRUE(RayPacketBoxTest::same_signs(packet_of.data(), count));
+    const bool packet =
+        RayPacketBoxTest(packet_of.data(), count).may_hit(n, t_min, *std::max_element(t_max.begin(), t_max.end()));
+    bool any = false;
+    for (int r = 0; r < count; ++r) any |= tests[static_cast<std::size_t>(r)].hits(n, t_min, t_max[static_cast<std::size_t>(r)]);
+    if (any) {
+      ASSERT_TRUE(packet) << "k " << k << ": a ray passes the node, the packet's test does not";
+      ++some_pass;
+    } else {
+      ++none_pass;
+      culled += !packet;
+    }
+  }
+  EXPECT_GT(some_pass, 40000);
+  EXPECT_GT(culled, none_pass / 4);
+}
+
+// closest_hits_of_packet (up to kPacketRays rays, one walk where their signs agree) gives each
+// ray bit for bit the hit closest_hit gives it alone: the scenes of the pair test; a camera's
+// row of rays (one origin, directions a step apart), half of them each aimed at a lattice point
+// of the grid mesh (shared edges and vertices, the ties the closest hit resolves by each ray's
+// own visiting order), some shuffled; and rays of random origins given the first one's sign
+// bits.
+TEST(Bvh, ClosestHitsOfAPacketAreEachRaysOwn) {
+  std::mt19937_64 rng(5151);
+  std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+  int packets = 0, edge_ties = 0;
+  for (int scene_index = 0; scene_index < 6; ++scene_index) {
+    Scene s = objects_and_grid(rng, scene_index);
+    const RenderPlan plan = compile(s, s.output);
+    for (int p = 0; p < 600; ++p) {
+      const int count = 2 + p % (kPacketRays - 1);
+      std::vector<Ray> rays(static_cast<std::size_t>(count));
+      const Vec3 origin(12 + 20 * u(rng), 8 + 6 * unit(rng), 12 + 20 * u(rng));
+      const bool lattice = p % 2 == 0;
+      const Vec3 start = lattice ? Vec3(std::floor(12 * unit(rng)), 0, std::floor(24 * unit(rng)))
+                                 : Vec3(12 + 15 * u(rng), 15 * u(rng), 12 + 15 * u(rng));
+      const Vec3 step = lattice ? Vec3(1, 0, 0) : Vec3(0.02 + 0.2 * unit(rng), 0, 0.01 * u(rng));
+      for (int r = 0; r < count; ++r) {
+        Ray& ray = rays[static_cast<std::size_t>(r)];
+        if (p % 3 == 2) {  // random origins, the first ray's signs
+          ray = {Vec3(u(rng), u(rng), u(rng)) * 15.0, glm::normalize(Vec3(u(rng), u(rng), u(rng)))};
+          if (r > 0)
+            for (int a = 0; a < 3; ++a) ray.direction[a] = std::copysign(ray.direction[a], rays[0].direction[a]);
+        } else {
+          ray = {origin, glm::normalize(start + static_cast<double>(r) * step - origin)};
+        }
+      }
+      // A row's rays out of order: those that meet a box are then not consecutive.
+      if (p % 3 == 1) std::shuffle(rays.begin(), rays.end(), rng);
+      std::vector<RayBoxTest> tests;
+      for (const Ray& ray : rays) tests.emplace_back(ray);
+      std::vector<const Ray*> ray_of;
+      std::vector<const RayBoxTest*> test_of;
+      for (int r = 0; r < count; ++r) {
+        ray_of.push_back(&rays[static_cast<std::size_t>(r)]);
+        test_of.push_back(&tests[static_cast<std::size_t>(r)]);
+      }
+      if (!RayPacketBoxTest::same_signs(test_of.data(), count)) continue;
+      ++packets;
+      std::vector<Hit> hits(static_cast<std::size_t>(count));
+      closest_hits_of_packet(plan, count, ray_of.data(), test_of.data(), 1e-9, hits.data());
+      for (int r = 0; r < count; ++r) {
+        const Hit alone = closest_hit(plan, rays[static_cast<std::size_t>(r)], 1e-9);
+        expect_same_hit(hits[static_cast<std::size_t>(r)], alone,
+                        "scene " + std::to_string(scene_index) + " packet " + std::to_string(p) + " ray " + std::to_string(r));
+        if (lattice && alone.found() && alone.kind == kind_of<TrianglePrim> &&
+            (alone.u == 0 || alone.v == 0 || alone.u + alone.v == 1))
+          ++edge_ties;
+      }
+    }
+  }
+  EXPECT_GT(packets, 2500);   // most packets take the packet walk
+  EXPECT_GT(edge_ties, 1000);  // and rays meet the mesh's shared edges
+}
+
+// occluded_rays (a light's shadow rays in order, kPacketRays at a time in one walk where their
+// signs agree, a ray whose light-buffer cell is empty answered there) answers for each ray what
+// occluded() answers for it alone, with the light's cells and without: random scenes of every
+// kind, the grid mesh alone (its items all triangles) and both, over a plane; a point light
+// above and one among the objects, and a directional light; the shadow rays the shading makes
+// (shadow_ray) from the surfaces a camera's rows of rays meet, in batches of every length,
+// including rays that leave the mesh's triangles at its shared edges.
+TEST(Bvh, OccludedRaysAnswerAsEachRaysOwn) {
+  std::mt19937_64 rng(6161);
+  std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+  int shadowed = 0, lit = 0, batches = 0;
+  for (int scene_index = 0; scene_index < 6; ++scene_index) {
+    Scene s = objects_and_grid(rng, scene_index);
+    test::add_point_light(s, {12 + 5 * u(rng), 30, 12 + 5 * u(rng)});
+    test::add_point_light(s, {3 * u(rng), 3 * u(rng), 3 * u(rng)});
+    test::add_directional_light(s, {u(rng), -1, u(rng)});
+    const RenderPlan plan = compile(s, s.output);
+    ASSERT_EQ(plan.shadow_packets, scene_index % 3 == 1) << "shadow packets where every item is a triangle";
+    for (const LightPlan& light : plan.lights) {
+      for (int row = 0; row < 100; ++row) {
+        // A camera's row of rays, a step apart, and the shadow rays from what they meet.
+        const Vec3 origin(12 + 20 * u(rng), 8 + 6 * unit(rng), 12 + 20 * u(rng));
+        const Vec3 start = row % 2 == 0 ? Vec3(std::floor(12 * unit(rng)), 0, std::floor(24 * unit(rng)))
+                                        : Vec3(12 + 15 * u(rng), 15 * u(rng), 12 + 15 * u(rng));
+        const Vec3 step = row % 2 == 0 ? Vec3(0.5, 0, 0) : Vec3(0.02 + 0.2 * unit(rng), 0, 0.01 * u(rng));
+        std::vector<ShadowRay> rays;
+        const int length = 1 + static_cast<int>(rng() % 40);
+        for (int r = 0; r < length; ++r) {
+          const Ray camera{origin, glm::normalize(start + static_cast<double>(r) * step - origin)};
+          const Hit hit = closest_hit(plan, camera, plan.epsilon);
+          if (!hit.found()) continue;
+          ShadowRay shadow;
+          if (shadow_ray(plan, light, hit, surface_at(plan, camera, hit), shadow)) rays.push_back(shadow);
+        }
+        std::vector<std::uint8_t> answers(rays.size(), 7);
+        const LightBuffer* cells = light.cells.empty() ? nullptr : &light.cells;
+        occluded_rays(plan, rays, plan.epsilon, cells, answers.data());
+        ++batches;
+        for (std::size_t k = 0; k < rays.size(); ++k) {
+          const ShadowRay& r = rays[k];
+          const bool alone = occluded(plan, r.ray, plan.epsilon, r.t_max, r.origin, nullptr, cells);
+          ASSERT_EQ(alone, occluded(plan, r.ray, plan.epsilon, r.t_max, r.origin));
+          ASSERT_EQ(answers[k], alone ? 1 : 0) << "scene " << scene_index << " row " << row << " ray " << k;
+          (alone ? shadowed : lit)++;
+        }
+      }
+    }
+  }
+  EXPECT_GT(shadowed, 3000);
+  EXPECT_GT(lit, 3000);
 }
 
 // Where the ray enters the box, by the slab method written out on its own (not RayBoxTest):

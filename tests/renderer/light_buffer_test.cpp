@@ -132,10 +132,10 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
       for (int i = 0; i < 50; ++i) {
         const Vec3 far = offset + 1e6 * plan.scene_size * glm::normalize(Vec3(unit(rng), unit(rng), unit(rng)));
         const Ray ray{far, light.type == LightType::point ? glm::normalize(light.position - far) : light.to_light};
-        const auto listed = light.cells.subtrees_for(ray, light.type == LightType::point
+        const auto walked = light.cells.subtrees_for(ray, light.type == LightType::point
                                                               ? glm::length(light.position - far) - plan.epsilon
                                                               : std::numeric_limits<double>::infinity());
-        ASSERT_TRUE(listed.size() == 1 && listed[0] == 0) << "a ray from beyond the reach must walk the tree";
+        ASSERT_TRUE(walked.size() == 1 && walked[0] == 0) << "a ray from beyond the reach must walk the tree";
         expect_same_answer(plan, light, light.cells, far, {}, tally, "from far away");
       }
       for (std::size_t c = 0; c < light.cells.cells(); ++c) listed += light.cells.subtrees_of(c).size();
@@ -178,9 +178,9 @@ TEST(LightBuffer, EveryDirectionThroughALeafsBoxListsIt) {
         auto expect_listed = [&](const Vec3& q) {
           const Vec3 d = q - light.position;
           if (light.type == LightType::point && d == Vec3(0)) return;
-          const double s = 20 * t01(rng) - 10;
+          const double along = 20 * t01(rng) - 10;
           const auto listed = cells.subtrees_of(light.type == LightType::point ? cells.cell_of(d)
-                                                                              : cells.cell_at(q + s * light.to_light));
+                                                                              : cells.cell_at(q + along * light.to_light));
           ASSERT_TRUE(std::any_of(listed.begin(), listed.end(), [&](std::int32_t a) {
             return static_cast<std::size_t>(a) <= i && i < end[static_cast<std::size_t>(a)];
           })) << "seed " << seed << ": leaf " << i << " not under a listed subtree for a direction through its box";

@@ -22,7 +22,7 @@ namespace {
 
 constexpr CompileOptions kGeneric{
     .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false,
-    .light_buffers = false};
+    .ray_packets = false, .light_buffers = false, .shadow_packets = false};
 
 ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
   return render(compile(s, s.output, options), {.threads = threads, .layers = true});
@@ -44,7 +44,8 @@ void expect_bits_equal(const FloatBuffer& generic, const FloatBuffer& specialise
 // Which specialisation a scene must take under the default options (checked, so that the
 // comparison is between two different shading paths).
 struct Expect {
-  bool specular = true, attenuation = true, shadows = true, cull_lights = false, one_kind = false;
+  bool specular = true, attenuation = true, shadows = true, cull_lights = false, one_kind = false,
+       shadow_packets = false;
 };
 
 void expect_identical_to_generic(const Scene& s, const Expect& expect) {
@@ -57,6 +58,7 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   ASSERT_EQ(plan.features.shadows, expect.shadows) << "the scene does not take the path under test";
   ASSERT_EQ(plan.cull_lights, expect.cull_lights) << "the scene does not take the path under test";
   ASSERT_EQ(plan.bvh_kind.has_value(), expect.one_kind) << "the scene does not take the path under test";
+  ASSERT_EQ(plan.shadow_packets, expect.shadow_packets) << "the scene does not take the path under test";
   ASSERT_FALSE(generic_plan.bvh_kind.has_value());
 
   const ImageLayers generic = render(generic_plan, {.threads = 2, .layers = true});
@@ -83,20 +85,28 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   if (expect.cull_lights) specialised.push_back(alone(&CompileOptions::cull_lights));
   if (expect.shadows) specialised.push_back(alone(&CompileOptions::occluder_hints));
   if (expect.one_kind) specialised.push_back(alone(&CompileOptions::one_kind_items));
-  // Ray pairs: camera rays are traced two at a time for up to 4 samples a side (render.cpp).
+  // Ray pairs and packets: camera rays are traced two or kPacketRays at a time for up to 4
+  // samples a side (render.cpp).
   ASSERT_LE(plan.samples, 4) << "the scene's camera rays would not be traced in pairs";
   specialised.push_back(alone(&CompileOptions::ray_pairs));
+  specialised.push_back(alone(&CompileOptions::ray_packets));
   const bool light_buffers =
       std::any_of(plan.lights.begin(), plan.lights.end(), [](const LightPlan& l) { return !l.cells.empty(); });
   ASSERT_EQ(light_buffers, expect.shadows) << "the scene does not take the path under test";
   if (light_buffers) specialised.push_back(alone(&CompileOptions::light_buffers));
+  if (expect.shadow_packets) {
+    specialised.push_back(alone(&CompileOptions::shadow_packets));
+    ASSERT_TRUE(compile(s, s.output, specialised.back()).shadow_packets);
+  }
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
     const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
                              (options.cull_lights ? "on" : "off") + ", hints " + (options.occluder_hints ? "on" : "off") +
                              ", one kind " + (options.one_kind_items ? "on" : "off") + ", ray pairs " +
-                             (options.ray_pairs ? "on" : "off") + ", light buffers " +
-                             (options.light_buffers ? "on" : "off");
+                             (options.ray_pairs ? "on" : "off") + ", ray packets " +
+                             (options.ray_packets ? "on" : "off") + ", light buffers " +
+                             (options.light_buffers ? "on" : "off") + ", shadow packets " +
+                             (options.shadow_packets ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
@@ -238,7 +248,36 @@ TEST(Specialisation, ItemsOfOneKindGiveTheGenericImage) {
     return std::holds_alternative<Sphere>(o.shape) || std::holds_alternative<Box>(o.shape);
   });
   test::add_triangle(s, {-2, -0.5, -2}, {-1, -0.2, -2}, {-2, 0.1, -1}, 0);
-  expect_identical_to_generic(s, {.attenuation = false, .one_kind = true});
+  expect_identical_to_generic(s, {.attenuation = false, .one_kind = true, .shadow_packets = true});
+}
+
+// The shadow rays traced ahead (CompileOptions::shadow_packets, on where every item is a
+// triangle) give the generic image at every sample count: up to kRowRaysSide (4) samples a side
+// a row's rays are traced ahead, above it each pixel's samples are traced alone and the shading
+// traces its own shadow rays (ShadeScratch::shadowed null). Windowed lights that cull nothing
+// (culling off) and a light that casts no shadows are among them.
+TEST(Specialisation, ShadowPacketsGiveTheGenericImageAtEverySampleCount) {
+  Scene s = occluder_scene(11);
+  std::erase_if(s.objects, [](const Object& o) {
+    return std::holds_alternative<Sphere>(o.shape) || std::holds_alternative<Box>(o.shape);
+  });
+  s.lights[0].attenuation = Windowed{.radius = 30, .exponent = 2};
+  s.lights[1].shadows = false;
+  for (const int samples : {1, 3, 5}) {
+    SCOPED_TRACE("samples " + std::to_string(samples));
+    s.output.samples = samples;
+    CompileOptions packets = kGeneric;
+    packets.shadow_packets = true;
+    ASSERT_TRUE(compile(s, s.output, packets).shadow_packets);
+    const ImageLayers generic = render_with(s, kGeneric);
+    ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
+    for (const CompileOptions& options : {packets, CompileOptions{}}) {
+      const ImageLayers im = render_with(s, options);
+      expect_bits_equal(generic.color, im.color, "color", "shadow packets");
+      expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", "shadow packets");
+      expect_bits_equal(generic.specular, im.specular, "specular", "shadow packets");
+    }
+  }
 }
 
 // A shadow ray's own primitive (ShadowOrigin) is skipped by index on both item paths: a ray
