@@ -22,7 +22,28 @@ constexpr int kTileSize = 16;
 // Up to this many samples a side (N), a tile row's camera rays are made before any is traced
 // (at most 16·N² = 256 of them); beyond, each as it is traced.
 constexpr int kRowRaysSide = 4;
+// Camera and shadow rays are grouped in blocks of kBlockSide rows of kBlockSide rays.
+constexpr int kBlockSide = 4;
 
+// A tile's rays (`count`, in rows of row_rays) in blocks of kBlockSide rows × kBlockSide rays:
+// block(first) for each block, whose ray (r, k) is first + r·row_rays + k, and run(begin, end)
+// for the consecutive rays left over (the ends of a block's rows, and rows that make no block).
+template <class Block, class Run>
+void in_blocks(std::size_t count, std::size_t row_rays, Block&& block, Run&& run) {
+  const std::size_t rows = count / row_rays;
+  std::size_t row = 0;
+  for (; row + kBlockSide <= rows; row += kBlockSide) {
+    std::size_t c = 0;
+    for (; c + kBlockSide <= row_rays; c += kBlockSide) block(row * row_rays + c);
+    if (c < row_rays)
+      for (std::size_t b = row; b < row + kBlockSide; ++b) run(b * row_rays + c, (b + 1) * row_rays);
+  }
+  if (row * row_rays < count) run(row * row_rays, count);
+}
+// The index of ray r (0 … kPacketRays − 1, row by row) of the block at `first`.
+inline std::size_t in_block(std::size_t first, std::size_t row_rays, int r) {
+  return first + static_cast<std::size_t>(r / kBlockSide) * row_rays + static_cast<std::size_t>(r % kBlockSide);
+}
 void store(FloatBuffer& buffer, std::size_t pixel, const Vec3& v) {
   const std::array<float, 3> f = as_stored(v);
   buffer[pixel * 3 + 0] = f[0];
@@ -53,7 +74,7 @@ class Renderer {
     std::vector<std::uint8_t> answers;         // of shadow_rays
     explicit ThreadState(const RenderPlan& plan) : shade(plan) {
       if (plan.samples > kRowRaysSide) return;
-      rays.reserve(static_cast<std::size_t>(kTileSize * plan.samples * plan.samples));
+      rays.reserve(static_cast<std::size_t>(kTileSize * kTileSize * plan.samples * plan.samples));
       hits.reserve(rays.capacity());
     }
   };
@@ -64,19 +85,22 @@ class Renderer {
     const int x0 = window_.x0 + (tile % tiles_x) * kTileSize, y0 = window_.y0 + (tile / tiles_x) * kTileSize;
     const int x1 = std::min(x0 + kTileSize, window_.x1), y1 = std::min(y0 + kTileSize, window_.y1);
     const int n = plan_.samples;
-    for (int j = y0; j < y1; ++j) {
-      if (n > kRowRaysSide) {  // a pixel's own samples are many enough to overlap
+    if (n > kRowRaysSide) {  // a pixel's own samples are many enough to overlap
+      for (int j = y0; j < y1; ++j)
         for (int i = x0; i < x1; ++i) render_pixel(i, j, SampleTracer(plan_, i, j), scratch.shade);
-        continue;
-      }
-      // The row's camera rays first (PrimaryRay), then their closest hits, then each pixel's
-      // samples shaded.
-      primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
-      closest_hits_of_row(plan_, scratch.rays, scratch.hits);
-      if (plan_.shadow_packets) shadows_of_row(scratch);
-      const std::size_t lights = plan_.lights.size();
+      return;
+    }
+    // The tile's camera rays first (PrimaryRay), row by row, then their closest hits, then
+    // each pixel's samples shaded.
+    scratch.rays.clear();
+    for (int j = y0; j < y1; ++j) primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
+    const auto row_rays = static_cast<std::size_t>((x1 - x0) * n * n);
+    closest_hits_of_rows(plan_, scratch.rays, row_rays, scratch.hits);
+    if (plan_.shadow_packets) shadows_of_rows(scratch, row_rays);
+    const std::size_t lights = plan_.lights.size();
+    for (int j = y0; j < y1; ++j) {
       for (int i = x0; i < x1; ++i) {
-        const auto first = static_cast<std::size_t>((i - x0) * n * n);
+        const std::size_t first = static_cast<std::size_t>(j - y0) * row_rays + static_cast<std::size_t>((i - x0) * n * n);
         const PrimaryRay* rays = scratch.rays.data() + first;
         const Hit* hits = scratch.hits.data() + first;
         render_pixel(
@@ -93,10 +117,11 @@ class Renderer {
   }
 
  private:
-  // The surfaces at a row's hits, and every light's shadow answer at each, a light at a time:
-  // each light's rays in the row's order, traced kPacketRays at a time (occluded_rays), exactly
-  // the rays the shading would trace (shadow_ray).
-  void shadows_of_row(ThreadState& scratch) const {
+  // The surfaces at a tile's hits (rows of row_rays), and every light's shadow answer at each,
+  // a light at a time: each light's rays in blocks of 4 rows × 4 rays (rows_in_blocks), traced
+  // kPacketRays at a time (occluded_rays), exactly the rays the shading would trace
+  // (shadow_ray).
+  void shadows_of_rows(ThreadState& scratch, std::size_t row_rays) const {
     const std::size_t count = scratch.rays.size(), lights = plan_.lights.size();
     scratch.surfaces.resize(count);
     scratch.shadowed.assign(count * lights, kNoShadowRay);
@@ -109,14 +134,17 @@ class Renderer {
       if (!light.shadows) continue;
       scratch.shadow_rays.clear();
       scratch.shadow_owners.clear();
-      for (std::size_t e = 0; e < count; ++e) {
-        if (!scratch.hits[e].found()) continue;
+      const auto add = [&](std::size_t e) {
+        if (!scratch.hits[e].found()) return;
         // Made where it is kept (a copy would be read back in wide loads: shadow_ray).
         if (shadow_ray(plan_, light, scratch.hits[e], scratch.surfaces[e], scratch.shadow_rays.emplace_back()))
           scratch.shadow_owners.push_back(static_cast<std::uint32_t>(e));
         else
           scratch.shadow_rays.pop_back();
-      }
+      };
+      in_blocks(
+          count, row_rays, [&](std::size_t first) { for (int r = 0; r < kPacketRays; ++r) add(in_block(first, row_rays, r)); },
+          [&](std::size_t begin, std::size_t end) { for (std::size_t e = begin; e < end; ++e) add(e); });
       scratch.answers.resize(scratch.shadow_rays.size());
       occluded_rays(plan_, scratch.shadow_rays, plan_.epsilon, light.cells.empty() ? nullptr : &light.cells,
                     scratch.answers.data());
@@ -175,7 +203,6 @@ class Renderer {
 void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vector<PrimaryRay>& rays) {
   const int n = plan.samples;
   const double nw = static_cast<double>(n) * plan.width, nh = static_cast<double>(n) * plan.height;
-  rays.clear();
   // Sample (i, k, l) walks the row in order; each lane's coordinates are made in registers (a
   // lane written to memory and read back as a pair stalls the load).
   int i = x0, k = 0, l = 0;
@@ -202,7 +229,8 @@ void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vec
   }
 }
 
-void closest_hits_of_row(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::vector<Hit>& hits) {
+void closest_hits_of_rows(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::size_t row_rays,
+                          std::vector<Hit>& hits) {
   hits.resize(rays.size());
   // Rays e … end−1 in pairs where plan.ray_pairs, else each alone.
   const auto pairs_or_single = [&](std::size_t e, std::size_t end) {
@@ -212,22 +240,34 @@ void closest_hits_of_row(const RenderPlan& plan, const std::vector<PrimaryRay>& 
                      hits[e + 1]);
     for (; e < end; ++e) hits[e] = closest_hit(plan, rays[e].ray, rays[e].test, plan.epsilon);
   };
-  std::size_t e = 0;
-  if (plan.ray_packets) {
-    for (; e + kPacketRays <= rays.size(); e += kPacketRays) {
-      const Ray* packet_rays[kPacketRays];
-      const RayBoxTest* tests[kPacketRays];
-      for (int r = 0; r < kPacketRays; ++r) {
-        packet_rays[r] = &rays[e + static_cast<std::size_t>(r)].ray;
-        tests[r] = &rays[e + static_cast<std::size_t>(r)].test;
-      }
-      if (RayPacketBoxTest::same_signs(tests, kPacketRays))
-        closest_hits_of_packet(plan, kPacketRays, packet_rays, tests, plan.epsilon, &hits[e]);
-      else
-        pairs_or_single(e, e + kPacketRays);
-    }
+  if (!plan.ray_packets) {
+    pairs_or_single(0, rays.size());
+    return;
   }
-  pairs_or_single(e, rays.size());
+  // In blocks of 4 rows × 4 rays (kPacketRays), where their signs agree; the rest in pairs.
+  static_assert(kPacketRays == kBlockSide * kBlockSide);
+  in_blocks(
+      rays.size(), row_rays,
+      [&](std::size_t first) {
+        const Ray* packet_rays[kPacketRays];
+        const RayBoxTest* tests[kPacketRays];
+        Hit* packet_hits[kPacketRays];
+        for (int r = 0; r < kPacketRays; ++r) {
+          const std::size_t e = in_block(first, row_rays, r);
+          packet_rays[r] = &rays[e].ray;
+          tests[r] = &rays[e].test;
+          packet_hits[r] = &hits[e];
+        }
+        if (RayPacketBoxTest::same_signs(tests, kPacketRays)) {
+          closest_hits_of_packet(plan, kPacketRays, packet_rays, tests, plan.epsilon, packet_hits);
+          return;
+        }
+        for (int b = 0; b < kBlockSide; ++b) {
+          const std::size_t begin = first + static_cast<std::size_t>(b) * row_rays;
+          pairs_or_single(begin, begin + kBlockSide);
+        }
+      },
+      pairs_or_single);
 }
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {

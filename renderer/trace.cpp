@@ -78,13 +78,13 @@ template <class Items>
 // closest_in_bvh for a packet of rays whose directions' signs agree, in one walk (traverse_packet).
 template <class Items>
 [[gnu::noinline]] void closest_packet_in_bvh(const Items& items, const Bvh& bvh, int count, const Ray* const* rays,
-                                             const RayBoxTest* const* tests, double t_min, Hit* hits) {
+                                             const RayBoxTest* const* tests, double t_min, Hit* const* hits) {
   double t_max[kPacketRays];
-  for (int r = 0; r < count; ++r) t_max[r] = hits[r].t;
+  for (int r = 0; r < count; ++r) t_max[r] = hits[r]->t;
   traverse_packet(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
                   [&](int r, std::int32_t slot, double& t) {
-                    if (!items.intersect(slot, *rays[r], t_min, hits[r])) return;
-                    t = hits[r].t;
+                    if (!items.intersect(slot, *rays[r], t_min, *hits[r])) return;
+                    t = hits[r]->t;
                   });
 }
 
@@ -236,11 +236,11 @@ void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a
 }
 
 void closest_hits_of_packet(const RenderPlan& plan, int count, const Ray* const* rays, const RayBoxTest* const* tests,
-                            double t_min, Hit* hits) {
-  for (int r = 0; r < count; ++r) hits[r] = Hit{};
+                            double t_min, Hit* const* hits) {
+  for (int r = 0; r < count; ++r) *hits[r] = Hit{};
   if (!plan.bvh.empty())
     with_items(plan, [&](const auto& items) { closest_packet_in_bvh(items, plan.bvh, count, rays, tests, t_min, hits); });
-  for (int r = 0; r < count; ++r) closest_unbounded(plan, *rays[r], t_min, hits[r]);
+  for (int r = 0; r < count; ++r) closest_unbounded(plan, *rays[r], t_min, *hits[r]);
 }
 
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,

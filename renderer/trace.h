@@ -22,12 +22,12 @@ void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a
                   const RayBoxTest& test_b, double t_min, Hit& hit_a, Hit& hit_b);
 
 // closest_hit of `count` (2 … kPacketRays) rays, rays[r] with its slab-test constants tests[r],
-// into hits[r], for rays whose directions have the same sign bits (RayPacketBoxTest::
+// into *hits[r], for rays whose directions have the same sign bits (RayPacketBoxTest::
 // same_signs): one walk of the BVH tests each node once for all of them (traverse_packet,
 // bvh.h). Each hit is bit for bit the one closest_hit gives its ray.
 inline constexpr int kPacketRays = 16;
 void closest_hits_of_packet(const RenderPlan& plan, int count, const Ray* const* rays, const RayBoxTest* const* tests,
-                            double t_min, Hit* hits);
+                            double t_min, Hit* const* hits);
 
 // The primitive a shadow ray leaves from. A ray leaving a planar primitive can never hit it
 // again, nor can one leaving a convex primitive outwards (its kind's ShadowRule,

@@ -790,7 +790,9 @@ TEST(Bvh, ClosestHitsOfAPacketAreEachRaysOwn) {
       if (!RayPacketBoxTest::same_signs(test_of.data(), count)) continue;
       ++packets;
       std::vector<Hit> hits(static_cast<std::size_t>(count));
-      closest_hits_of_packet(plan, count, ray_of.data(), test_of.data(), 1e-9, hits.data());
+      std::vector<Hit*> hit_of;
+      for (Hit& h : hits) hit_of.push_back(&h);
+      closest_hits_of_packet(plan, count, ray_of.data(), test_of.data(), 1e-9, hit_of.data());
       for (int r = 0; r < count; ++r) {
         const Hit alone = closest_hit(plan, rays[static_cast<std::size_t>(r)], 1e-9);
         expect_same_hit(hits[static_cast<std::size_t>(r)], alone,

@@ -251,31 +251,38 @@ TEST(Specialisation, ItemsOfOneKindGiveTheGenericImage) {
   expect_identical_to_generic(s, {.attenuation = false, .one_kind = true, .shadow_packets = true});
 }
 
-// The shadow rays traced ahead (CompileOptions::shadow_packets, on where every item is a
-// triangle) give the generic image at every sample count: up to kRowRaysSide (4) samples a side
-// a row's rays are traced ahead, above it each pixel's samples are traced alone and the shading
-// traces its own shadow rays (ShadeScratch::shadowed null). Windowed lights that cull nothing
-// (culling off) and a light that casts no shadows are among them.
-TEST(Specialisation, ShadowPacketsGiveTheGenericImageAtEverySampleCount) {
+// Ray packets (camera rays in blocks of 4 rows × 4 rays of a tile, the rest in pairs) and the
+// shadow rays traced ahead (CompileOptions::shadow_packets, on where every item is a triangle)
+// give the generic image at every size and sample count: up to kRowRaysSide (4) samples a side
+// a tile's rays are made ahead, above it each pixel's samples are traced alone and the shading
+// traces its own shadow rays (ShadeScratch::shadowed null); at 37 × 23 the tiles' rows and
+// columns leave rays outside whole blocks. Windowed lights that cull nothing (culling off) and
+// a light that casts no shadows are among the lights.
+TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
   Scene s = occluder_scene(11);
   std::erase_if(s.objects, [](const Object& o) {
     return std::holds_alternative<Sphere>(o.shape) || std::holds_alternative<Box>(o.shape);
   });
   s.lights[0].attenuation = Windowed{.radius = 30, .exponent = 2};
   s.lights[1].shadows = false;
-  for (const int samples : {1, 3, 5}) {
-    SCOPED_TRACE("samples " + std::to_string(samples));
-    s.output.samples = samples;
-    CompileOptions packets = kGeneric;
-    packets.shadow_packets = true;
-    ASSERT_TRUE(compile(s, s.output, packets).shadow_packets);
-    const ImageLayers generic = render_with(s, kGeneric);
-    ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
-    for (const CompileOptions& options : {packets, CompileOptions{}}) {
-      const ImageLayers im = render_with(s, options);
-      expect_bits_equal(generic.color, im.color, "color", "shadow packets");
-      expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", "shadow packets");
-      expect_bits_equal(generic.specular, im.specular, "specular", "shadow packets");
+  for (const auto [width, height] : {std::pair{48, 32}, std::pair{37, 23}}) {
+    for (const int samples : {1, 3, 5}) {
+      SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + ", samples " + std::to_string(samples));
+      s.output = {width, height, samples};
+      CompileOptions shadow_packets = kGeneric, ray_packets = kGeneric;
+      shadow_packets.shadow_packets = true;
+      ray_packets.ray_packets = true;
+      ASSERT_TRUE(compile(s, s.output, shadow_packets).shadow_packets);
+      const ImageLayers generic = render_with(s, kGeneric);
+      ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
+      for (const CompileOptions& options : {shadow_packets, ray_packets, CompileOptions{}}) {
+        const ImageLayers im = render_with(s, options);
+        expect_bits_equal(generic.color, im.color, "color", "packets");
+        expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", "packets");
+        expect_bits_equal(generic.specular, im.specular, "specular", "packets");
+        expect_bits_equal(generic.depth, im.depth, "depth", "packets");
+        expect_bits_equal(generic.id, im.id, "id", "packets");
+      }
     }
   }
 }
