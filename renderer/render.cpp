@@ -19,31 +19,96 @@ namespace phong {
 namespace {
 
 constexpr int kTileSize = 16;
-// Up to this many samples a side (N), a tile row's camera rays are made before any is traced
-// (at most 16·N² = 256 of them); beyond, each as it is traced.
+// Up to this many samples a side (N), a block's rows of a tile's camera rays (RayBlock) are
+// made before any is traced (at most 256 of them); beyond, each as it is traced.
 constexpr int kRowRaysSide = 4;
-// Camera and shadow rays are grouped in blocks of kBlockSide rows of kBlockSide rays.
-constexpr int kBlockSide = 4;
+// Camera and shadow rays are traced kPacketRays at a time, in blocks of a few rows of rays
+// (RayBlock): 4 rows × 4 rays at one and at two samples a pixel (4 × 4 pixels, or 4 × 1 pixels'
+// 2 × 2 samples, whose rays stay together through more of the tree than a row's 16: the meshes
+// traced 6–13 % faster at N = 1), else one row of 16 rays (a pixel's samples are made
+// together, so these are one pixel's 16 at N = 4; 4 rows × 4 rays there spanned 4 pixels'
+// height and one sample row of each, and mesh-327k traced 16 % slower).
+struct RayBlock {
+  std::size_t row_rays;  // the rays of one row of pixels
+  int rows;              // the block's rows, 1 or 4
+  int column_bits;       // its rays a row are 2^column_bits (kPacketRays / rows: shifts, not divisions)
+  int rows_made;         // the rows of a tile made at once (≤ 256 rays)
 
-// A tile's rays (`count`, in rows of row_rays) in blocks of kBlockSide rows × kBlockSide rays:
-// block(first) for each block, whose ray (r, k) is first + r·row_rays + k, and run(begin, end)
-// for the consecutive rays left over (the ends of a block's rows, and rows that make no block).
-template <class Block, class Run>
-void in_blocks(std::size_t count, std::size_t row_rays, Block&& block, Run&& run) {
-  const std::size_t rows = count / row_rays;
-  std::size_t row = 0;
-  for (; row + kBlockSide <= rows; row += kBlockSide) {
-    std::size_t c = 0;
-    for (; c + kBlockSide <= row_rays; c += kBlockSide) block(row * row_rays + c);
-    if (c < row_rays)
-      for (std::size_t b = row; b < row + kBlockSide; ++b) run(b * row_rays + c, (b + 1) * row_rays);
+  std::size_t columns() const { return std::size_t{1} << column_bits; }
+  // The index of ray r (0 … kPacketRays − 1, row by row) of the block whose first ray is `first`.
+  std::size_t at(std::size_t first, int r) const {
+    return first + static_cast<std::size_t>(r >> column_bits) * row_rays +
+           (static_cast<std::size_t>(r) & (columns() - 1));
   }
-  if (row * row_rays < count) run(row * row_rays, count);
+  // Rows of `count` rays: block(first) for each whole block, and run(begin, end) for the
+  // consecutive rays left over (the ends of a block's rows, and rows that make no block).
+  template <class Block, class Run>
+  void split(std::size_t count, Block&& block, Run&& run) const {
+    const std::size_t all_rows = count / row_rays, height = static_cast<std::size_t>(rows);
+    std::size_t row = 0;
+    for (; row + height <= all_rows; row += height) {
+      std::size_t c = 0;
+      for (; c + columns() <= row_rays; c += columns()) block(row * row_rays + c);
+      if (c < row_rays)
+        for (std::size_t b = row; b < row + height; ++b) run(b * row_rays + c, (b + 1) * row_rays);
+    }
+    if (row * row_rays < count) run(row * row_rays, count);
+  }
+};
+
+// The block for a tile x0 … x1−1 at N samples a side.
+RayBlock ray_block(int x0, int x1, int n) {
+  static_assert(kPacketRays == 16);
+  const auto row_rays = static_cast<std::size_t>((x1 - x0) * n * n);
+  if (n == 1) return {row_rays, 4, 2, kTileSize};
+  if (n == 2) return {row_rays, 4, 2, 4};
+  return {row_rays, 1, 4, 1};
 }
-// The index of ray r (0 … kPacketRays − 1, row by row) of the block at `first`.
-inline std::size_t in_block(std::size_t first, std::size_t row_rays, int r) {
-  return first + static_cast<std::size_t>(r / kBlockSide) * row_rays + static_cast<std::size_t>(r % kBlockSide);
+
+// Replaces `hits` with the closest hit of each of `rays` (a few rows of a tile's), in order:
+// block by block in one walk where plan.ray_packets and the block's signs agree
+// (closest_hits_of_packet), else consecutive rays two at a time where plan.ray_pairs
+// (closest_hits), else each alone; the same hits every way.
+[[gnu::noinline]] void closest_hits_of_rows(const RenderPlan& plan, const std::vector<PrimaryRay>& rays,
+                                            const RayBlock& block, std::vector<Hit>& hits) {
+  hits.resize(rays.size());
+  // Rays e … end−1 in pairs where plan.ray_pairs, else each alone.
+  const auto pairs_or_single = [&](std::size_t e, std::size_t end) {
+    if (plan.ray_pairs)
+      for (; e + 1 < end; e += 2)
+        closest_hits(plan, rays[e].ray, rays[e].test, rays[e + 1].ray, rays[e + 1].test, plan.epsilon, hits[e],
+                     hits[e + 1]);
+    for (; e < end; ++e) hits[e] = closest_hit(plan, rays[e].ray, rays[e].test, plan.epsilon);
+  };
+  if (!plan.ray_packets) {
+    pairs_or_single(0, rays.size());
+    return;
+  }
+  // Block by block, in one walk where the block's signs agree; the rest in pairs.
+  block.split(
+      rays.size(),
+      [&](std::size_t first) {
+        const Ray* packet_rays[kPacketRays];
+        const RayBoxTest* tests[kPacketRays];
+        Hit* packet_hits[kPacketRays];
+        for (int r = 0; r < kPacketRays; ++r) {
+          const std::size_t e = block.at(first, r);
+          packet_rays[r] = &rays[e].ray;
+          tests[r] = &rays[e].test;
+          packet_hits[r] = &hits[e];
+        }
+        if (RayPacketBoxTest::same_signs(tests, kPacketRays)) {
+          closest_hits_of_packet(plan, kPacketRays, packet_rays, tests, plan.epsilon, packet_hits);
+          return;
+        }
+        for (int b = 0; b < block.rows; ++b) {
+          const std::size_t begin = first + static_cast<std::size_t>(b) * block.row_rays;
+          pairs_or_single(begin, begin + block.columns());
+        }
+      },
+      pairs_or_single);
 }
+
 void store(FloatBuffer& buffer, std::size_t pixel, const Vec3& v) {
   const std::array<float, 3> f = as_stored(v);
   buffer[pixel * 3 + 0] = f[0];
@@ -74,7 +139,8 @@ class Renderer {
     std::vector<std::uint8_t> answers;         // of shadow_rays
     explicit ThreadState(const RenderPlan& plan) : shade(plan) {
       if (plan.samples > kRowRaysSide) return;
-      rays.reserve(static_cast<std::size_t>(kTileSize * kTileSize * plan.samples * plan.samples));
+      const RayBlock most = ray_block(0, kTileSize, plan.samples);  // a whole tile's width
+      rays.reserve(most.row_rays * static_cast<std::size_t>(most.rows_made));
       hits.reserve(rays.capacity());
     }
   };
@@ -90,38 +156,41 @@ class Renderer {
         for (int i = x0; i < x1; ++i) render_pixel(i, j, SampleTracer(plan_, i, j), scratch.shade);
       return;
     }
-    // The tile's camera rays first (PrimaryRay), row by row, then their closest hits, then
-    // each pixel's samples shaded.
-    scratch.rays.clear();
-    for (int j = y0; j < y1; ++j) primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
-    const auto row_rays = static_cast<std::size_t>((x1 - x0) * n * n);
-    closest_hits_of_rows(plan_, scratch.rays, row_rays, scratch.hits);
-    if (plan_.shadow_packets) shadows_of_rows(scratch, row_rays);
+    // The tile's rows, RayBlock::rows_made at a time: their camera rays first (PrimaryRay),
+    // row by row, then their closest hits, then each pixel's samples shaded.
+    const RayBlock block = ray_block(x0, x1, n);
     const std::size_t lights = plan_.lights.size();
-    for (int j = y0; j < y1; ++j) {
-      for (int i = x0; i < x1; ++i) {
-        const std::size_t first = static_cast<std::size_t>(j - y0) * row_rays + static_cast<std::size_t>((i - x0) * n * n);
-        const PrimaryRay* rays = scratch.rays.data() + first;
-        const Hit* hits = scratch.hits.data() + first;
-        render_pixel(
-            i, j,
-            [&](int k, int l) {
-              const auto e = static_cast<std::size_t>(l * n + k);
-              if (!plan_.shadow_packets) return TracedSample{rays[e].ray, hits[e]};
-              return TracedSample{rays[e].ray, hits[e], &scratch.surfaces[first + e],
-                                  &scratch.shadowed[(first + e) * lights]};
-            },
-            scratch.shade);
+    for (int j0 = y0; j0 < y1; j0 += block.rows_made) {
+      const int j1 = std::min(j0 + block.rows_made, y1);
+      scratch.rays.clear();
+      for (int j = j0; j < j1; ++j) primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
+      closest_hits_of_rows(plan_, scratch.rays, block, scratch.hits);
+      if (plan_.shadow_packets) shadows_of_rows(scratch, block);
+      for (int j = j0; j < j1; ++j) {
+        for (int i = x0; i < x1; ++i) {
+          const std::size_t first =
+              static_cast<std::size_t>(j - j0) * block.row_rays + static_cast<std::size_t>((i - x0) * n * n);
+          const PrimaryRay* rays = scratch.rays.data() + first;
+          const Hit* hits = scratch.hits.data() + first;
+          render_pixel(
+              i, j,
+              [&](int k, int l) {
+                const auto e = static_cast<std::size_t>(l * n + k);
+                if (!plan_.shadow_packets) return TracedSample{rays[e].ray, hits[e]};
+                return TracedSample{rays[e].ray, hits[e], &scratch.surfaces[first + e],
+                                    &scratch.shadowed[(first + e) * lights]};
+              },
+              scratch.shade);
+        }
       }
     }
   }
 
  private:
-  // The surfaces at a tile's hits (rows of row_rays), and every light's shadow answer at each,
-  // a light at a time: each light's rays in blocks of 4 rows × 4 rays (rows_in_blocks), traced
-  // kPacketRays at a time (occluded_rays), exactly the rays the shading would trace
-  // (shadow_ray).
-  void shadows_of_rows(ThreadState& scratch, std::size_t row_rays) const {
+  // The surfaces at the hits of a few rows of rays, and every light's shadow answer at each, a
+  // light at a time: each light's rays block by block, traced kPacketRays at a time
+  // (occluded_rays), exactly the rays the shading would trace (shadow_ray).
+  void shadows_of_rows(ThreadState& scratch, const RayBlock& block) const {
     const std::size_t count = scratch.rays.size(), lights = plan_.lights.size();
     scratch.surfaces.resize(count);
     scratch.shadowed.assign(count * lights, kNoShadowRay);
@@ -142,8 +211,8 @@ class Renderer {
         else
           scratch.shadow_rays.pop_back();
       };
-      in_blocks(
-          count, row_rays, [&](std::size_t first) { for (int r = 0; r < kPacketRays; ++r) add(in_block(first, row_rays, r)); },
+      block.split(
+          count, [&](std::size_t first) { for (int r = 0; r < kPacketRays; ++r) add(block.at(first, r)); },
           [&](std::size_t begin, std::size_t end) { for (std::size_t e = begin; e < end; ++e) add(e); });
       scratch.answers.resize(scratch.shadow_rays.size());
       occluded_rays(plan_, scratch.shadow_rays, plan_.epsilon, light.cells.empty() ? nullptr : &light.cells,
@@ -227,47 +296,6 @@ void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vec
     rays.emplace_back(r.lane(0), Vec3{inverse[0][0], inverse[1][0], inverse[2][0]});
     if (two) rays.emplace_back(r.lane(1), Vec3{inverse[0][1], inverse[1][1], inverse[2][1]});
   }
-}
-
-void closest_hits_of_rows(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::size_t row_rays,
-                          std::vector<Hit>& hits) {
-  hits.resize(rays.size());
-  // Rays e … end−1 in pairs where plan.ray_pairs, else each alone.
-  const auto pairs_or_single = [&](std::size_t e, std::size_t end) {
-    if (plan.ray_pairs)
-      for (; e + 1 < end; e += 2)
-        closest_hits(plan, rays[e].ray, rays[e].test, rays[e + 1].ray, rays[e + 1].test, plan.epsilon, hits[e],
-                     hits[e + 1]);
-    for (; e < end; ++e) hits[e] = closest_hit(plan, rays[e].ray, rays[e].test, plan.epsilon);
-  };
-  if (!plan.ray_packets) {
-    pairs_or_single(0, rays.size());
-    return;
-  }
-  // In blocks of 4 rows × 4 rays (kPacketRays), where their signs agree; the rest in pairs.
-  static_assert(kPacketRays == kBlockSide * kBlockSide);
-  in_blocks(
-      rays.size(), row_rays,
-      [&](std::size_t first) {
-        const Ray* packet_rays[kPacketRays];
-        const RayBoxTest* tests[kPacketRays];
-        Hit* packet_hits[kPacketRays];
-        for (int r = 0; r < kPacketRays; ++r) {
-          const std::size_t e = in_block(first, row_rays, r);
-          packet_rays[r] = &rays[e].ray;
-          tests[r] = &rays[e].test;
-          packet_hits[r] = &hits[e];
-        }
-        if (RayPacketBoxTest::same_signs(tests, kPacketRays)) {
-          closest_hits_of_packet(plan, kPacketRays, packet_rays, tests, plan.epsilon, packet_hits);
-          return;
-        }
-        for (int b = 0; b < kBlockSide; ++b) {
-          const std::size_t begin = first + static_cast<std::size_t>(b) * row_rays;
-          pairs_or_single(begin, begin + kBlockSide);
-        }
-      },
-      pairs_or_single);
 }
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {

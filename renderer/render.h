@@ -156,12 +156,6 @@ struct PrimaryRay {
 // pixel, each pixel's in sum_samples_of's order (rows l, then columns k): two at a time
 // (camera_rays), each bit for bit PrimaryRay(plan, i, j, k, l).
 void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vector<PrimaryRay>& rays);
-// Replaces `hits` with the closest hit of each of `rays` (rows of row_rays, as a tile's are
-// made), in order: in blocks of 4 rows × 4 rays in one walk where plan.ray_packets and their
-// signs agree (closest_hits_of_packet), else consecutive rays two at a time where
-// plan.ray_pairs (closest_hits), else each alone; the same hits every way.
-void closest_hits_of_rows(const RenderPlan& plan, const std::vector<PrimaryRay>& rays, std::size_t row_rays,
-                          std::vector<Hit>& hits);
 
 // A sample's camera ray and its closest hit (closest_hit, or closest_hits two at a time), and
 // where render() made them ahead, the surface at the hit and the lights' shadow answers

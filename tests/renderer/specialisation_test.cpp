@@ -254,9 +254,10 @@ TEST(Specialisation, ItemsOfOneKindGiveTheGenericImage) {
 // Ray packets (camera rays in blocks of 4 rows × 4 rays of a tile, the rest in pairs) and the
 // shadow rays traced ahead (CompileOptions::shadow_packets, on where every item is a triangle)
 // give the generic image at every size and sample count: up to kRowRaysSide (4) samples a side
-// a tile's rays are made ahead, above it each pixel's samples are traced alone and the shading
-// traces its own shadow rays (ShadeScratch::shadowed null); at 37 × 23 the tiles' rows and
-// columns leave rays outside whole blocks. Windowed lights that cull nothing (culling off) and
+// a tile's rays are made ahead (in blocks of 4 rows × 4 rays at 1 and 2 samples a side, of one
+// row of 16 at 3 and 4), above it each pixel's samples are traced alone and the shading traces
+// its own shadow rays (ShadeScratch::shadowed null); at 37 × 23 the tiles' rows and columns
+// leave rays outside whole blocks. Windowed lights that cull nothing (culling off) and
 // a light that casts no shadows are among the lights.
 TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
   Scene s = occluder_scene(11);
@@ -266,7 +267,7 @@ TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
   s.lights[0].attenuation = Windowed{.radius = 30, .exponent = 2};
   s.lights[1].shadows = false;
   for (const auto [width, height] : {std::pair{48, 32}, std::pair{37, 23}}) {
-    for (const int samples : {1, 3, 5}) {
+    for (const int samples : {1, 2, 3, 4, 5}) {
       SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + ", samples " + std::to_string(samples));
       s.output = {width, height, samples};
       CompileOptions shadow_packets = kGeneric, ray_packets = kGeneric;
