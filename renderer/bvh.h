@@ -89,6 +89,9 @@ struct RayBoxTest {
   // The sign bit, not `< 0`: for −0.0 the inverse is −inf, and the slab ends must swap with it.
   int dir_neg[3];
   PairMask neg_xy;  // dir_neg of x and y as lane masks: all ones where negative
+  // The origin's and 1 / direction's component on axis a (0, 1, 2).
+  double origin(int a) const { return a == 2 ? origin_z : origin_xy[a]; }
+  double inverse(int a) const { return a == 2 ? inv_z : inv_xy[a]; }
   explicit RayBoxTest(const Ray& ray)
       : RayBoxTest(ray, {1.0 / ray.direction.x, 1.0 / ray.direction.y, 1.0 / ray.direction.z}) {}
   // With `inverse` = (1 / direction.x, 1 / direction.y, 1 / direction.z), divided by the caller
@@ -150,8 +153,8 @@ struct RayPairBoxTest {
   Pair origin[3], inv[3];
   int dir_neg[3];
   RayPairBoxTest(const RayBoxTest& a, const RayBoxTest& b)
-      : origin{{a.origin_xy[0], b.origin_xy[0]}, {a.origin_xy[1], b.origin_xy[1]}, {a.origin_z, b.origin_z}},
-        inv{{a.inv_xy[0], b.inv_xy[0]}, {a.inv_xy[1], b.inv_xy[1]}, {a.inv_z, b.inv_z}},
+      : origin{{a.origin(0), b.origin(0)}, {a.origin(1), b.origin(1)}, {a.origin(2), b.origin(2)}},
+        inv{{a.inverse(0), b.inverse(0)}, {a.inverse(1), b.inverse(1)}, {a.inverse(2), b.inverse(2)}},
         dir_neg{a.dir_neg[0], a.dir_neg[1], a.dir_neg[2]} {}
   static bool same_signs(const RayBoxTest& a, const RayBoxTest& b) {
     return a.dir_neg[0] == b.dir_neg[0] && a.dir_neg[1] == b.dir_neg[1] && a.dir_neg[2] == b.dir_neg[2];
@@ -189,8 +192,6 @@ struct RayPacketBoxTest {
   bool bounded[3];
   int dir_neg[3];
 
-  static double origin_of(const RayBoxTest& t, int a) { return a == 2 ? t.origin_z : t.origin_xy[a]; }
-  static double inverse_of(const RayBoxTest& t, int a) { return a == 2 ? t.inv_z : t.inv_xy[a]; }
   static bool same_signs(const RayBoxTest* const* tests, int count) {
     for (int r = 1; r < count; ++r)
       for (int a = 0; a < 3; ++a)
@@ -200,9 +201,9 @@ struct RayPacketBoxTest {
   RayPacketBoxTest(const RayBoxTest* const* tests, int count) {
     for (int a = 0; a < 3; ++a) {
       dir_neg[a] = tests[0]->dir_neg[a];
-      double o_lo = origin_of(*tests[0], a), o_hi = o_lo, i_lo = inverse_of(*tests[0], a), i_hi = i_lo;
+      double o_lo = tests[0]->origin(a), o_hi = o_lo, i_lo = tests[0]->inverse(a), i_hi = i_lo;
       for (int r = 1; r < count; ++r) {
-        const double o = origin_of(*tests[r], a), i = inverse_of(*tests[r], a);
+        const double o = tests[r]->origin(a), i = tests[r]->inverse(a);
         o_lo = o < o_lo ? o : o_lo;
         o_hi = o > o_hi ? o : o_hi;
         i_lo = i < i_lo ? i : i_lo;
@@ -244,31 +245,49 @@ struct BvhSlot {
 
 // The depth-first walk every ray query takes, near child first (by the sign bit of the ray's
 // direction on the node's split axis, `dir_neg`), of the subtree under `root` (the whole tree
-// by default): enters(node) tests a node's box; at a leaf it entered, leaf(node) tests its
-// items and returns true to end the walk.
-template <typename Enters, typename Leaf>
-void walk_near_to_far(const Bvh& bvh, const int (&dir_neg)[3], Enters&& enters, Leaf&& leaf, std::int32_t root = 0) {
-  std::int32_t stack[kBvhTraversalStack];
+// by default), with a state that goes down the tree: enters(node, state&) tests a node's box
+// and may change the state its subtree is walked with; at a leaf it entered, leaf(node, state)
+// tests its items and returns true to end the walk. A node's far child is walked with the
+// state its near child was.
+template <typename State, typename Enters, typename Leaf>
+void walk_near_to_far_with(const Bvh& bvh, const int (&dir_neg)[3], State state, Enters&& enters, Leaf&& leaf,
+                           std::int32_t root = 0) {
+  struct Entry {
+    std::int32_t node;
+    [[no_unique_address]] State state;
+  };
+  Entry stack[kBvhTraversalStack];
   int top = 0;
   std::int32_t node = root;
   for (;;) {
     const BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
-    if (enters(n)) {
+    if (enters(n, state)) {
       if (n.count > 0) {
-        if (leaf(node, n)) return;
+        if (leaf(node, n, state)) return;
       } else if (dir_neg[n.axis()]) {
-        stack[top++] = node + 1;
+        stack[top++] = {node + 1, state};
         node = n.offset;
         continue;
       } else {
-        stack[top++] = n.offset;
+        stack[top++] = {n.offset, state};
         node = node + 1;
         continue;
       }
     }
     if (top == 0) return;
-    node = stack[--top];
+    --top;
+    node = stack[top].node;
+    state = stack[top].state;
   }
+}
+
+// walk_near_to_far_with and no state: enters(node), leaf(node, n).
+template <typename Enters, typename Leaf>
+void walk_near_to_far(const Bvh& bvh, const int (&dir_neg)[3], Enters&& enters, Leaf&& leaf, std::int32_t root = 0) {
+  struct None {};
+  walk_near_to_far_with(
+      bvh, dir_neg, None{}, [&](const BvhNode& n, None&) { return enters(n); },
+      [&](std::int32_t node, const BvhNode& n, None) { return leaf(node, n); }, root);
 }
 
 // Visits leaves in near-to-far order. hit_item(slot, t_max&) tests the item at that slot
@@ -342,21 +361,16 @@ void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet, const RayBo
     return m;
   };
   double t_far = largest();
-  struct Entry {
-    std::int32_t node;
-    int first;  // the rays before it miss the node
-  };
-  Entry stack[kBvhTraversalStack];
-  int top = 0;
-  Entry at{0, 0};
-  for (;;) {
-    const BvhNode& n = bvh.nodes[static_cast<std::size_t>(at.node)];
-    int first = at.first;
-    bool met = tests[first]->hits(n, t_min, t_max[first]);
-    if (!met && first + 1 < count && packet.may_hit(n, t_min, t_far))
-      while (!met && ++first < count) met = tests[first]->hits(n, t_min, t_max[first]);
-    if (met) {
-      if (n.count > 0) {
+  // The state: the first ray that may meet the node (the rays before it miss it).
+  walk_near_to_far_with(
+      bvh, packet.dir_neg, 0,
+      [&](const BvhNode& n, int& first) {
+        bool met = tests[first]->hits(n, t_min, t_max[first]);
+        if (!met && first + 1 < count && packet.may_hit(n, t_min, t_far))
+          while (!met && ++first < count) met = tests[first]->hits(n, t_min, t_max[first]);
+        return met;
+      },
+      [&](std::int32_t, const BvhNode& n, int first) {
         bool lowered = false;
         for (int r = first; r < count; ++r) {
           if (r != first && !tests[r]->hits(n, t_min, t_max[r])) continue;
@@ -366,19 +380,8 @@ void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet, const RayBo
           t_max[r] = t;
         }
         if (lowered) t_far = largest();
-      } else if (packet.dir_neg[n.axis()]) {
-        stack[top++] = {at.node + 1, first};
-        at = {n.offset, first};
-        continue;
-      } else {
-        stack[top++] = {n.offset, first};
-        at = {at.node + 1, first};
-        continue;
-      }
-    }
-    if (top == 0) return;
-    at = stack[--top];
-  }
+        return false;
+      });
 }
 
 template <bool any_hit, typename HitItem>

@@ -125,7 +125,7 @@ class Renderer {
     return ((window_.width() + kTileSize - 1) / kTileSize) * ((window_.height() + kTileSize - 1) / kTileSize);
   }
 
-  // A render thread's own state: its shading's, and a tile row's camera rays.
+  // A render thread's own state: its shading's, and a few rows of a tile's camera rays.
   struct ThreadState {
     ShadeScratch shade;
     std::vector<PrimaryRay> rays;

@@ -132,8 +132,8 @@ struct PixelSums {
   Color color{0}, ambient{0}, diffuse{0}, specular{0};
 };
 
-// Sample (k, l)'s camera ray and its slab-test constants, which render() makes for a tile row
-// at a time, before tracing any of them: the square roots and divisions of independent rays
+// Sample (k, l)'s camera ray and its slab-test constants, which render() makes for a few rows
+// of a tile at a time, before tracing any of them: the square roots and divisions of independent rays
 // then overlap, where one ray's chain of them would stall its own trace.
 // Made by a constructor where it is kept (emplace_back): copied from a temporary, its sign
 // words, written one int at a time, were read back as one 16-byte load that the CPU could not

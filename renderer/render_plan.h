@@ -48,8 +48,8 @@ struct CompileOptions {
   bool ray_pairs = true;  // camera rays traced two at a time where their signs agree (trace.h closest_hits)
   bool ray_packets = true;  // and kPacketRays at a time (trace.h closest_hits_of_packet)
   bool light_buffers = true;  // shadow rays walk only the subtrees in their light's cell (light_buffer.h)
-  // a tile row's shadow rays traced ahead, a light at a time, kPacketRays at a time (trace.h
-  // occluded_rays), where the lights are not culled
+  // a few rows of a tile's shadow rays traced ahead, a light at a time, kPacketRays at a time
+  // (trace.h occluded_rays), where every BVH item is a triangle and the lights are not culled
   bool shadow_packets = true;
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
@@ -95,7 +95,9 @@ struct RenderPlan {
   bool occluder_hints = false;  // CompileOptions::occluder_hints
   bool ray_pairs = false;       // CompileOptions::ray_pairs
   bool ray_packets = false;     // CompileOptions::ray_packets
-  bool shadow_packets = false;  // CompileOptions::shadow_packets, where some light casts shadows and none is culled
+  // CompileOptions::shadow_packets, where every BVH item is a triangle, some light casts
+  // shadows and none is culled
+  bool shadow_packets = false;
   std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
   std::vector<int> culled_lights;  // light index per item of light_bvh
   Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence

@@ -45,7 +45,7 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
     }
     return;
   }
-  const double NdotL = std::min(glm::dot(N, L), 1.0);
+  const double NdotL = n_dot_l(N, L);
   if constexpr (kRecord) {
     rec->L = L;
     rec->d = d;
@@ -59,7 +59,7 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
   }
   double f_att = 1.0;
   if constexpr (kAttenuation) {
-    f_att = light.type == LightType::point ? attenuation_factor(light.attenuation, d) : 1.0;
+    f_att = attenuation_of(light, d);
     if constexpr (kRecord) {
       rec->f_att = f_att;
       rec->f_att_known = true;

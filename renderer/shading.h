@@ -4,13 +4,11 @@
 // the renderer can write each as its own layer.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <optional>
-#include <vector>
-
-#include <algorithm>
 #include <limits>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -68,6 +66,15 @@ inline bool toward_light(const LightPlan& light, const Vec3& P, Vec3& L, double&
   return true;
 }
 
+// N·L, clamped to 1 (a unit N and L may round just above it).
+inline double n_dot_l(const Vec3& N, const Vec3& L) { return std::min(glm::dot(N, L), 1.0); }
+
+// f_att(d) of a light at distance d: its attenuation_factor for a point light, 1 for a
+// directional one.
+inline double attenuation_of(const LightPlan& light, double d) {
+  return light.type == LightType::point ? attenuation_factor(light.attenuation, d) : 1.0;
+}
+
 // The shadow ray along L (at distance d from the light) leaving the surface, written field by
 // field where it is kept: a ShadowRay made apart and copied in is read back in wide loads the
 // CPU cannot forward from the narrow stores that made it (a third of field-87's trace).
@@ -82,16 +89,15 @@ inline void shadow_ray_along(const RenderPlan& plan, const LightPlan& light, con
 // The shadow ray the shading traces toward `light` from the surface of `hit`, by its decisions
 // in its order (add_light, shading.cpp), or none where it traces none: the light sits on the
 // surface, lies behind it (N·L ≤ 0), is beyond a windowed light's reach (f_att = 0) or casts
-// no shadows. render.cpp traces a tile row's at once (occluded_rays) and hands the shading
-// the answers (ShadeScratch::shadowed).
+// no shadows. render.cpp traces a few rows' at once (occluded_rays) and hands the shading the
+// answers (ShadeScratch::shadowed).
 inline bool shadow_ray(const RenderPlan& plan, const LightPlan& light, const Hit& hit, const Surface& surface,
                        ShadowRay& ray) {
   Vec3 L;
   double d;
   if (!light.shadows || !toward_light(light, surface.point, L, d)) return false;
-  if (!(std::min(glm::dot(surface.normal, L), 1.0) > 0)) return false;  // N·L ≤ 0
-  if (plan.features.attenuation && light.type == LightType::point && attenuation_factor(light.attenuation, d) == 0)
-    return false;
+  if (!(n_dot_l(surface.normal, L) > 0)) return false;
+  if (plan.features.attenuation && attenuation_of(light, d) == 0) return false;
   shadow_ray_along(plan, light, L, d, hit, surface, ray);
   return true;
 }
