@@ -62,6 +62,11 @@ add_library(phong_warnings INTERFACE)
 target_compile_features(phong_warnings INTERFACE cxx_std_20)
 target_compile_options(phong_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror=switch)
+# Never a fused multiply-add: the code compiled for AVX2 beside the SSE2 path (renderer/simd.h)
+# must round as it does, and so must any build with -march flags.
+# -Wno-psabi: GCC notes that SSE2 code passes 32-byte vectors (renderer/lanes.h) unlike AVX
+# code; no call passes them (all code on lanes is inline), so the note never applies.
+target_compile_options(phong_warnings INTERFACE -ffp-contract=off -Wno-psabi)
 if(PHONG_SANITIZE)
   target_compile_options(phong_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                          -fno-sanitize-recover=undefined)

@@ -250,7 +250,7 @@ struct BvhSlot {
 // tests its items and returns true to end the walk. A node's far child is walked with the
 // state its near child was.
 template <typename State, typename Enters, typename Leaf>
-void walk_near_to_far_with(const Bvh& bvh, const int (&dir_neg)[3], State state, Enters&& enters, Leaf&& leaf,
+[[gnu::always_inline]] inline void walk_near_to_far_with(const Bvh& bvh, const int (&dir_neg)[3], State state, Enters&& enters, Leaf&& leaf,
                            std::int32_t root = 0) {
   struct Entry {
     std::int32_t node;
@@ -341,19 +341,27 @@ void traverse_pair(const Bvh& bvh, const RayPairBoxTest& test, double t_min, Ray
       });
 }
 
-// traverse() for a packet of rays, tests[0 … count−1] (RayPacketBoxTest `packet` over them), in
-// one walk: hit_item(ray, slot, t_max[ray]) as traverse's, for each ray whose own slab test
-// passes the leaf with its own t_max. For any-hit queries, hit_item sets a ray's t_max to −∞
-// at its first hit: no box passes then, so the ray drops out (and when all have, so does
-// every node). A node is entered with the first ray that may meet it: where that ray's own
-// test fails, `packet` first tells whether any later one can, and if so the first whose test
-// passes is found. Rays before it miss the node, so they miss every node below it (the pair
-// walk's argument), and are not tested there. So each ray tests the items of exactly the
-// leaves its own walk would, in its order (the children's order is the sign bits', shared),
-// with its own t_max.
-template <typename HitItem>
-void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet, const RayBoxTest* const* tests, int count,
-                     double t_min, double* t_max, HitItem&& hit_item) {
+// The most rays traverse_packet walks at once.
+inline constexpr int kMaxPacketRays = 16;
+
+// traverse() for a packet of rays, tests[0 … count−1] (count ≤ kMaxPacketRays; RayPacketBoxTest
+// `packet` over them), in one walk. At each leaf, hit_leaf(n, met, k) is given the rays whose own
+// slab test passes the leaf's box with their own t_max, met[0 … k−1] in increasing order, and
+// tests the leaf's items (slots n.offset … n.offset + n.count − 1) against them, lowering
+// t_max[ray] to each hit's distance as traverse's hit_item does; for any-hit queries it sets a
+// ray's t_max to −∞ at its first hit: no box passes then, so the ray drops out (and when all
+// have, so does every node). A ray's items only read and lower its own t_max, so whether they
+// are tested ray by ray or item by item gives each ray the same answers. A node is entered with
+// the first ray that may meet it: where that ray's own test fails, `packet` first tells whether
+// any later one can, and if so the first whose test passes is found. Rays before it miss the
+// node, so they miss every node below it (the pair walk's argument), and are not tested there.
+// So each ray tests the items of exactly the leaves its own walk would, in its order (the
+// children's order is the sign bits', shared), with its own t_max.
+// Always inline, with its steps, so that a caller compiled for AVX2 (renderer/trace.cpp) has
+// the whole walk compiled so.
+template <typename HitLeaf>
+[[gnu::always_inline]] inline void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet, const RayBoxTest* const* tests, int count,
+                     double t_min, double* t_max, HitLeaf&& hit_leaf) {
   if (bvh.empty()) return;
   const auto largest = [&] {
     double m = t_max[0];
@@ -364,22 +372,20 @@ void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet, const RayBo
   // The state: the first ray that may meet the node (the rays before it miss it).
   walk_near_to_far_with(
       bvh, packet.dir_neg, 0,
-      [&](const BvhNode& n, int& first) {
+      [&](const BvhNode& n, int& first) __attribute__((always_inline)) {
         bool met = tests[first]->hits(n, t_min, t_max[first]);
         if (!met && first + 1 < count && packet.may_hit(n, t_min, t_far))
           while (!met && ++first < count) met = tests[first]->hits(n, t_min, t_max[first]);
         return met;
       },
-      [&](std::int32_t, const BvhNode& n, int first) {
-        bool lowered = false;
-        for (int r = first; r < count; ++r) {
-          if (r != first && !tests[r]->hits(n, t_min, t_max[r])) continue;
-          double t = t_max[r];
-          for (std::int32_t i = 0; i < n.count; ++i) hit_item(r, n.offset + i, t);
-          lowered |= t != t_max[r];
-          t_max[r] = t;
-        }
-        if (lowered) t_far = largest();
+      [&](std::int32_t, const BvhNode& n, int first) __attribute__((always_inline)) {
+        int met[kMaxPacketRays];
+        int k = 0;
+        met[k++] = first;
+        for (int r = first + 1; r < count; ++r)
+          if (tests[r]->hits(n, t_min, t_max[r])) met[k++] = r;
+        hit_leaf(n, met, k);
+        t_far = largest();
         return false;
       });
 }

@@ -3,6 +3,7 @@
 #include "renderer/trace.h"
 
 #include <limits>
+#include <type_traits>
 #include <new>
 
 #include <glm/geometric.hpp>
@@ -75,17 +76,90 @@ template <class Items>
   });
 }
 
+// A leaf's triangles against the packet's rays that met it (traverse_packet's hit_leaf), four
+// rays at a time in lanes (triangle_hits on Lanes4), each triangle's corners read once for
+// them: on_hit(ray, slot, t, u, v) for each lane that hits, in item order for each ray, which
+// returns the ray's t_max from then on (its hit's t, or −∞ for an any-hit query). A ray's
+// answers are those of its own item-by-item loop: lanes take the lone ray's operations, and a
+// ray's items read and lower its own t_max alone.
+template <class OnHit>
+[[gnu::always_inline]] inline void triangle_leaf_in_lanes(const TriangleStore& store, const BvhNode& n,
+                                                          const Ray* const* rays, const int* met, int k,
+                                                          double t_min, const double* t_max, OnHit&& on_hit) {
+  constexpr double kNone = -std::numeric_limits<double>::infinity();  // a spare lane's t_max: it hits nothing
+  for (int g = 0; g < k; g += kLanes4) {
+    int ray_of[kLanes4];
+    for (int l = 0; l < kLanes4; ++l) ray_of[l] = met[g + l < k ? g + l : g];
+    const Ray *r0 = rays[ray_of[0]], *r1 = rays[ray_of[1]], *r2 = rays[ray_of[2]], *r3 = rays[ray_of[3]];
+    const auto lanes_of = [&](Vec3 Ray::*v, int a) {
+      return Lanes4{(r0->*v)[a], (r1->*v)[a], (r2->*v)[a], (r3->*v)[a]};
+    };
+    const Lanes4 o[3] = {lanes_of(&Ray::origin, 0), lanes_of(&Ray::origin, 1), lanes_of(&Ray::origin, 2)};
+    const Lanes4 d[3] = {lanes_of(&Ray::direction, 0), lanes_of(&Ray::direction, 1), lanes_of(&Ray::direction, 2)};
+    const auto t_of = [&](int l) { return g + l < k ? t_max[ray_of[l]] : kNone; };
+    Lanes4 t_hit{t_of(0), t_of(1), t_of(2), t_of(3)};
+    const Lanes4 t_min4 = Lanes4{} + t_min;
+    for (std::int32_t i = 0; i < n.count; ++i) {
+      const std::int32_t slot = n.offset + i;
+      Lanes4 t, u, v;
+      const LaneMask4 hit = triangle_hits(geometry_of(store, store.prims[static_cast<std::size_t>(slot)]), o, d,
+                                          t_min4, t_hit, t, u, v);
+      if (none_of(hit)) continue;
+      for (int l = 0; l < kLanes4; ++l)
+        if (hit[l]) t_hit[l] = on_hit(ray_of[l], slot, t[l], u[l], v[l]);
+    }
+  }
+}
+
+// Whether a walk's leaves test triangles in lanes (triangle_leaf_in_lanes).
+template <class Items>
+inline constexpr bool kTrianglesInLanes = std::is_same_v<Items, ItemsOfOneKind<TrianglePrim>>;
+
 // closest_in_bvh for a packet of rays whose directions' signs agree, in one walk (traverse_packet).
 template <class Items>
-[[gnu::noinline]] void closest_packet_in_bvh(const Items& items, const Bvh& bvh, int count, const Ray* const* rays,
-                                             const RayBoxTest* const* tests, double t_min, Hit* const* hits) {
+[[gnu::always_inline]] inline void closest_packet_walk(const Items& items, const Bvh& bvh, int count,
+                                                       const Ray* const* rays, const RayBoxTest* const* tests,
+                                                       double t_min, Hit* const* hits, bool lanes) {
   double t_max[kPacketRays];
   for (int r = 0; r < count; ++r) t_max[r] = hits[r]->t;
   traverse_packet(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
-                  [&](int r, std::int32_t slot, double& t) {
-                    if (!items.intersect(slot, *rays[r], t_min, *hits[r])) return;
-                    t = hits[r]->t;
+                  [&](const BvhNode& n, const int* met, int k) __attribute__((always_inline)) {
+                    if constexpr (kTrianglesInLanes<Items>) {
+                      if (lanes) {
+                        triangle_leaf_in_lanes(items.plan.template store<TrianglePrim>(), n, rays, met, k, t_min, t_max,
+                                               [&](int r, std::int32_t slot, double t, double u, double v)
+                                                   __attribute__((always_inline)) {
+                                                 Hit& hit = *hits[r];
+                                                 hit.t = t;
+                                                 hit.u = u;
+                                                 hit.v = v;
+                                                 hit.kind = kind_of<TrianglePrim>;
+                                                 hit.prim = slot;
+                                                 return t_max[r] = t;
+                                               });
+                        return;
+                      }
+                    }
+                    for (int j = 0; j < k; ++j) {
+                      const int r = met[j];
+                      for (std::int32_t i = 0; i < n.count; ++i)
+                        if (items.intersect(n.offset + i, *rays[r], t_min, *hits[r])) t_max[r] = hits[r]->t;
+                    }
                   });
+}
+template <class Items>
+[[gnu::noinline]] void closest_packet_in_bvh(const Items& items, const Bvh& bvh, int count, const Ray* const* rays,
+                                             const RayBoxTest* const* tests, double t_min, Hit* const* hits,
+                                             bool lanes) {
+  closest_packet_walk(items, bvh, count, rays, tests, t_min, hits, lanes);
+}
+// The same compiled for AVX2 (renderer/simd.h), for the lanes; the bits are the same.
+template <class Items>
+[[gnu::noinline, gnu::target("avx2")]] void closest_packet_in_bvh_avx2(const Items& items, const Bvh& bvh, int count,
+                                                                      const Ray* const* rays,
+                                                                      const RayBoxTest* const* tests, double t_min,
+                                                                      Hit* const* hits, bool lanes) {
+  closest_packet_walk(items, bvh, count, rays, tests, t_min, hits, lanes);
 }
 
 // The shadow ray's own primitive skipped (ShadowOrigin), whether the item at `slot` lies on the
@@ -156,18 +230,50 @@ template <class Items>
 // occluded_in_bvh for a packet of rays whose directions' signs agree, in one walk
 // (traverse_packet): shadowed[r] for each.
 template <class Items>
-[[gnu::noinline]] void occluded_packet_in_bvh(const Items& items, const Bvh& bvh, int count,
-                                              const ShadowRay* const* rays, const RayBoxTest* const* tests,
-                                              double t_min, std::uint8_t* shadowed) {
+[[gnu::always_inline]] inline void occluded_packet_walk(const Items& items, const Bvh& bvh, int count,
+                                                        const ShadowRay* const* rays, const RayBoxTest* const* tests,
+                                                        double t_min, std::uint8_t* shadowed, bool lanes) {
   constexpr double kBlocked = -std::numeric_limits<double>::infinity();
   double t_max[kPacketRays];
-  for (int r = 0; r < count; ++r) t_max[r] = rays[r]->t_max;
+  const Ray* ray_of[kPacketRays];
+  for (int r = 0; r < count; ++r) {
+    t_max[r] = rays[r]->t_max;
+    ray_of[r] = &rays[r]->ray;
+  }
   traverse_packet(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
-                  [&](int r, std::int32_t slot, double& t) {
-                    if (t == kBlocked) return;
-                    if (blocks(items, slot, rays[r]->ray, t_min, rays[r]->t_max, rays[r]->origin)) t = kBlocked;
+                  [&](const BvhNode& n, const int* met, int k) __attribute__((always_inline)) {
+                    if constexpr (kTrianglesInLanes<Items>) {
+                      if (lanes) {
+                        triangle_leaf_in_lanes(items.plan.template store<TrianglePrim>(), n, ray_of, met, k, t_min,
+                                               t_max, [&](int r, std::int32_t slot, double, double, double) __attribute__((always_inline)) {
+                                                 if (!rays[r]->origin.skips(kind_of<TrianglePrim>, slot))
+                                                   t_max[r] = kBlocked;
+                                                 return t_max[r];
+                                               });
+                        return;
+                      }
+                    }
+                    for (int j = 0; j < k; ++j) {
+                      const int r = met[j];
+                      for (std::int32_t i = 0; i < n.count && t_max[r] != kBlocked; ++i)
+                        if (blocks(items, n.offset + i, rays[r]->ray, t_min, rays[r]->t_max, rays[r]->origin))
+                          t_max[r] = kBlocked;
+                    }
                   });
   for (int r = 0; r < count; ++r) shadowed[r] = t_max[r] == kBlocked;
+}
+template <class Items>
+[[gnu::noinline]] void occluded_packet_in_bvh(const Items& items, const Bvh& bvh, int count,
+                                              const ShadowRay* const* rays, const RayBoxTest* const* tests,
+                                              double t_min, std::uint8_t* shadowed, bool lanes) {
+  occluded_packet_walk(items, bvh, count, rays, tests, t_min, shadowed, lanes);
+}
+template <class Items>
+[[gnu::noinline, gnu::target("avx2")]] void occluded_packet_in_bvh_avx2(const Items& items, const Bvh& bvh, int count,
+                                                                       const ShadowRay* const* rays,
+                                                                       const RayBoxTest* const* tests, double t_min,
+                                                                       std::uint8_t* shadowed, bool lanes) {
+  occluded_packet_walk(items, bvh, count, rays, tests, t_min, shadowed, lanes);
 }
 
 // f(kind, index) for every primitive of the unbounded kinds (outside the BVH), in list order
@@ -239,7 +345,12 @@ void closest_hits_of_packet(const RenderPlan& plan, int count, const Ray* const*
                             double t_min, Hit* const* hits) {
   for (int r = 0; r < count; ++r) *hits[r] = Hit{};
   if (!plan.bvh.empty())
-    with_items(plan, [&](const auto& items) { closest_packet_in_bvh(items, plan.bvh, count, rays, tests, t_min, hits); });
+    with_items(plan, [&](const auto& items) {
+      if (plan.avx2)
+        closest_packet_in_bvh_avx2(items, plan.bvh, count, rays, tests, t_min, hits, plan.triangle_lanes);
+      else
+        closest_packet_in_bvh(items, plan.bvh, count, rays, tests, t_min, hits, plan.triangle_lanes);
+    });
   for (int r = 0; r < count; ++r) closest_unbounded(plan, *rays[r], t_min, *hits[r]);
 }
 
@@ -272,7 +383,10 @@ void occluded_rays(const RenderPlan& plan, std::span<const ShadowRay> rays, doub
     std::uint8_t answers[kPacketRays];
     if (waiting > 1 && RayPacketBoxTest::same_signs(test_of, waiting)) {
       with_items(plan, [&](const auto& items) {
-        occluded_packet_in_bvh(items, plan.bvh, waiting, packet, test_of, t_min, answers);
+        if (plan.avx2)
+          occluded_packet_in_bvh_avx2(items, plan.bvh, waiting, packet, test_of, t_min, answers, plan.triangle_lanes);
+        else
+          occluded_packet_in_bvh(items, plan.bvh, waiting, packet, test_of, t_min, answers, plan.triangle_lanes);
       });
     } else {
       for (int r = 0; r < waiting; ++r)

@@ -12,6 +12,7 @@
 #include <glm/mat3x3.hpp>
 
 #include "renderer/kinds/common.h"
+#include "renderer/lanes.h"
 #include "scene/huge_pages.h"
 #include "scene/vector_math.h"
 
@@ -70,22 +71,39 @@ struct KindStore<TrianglePrim> {
 };
 using TriangleStore = KindStore<TrianglePrim>;
 
-// Inline, for the traversal.
+// Möller–Trumbore with inclusive edge tests, so a ray through a shared edge hits both
+// neighbours rather than neither: whether the ray o + t·d (each component a T: double, or
+// Lanes4 for four rays at once, renderer/lanes.h) meets the triangle at t in (t_min, t_hit),
+// with its t and barycentrics (u, v) where it does. Written once for both: each lane does the
+// double's operations (glm's cross and dot, in their order), so it gets the bits a lone ray gets.
+// A T of one ray returns as soon as it misses; lanes go on while any may hit.
+template <class T>
+[[gnu::always_inline]] inline MaskOf<T> triangle_hits(const TriangleGeom& tri, const T (&o)[3], const T (&d)[3],
+                                                      T t_min, T t_hit, T& t, T& u, T& v) {
+  const Vec3 &e1 = tri.e1, &e2 = tri.e2;
+  const T p[3] = {d[1] * e2.z - e2.y * d[2], d[2] * e2.x - e2.z * d[0], d[0] * e2.y - e2.x * d[1]};  // d × e2
+  const T det = (e1.x * p[0] + e1.y * p[1]) + e1.z * p[2];
+  MaskOf<T> ok = det != 0.0;  // 0: parallel to the triangle's plane
+  if (none_of(ok)) return ok;
+  const T inv_det = 1.0 / det;
+  const T s[3] = {o[0] - tri.p0.x, o[1] - tri.p0.y, o[2] - tri.p0.z};
+  u = ((s[0] * p[0] + s[1] * p[1]) + s[2] * p[2]) * inv_det;
+  ok = ok & lanes_not((u < 0.0) | (u > 1.0));
+  if (none_of(ok)) return ok;
+  const T q[3] = {s[1] * e1.z - e1.y * s[2], s[2] * e1.x - e1.z * s[0], s[0] * e1.y - e1.x * s[1]};  // s × e1
+  v = ((d[0] * q[0] + d[1] * q[1]) + d[2] * q[2]) * inv_det;
+  ok = ok & lanes_not((v < 0.0) | (u + v > 1.0));
+  if (none_of(ok)) return ok;
+  t = ((e2.x * q[0] + e2.y * q[1]) + e2.z * q[2]) * inv_det;
+  return ok & (t > t_min) & (t < t_hit);
+}
+
+// triangle_hits for one ray, into `hit` where it hits. Inline, for the traversal.
 inline bool intersect(const TriangleGeom& tri, const Ray& ray, double t_min, Hit& hit) {
-  // Möller–Trumbore with inclusive edge tests, so a ray through a shared edge hits both
-  // neighbours rather than neither.
-  const Vec3 pvec = glm::cross(ray.direction, tri.e2);
-  const double det = glm::dot(tri.e1, pvec);
-  if (det == 0) return false;  // parallel to the triangle's plane
-  const double inv_det = 1.0 / det;
-  const Vec3 tvec = ray.origin - tri.p0;
-  const double u = glm::dot(tvec, pvec) * inv_det;
-  if (u < 0 || u > 1) return false;
-  const Vec3 qvec = glm::cross(tvec, tri.e1);
-  const double v = glm::dot(ray.direction, qvec) * inv_det;
-  if (v < 0 || u + v > 1) return false;
-  const double t = glm::dot(tri.e2, qvec) * inv_det;
-  if (!(t > t_min && t < hit.t)) return false;
+  const double o[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
+  const double d[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
+  double t = 0, u = 0, v = 0;
+  if (!triangle_hits(tri, o, d, t_min, hit.t, t, u, v)) return false;
   hit.t = t;
   hit.u = u;
   hit.v = v;

@@ -746,6 +746,17 @@ TEST(Bvh, PacketSlabTestPassesWhereAnyRaysOwnDoes) {
   EXPECT_GT(culled, none_pass / 4);
 }
 
+// The plan of `s` for each way a packet's leaves test their items (CompileOptions): a ray at a
+// time, in lanes without AVX2 (SSE2), and by default (lanes, with AVX2 where the CPU has it).
+// The lights' cells are the same in each, as they do not depend on these switches.
+std::vector<RenderPlan> plans_of_each_leaf_path(const Scene& s) {
+  std::vector<RenderPlan> plans;
+  plans.push_back(compile(s, s.output, {.triangle_lanes = false}));
+  plans.push_back(compile(s, s.output, {.avx2 = false}));
+  plans.push_back(compile(s, s.output));
+  return plans;
+}
+
 // closest_hits_of_packet (up to kPacketRays rays, one walk where their signs agree) gives each
 // ray bit for bit the hit closest_hit gives it alone: the scenes of the pair test; a camera's
 // row of rays (one origin, directions a step apart), half of them each aimed at a lattice point
@@ -759,6 +770,7 @@ TEST(Bvh, ClosestHitsOfAPacketAreEachRaysOwn) {
   for (int scene_index = 0; scene_index < 6; ++scene_index) {
     Scene s = objects_and_grid(rng, scene_index);
     const RenderPlan plan = compile(s, s.output);
+    const std::vector<RenderPlan> leaf_plans = plans_of_each_leaf_path(s);
     for (int p = 0; p < 600; ++p) {
       const int count = 2 + p % (kPacketRays - 1);
       std::vector<Ray> rays(static_cast<std::size_t>(count));
@@ -789,17 +801,20 @@ TEST(Bvh, ClosestHitsOfAPacketAreEachRaysOwn) {
       }
       if (!RayPacketBoxTest::same_signs(test_of.data(), count)) continue;
       ++packets;
-      std::vector<Hit> hits(static_cast<std::size_t>(count));
-      std::vector<Hit*> hit_of;
-      for (Hit& h : hits) hit_of.push_back(&h);
-      closest_hits_of_packet(plan, count, ray_of.data(), test_of.data(), 1e-9, hit_of.data());
-      for (int r = 0; r < count; ++r) {
-        const Hit alone = closest_hit(plan, rays[static_cast<std::size_t>(r)], 1e-9);
-        expect_same_hit(hits[static_cast<std::size_t>(r)], alone,
-                        "scene " + std::to_string(scene_index) + " packet " + std::to_string(p) + " ray " + std::to_string(r));
-        if (lattice && alone.found() && alone.kind == kind_of<TrianglePrim> &&
-            (alone.u == 0 || alone.v == 0 || alone.u + alone.v == 1))
-          ++edge_ties;
+      for (std::size_t path = 0; path < leaf_plans.size(); ++path) {
+        std::vector<Hit> hits(static_cast<std::size_t>(count));
+        std::vector<Hit*> hit_of;
+        for (Hit& h : hits) hit_of.push_back(&h);
+        closest_hits_of_packet(leaf_plans[path], count, ray_of.data(), test_of.data(), 1e-9, hit_of.data());
+        for (int r = 0; r < count; ++r) {
+          const Hit alone = closest_hit(plan, rays[static_cast<std::size_t>(r)], 1e-9);
+          expect_same_hit(hits[static_cast<std::size_t>(r)], alone,
+                          "scene " + std::to_string(scene_index) + " leaf path " + std::to_string(path) + " packet " +
+                              std::to_string(p) + " ray " + std::to_string(r));
+          if (path == 0 && lattice && alone.found() && alone.kind == kind_of<TrianglePrim> &&
+              (alone.u == 0 || alone.v == 0 || alone.u + alone.v == 1))
+            ++edge_ties;
+        }
       }
     }
   }
@@ -825,6 +840,7 @@ TEST(Bvh, OccludedRaysAnswerAsEachRaysOwn) {
     test::add_directional_light(s, {u(rng), -1, u(rng)});
     const RenderPlan plan = compile(s, s.output);
     ASSERT_EQ(plan.shadow_packets, scene_index % 3 == 1) << "shadow packets where every item is a triangle";
+    const std::vector<RenderPlan> leaf_plans = plans_of_each_leaf_path(s);
     for (const LightPlan& light : plan.lights) {
       for (int row = 0; row < 100; ++row) {
         // A camera's row of rays, a step apart, and the shadow rays from what they meet.
@@ -841,16 +857,19 @@ TEST(Bvh, OccludedRaysAnswerAsEachRaysOwn) {
           ShadowRay shadow;
           if (shadow_ray(plan, light, hit, surface_at(plan, camera, hit), shadow)) rays.push_back(shadow);
         }
-        std::vector<std::uint8_t> answers(rays.size(), 7);
         const LightBuffer* cells = light.cells.empty() ? nullptr : &light.cells;
-        occluded_rays(plan, rays, plan.epsilon, cells, answers.data());
         ++batches;
-        for (std::size_t k = 0; k < rays.size(); ++k) {
-          const ShadowRay& r = rays[k];
-          const bool alone = occluded(plan, r.ray, plan.epsilon, r.t_max, r.origin, nullptr, cells);
-          ASSERT_EQ(alone, occluded(plan, r.ray, plan.epsilon, r.t_max, r.origin));
-          ASSERT_EQ(answers[k], alone ? 1 : 0) << "scene " << scene_index << " row " << row << " ray " << k;
-          (alone ? shadowed : lit)++;
+        for (std::size_t path = 0; path < leaf_plans.size(); ++path) {
+          std::vector<std::uint8_t> answers(rays.size(), 7);
+          occluded_rays(leaf_plans[path], rays, plan.epsilon, cells, answers.data());
+          for (std::size_t k = 0; k < rays.size(); ++k) {
+            const ShadowRay& r = rays[k];
+            const bool alone = occluded(plan, r.ray, plan.epsilon, r.t_max, r.origin, nullptr, cells);
+            ASSERT_EQ(alone, occluded(plan, r.ray, plan.epsilon, r.t_max, r.origin));
+            ASSERT_EQ(answers[k], alone ? 1 : 0)
+                << "scene " << scene_index << " leaf path " << path << " row " << row << " ray " << k;
+            if (path == 0) (alone ? shadowed : lit)++;
+          }
         }
       }
     }

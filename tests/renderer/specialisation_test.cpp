@@ -22,7 +22,15 @@ namespace {
 
 constexpr CompileOptions kGeneric{
     .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false,
-    .ray_packets = false, .light_buffers = false, .shadow_packets = false};
+    .ray_packets = false, .light_buffers = false, .shadow_packets = false, .triangle_lanes = false, .avx2 = false};
+
+// The default options but one switch off: the lanes without AVX2 (SSE2) and the packets' leaves
+// without lanes (triangle_lanes: a ray at a time).
+CompileOptions defaults_but(bool CompileOptions::*off) {
+  CompileOptions o;
+  o.*off = false;
+  return o;
+}
 
 ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
   return render(compile(s, s.output, options), {.threads = threads, .layers = true});
@@ -98,6 +106,8 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
     specialised.push_back(alone(&CompileOptions::shadow_packets));
     ASSERT_TRUE(compile(s, s.output, specialised.back()).shadow_packets);
   }
+  specialised.push_back(defaults_but(&CompileOptions::avx2));
+  specialised.push_back(defaults_but(&CompileOptions::triangle_lanes));
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
     const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
@@ -106,7 +116,8 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
                              (options.ray_pairs ? "on" : "off") + ", ray packets " +
                              (options.ray_packets ? "on" : "off") + ", light buffers " +
                              (options.light_buffers ? "on" : "off") + ", shadow packets " +
-                             (options.shadow_packets ? "on" : "off");
+                             (options.shadow_packets ? "on" : "off") + ", triangle lanes " +
+                             (options.triangle_lanes ? "on" : "off") + ", AVX2 " + (options.avx2 ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
@@ -266,7 +277,7 @@ TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
   });
   s.lights[0].attenuation = Windowed{.radius = 30, .exponent = 2};
   s.lights[1].shadows = false;
-  for (const auto [width, height] : {std::pair{48, 32}, std::pair{37, 23}}) {
+  for (const auto& [width, height] : {std::pair{48, 32}, std::pair{37, 23}}) {
     for (const int samples : {1, 2, 3, 4, 5}) {
       SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + ", samples " + std::to_string(samples));
       s.output = {width, height, samples};
@@ -276,7 +287,10 @@ TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
       ASSERT_TRUE(compile(s, s.output, shadow_packets).shadow_packets);
       const ImageLayers generic = render_with(s, kGeneric);
       ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
-      for (const CompileOptions& options : {shadow_packets, ray_packets, CompileOptions{}}) {
+      ASSERT_TRUE(compile(s, s.output).triangle_lanes);
+      for (const CompileOptions& options : {shadow_packets, ray_packets, CompileOptions{},
+                                            defaults_but(&CompileOptions::avx2),
+                                            defaults_but(&CompileOptions::triangle_lanes)}) {
         const ImageLayers im = render_with(s, options);
         expect_bits_equal(generic.color, im.color, "color", "packets");
         expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", "packets");
