@@ -1,7 +1,8 @@
-// Four doubles in one register and their lane masks (GCC/Clang vector extensions): AVX where a
-// function is compiled for it (renderer/simd.h), else two SSE2 halves. Each lane's operation
-// is the IEEE one of a lone double (this project never compiles with FMA contraction), so code
-// written once for `double` and for Lanes4 gives each lane the bits the double gives.
+// Four doubles in one register and their lane masks (GCC/Clang vector extensions), for code
+// compiled for AVX2 (renderer/simd.h; in SSE2 code they would be two halves). Each lane's
+// operation is the IEEE one of a lone double (this project never compiles with FMA
+// contraction), so code written once for `double` and for Lanes4 gives each lane the bits the
+// double gives.
 #pragma once
 
 namespace phong {

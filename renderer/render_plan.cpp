@@ -268,8 +268,8 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   plan.occluder_hints = options.occluder_hints;
   plan.ray_pairs = options.ray_pairs;
   plan.ray_packets = options.ray_packets;
-  plan.triangle_lanes = options.triangle_lanes;
   plan.avx2 = options.avx2 && cpu_has_avx2();
+  plan.triangle_lanes = options.triangle_lanes && plan.avx2;
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
   build_acceleration(plan, options);

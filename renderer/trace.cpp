@@ -147,13 +147,13 @@ template <class Items>
                     }
                   });
 }
+// The walk compiled for SSE2, a ray at a time at the leaves (lanes of SSE2 halves measured
+// slower than that), and for AVX2 (renderer/simd.h), where `lanes` turns the lanes on.
 template <class Items>
 [[gnu::noinline]] void closest_packet_in_bvh(const Items& items, const Bvh& bvh, int count, const Ray* const* rays,
-                                             const RayBoxTest* const* tests, double t_min, Hit* const* hits,
-                                             bool lanes) {
-  closest_packet_walk(items, bvh, count, rays, tests, t_min, hits, lanes);
+                                             const RayBoxTest* const* tests, double t_min, Hit* const* hits) {
+  closest_packet_walk(items, bvh, count, rays, tests, t_min, hits, false);
 }
-// The same compiled for AVX2 (renderer/simd.h), for the lanes; the bits are the same.
 template <class Items>
 [[gnu::noinline, gnu::target("avx2")]] void closest_packet_in_bvh_avx2(const Items& items, const Bvh& bvh, int count,
                                                                       const Ray* const* rays,
@@ -262,11 +262,12 @@ template <class Items>
                   });
   for (int r = 0; r < count; ++r) shadowed[r] = t_max[r] == kBlocked;
 }
+// Compiled for SSE2 and for AVX2, as closest_packet_in_bvh.
 template <class Items>
 [[gnu::noinline]] void occluded_packet_in_bvh(const Items& items, const Bvh& bvh, int count,
                                               const ShadowRay* const* rays, const RayBoxTest* const* tests,
-                                              double t_min, std::uint8_t* shadowed, bool lanes) {
-  occluded_packet_walk(items, bvh, count, rays, tests, t_min, shadowed, lanes);
+                                              double t_min, std::uint8_t* shadowed) {
+  occluded_packet_walk(items, bvh, count, rays, tests, t_min, shadowed, false);
 }
 template <class Items>
 [[gnu::noinline, gnu::target("avx2")]] void occluded_packet_in_bvh_avx2(const Items& items, const Bvh& bvh, int count,
@@ -349,7 +350,7 @@ void closest_hits_of_packet(const RenderPlan& plan, int count, const Ray* const*
       if (plan.avx2)
         closest_packet_in_bvh_avx2(items, plan.bvh, count, rays, tests, t_min, hits, plan.triangle_lanes);
       else
-        closest_packet_in_bvh(items, plan.bvh, count, rays, tests, t_min, hits, plan.triangle_lanes);
+        closest_packet_in_bvh(items, plan.bvh, count, rays, tests, t_min, hits);
     });
   for (int r = 0; r < count; ++r) closest_unbounded(plan, *rays[r], t_min, *hits[r]);
 }
@@ -386,7 +387,7 @@ void occluded_rays(const RenderPlan& plan, std::span<const ShadowRay> rays, doub
         if (plan.avx2)
           occluded_packet_in_bvh_avx2(items, plan.bvh, waiting, packet, test_of, t_min, answers, plan.triangle_lanes);
         else
-          occluded_packet_in_bvh(items, plan.bvh, waiting, packet, test_of, t_min, answers, plan.triangle_lanes);
+          occluded_packet_in_bvh(items, plan.bvh, waiting, packet, test_of, t_min, answers);
       });
     } else {
       for (int r = 0; r < waiting; ++r)

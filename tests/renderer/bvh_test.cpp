@@ -747,7 +747,8 @@ TEST(Bvh, PacketSlabTestPassesWhereAnyRaysOwnDoes) {
 }
 
 // The plan of `s` for each way a packet's leaves test their items (CompileOptions): a ray at a
-// time, in lanes without AVX2 (SSE2), and by default (lanes, with AVX2 where the CPU has it).
+// time in the walk compiled for AVX2 and in the one for SSE2, and by default (in lanes, where
+// the CPU has AVX2).
 // The lights' cells are the same in each, as they do not depend on these switches.
 std::vector<RenderPlan> plans_of_each_leaf_path(const Scene& s) {
   std::vector<RenderPlan> plans;

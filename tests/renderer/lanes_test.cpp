@@ -1,12 +1,11 @@
 // The triangle test in lanes (triangle_hits on Lanes4, renderer/lanes.h) gives each lane the
 // bits the lone ray's test (triangle_hits on double) gives: the same hit or miss, and where it
-// hits the same t, u and v, compiled for SSE2 (the portable path) and for AVX2 (where the CPU
-// has it). The rays are the adversary's: aimed at a lattice triangle's corners and edges (u,
+// hits the same t, u and v, compiled for AVX2, as the packet walks use it (renderer/trace.cpp;
+// without AVX2 they take no lanes, and the test is skipped). The rays are the adversary's: aimed at a lattice triangle's corners and edges (u,
 // v or u + v exactly 0 or 1), lying in its plane (det exactly 0), with zero direction
 // components, nearly parallel, grazing, starting on the triangle, and random; with t_hit at
 // the exact hit distance (so `t < t_hit` decides), −∞ (a spare lane) and +∞.
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -22,15 +21,14 @@
 namespace phong {
 namespace {
 
-// Four rays' test in lanes, results in memory (no lanes cross a call: the SSE2 and AVX2
-// functions pass vectors differently).
+// Four rays' test in lanes, compiled for AVX2, results in memory (no lanes cross the call: SSE2
+// and AVX2 code pass vectors differently).
 struct LaneResults {
   long long hit[kLanes4];
   double t[kLanes4], u[kLanes4], v[kLanes4];
 };
-
-[[gnu::always_inline]] inline void lanes_of(const TriangleGeom& tri, const Ray (&rays)[kLanes4], double t_min,
-                                            const double (&t_hit)[kLanes4], LaneResults& out) {
+[[gnu::noinline, gnu::target("avx2")]] void lanes_avx2(const TriangleGeom& tri, const Ray (&rays)[kLanes4],
+                                                       double t_min, const double (&t_hit)[kLanes4], LaneResults& out) {
   Lanes4 o[3], d[3];
   for (int a = 0; a < 3; ++a) {
     o[a] = Lanes4{rays[0].origin[a], rays[1].origin[a], rays[2].origin[a], rays[3].origin[a]};
@@ -47,14 +45,6 @@ struct LaneResults {
     out.v[l] = v[l];
   }
 }
-[[gnu::noinline]] void lanes_sse2(const TriangleGeom& tri, const Ray (&rays)[kLanes4], double t_min,
-                                  const double (&t_hit)[kLanes4], LaneResults& out) {
-  lanes_of(tri, rays, t_min, t_hit, out);
-}
-[[gnu::noinline, gnu::target("avx2")]] void lanes_avx2(const TriangleGeom& tri, const Ray (&rays)[kLanes4],
-                                                       double t_min, const double (&t_hit)[kLanes4], LaneResults& out) {
-  lanes_of(tri, rays, t_min, t_hit, out);
-}
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -63,8 +53,7 @@ TEST(Lanes, TriangleTestGivesEachLaneTheLoneRaysBits) {
   std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   int hits = 0, misses = 0, edge_hits = 0, parallel = 0, decided_by_t_hit = 0, spare = 0;
-  const bool avx2 = cpu_has_avx2();
-  if (!avx2) std::printf("no AVX2 on this CPU: the SSE2 lanes alone are tested\n");
+  if (!cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU: the packet walks take no lanes";
   for (int trial = 0; trial < 20000; ++trial) {
     // A lattice triangle (corners on integers, so its edges' points at lattice steps are exact)
     // or a random one, sometimes a sliver or far from the origin.
@@ -105,9 +94,8 @@ TEST(Lanes, TriangleTestGivesEachLaneTheLoneRaysBits) {
       decided_by_t_hit += pick == 1 && hits_alone;
     }
     const double t_min = trial % 3 == 0 ? 1e-9 : 0;
-    LaneResults sse2{}, avx{};
-    lanes_sse2(tri, rays, t_min, t_hit, sse2);
-    if (avx2) lanes_avx2(tri, rays, t_min, t_hit, avx);
+    LaneResults lanes{};
+    lanes_avx2(tri, rays, t_min, t_hit, lanes);
     for (int l = 0; l < kLanes4; ++l) {
       const Ray& r = rays[l];
       const double o[3] = {r.origin.x, r.origin.y, r.origin.z}, d[3] = {r.direction.x, r.direction.y, r.direction.z};
@@ -117,17 +105,12 @@ TEST(Lanes, TriangleTestGivesEachLaneTheLoneRaysBits) {
       const Vec3 p = glm::cross(r.direction, tri.e2);
       parallel += glm::dot(tri.e1, p) == 0;
       const std::string what = "trial " + std::to_string(trial) + " lane " + std::to_string(l);
-      for (const LaneResults* lanes : {&sse2, &avx}) {
-        if (lanes == &avx && !avx2) continue;
-        const char* path = lanes == &sse2 ? "SSE2" : "AVX2";
-        ASSERT_EQ(lanes->hit[l] != 0, alone) << path << ", " << what;
-        ASSERT_TRUE(lanes->hit[l] == 0 || lanes->hit[l] == -1) << path << ", " << what << ": a lane mask is all ones or none";
-        if (!alone) continue;
-        EXPECT_TRUE(same_bits(lanes->t[l], t)) << path << ", " << what << ": t " << lanes->t[l] << " vs " << t;
-        EXPECT_TRUE(same_bits(lanes->u[l], bu)) << path << ", " << what << ": u " << lanes->u[l] << " vs " << bu;
-        EXPECT_TRUE(same_bits(lanes->v[l], bv)) << path << ", " << what << ": v " << lanes->v[l] << " vs " << bv;
-      }
+      ASSERT_EQ(lanes.hit[l] != 0, alone) << what;
+      ASSERT_TRUE(lanes.hit[l] == 0 || lanes.hit[l] == -1) << what << ": a lane mask is all ones or none";
       if (alone) {
+        EXPECT_TRUE(same_bits(lanes.t[l], t)) << what << ": t " << lanes.t[l] << " vs " << t;
+        EXPECT_TRUE(same_bits(lanes.u[l], bu)) << what << ": u " << lanes.u[l] << " vs " << bu;
+        EXPECT_TRUE(same_bits(lanes.v[l], bv)) << what << ": v " << lanes.v[l] << " vs " << bv;
         ++hits;
         edge_hits += bu == 0 || bv == 0 || bu + bv == 1;
       } else {

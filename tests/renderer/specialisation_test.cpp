@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/render.h"
+#include "renderer/simd.h"
 #include "renderer/trace.h"
 #include "scene_builder.h"
 
@@ -22,10 +23,10 @@ namespace {
 
 constexpr CompileOptions kGeneric{
     .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false,
-    .ray_packets = false, .light_buffers = false, .shadow_packets = false, .triangle_lanes = false, .avx2 = false};
+    .ray_packets = false, .light_buffers = false, .shadow_packets = false, .avx2 = false, .triangle_lanes = false};
 
-// The default options but one switch off: the lanes without AVX2 (SSE2) and the packets' leaves
-// without lanes (triangle_lanes: a ray at a time).
+// The default options but one switch off: the packet walks compiled for SSE2 (avx2 off, which
+// takes no lanes), and for AVX2 without lanes (triangle_lanes off: a ray at a time).
 CompileOptions defaults_but(bool CompileOptions::*off) {
   CompileOptions o;
   o.*off = false;
@@ -287,7 +288,7 @@ TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
       ASSERT_TRUE(compile(s, s.output, shadow_packets).shadow_packets);
       const ImageLayers generic = render_with(s, kGeneric);
       ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
-      ASSERT_TRUE(compile(s, s.output).triangle_lanes);
+      ASSERT_EQ(compile(s, s.output).triangle_lanes, cpu_has_avx2());
       for (const CompileOptions& options : {shadow_packets, ray_packets, CompileOptions{},
                                             defaults_but(&CompileOptions::avx2),
                                             defaults_but(&CompileOptions::triangle_lanes)}) {
