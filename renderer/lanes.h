@@ -5,8 +5,12 @@
 // double gives.
 #pragma once
 
+#include <cmath>
+
 namespace phong {
 
+// Two doubles (SSE2, every x86-64) and four.
+using Lanes2 = double __attribute__((vector_size(16)));
 using Lanes4 = double __attribute__((vector_size(32)));
 using LaneMask4 = decltype(Lanes4{} < Lanes4{});  // all ones where true
 inline constexpr int kLanes4 = 4;
@@ -22,5 +26,26 @@ using MaskOf = decltype(T{} < T{});
 [[gnu::always_inline]] inline bool none_of(LaneMask4 m) { return (m[0] | m[1] | m[2] | m[3]) == 0; }
 [[gnu::always_inline]] inline bool lanes_not(bool m) { return !m; }
 [[gnu::always_inline]] inline LaneMask4 lanes_not(LaneMask4 m) { return ~m; }
+
+// Lanes from v[0 … width−1], made in registers (from memory, a vector read back from the
+// narrow stores that wrote it stalls the load).
+template <class L>
+[[gnu::always_inline]] inline L lanes_of(const double* v) {
+  if constexpr (sizeof(L) == sizeof(Lanes2)) return L{v[0], v[1]};
+  else return L{v[0], v[1], v[2], v[3]};
+}
+// Lane i of a value of lanes, or the double itself; and the correctly rounded square root of
+// each lane (the instruction std::sqrt compiles to, a lane at a time).
+[[gnu::always_inline]] inline double lane(double v, int) { return v; }
+[[gnu::always_inline]] inline double lane(Lanes2 v, int i) { return v[i]; }
+[[gnu::always_inline]] inline double lane(Lanes4 v, int i) { return v[i]; }
+[[gnu::always_inline]] inline double lanes_sqrt(double v) { return std::sqrt(v); }
+// Written a lane at a time (a target's builtin would not inline into the templates that call
+// it): with -fno-math-errno (renderer/CMakeLists.txt, for render.cpp) GCC makes them one
+// instruction.
+[[gnu::always_inline]] inline Lanes2 lanes_sqrt(Lanes2 v) { return Lanes2{std::sqrt(v[0]), std::sqrt(v[1])}; }
+[[gnu::always_inline]] inline Lanes4 lanes_sqrt(Lanes4 v) {
+  return Lanes4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+}
 
 }  // namespace phong

@@ -128,6 +128,7 @@ class Renderer {
   // A render thread's own state: its shading's, and a few rows of a tile's camera rays.
   struct ThreadState {
     ShadeScratch shade;
+    std::vector<double> fx;  // the tile's column_fractions
     std::vector<PrimaryRay> rays;
     std::vector<Hit> hits;  // of `rays`
     // Where plan.shadow_packets: the surface at each of `hits`, and each light's shadow answer
@@ -160,10 +161,11 @@ class Renderer {
     // row by row, then their closest hits, then each pixel's samples shaded.
     const RayBlock block = ray_block(x0, x1, n);
     const std::size_t lights = plan_.lights.size();
+    column_fractions(plan_, x0, x1, scratch.fx);
     for (int j0 = y0; j0 < y1; j0 += block.rows_made) {
       const int j1 = std::min(j0 + block.rows_made, y1);
       scratch.rays.clear();
-      for (int j = j0; j < j1; ++j) primary_rays_of_row(plan_, x0, x1, j, scratch.rays);
+      for (int j = j0; j < j1; ++j) primary_rays_of_row(plan_, x0, x1, j, scratch.fx, scratch.rays);
       closest_hits_of_rows(plan_, scratch.rays, block, scratch.hits);
       if (plan_.shadow_packets) shadows_of_rows(scratch, block);
       for (int j = j0; j < j1; ++j) {
@@ -269,11 +271,27 @@ class Renderer {
 
 }  // namespace
 
-void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vector<PrimaryRay>& rays) {
+void column_fractions(const RenderPlan& plan, int x0, int x1, std::vector<double>& fx) {
   const int n = plan.samples;
-  const double nw = static_cast<double>(n) * plan.width, nh = static_cast<double>(n) * plan.height;
-  // Sample (i, k, l) walks the row in order; each lane's coordinates are made in registers (a
-  // lane written to memory and read back as a pair stalls the load).
+  const double nw = static_cast<double>(n) * plan.width;
+  fx.clear();
+  for (int i = x0; i < x1; ++i)
+    for (int k = 0; k < n; ++k) fx.push_back(sample_coordinate(n, i, k) / nw);
+}
+
+namespace {
+
+// primary_rays_of_row with L's lanes (Lanes2 or Lanes4): sample (i, k, l) walks the row in
+// order, each lane's fractions read from `fx` and `fy`; a last group's spare lanes repeat its
+// first, and are dropped.
+template <class L>
+[[gnu::always_inline]] inline void primary_rays_in_lanes(const RenderPlan& plan, int x0, int x1, int j,
+                                                         const double* fx, std::vector<PrimaryRay>& rays) {
+  constexpr int kWidth = sizeof(L) / sizeof(double);
+  const int n = plan.samples;
+  const double nh = static_cast<double>(n) * plan.height;
+  double fy[kRowRaysSide];
+  for (int l = 0; l < n; ++l) fy[l] = sample_coordinate(n, j, l) / nh;
   int i = x0, k = 0, l = 0;
   const auto advance = [&] {
     if (++k < n) return;
@@ -283,19 +301,42 @@ void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vec
     ++i;
   };
   const int count = (x1 - x0) * n * n;
-  for (int e = 0; e < count; e += 2) {
-    const int ia = i, ka = k, la = l;
-    advance();
-    const bool two = e + 1 < count;  // else lane 1 repeats lane 0, and is dropped
-    const int ib = two ? i : ia, kb = two ? k : ka, lb = two ? l : la;
-    advance();
-    const Lanes px{sample_coordinate(n, ia, ka), sample_coordinate(n, ib, kb)};
-    const Lanes py{sample_coordinate(n, j, la), sample_coordinate(n, j, lb)};
-    const CameraRays r = camera_rays(plan.camera, px / nw, py / nh);
-    const Lanes inverse[3] = {1.0 / r.direction[0], 1.0 / r.direction[1], 1.0 / r.direction[2]};
-    rays.emplace_back(r.lane(0), Vec3{inverse[0][0], inverse[1][0], inverse[2][0]});
-    if (two) rays.emplace_back(r.lane(1), Vec3{inverse[0][1], inverse[1][1], inverse[2][1]});
+  for (int e = 0; e < count; e += kWidth) {
+    double px[kWidth], py[kWidth];
+    for (int w = 0; w < kWidth; ++w) {
+      if (e + w < count) {
+        px[w] = fx[(i - x0) * n + k];
+        py[w] = fy[l];
+        advance();
+      } else {
+        px[w] = px[0];
+        py[w] = py[0];
+      }
+    }
+    const CameraRaysOf<L> r = camera_rays(plan.camera, lanes_of<L>(px), lanes_of<L>(py));
+    const L inverse[3] = {1.0 / r.direction[0], 1.0 / r.direction[1], 1.0 / r.direction[2]};
+    for (int w = 0; w < kWidth && e + w < count; ++w)
+      rays.emplace_back(r.at(w), Vec3{inverse[0][w], inverse[1][w], inverse[2][w]});
   }
+}
+
+[[gnu::noinline]] void primary_rays_sse2(const RenderPlan& plan, int x0, int x1, int j, const double* fx,
+                                         std::vector<PrimaryRay>& rays) {
+  primary_rays_in_lanes<Lanes2>(plan, x0, x1, j, fx, rays);
+}
+[[gnu::noinline, gnu::target("avx2")]] void primary_rays_avx2(const RenderPlan& plan, int x0, int x1, int j,
+                                                              const double* fx, std::vector<PrimaryRay>& rays) {
+  primary_rays_in_lanes<Lanes4>(plan, x0, x1, j, fx, rays);
+}
+
+}  // namespace
+
+void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, const std::vector<double>& fx,
+                         std::vector<PrimaryRay>& rays) {
+  if (plan.avx2)
+    primary_rays_avx2(plan, x0, x1, j, fx.data(), rays);
+  else
+    primary_rays_sse2(plan, x0, x1, j, fx.data(), rays);
 }
 
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled) {

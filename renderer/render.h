@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "renderer/lanes.h"
 #include "renderer/large_buffer.h"
 #include "renderer/render_plan.h"
 #include "renderer/shading.h"
@@ -75,42 +76,43 @@ struct ImageLayers {
 // The result does not depend on it.
 ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, ImageLayers recycled = {});
 
-// Two samples' camera rays at once, a lane each (RayBoxTest::Pair, SSE2): each lane does the
-// scalar operations of the one-ray form in the same order (glm's normalize: v · (1 / sqrt(v·v)),
-// v·v summed x, y then z; this project never compiles with FMA), so a lane's ray is bit for bit
-// the ray camera_ray() makes alone. Sharing the square root and the division of two rays
-// halves the time the divider is busy (tests/renderer/render_test.cpp compares them).
-using Lanes = RayBoxTest::Pair;
-struct CameraRays {
-  Lanes origin[3], direction[3];
-  Ray lane(int i) const {
-    return {{origin[0][i], origin[1][i], origin[2][i]}, {direction[0][i], direction[1][i], direction[2][i]}};
+// Camera rays in lanes, L = double (one ray), Lanes2 (two, SSE2) or Lanes4 (four, in code
+// compiled for AVX2; renderer/lanes.h): each lane does the scalar operations of the one-ray
+// form in the same order (glm's normalize: v · (1 / sqrt(v·v)), v·v summed x, y then z; this
+// project never compiles with FMA), so a lane's ray is bit for bit the ray camera_ray() makes
+// alone. Sharing the square root and the divisions of several rays keeps the divider busy
+// (tests/renderer/render_test.cpp compares them).
+template <class L>
+struct CameraRaysOf {
+  L origin[3], direction[3];
+  Ray at(int i) const {
+    return {{lane(origin[0], i), lane(origin[1], i), lane(origin[2], i)},
+            {lane(direction[0], i), lane(direction[1], i), lane(direction[2], i)}};
   }
 };
-inline CameraRays camera_rays(const CameraFrame& camera, Lanes fx, Lanes fy) {
-  const Lanes x0 = fx - 0.5, y0 = 0.5 - fy;
-  CameraRays rays;
-  Lanes v[3];
+template <class L>
+[[gnu::always_inline]] inline CameraRaysOf<L> camera_rays(const CameraFrame& camera, L fx, L fy) {
+  const L x0 = fx - 0.5, y0 = 0.5 - fy;
+  CameraRaysOf<L> rays;
+  L v[3];
   for (int a = 0; a < 3; ++a) {
     if (camera.orthographic) {
       rays.origin[a] = camera.origin[a] + x0 * camera.R[a] + y0 * camera.U[a];
-      v[a] = Lanes{} + camera.D[a];
+      v[a] = L{} + camera.D[a];
     } else {
-      rays.origin[a] = Lanes{} + camera.origin[a];
+      rays.origin[a] = L{} + camera.origin[a];
       v[a] = camera.D[a] + x0 * camera.R[a] + y0 * camera.U[a];
     }
   }
-  const Lanes length2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  const Lanes scale = 1.0 / Lanes{std::sqrt(length2[0]), std::sqrt(length2[1])};
+  const L length2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const L scale = 1.0 / lanes_sqrt(length2);
   for (int a = 0; a < 3; ++a) rays.direction[a] = v[a] * scale;
   return rays;
 }
 
 // The camera ray through continuous image position (px, py) ∈ [0, W] × [0, H], given as the
 // fractions px/W and py/H.
-inline Ray camera_ray(const CameraFrame& camera, double fx, double fy) {
-  return camera_rays(camera, Lanes{fx, fx}, Lanes{fy, fy}).lane(0);
-}
+inline Ray camera_ray(const CameraFrame& camera, double fx, double fy) { return camera_rays(camera, fx, fy).at(0); }
 
 // ---- one pixel, as render() forms it (shared with explain_pixel, renderer/explain.h) ----------
 
@@ -152,10 +154,15 @@ struct PrimaryRay {
   }
 };
 
+// The fractions px/W of the samples of pixels x0 … x1−1 (sample_position's fx), sample k of
+// pixel i at (i − x0)·N + k: the rows of a tile share them.
+void column_fractions(const RenderPlan& plan, int x0, int x1, std::vector<double>& fx);
 // Appends to `rays` the PrimaryRay of every sample of pixels x0 … x1−1 of row j, pixel by
-// pixel, each pixel's in sum_samples_of's order (rows l, then columns k): two at a time
-// (camera_rays), each bit for bit PrimaryRay(plan, i, j, k, l).
-void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, std::vector<PrimaryRay>& rays);
+// pixel, each pixel's in sum_samples_of's order (rows l, then columns k), `fx` their
+// column_fractions: four at a time where plan.avx2, else two (camera_rays), each bit for bit
+// PrimaryRay(plan, i, j, k, l).
+void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, const std::vector<double>& fx,
+                         std::vector<PrimaryRay>& rays);
 
 // A sample's camera ray and its closest hit (closest_hit, or closest_hits two at a time), and
 // where render() made them ahead, the surface at the hit and the lights' shadow answers

@@ -42,12 +42,11 @@ bool same_bits(const Vec3& a, const Vec3& b) {
   return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
 }
 
-// camera_ray() computes two rays' lanes at once (render.h, camera_rays); a lane must be bit for
-// bit glm's scalar form of docs/model.md's ray, o + normalize(D + x0·R + y0·U), and a row's
-// rays made two at a time (primary_rays_of_row) each ray and slab constants made alone
-// (PrimaryRay). Random cameras of both types, sizes, sample counts and row spans, odd ones
-// leaving a lane unpaired.
-TEST(Camera, RaysMadeTwoAtATimeAreTheRaysMadeAlone) {
+// camera_ray() (render.h, camera_rays on one double) must be bit for bit glm's scalar form of
+// docs/model.md's ray, o + normalize(D + x0·R + y0·U), and a row's rays made four at a time
+// (AVX2) or two (primary_rays_of_row) each ray and slab constants made alone (PrimaryRay).
+// Random cameras of both types, sizes, sample counts and row spans, some leaving spare lanes.
+TEST(Camera, RaysMadeInLanesAreTheRaysMadeAlone) {
   std::mt19937 rng(20261224);
   std::uniform_real_distribution<double> coord(-50, 50), unit(0, 1);
   int rays = 0;
@@ -60,12 +59,16 @@ TEST(Camera, RaysMadeTwoAtATimeAreTheRaysMadeAlone) {
     s.camera.height = 0.01 + 100 * unit(rng);
     s.output = {1 + static_cast<int>(rng() % 97), 1 + static_cast<int>(rng() % 61), 1 + static_cast<int>(rng() % 4)};
     test::add_sphere(s, {0, 0, 0}, 1, test::add_material(s, Color(1), 1, 0, 0, 1));
-    const RenderPlan plan = compile(s, s.output);
+    // Four at a time where the CPU has AVX2 (plan.avx2), two in every third trial and without.
+    const RenderPlan plan = compile(s, s.output, {.avx2 = trial % 3 != 1});
     const int x0 = static_cast<int>(rng() % static_cast<unsigned>(plan.width));
     const int x1 = x0 + 1 + static_cast<int>(rng() % static_cast<unsigned>(plan.width - x0));
     const int j = static_cast<int>(rng() % static_cast<unsigned>(plan.height));
-    std::vector<PrimaryRay> row;
-    primary_rays_of_row(plan, x0, x1, j, row);
+    std::vector<double> fx;
+    column_fractions(plan, x0, x1, fx);
+    std::vector<PrimaryRay> row{PrimaryRay(plan, 0, 0, 0, 0)};  // appended to: this one stays first
+    primary_rays_of_row(plan, x0, x1, j, fx, row);
+    row.erase(row.begin());
     const int n = plan.samples;
     ASSERT_EQ(row.size(), static_cast<std::size_t>((x1 - x0) * n * n));
     std::size_t e = 0;
