@@ -640,6 +640,24 @@ Scene objects_and_grid(std::mt19937_64& rng, int index) {
   return s;
 }
 
+// A field of `count` spheres over the grid's square (every BVH item a sphere: the one-kind
+// walk), of radii 0.2–2, so that they overlap and nest, over a plane.
+Scene field_of_spheres(std::mt19937_64& rng, int count) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  Scene s;
+  const int m = test::add_material(s, Color(1), 0.1, 0.6, 0, 1);
+  for (int k = 0; k < count; ++k)
+    test::add_sphere(s, {24 * unit(rng), 16 * unit(rng) - 8, 24 * unit(rng)}, 0.2 + 1.8 * unit(rng), m);
+  test::add_plane(s, {0, -12, 0}, {0, 1, 0}, m);
+  return s;
+}
+
+// The packet tests' scenes: objects_and_grid's six, then two fields of spheres.
+constexpr int kPacketScenes = 8;
+Scene packet_scene(std::mt19937_64& rng, int index) {
+  return index < 6 ? objects_and_grid(rng, index) : field_of_spheres(rng, index == 6 ? 60 : 400);
+}
+
 // closest_hits (two rays, one walk where their signs agree) gives each ray bit for bit the hit
 // closest_hit gives it alone: random scenes of every kind, a grid mesh (its items all triangles:
 // the one-kind walk) and both together; neighbouring rays as a camera makes them (one origin,
@@ -759,7 +777,8 @@ std::vector<RenderPlan> plans_of_each_leaf_path(const Scene& s) {
 }
 
 // closest_hits_of_packet (up to kPacketRays rays, one walk where their signs agree) gives each
-// ray bit for bit the hit closest_hit gives it alone: the scenes of the pair test; a camera's
+// ray bit for bit the hit closest_hit gives it alone, on each leaf path: the scenes of the pair
+// test and two fields of spheres (packet_scene); a camera's
 // row of rays (one origin, directions a step apart), half of them each aimed at a lattice point
 // of the grid mesh (shared edges and vertices, the ties the closest hit resolves by each ray's
 // own visiting order), some shuffled; and rays of random origins given the first one's sign
@@ -767,9 +786,9 @@ std::vector<RenderPlan> plans_of_each_leaf_path(const Scene& s) {
 TEST(Bvh, ClosestHitsOfAPacketAreEachRaysOwn) {
   std::mt19937_64 rng(5151);
   std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
-  int packets = 0, edge_ties = 0;
-  for (int scene_index = 0; scene_index < 6; ++scene_index) {
-    Scene s = objects_and_grid(rng, scene_index);
+  int packets = 0, edge_ties = 0, sphere_hits = 0;
+  for (int scene_index = 0; scene_index < kPacketScenes; ++scene_index) {
+    Scene s = packet_scene(rng, scene_index);
     const RenderPlan plan = compile(s, s.output);
     const std::vector<RenderPlan> leaf_plans = plans_of_each_leaf_path(s);
     for (int p = 0; p < 600; ++p) {
@@ -815,18 +834,21 @@ TEST(Bvh, ClosestHitsOfAPacketAreEachRaysOwn) {
           if (path == 0 && lattice && alone.found() && alone.kind == kind_of<TrianglePrim> &&
               (alone.u == 0 || alone.v == 0 || alone.u + alone.v == 1))
             ++edge_ties;
+          if (path == 0 && scene_index >= 6 && alone.found() && alone.kind == kind_of<SpherePrim>) ++sphere_hits;
         }
       }
     }
   }
-  EXPECT_GT(packets, 2500);   // most packets take the packet walk
-  EXPECT_GT(edge_ties, 1000);  // and rays meet the mesh's shared edges
+  EXPECT_GT(packets, 3300);      // most packets take the packet walk
+  EXPECT_GT(edge_ties, 1000);    // and rays meet the mesh's shared edges
+  EXPECT_GT(sphere_hits, 1500);  // and the fields' spheres
 }
 
 // occluded_rays (a light's shadow rays in order, kPacketRays at a time in one walk where their
 // signs agree, a ray whose light-buffer cell is empty answered there) answers for each ray what
-// occluded() answers for it alone, with the light's cells and without: random scenes of every
-// kind, the grid mesh alone (its items all triangles) and both, over a plane; a point light
+// occluded() answers for it alone, with the light's cells and without, on each leaf path:
+// random scenes of every kind, the grid mesh alone (its items all triangles), both, and fields
+// of spheres (packet_scene), over a plane; a point light
 // above and one among the objects, and a directional light; the shadow rays the shading makes
 // (shadow_ray) from the surfaces a camera's rows of rays meet, in batches of every length,
 // including rays that leave the mesh's triangles at its shared edges.
@@ -834,13 +856,15 @@ TEST(Bvh, OccludedRaysAnswerAsEachRaysOwn) {
   std::mt19937_64 rng(6161);
   std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
   int shadowed = 0, lit = 0, batches = 0;
-  for (int scene_index = 0; scene_index < 6; ++scene_index) {
-    Scene s = objects_and_grid(rng, scene_index);
+  for (int scene_index = 0; scene_index < kPacketScenes; ++scene_index) {
+    Scene s = packet_scene(rng, scene_index);
     test::add_point_light(s, {12 + 5 * u(rng), 30, 12 + 5 * u(rng)});
     test::add_point_light(s, {3 * u(rng), 3 * u(rng), 3 * u(rng)});
     test::add_directional_light(s, {u(rng), -1, u(rng)});
     const RenderPlan plan = compile(s, s.output);
-    ASSERT_EQ(plan.shadow_packets, scene_index % 3 == 1) << "shadow packets where every item is a triangle";
+    ASSERT_EQ(plan.shadow_packets, scene_index < 6 && scene_index % 3 == 1)
+        << "shadow packets where every item is a triangle";
+    ASSERT_EQ(plan.bvh_kind.has_value(), scene_index % 3 == 1 || scene_index >= 6);
     const std::vector<RenderPlan> leaf_plans = plans_of_each_leaf_path(s);
     for (const LightPlan& light : plan.lights) {
       for (int row = 0; row < 100; ++row) {
