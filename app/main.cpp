@@ -428,7 +428,9 @@ int main(int argc, char** argv) {
   cmd->add_option("--bits", render.bits, "bits per channel: 8 (sRGB), 16 (linear; half in EXR), 32 (float)")
       ->check(CLI::IsMember({8, 16, 32}));
   cmd->add_flag("--layers", render.layers, "EXR: also write ambient, diffuse, specular, normal, depth and id layers");
-  cmd->add_flag("--stats", render.stats, "print load, build, trace and write times");
+  cmd->add_flag("--stats", render.stats,
+                "print the compiled scene's size and paths (shading, traversal) and the load, build, trace and "
+                "write times");
   cmd->add_option("--crop", render.crop,
                   "render only the pixels X0 <= x < X1, Y0 <= y < Y1 (EXR: the whole image stays the display "
                   "window; phong merge assembles the tiles)")

@@ -20,7 +20,8 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: trace_bench SCENE.json [--renders N] [--threads T] [--layers 1] [--avx2 0] [--lanes 0]\n");
+    std::fprintf(stderr,
+                 "usage: trace_bench SCENE.json [--renders N] [--threads T] [--layers 1] [--avx2 0] [--lanes 0]\n");
     return 2;
   }
   int renders = 3, threads = 2;
@@ -39,7 +40,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   phong::WorkerPool pool(threads);
-  const phong::RenderPlan plan = phong::compile(loaded.scene, loaded.scene.output, {.avx2 = avx2, .triangle_lanes = lanes, .pool = &pool});
+  const phong::RenderPlan plan =
+      phong::compile(loaded.scene, loaded.scene.output, {.avx2 = avx2, .triangle_lanes = lanes, .pool = &pool});
   phong::ImageLayers image;
   std::string seconds;
   for (int k = 0; k < renders; ++k) {

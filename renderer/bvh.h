@@ -250,8 +250,8 @@ struct BvhSlot {
 // tests its items and returns true to end the walk. A node's far child is walked with the
 // state its near child was.
 template <typename State, typename Enters, typename Leaf>
-[[gnu::always_inline]] inline void walk_near_to_far_with(const Bvh& bvh, const int (&dir_neg)[3], State state, Enters&& enters, Leaf&& leaf,
-                           std::int32_t root = 0) {
+[[gnu::always_inline]] inline void walk_near_to_far_with(const Bvh& bvh, const int (&dir_neg)[3], State state,
+                                                         Enters&& enters, Leaf&& leaf, std::int32_t root = 0) {
   struct Entry {
     std::int32_t node;
     [[no_unique_address]] State state;
@@ -360,8 +360,9 @@ inline constexpr int kMaxPacketRays = 16;
 // Always inline, with its steps, so that a caller compiled for AVX2 (renderer/trace.cpp) has
 // the whole walk compiled so.
 template <typename HitLeaf>
-[[gnu::always_inline]] inline void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet, const RayBoxTest* const* tests, int count,
-                     double t_min, double* t_max, HitLeaf&& hit_leaf) {
+[[gnu::always_inline]] inline void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet,
+                                                   const RayBoxTest* const* tests, int count, double t_min,
+                                                   double* t_max, HitLeaf&& hit_leaf) {
   if (bvh.empty()) return;
   const auto largest = [&] {
     double m = t_max[0];

@@ -292,7 +292,12 @@ PlanStats stats_of(const RenderPlan& plan) {
                .bvh_bytes = plan.bvh.nodes.size() * sizeof(BvhNode) + plan.bvh_prims.size() * sizeof(PrimRef),
                .lights = plan.lights.size(),
                .culled_lights = plan.culled_lights.size(),
-               .features = plan.features};
+               .features = plan.features,
+               .ray_packets = plan.ray_packets,
+               .shadow_packets = plan.shadow_packets,
+               .avx2 = plan.avx2,
+               .triangle_lanes = plan.triangle_lanes && plan.bvh_kind == kind_of<TrianglePrim> &&
+                                 (plan.ray_packets || plan.shadow_packets)};
   for (const LightPlan& l : plan.lights) {
     st.light_buffers += !l.cells.empty();
     st.light_buffer_bytes += l.cells.bytes();

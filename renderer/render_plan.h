@@ -140,6 +140,10 @@ struct PlanStats {
   std::size_t light_buffers = 0;  // lights with a light buffer (LightPlan::cells)
   std::size_t light_buffer_bytes = 0;
   SceneFeatures features;
+  // The traversal's paths (CompileOptions): camera rays in packets, shadow rays traced ahead in
+  // packets, the packet walks and camera rays compiled for AVX2, and the packets' leaves'
+  // triangles in lanes (only where every BVH item is a triangle).
+  bool ray_packets = false, shadow_packets = false, avx2 = false, triangle_lanes = false;
 };
 PlanStats stats_of(const RenderPlan& plan);
 

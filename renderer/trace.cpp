@@ -245,11 +245,13 @@ template <class Items>
                     if constexpr (kTrianglesInLanes<Items>) {
                       if (lanes) {
                         triangle_leaf_in_lanes(items.plan.template store<TrianglePrim>(), n, ray_of, met, k, t_min,
-                                               t_max, [&](int r, std::int32_t slot, double, double, double) __attribute__((always_inline)) {
-                                                 if (!rays[r]->origin.skips(kind_of<TrianglePrim>, slot))
-                                                   t_max[r] = kBlocked;
-                                                 return t_max[r];
-                                               });
+                                               t_max,
+                                               [&](int r, std::int32_t slot, double, double, double)
+                                                   __attribute__((always_inline)) {
+                                                     if (!rays[r]->origin.skips(kind_of<TrianglePrim>, slot))
+                                                       t_max[r] = kBlocked;
+                                                     return t_max[r];
+                                                   });
                         return;
                       }
                     }

@@ -1,10 +1,11 @@
 // The triangle test in lanes (triangle_hits on Lanes4, renderer/lanes.h) gives each lane the
 // bits the lone ray's test (triangle_hits on double) gives: the same hit or miss, and where it
 // hits the same t, u and v, compiled for AVX2, as the packet walks use it (renderer/trace.cpp;
-// without AVX2 they take no lanes, and the test is skipped). The rays are the adversary's: aimed at a lattice triangle's corners and edges (u,
-// v or u + v exactly 0 or 1), lying in its plane (det exactly 0), with zero direction
-// components, nearly parallel, grazing, starting on the triangle, and random; with t_hit at
-// the exact hit distance (so `t < t_hit` decides), −∞ (a spare lane) and +∞.
+// without AVX2 they take no lanes, and the test is skipped). The rays are the adversary's:
+// aimed at a lattice triangle's corners and edges (u, v or u + v exactly 0 or 1), lying in its
+// plane (det exactly 0), with zero direction components, nearly parallel, grazing, starting on
+// the triangle, and random; with t_hit at the exact hit distance (so `t < t_hit` decides), −∞
+// (a spare lane) and +∞.
 #include <cmath>
 #include <cstring>
 #include <limits>
