@@ -333,6 +333,11 @@ template <class L>
 
 void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, const std::vector<double>& fx,
                          std::vector<PrimaryRay>& rays) {
+  if (plan.samples > kRowRaysSide)
+    throw std::invalid_argument("primary_rays_of_row: " + std::to_string(plan.samples) + " samples a side, at most " +
+                                std::to_string(kRowRaysSide));
+  if (fx.size() != static_cast<std::size_t>((x1 - x0) * plan.samples))
+    throw std::invalid_argument("primary_rays_of_row: fx is not the column_fractions of these pixels");
   if (plan.avx2)
     primary_rays_avx2(plan, x0, x1, j, fx.data(), rays);
   else

@@ -160,7 +160,8 @@ void column_fractions(const RenderPlan& plan, int x0, int x1, std::vector<double
 // Appends to `rays` the PrimaryRay of every sample of pixels x0 … x1−1 of row j, pixel by
 // pixel, each pixel's in sum_samples_of's order (rows l, then columns k), `fx` their
 // column_fractions: four at a time where plan.avx2, else two (camera_rays), each bit for bit
-// PrimaryRay(plan, i, j, k, l).
+// PrimaryRay(plan, i, j, k, l). For up to 4 samples a side, as render() makes rows of rays
+// ahead (std::invalid_argument beyond, or for an `fx` of other pixels).
 void primary_rays_of_row(const RenderPlan& plan, int x0, int x1, int j, const std::vector<double>& fx,
                          std::vector<PrimaryRay>& rays);
 

@@ -102,6 +102,27 @@ TEST(Camera, RaysMadeInLanesAreTheRaysMadeAlone) {
   EXPECT_GT(rays, 10000);
 }
 
+// primary_rays_of_row makes rows ahead for up to 4 samples a side, as render() does (its
+// stack holds a row's sample fractions), and takes only the fractions of the pixels it is
+// given: beyond, an error, never a write past its arrays.
+TEST(Camera, RowsOfRaysRefuseMoreSamplesThanTheyHold) {
+  Scene s;
+  test::add_sphere(s, {0, 0, 0}, 1, test::add_material(s, Color(1), 1, 0, 0, 1));
+  s.output = {8, 6, 5};
+  const RenderPlan five = compile(s, s.output);
+  std::vector<double> fx;
+  column_fractions(five, 0, 8, fx);
+  std::vector<PrimaryRay> row;
+  EXPECT_THROW(primary_rays_of_row(five, 0, 8, 0, fx, row), std::invalid_argument);
+  s.output = {8, 6, 4};
+  const RenderPlan four = compile(s, s.output);
+  column_fractions(four, 0, 8, fx);
+  EXPECT_THROW(primary_rays_of_row(four, 0, 4, 0, fx, row), std::invalid_argument);  // fx of 8 pixels
+  EXPECT_TRUE(row.empty());
+  primary_rays_of_row(four, 0, 8, 0, fx, row);
+  EXPECT_EQ(row.size(), 8u * 16u);
+}
+
 // A scene whose upper half-space is a bright plane seen from below... simpler: an
 // orthographic view of a plane whose top half is covered by a box in front.
 Scene two_band_scene(int w, int h, int samples) {
