@@ -65,7 +65,7 @@ void round_outwards(const Aabb& exact, glm::vec3& lo, glm::vec3& hi) {
 }
 
 // Two doubles in one register (GCC/Clang vector extension: SSE2 on x86-64, NEON on ARM).
-using Pair = double __attribute__((vector_size(16)));
+using Pair = Lanes2;
 using FloatPair = float __attribute__((vector_size(8)));
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is x, y, z with no padding");
 

@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "renderer/lanes.h"
 #include "renderer/large_buffer.h"
 #include "renderer/ray.h"
 #include "scene/aabb.h"
@@ -79,7 +80,7 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
 // The ray's slab-test constants, computed once per ray.
 struct RayBoxTest {
   // Two doubles in one register, and a lane mask (GCC/Clang vector extensions: SSE2 on x86-64).
-  using Pair = double __attribute__((vector_size(16)));
+  using Pair = Lanes2;
   using PairMask = long long __attribute__((vector_size(16)));
   using FloatPair = float __attribute__((vector_size(8)));
 

@@ -269,10 +269,12 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   plan.ray_pairs = options.ray_pairs;
   plan.ray_packets = options.ray_packets;
   plan.avx2 = options.avx2 && cpu_has_avx2();
-  plan.triangle_lanes = options.triangle_lanes && plan.avx2;
   compile_objects(scene, plan);
   if (consumed != nullptr) consumed->objects = {};  // destroys the objects, which frees their arrays
   build_acceleration(plan, options);
+  // Lanes run in the AVX2 packet walks, on leaves of triangles alone (trace.cpp).
+  plan.triangle_lanes = options.triangle_lanes && plan.avx2 && plan.bvh_kind == kind_of<TrianglePrim> &&
+                        (plan.ray_packets || plan.shadow_packets);
   return plan;
 }
 
@@ -296,8 +298,7 @@ PlanStats stats_of(const RenderPlan& plan) {
                .ray_packets = plan.ray_packets,
                .shadow_packets = plan.shadow_packets,
                .avx2 = plan.avx2,
-               .triangle_lanes = plan.triangle_lanes && plan.bvh_kind == kind_of<TrianglePrim> &&
-                                 (plan.ray_packets || plan.shadow_packets)};
+               .triangle_lanes = plan.triangle_lanes};
   for (const LightPlan& l : plan.lights) {
     st.light_buffers += !l.cells.empty();
     st.light_buffer_bytes += l.cells.bytes();

@@ -51,11 +51,11 @@ struct CompileOptions {
   // a few rows of a tile's shadow rays traced ahead, a light at a time, kPacketRays at a time
   // (trace.h occluded_rays), where every BVH item is a triangle and the lights are not culled
   bool shadow_packets = true;
-  // the packet walks compiled for AVX2 (renderer/simd.h), where the CPU has it, else for SSE2:
-  // the same bits
+  // the packet walks and the camera rays compiled for AVX2 (renderer/simd.h), where the CPU
+  // has it, else for SSE2: the same bits
   bool avx2 = true;
   // and then the packets' leaves test their triangles four rays at a time in lanes
-  // (renderer/lanes.h)
+  // (renderer/lanes.h), where every BVH item is a triangle
   bool triangle_lanes = true;
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
@@ -105,7 +105,9 @@ struct RenderPlan {
   // shadows and none is culled
   bool shadow_packets = false;
   bool avx2 = false;            // CompileOptions::avx2, where the CPU has AVX2
-  bool triangle_lanes = false;  // CompileOptions::triangle_lanes, with avx2 (SSE2 lanes were slower)
+  // CompileOptions::triangle_lanes, where they run: with avx2 (SSE2 lanes were slower), every
+  // BVH item a triangle and some rays in packets
+  bool triangle_lanes = false;
   std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
   std::vector<int> culled_lights;  // light index per item of light_bvh
   Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence

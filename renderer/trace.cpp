@@ -91,11 +91,11 @@ template <class OnHit>
     int ray_of[kLanes4];
     for (int l = 0; l < kLanes4; ++l) ray_of[l] = met[g + l < k ? g + l : g];
     const Ray *r0 = rays[ray_of[0]], *r1 = rays[ray_of[1]], *r2 = rays[ray_of[2]], *r3 = rays[ray_of[3]];
-    const auto lanes_of = [&](Vec3 Ray::*v, int a) {
+    const auto gather = [&](Vec3 Ray::*v, int a) {
       return Lanes4{(r0->*v)[a], (r1->*v)[a], (r2->*v)[a], (r3->*v)[a]};
     };
-    const Lanes4 o[3] = {lanes_of(&Ray::origin, 0), lanes_of(&Ray::origin, 1), lanes_of(&Ray::origin, 2)};
-    const Lanes4 d[3] = {lanes_of(&Ray::direction, 0), lanes_of(&Ray::direction, 1), lanes_of(&Ray::direction, 2)};
+    const Lanes4 o[3] = {gather(&Ray::origin, 0), gather(&Ray::origin, 1), gather(&Ray::origin, 2)};
+    const Lanes4 d[3] = {gather(&Ray::direction, 0), gather(&Ray::direction, 1), gather(&Ray::direction, 2)};
     const auto t_of = [&](int l) { return g + l < k ? t_max[ray_of[l]] : kNone; };
     Lanes4 t_hit{t_of(0), t_of(1), t_of(2), t_of(3)};
     const Lanes4 t_min4 = Lanes4{} + t_min;

@@ -25,7 +25,7 @@ void closest_hits(const RenderPlan& plan, const Ray& a, const RayBoxTest& test_a
 // into *hits[r], for rays whose directions have the same sign bits (RayPacketBoxTest::
 // same_signs): one walk of the BVH tests each node once for all of them (traverse_packet,
 // bvh.h). Each hit is bit for bit the one closest_hit gives its ray.
-inline constexpr int kPacketRays = 16;
+inline constexpr int kPacketRays = kMaxPacketRays;  // bvh.h: the most traverse_packet walks
 void closest_hits_of_packet(const RenderPlan& plan, int count, const Ray* const* rays, const RayBoxTest* const* tests,
                             double t_min, Hit* const* hits);
 
