@@ -118,6 +118,7 @@ void print_render_stats(const RenderFigures& f, bool json) {
         {"shadow_packets", st.shadow_packets},
         {"avx2", st.avx2},
         {"triangle_lanes", st.triangle_lanes},
+        {"shading_lanes", st.shade_lanes},
         {"load_s", f.load_s},
         {"build_s", f.build_s},
         {"trace_s", f.trace_s},
@@ -131,7 +132,7 @@ void print_render_stats(const RenderFigures& f, bool json) {
   std::fprintf(stderr,
                "phong: %s: %dx%d, %d×%d samples, %zu triangles, %zu BVH nodes (%.1f MiB), %zu lights (%zu in the "
                "light BVH, %zu with light buffers of %.1f MiB), shading: specular %s, attenuation %s, shadows %s; "
-               "traversal: ray packets %s, shadow packets %s, AVX2 %s, triangle lanes %s\n"
+               "traversal: ray packets %s, shadow packets %s, AVX2 %s, triangle lanes %s, shading lanes %s\n"
                "phong: load %.4f s, build %.4f s, trace %.4f s, write %.4f s, total %.4f s; waited %.4f s for "
                "OpenImageIO to load\n",
                f.path.c_str(), f.width, f.height, f.samples, f.samples, st.triangles, st.bvh_nodes, bvh_mib,
@@ -139,7 +140,7 @@ void print_render_stats(const RenderFigures& f, bool json) {
                static_cast<double>(st.light_buffer_bytes) / (1 << 20), st.features.specular ? "on" : "off",
                st.features.attenuation ? "on" : "off", st.features.shadows ? "on" : "off",
                st.ray_packets ? "on" : "off", st.shadow_packets ? "on" : "off", st.avx2 ? "on" : "off",
-               st.triangle_lanes ? "on" : "off", f.load_s, f.build_s,
+               st.triangle_lanes ? "on" : "off", st.shade_lanes ? "on" : "off", f.load_s, f.build_s,
                f.trace_s, f.write_s, total, f.wait_s);
 }
 

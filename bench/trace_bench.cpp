@@ -4,10 +4,10 @@
 // no OpenImageIO in the process: what bench/run.py reports as "phong trace" beside POV-Ray's
 // own Trace Time. Prints one JSON line: every render's seconds, the first one included (it
 // alone faults in its image's memory). --layers also fills every layer (as `phong render
-// --layers` and `phong validate` do). --avx2 0 and --lanes 0 turn off CompileOptions::avx2
-// and ::triangle_lanes (renderer/render_plan.h), to weigh one path against another in one
-// build.
-//   trace_bench SCENE.json [--renders N] [--threads T] [--layers 1] [--avx2 0] [--lanes 0]
+// --layers` and `phong validate` do). --avx2 0, --lanes 0 and --shade-lanes 0 turn off
+// CompileOptions::avx2, ::triangle_lanes and ::shade_lanes (renderer/render_plan.h), to weigh
+// one path against another in one build.
+//   trace_bench SCENE.json [--renders N] [--threads T] [--layers 1] [--avx2 0] [--lanes 0] [--shade-lanes 0]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,17 +21,19 @@
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
-                 "usage: trace_bench SCENE.json [--renders N] [--threads T] [--layers 1] [--avx2 0] [--lanes 0]\n");
+                 "usage: trace_bench SCENE.json [--renders N] [--threads T] [--layers 1] [--avx2 0] [--lanes 0] "
+                 "[--shade-lanes 0]\n");
     return 2;
   }
   int renders = 3, threads = 2;
-  bool layers = false, lanes = true, avx2 = true;
+  bool layers = false, lanes = true, avx2 = true, shade_lanes = true;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--renders") renders = std::atoi(argv[i + 1]);
     else if (flag == "--threads") threads = std::atoi(argv[i + 1]);
     else if (flag == "--layers") layers = std::atoi(argv[i + 1]) != 0;
     else if (flag == "--lanes") lanes = std::atoi(argv[i + 1]) != 0;
+    else if (flag == "--shade-lanes") shade_lanes = std::atoi(argv[i + 1]) != 0;
     else if (flag == "--avx2") avx2 = std::atoi(argv[i + 1]) != 0;
   }
   const phong::LoadResult loaded = phong::load_scene_file(argv[1]);
@@ -41,7 +43,7 @@ int main(int argc, char** argv) {
   }
   phong::WorkerPool pool(threads);
   const phong::RenderPlan plan =
-      phong::compile(loaded.scene, loaded.scene.output, {.avx2 = avx2, .triangle_lanes = lanes, .pool = &pool});
+      phong::compile(loaded.scene, loaded.scene.output, {.avx2 = avx2, .triangle_lanes = lanes, .shade_lanes = shade_lanes, .pool = &pool});
   phong::ImageLayers image;
   std::string seconds;
   for (int k = 0; k < renders; ++k) {

@@ -14,13 +14,15 @@ add_library(phong_renderer
   light_buffer.cpp
   render_plan.cpp
   trace.cpp
+  shade_lanes.cpp
   shading.cpp
   render.cpp
   explain.cpp
   worker_pool.cpp
 )
 target_link_libraries(phong_renderer PUBLIC phong_scene phong_warnings PRIVATE Threads::Threads)
-# The camera rays in lanes (render.cpp): without -fno-math-errno GCC keeps each lane's square
-# root a scalar one guarded by a call that would set errno (renderer/lanes.h lanes_sqrt); nothing
-# reads errno. Only there: project-wide it measured mixed (spheres100-noshadow 3 % slower once).
-set_source_files_properties(render.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The camera rays and the shading in lanes (render.cpp, shade_lanes.cpp): without -fno-math-errno
+# GCC keeps each lane's square root a scalar one guarded by a call that would set errno
+# (renderer/lanes.h lanes_sqrt); nothing reads errno. Only there: project-wide it measured mixed
+# (spheres100-noshadow 3 % slower once).
+set_source_files_properties(render.cpp shade_lanes.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -131,13 +131,18 @@ class Renderer {
     std::vector<double> fx;  // the tile's column_fractions
     std::vector<PrimaryRay> rays;
     std::vector<Hit> hits;  // of `rays`
-    // Where plan.shadow_packets: the surface at each of `hits`, and each light's shadow answer
-    // for each (kNoShadowRay where none was asked), ray by ray; one light's rays at a time.
+    // Where plan.shadow_packets or plan.shade_lanes: the surface at each of `hits` found.
     std::vector<Surface> surfaces;
+    // Where plan.shadow_packets: each light's shadow answer for each of `hits` (kNoShadowRay
+    // where none was asked), ray by ray; one light's rays at a time.
     std::vector<std::uint8_t> shadowed;
     std::vector<ShadowRay> shadow_rays;
     std::vector<std::uint32_t> shadow_owners;  // the index in `rays` of each of shadow_rays
     std::vector<std::uint8_t> answers;         // of shadow_rays
+    // Where plan.shade_lanes: a row's samples that hit, and their Terms, shaded ahead.
+    std::vector<SampleToShade> to_shade;
+    std::vector<std::uint32_t> shaded_at;  // of each of `hits` found: its place in `shaded`
+    ShadedTerms shaded;
     explicit ThreadState(const RenderPlan& plan) : shade(plan) {
       if (plan.samples > kRowRaysSide) return;
       const RayBlock most = ray_block(0, kTileSize, plan.samples);  // a whole tile's width
@@ -158,7 +163,8 @@ class Renderer {
       return;
     }
     // The tile's rows, RayBlock::rows_made at a time: their camera rays first (PrimaryRay),
-    // row by row, then their closest hits, then each pixel's samples shaded.
+    // row by row, then their closest hits (and on meshes their shadow rays), then each pixel's
+    // samples shaded; where plan.shade_lanes, a row's samples in lanes before its pixels.
     const RayBlock block = ray_block(x0, x1, n);
     const std::size_t lights = plan_.lights.size();
     column_fractions(plan_, x0, x1, scratch.fx);
@@ -167,39 +173,49 @@ class Renderer {
       scratch.rays.clear();
       for (int j = j0; j < j1; ++j) primary_rays_of_row(plan_, x0, x1, j, scratch.fx, scratch.rays);
       closest_hits_of_rows(plan_, scratch.rays, block, scratch.hits);
-      if (plan_.shadow_packets) shadows_of_rows(scratch, block);
+      if (plan_.shadow_packets) {
+        surfaces_of_rays(scratch, 0, scratch.rays.size());
+        shadows_of_rows(scratch, block);
+      }
+      if (plan_.shade_lanes) scratch.shaded_at.resize(scratch.rays.size());
       for (int j = j0; j < j1; ++j) {
-        for (int i = x0; i < x1; ++i) {
-          const std::size_t first =
-              static_cast<std::size_t>(j - j0) * block.row_rays + static_cast<std::size_t>((i - x0) * n * n);
-          const PrimaryRay* rays = scratch.rays.data() + first;
-          const Hit* hits = scratch.hits.data() + first;
-          render_pixel(
-              i, j,
-              [&](int k, int l) {
-                const auto e = static_cast<std::size_t>(l * n + k);
-                if (!plan_.shadow_packets) return TracedSample{rays[e].ray, hits[e]};
-                return TracedSample{rays[e].ray, hits[e], &scratch.surfaces[first + e],
-                                    &scratch.shadowed[(first + e) * lights]};
-              },
-              scratch.shade);
+        const std::size_t begin = static_cast<std::size_t>(j - j0) * block.row_rays;
+        if (plan_.shade_lanes) {  // a row at a time, while its rays are in the nearest cache
+          if (!plan_.shadow_packets) surfaces_of_rays(scratch, begin, begin + block.row_rays);
+          shade_rays(scratch, begin, begin + block.row_rays);
+          pixels_of_row(x0, x1, j, begin, scratch, [&](std::size_t e) {
+            return TracedSample{scratch.rays[e].ray, scratch.hits[e], &scratch.surfaces[e], nullptr, &scratch.shaded,
+                                scratch.shaded_at[e]};
+          });
+        } else if (plan_.shadow_packets) {
+          pixels_of_row(x0, x1, j, begin, scratch, [&](std::size_t e) {
+            return TracedSample{scratch.rays[e].ray, scratch.hits[e], &scratch.surfaces[e],
+                                &scratch.shadowed[e * lights]};
+          });
+        } else {
+          pixels_of_row(x0, x1, j, begin, scratch,
+                        [&](std::size_t e) { return TracedSample{scratch.rays[e].ray, scratch.hits[e]}; });
         }
       }
     }
   }
 
  private:
-  // The surfaces at the hits of a few rows of rays, and every light's shadow answer at each, a
-  // light at a time: each light's rays block by block, traced kPacketRays at a time
-  // (occluded_rays), exactly the rays the shading would trace (shadow_ray).
-  void shadows_of_rows(ThreadState& scratch, const RayBlock& block) const {
-    const std::size_t count = scratch.rays.size(), lights = plan_.lights.size();
-    scratch.surfaces.resize(count);
-    scratch.shadowed.assign(count * lights, kNoShadowRay);
+  // The surface at each hit of rays begin … end−1 of a few rows.
+  void surfaces_of_rays(ThreadState& scratch, std::size_t begin, std::size_t end) const {
+    scratch.surfaces.resize(scratch.rays.size());
     // Each made in its place (an assigned copy would be read back in wide loads: shadow_ray).
-    for (std::size_t e = 0; e < count; ++e)
+    for (std::size_t e = begin; e < end; ++e)
       if (scratch.hits[e].found())
         ::new (&scratch.surfaces[e]) Surface(surface_at(plan_, scratch.rays[e].ray, scratch.hits[e]));
+  }
+
+  // Every light's shadow answer at each hit of a few rows of rays, a light at a time: each
+  // light's rays block by block, traced kPacketRays at a time (occluded_rays), exactly the rays
+  // the shading would trace (shadow_ray).
+  void shadows_of_rows(ThreadState& scratch, const RayBlock& block) const {
+    const std::size_t count = scratch.rays.size(), lights = plan_.lights.size();
+    scratch.shadowed.assign(count * lights, kNoShadowRay);
     for (std::size_t l = 0; l < lights; ++l) {
       const LightPlan& light = plan_.lights[l];
       if (!light.shadows) continue;
@@ -224,10 +240,45 @@ class Renderer {
     }
   }
 
-  // sample_of(k, l): the TracedSample of sample (k, l) (sum_samples_of).
-  template <class SampleOf>
+  // The Terms of each hit of rays begin … end−1 of a few rows, four at a time in lanes
+  // (shade_in_lanes), with the shadow answers traced ahead where plan.shadow_packets.
+  void shade_rays(ThreadState& scratch, std::size_t begin, std::size_t end) const {
+    const std::size_t lights = plan_.lights.size();
+    scratch.to_shade.clear();
+    for (std::size_t e = begin; e < end; ++e)
+      if (scratch.hits[e].found()) {
+        scratch.shaded_at[e] = static_cast<std::uint32_t>(scratch.to_shade.size());
+        scratch.to_shade.push_back({&scratch.rays[e].ray, &scratch.hits[e], &scratch.surfaces[e],
+                                    plan_.shadow_packets ? &scratch.shadowed[e * lights] : nullptr});
+      }
+    scratch.shaded.resize(scratch.to_shade.size());
+    shade_in_lanes(plan_, scratch.to_shade.data(), scratch.to_shade.size(), scratch.shade, scratch.shaded);
+  }
+
+  // The pixels x0 … x1−1 of row j, whose samples' rays start at `begin` in the thread's rays:
+  // sample_at(e) is the TracedSample of ray e. Each path's own lambda and the layers' switch
+  // are chosen once a row, not tested for each sample.
+  template <class SampleAt>
+  void pixels_of_row(int x0, int x1, int j, std::size_t begin, ThreadState& scratch, SampleAt&& sample_at) {
+    const int n = plan_.samples;
+    const auto row = [&]<bool kLayers>() {
+      for (int i = x0; i < x1; ++i) {
+        const std::size_t first = begin + static_cast<std::size_t>((i - x0) * n * n);
+        render_pixel<kLayers>(
+            i, j, [&](int k, int l) { return sample_at(first + static_cast<std::size_t>(l * n + k)); }, scratch.shade);
+      }
+    };
+    if (settings_.layers)
+      row.template operator()<true>();
+    else
+      row.template operator()<false>();
+  }
+
+  // sample_of(k, l): the TracedSample of sample (k, l) (sum_samples_of); kLayers: the render
+  // fills every layer (settings_.layers), else the colour alone.
+  template <bool kLayers = true, class SampleOf>
   void render_pixel(int i, int j, SampleOf&& sample_of, ShadeScratch& scratch) {
-    const PixelSums sum = sum_samples_of(
+    const PixelSums sum = sum_samples_of<kLayers>(
         plan_, sample_of,
         [&](const TracedSample& sample, const Surface& s) {
           scratch.shadowed = sample.shadowed;
@@ -237,7 +288,7 @@ class Renderer {
     const auto pixel = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width()) +
                        static_cast<std::size_t>(i - window_.x0);
     store(out_.color, pixel, pixel_mean(plan_, sum.color));
-    if (!settings_.layers) return;
+    if (!kLayers || !settings_.layers) return;
     store(out_.ambient, pixel, pixel_mean(plan_, sum.ambient));
     store(out_.diffuse, pixel, pixel_mean(plan_, sum.diffuse));
     store(out_.specular, pixel, pixel_mean(plan_, sum.specular));

@@ -13,6 +13,7 @@
 #include "renderer/lanes.h"
 #include "renderer/large_buffer.h"
 #include "renderer/render_plan.h"
+#include "renderer/shade_lanes.h"
 #include "renderer/shading.h"
 #include "renderer/trace.h"
 
@@ -173,14 +174,16 @@ struct TracedSample {
   const Hit& hit;
   const Surface* surface = nullptr;       // null: surface_at(ray, hit)
   const std::uint8_t* shadowed = nullptr;  // null: each shadow ray traced as the shading comes to it
+  const ShadedTerms* shaded = nullptr;  // where the sample was shaded ahead (shade_in_lanes, with
+  std::size_t shaded_at = 0;           // `surface`): its Terms are shaded->at(shaded_at)
 };
 
 // Every sample of a pixel, rows l then columns k, summed in that order: sample_of(k, l) gives
 // sample (k, l)'s TracedSample; a sample that hits has the value ambient + diffuse + specular of
 // shade_fn(sample, surface) (which returns Terms), one that misses the background.
 // observe(k, l, ray, hit, surface, terms, value) follows each sample, with null surface and
-// terms where it missed.
-template <class SampleOf, class ShadeFn, class Observe>
+// terms where it missed. Without kTermSums only the colour is summed (the others stay 0).
+template <bool kTermSums = true, class SampleOf, class ShadeFn, class Observe>
 inline PixelSums sum_samples_of(const RenderPlan& plan, SampleOf&& sample_of, ShadeFn&& shade_fn, Observe&& observe) {
   const int n = plan.samples;
   // Summed in locals, returned at the end: a zero-initialised PixelSums on the stack was
@@ -198,12 +201,14 @@ inline PixelSums sum_samples_of(const RenderPlan& plan, SampleOf&& sample_of, Sh
         continue;
       }
       const auto shade_at = [&](const Surface& surface) {
-        const Terms t = shade_fn(sample, surface);
+        const Terms t = sample.shaded != nullptr ? sample.shaded->at(sample.shaded_at) : shade_fn(sample, surface);
         const Color value = t.ambient + t.diffuse + t.specular;
         color += value;
-        ambient += t.ambient;
-        diffuse += t.diffuse;
-        specular += t.specular;
+        if constexpr (kTermSums) {
+          ambient += t.ambient;
+          diffuse += t.diffuse;
+          specular += t.specular;
+        }
         observe(k, l, ray, hit, &surface, &t, value);
       };
       if (sample.surface != nullptr)

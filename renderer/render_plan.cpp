@@ -275,6 +275,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   // Lanes run in the AVX2 packet walks, on leaves of triangles alone (trace.cpp).
   plan.triangle_lanes = options.triangle_lanes && plan.avx2 && plan.bvh_kind == kind_of<TrianglePrim> &&
                         (plan.ray_packets || plan.shadow_packets);
+  plan.shade_lanes = options.shade_lanes && plan.avx2 && !plan.cull_lights;
   return plan;
 }
 
@@ -298,7 +299,8 @@ PlanStats stats_of(const RenderPlan& plan) {
                .ray_packets = plan.ray_packets,
                .shadow_packets = plan.shadow_packets,
                .avx2 = plan.avx2,
-               .triangle_lanes = plan.triangle_lanes};
+               .triangle_lanes = plan.triangle_lanes,
+               .shade_lanes = plan.shade_lanes};
   for (const LightPlan& l : plan.lights) {
     st.light_buffers += !l.cells.empty();
     st.light_buffer_bytes += l.cells.bytes();

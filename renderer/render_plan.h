@@ -57,6 +57,9 @@ struct CompileOptions {
   // and then the packets' leaves test their triangles four rays at a time in lanes
   // (renderer/lanes.h), where every BVH item is a triangle
   bool triangle_lanes = true;
+  // each row of a tile's samples (up to 4 a side) shaded four at a time in lanes
+  // (renderer/shade_lanes.h), with avx2 and where the lights are not culled
+  bool shade_lanes = true;
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
 
@@ -108,6 +111,7 @@ struct RenderPlan {
   // CompileOptions::triangle_lanes, where they run: with avx2 (SSE2 lanes were slower), every
   // BVH item a triangle and some rays in packets
   bool triangle_lanes = false;
+  bool shade_lanes = false;  // CompileOptions::shade_lanes, with avx2 and where the lights are not culled
   std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
   std::vector<int> culled_lights;  // light index per item of light_bvh
   Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence
@@ -142,10 +146,10 @@ struct PlanStats {
   std::size_t light_buffers = 0;  // lights with a light buffer (LightPlan::cells)
   std::size_t light_buffer_bytes = 0;
   SceneFeatures features;
-  // The traversal's paths (CompileOptions): camera rays in packets, shadow rays traced ahead in
-  // packets, the packet walks and camera rays compiled for AVX2, and the packets' leaves'
-  // triangles in lanes (only where every BVH item is a triangle).
-  bool ray_packets = false, shadow_packets = false, avx2 = false, triangle_lanes = false;
+  // The paths taken (CompileOptions): camera rays in packets, shadow rays traced ahead in
+  // packets, the packet walks and camera rays compiled for AVX2, the packets' leaves' triangles
+  // in lanes (only where every BVH item is a triangle), and the shading in lanes.
+  bool ray_packets = false, shadow_packets = false, avx2 = false, triangle_lanes = false, shade_lanes = false;
 };
 PlanStats stats_of(const RenderPlan& plan);
 

@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "renderer/shade_lanes.h"
 #include "scene/vector_math.h"
 
 namespace phong {
@@ -214,7 +215,9 @@ ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints, bool c
 
 ShadeScratch::ShadeScratch(const RenderPlan& plan) : hints(plan.lights.size()) {
   lights.reserve(plan.lights.size());
+  if (plan.shade_lanes) light_lanes.resize(plan.lights.size());
 }
+ShadeScratch::~ShadeScratch() = default;
 
 Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface) {
   return shade_impl<true, true, true, false, false>(plan, ray, hit, surface, nullptr, nullptr);

@@ -160,7 +160,10 @@ struct ShadeScratch {
   // Where plan.shadow_packets: the sample's shadow answers, indexed like RenderPlan::lights, as
   // render.cpp traced them ahead; null where it did not (each ray is then traced as it comes).
   const std::uint8_t* shadowed = nullptr;
+  // Where plan.shade_lanes: each light's state for a group of samples (renderer/shade_lanes.h).
+  std::vector<struct LightLanes> light_lanes;
   explicit ShadeScratch(const RenderPlan& plan);
+  ~ShadeScratch();
 };
 using ShadeFunction = Terms (*)(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
                                 ShadeScratch& scratch);

@@ -785,7 +785,7 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
 import json, re, sys
 j = json.load(open(sys.argv[1]))
 text = open(sys.argv[2]).read()
-m = re.search(r"phong: (.*): (\d+)x(\d+), (\d+)×\d+ samples, (\d+) triangles, (\d+) BVH nodes \(([\d.]+) MiB\), (\d+) lights \((\d+) in the light BVH, (\d+) with light buffers of ([\d.]+) MiB\), shading: specular (on|off), attenuation (on|off), shadows (on|off); traversal: ray packets (on|off), shadow packets (on|off), AVX2 (on|off), triangle lanes (on|off)", text)
+m = re.search(r"phong: (.*): (\d+)x(\d+), (\d+)×\d+ samples, (\d+) triangles, (\d+) BVH nodes \(([\d.]+) MiB\), (\d+) lights \((\d+) in the light BVH, (\d+) with light buffers of ([\d.]+) MiB\), shading: specular (on|off), attenuation (on|off), shadows (on|off); traversal: ray packets (on|off), shadow packets (on|off), AVX2 (on|off), triangle lanes (on|off), shading lanes (on|off)", text)
 assert m, text
 assert j["output"] == sys.argv[3] == m.group(1), j["output"]
 assert j["scene"] == sys.argv[4], j["scene"]
@@ -796,12 +796,15 @@ assert (j["lights"], j["lights_in_light_bvh"]) == (int(m.group(8)), int(m.group(
 assert j["light_buffers"] == int(m.group(10)) and abs(j["light_buffer_bytes"] / 2**20 - float(m.group(11))) <= 0.05
 assert 0 < j["light_buffers"] <= j["lights"], j  # the showcase's point lights cast shadows over many objects
 assert [j["specular"], j["attenuation"], j["shadows"]] == [g == "on" for g in m.groups()[11:14]]
-assert [j["ray_packets"], j["shadow_packets"], j["avx2"], j["triangle_lanes"]] == [g == "on" for g in m.groups()[14:18]]
+assert [j["ray_packets"], j["shadow_packets"], j["avx2"], j["triangle_lanes"], j["shading_lanes"]] == [
+    g == "on" for g in m.groups()[14:19]]
 # The showcase's camera rays go in packets; its BVH holds spheres beside a torus mesh, so neither
-# shadow packets nor triangle lanes; AVX2 as the CPU's own flags tell.
+# shadow packets nor triangle lanes; AVX2 as the CPU's own flags tell, and with it the shading in
+# lanes where no light is culled.
 assert j["ray_packets"] and not j["shadow_packets"] and not j["triangle_lanes"], j
 avx2 = " avx2 " in open("/proc/cpuinfo").read().replace("\n", " ").replace("\t", " ")
 assert j["avx2"] == avx2, (j, avx2)
+assert j["shading_lanes"] == (avx2 and j["lights_in_light_bvh"] == 0), j
 parts = ["load_s", "build_s", "trace_s", "write_s"]
 assert all(isinstance(j[k], float) and j[k] >= 0 for k in parts + ["total_s", "image_library_wait_s"]), j
 assert abs(j["total_s"] - sum(j[k] for k in parts)) < 1e-9, j

@@ -1,6 +1,7 @@
 add_executable(renderer_tests
   intersection_test.cpp
   lanes_test.cpp
+  shade_lanes_test.cpp
   shading_test.cpp
   render_test.cpp
   bvh_test.cpp

@@ -23,10 +23,19 @@ namespace {
 
 constexpr CompileOptions kGeneric{
     .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false,
-    .ray_packets = false, .light_buffers = false, .shadow_packets = false, .avx2 = false, .triangle_lanes = false};
+    .ray_packets = false, .light_buffers = false, .shadow_packets = false, .avx2 = false, .triangle_lanes = false,
+    .shade_lanes = false};
+
+// The generic options but the shading in lanes, which needs AVX2: on the generic path's every
+// branch (specialise off), with each shadow ray traced alone and no hints.
+constexpr CompileOptions kLanesAlone{
+    .specialise = false, .cull_lights = false, .occluder_hints = false, .one_kind_items = false, .ray_pairs = false,
+    .ray_packets = false, .light_buffers = false, .shadow_packets = false, .avx2 = true, .triangle_lanes = false,
+    .shade_lanes = true};
 
 // The default options but one switch off: the packet walks compiled for SSE2 (avx2 off, which
-// takes no lanes), and for AVX2 without lanes (triangle_lanes off: a ray at a time).
+// takes no lanes), and for AVX2 without lanes (triangle_lanes off: a ray at a time; shade_lanes
+// off: each sample shaded alone).
 CompileOptions defaults_but(bool CompileOptions::*off) {
   CompileOptions o;
   o.*off = false;
@@ -109,6 +118,12 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   }
   specialised.push_back(defaults_but(&CompileOptions::avx2));
   specialised.push_back(defaults_but(&CompileOptions::triangle_lanes));
+  specialised.push_back(defaults_but(&CompileOptions::shade_lanes));
+  // The shading in lanes, where the CPU has AVX2, alone and under the default options (where
+  // no light is culled).
+  ASSERT_EQ(compile(s, s.output, kLanesAlone).shade_lanes, cpu_has_avx2());
+  ASSERT_EQ(plan.shade_lanes, cpu_has_avx2() && !expect.cull_lights) << "the scene does not take the path under test";
+  specialised.push_back(kLanesAlone);
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
     const std::string what = std::string("specialise ") + (options.specialise ? "on" : "off") + ", cull " +
@@ -118,7 +133,8 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
                              (options.ray_packets ? "on" : "off") + ", light buffers " +
                              (options.light_buffers ? "on" : "off") + ", shadow packets " +
                              (options.shadow_packets ? "on" : "off") + ", triangle lanes " +
-                             (options.triangle_lanes ? "on" : "off") + ", AVX2 " + (options.avx2 ? "on" : "off");
+                             (options.triangle_lanes ? "on" : "off") + ", shading lanes " +
+                             (options.shade_lanes ? "on" : "off") + ", AVX2 " + (options.avx2 ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
@@ -289,9 +305,13 @@ TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
       const ImageLayers generic = render_with(s, kGeneric);
       ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
       ASSERT_EQ(compile(s, s.output).triangle_lanes, cpu_has_avx2());
+      const RenderPlan plan = compile(s, s.output);
+      ASSERT_EQ(plan.shade_lanes, cpu_has_avx2() && !plan.cull_lights);
+      ASSERT_EQ(compile(s, s.output, kLanesAlone).shade_lanes, cpu_has_avx2());
       for (const CompileOptions& options : {shadow_packets, ray_packets, CompileOptions{},
                                             defaults_but(&CompileOptions::avx2),
-                                            defaults_but(&CompileOptions::triangle_lanes)}) {
+                                            defaults_but(&CompileOptions::triangle_lanes),
+                                            defaults_but(&CompileOptions::shade_lanes), kLanesAlone}) {
         const ImageLayers im = render_with(s, options);
         expect_bits_equal(generic.color, im.color, "color", "packets");
         expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", "packets");
