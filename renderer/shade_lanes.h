@@ -1,6 +1,7 @@
 // Shading in lanes: the Phong terms of four samples at once, in AVX2 code chosen at run time
 // (renderer/simd.h), each sample's bit for bit the Terms of shade_function(plan) (shading.h).
-// render.cpp shades a row of a tile's samples so where plan.shade_lanes.
+// render.cpp shades each row of a tile's samples so where plan.shade_lanes, before the row's
+// pixels sum them.
 #pragma once
 
 #include <cstddef>
@@ -46,7 +47,8 @@ struct ShadedTerms {
 // that is not a whole one up to 1024, f_att) is that call, lane by lane. Shadow rays are traced a
 // lane at a time where no answer was traced ahead (with `scratch`'s occluder hints where
 // plan.occluder_hints), the same answers as the shading's own.
-// std::invalid_argument for a plan without shade_lanes, or a scratch made for another plan.
+// std::invalid_argument for a plan without shade_lanes, a scratch made for another plan, or an
+// `out` resized for fewer samples.
 void shade_in_lanes(const RenderPlan& plan, const SampleToShade* samples, std::size_t count, ShadeScratch& scratch,
                     ShadedTerms& out);
 
