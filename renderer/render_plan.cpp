@@ -275,7 +275,7 @@ RenderPlan compile_scene(const Scene& scene, const Output& output, const Compile
   // Lanes run in the AVX2 packet walks, on leaves of triangles alone (trace.cpp).
   plan.triangle_lanes = options.triangle_lanes && plan.avx2 && plan.bvh_kind == kind_of<TrianglePrim> &&
                         (plan.ray_packets || plan.shadow_packets);
-  plan.shade_lanes = options.shade_lanes && plan.avx2 && !plan.cull_lights;
+  plan.shade_lanes = options.shade_lanes && plan.avx2;
   return plan;
 }
 

@@ -58,7 +58,7 @@ struct CompileOptions {
   // (renderer/lanes.h), where every BVH item is a triangle
   bool triangle_lanes = true;
   // each row of a tile's samples (up to 4 a side) shaded four at a time in lanes
-  // (renderer/shade_lanes.h), with avx2 and where the lights are not culled
+  // (renderer/shade_lanes.h), with avx2
   bool shade_lanes = true;
   WorkerPool* pool = nullptr;  // threads for the BVH build (build_bvh); none: the caller's alone
 };
@@ -111,7 +111,7 @@ struct RenderPlan {
   // CompileOptions::triangle_lanes, where they run: with avx2 (SSE2 lanes were slower), every
   // BVH item a triangle and some rays in packets
   bool triangle_lanes = false;
-  bool shade_lanes = false;  // CompileOptions::shade_lanes, with avx2 and where the lights are not culled
+  bool shade_lanes = false;  // CompileOptions::shade_lanes, with avx2
   std::vector<int> always_lit;   // ascending: the lights that are not windowed point lights
   std::vector<int> culled_lights;  // light index per item of light_bvh
   Bvh light_bvh;                 // over the boxes of the windowed lights' spheres of influence

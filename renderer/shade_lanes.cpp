@@ -201,21 +201,50 @@ struct LaneGroup {
                    pair);
   g.kd = pair[0], g.ks = pair[1];
   g.n = Lanes4{material(0)[6], material(1)[6], material(2)[6], material(3)[6]};
-  // Three phases, each over every light: the arithmetic up to the shadow ray, the shadow rays
+  // The lights to visit, ascending: every light, or where they are culled those in range of
+  // some lane (lights_in_range), each lit only in the lanes it is in range of; so each lane's
+  // sums take its own lights in its own order, as the shading of a lone sample does.
+  std::size_t lights = plan.lights.size();
+  const int* culled = nullptr;
+  if (plan.cull_lights) {
+    std::vector<int>& visit = scratch.group_lights;
+    visit.clear();
+    for (int w = 0; w < g.count; ++w)
+      for (int i : lights_in_range(plan, g.sample[w]->surface->point, scratch.lights)) {
+        std::uint8_t& lanes = scratch.group_lanes[static_cast<std::size_t>(i)];
+        if (lanes == 0) visit.push_back(i);
+        lanes |= static_cast<std::uint8_t>(1u << w);
+      }
+    std::sort(visit.begin(), visit.end());
+    lights = visit.size();
+    culled = visit.data();
+  }
+  const auto light_at = [&](std::size_t k) { return culled != nullptr ? static_cast<std::size_t>(culled[k]) : k; };
+  // Three phases, each over those lights: the arithmetic up to the shadow ray, the shadow rays
   // (calls, which keep no lanes in registers across them), the terms; each light's sums added
   // in light order as add_light adds them.
-  const std::size_t lights = plan.lights.size();
   LightLanes* state = scratch.light_lanes.data();
-  for (std::size_t i = 0; i < lights; ++i) light_lanes(plan, plan.lights[i], g, state[i]);
+  for (std::size_t k = 0; k < lights; ++k) {
+    const std::size_t i = light_at(k);
+    light_lanes(plan, plan.lights[i], g, state[k]);
+    if (culled != nullptr) {
+      const unsigned lanes = scratch.group_lanes[i];
+      scratch.group_lanes[i] = 0;  // for the next group
+      state[k].lit &= LaneMask4{-static_cast<long>(lanes & 1u), -static_cast<long>((lanes >> 1) & 1u),
+                                -static_cast<long>((lanes >> 2) & 1u), -static_cast<long>((lanes >> 3) & 1u)};
+    }
+  }
   if (plan.features.shadows)
-    for (std::size_t i = 0; i < lights; ++i)
-      if (plan.lights[i].shadows && !none_in(state[i].lit)) shadow_lanes(plan, i, g, state[i], scratch);
+    for (std::size_t k = 0; k < lights; ++k)
+      if (plan.lights[light_at(k)].shadows && !none_in(state[k].lit))
+        shadow_lanes(plan, light_at(k), g, state[k], scratch);
   Lanes4 ambient[3], diffuse[3], specular[3];
   for (int c = 0; c < 3; ++c) {
     ambient[c] = (plan.ambient[c] * g.ka) * g.O[c];  // Ia·Ka·O
     diffuse[c] = specular[c] = broadcast(0.0);
   }
-  for (std::size_t i = 0; i < lights; ++i) add_light_lanes(plan, plan.lights[i], g, state[i], diffuse, specular);
+  for (std::size_t k = 0; k < lights; ++k)
+    add_light_lanes(plan, plan.lights[light_at(k)], g, state[k], diffuse, specular);
   for (int c = 0; c < 3; ++c) {  // ShadedTerms' order; a last group's spare lanes are written and never read
     __builtin_memcpy(out + static_cast<std::size_t>(c) * stride, &ambient[c], sizeof(Lanes4));
     __builtin_memcpy(out + static_cast<std::size_t>(3 + c) * stride, &diffuse[c], sizeof(Lanes4));
@@ -239,7 +268,8 @@ void shade_in_lanes(const RenderPlan& plan, const SampleToShade* samples, std::s
                     ShadedTerms& out) {
   if (!plan.shade_lanes) throw std::invalid_argument("shade_in_lanes: the plan does not shade in lanes");
   if (out.stride < count) throw std::invalid_argument("shade_in_lanes: ShadedTerms holds fewer samples than given");
-  if (scratch.light_lanes.size() != plan.lights.size())
+  if (scratch.light_lanes.size() != plan.lights.size() ||
+      scratch.group_lanes.size() != (plan.cull_lights ? plan.lights.size() : 0))
     throw std::invalid_argument("shade_in_lanes: the ShadeScratch was made for another plan");
   shade_in_lanes_avx2(plan, samples, count, scratch, out);
 }

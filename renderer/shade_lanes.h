@@ -40,7 +40,7 @@ struct ShadedTerms {
 };
 
 // Sample k's Terms into out.at(k) (`out` resized for `count` samples: ShadedTerms::resize), four
-// samples at a time in lanes, for a plan with plan.shade_lanes (AVX2; lights not culled).
+// samples at a time in lanes, for a plan with plan.shade_lanes (AVX2), its lights culled or not.
 // Each lane does the IEEE operations of shade_function(plan)'s path, in its order: add_light's
 // branches become lane masks (a lane whose light is behind, out of reach or shadowed keeps its
 // sums), and what a double would compute in a call (safe_length out of range, pow for an exponent

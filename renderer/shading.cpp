@@ -117,21 +117,6 @@ inline void add_light(const RenderPlan& plan, const LightPlan& light, const Mate
   }
 }
 
-// The lights that may reach P, in ascending index order: every light that is not windowed,
-// and the windowed ones whose padded box holds P, in `lights`.
-const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P, std::vector<int>& lights) {
-  lights.clear();
-  const std::size_t always = plan.always_lit.size();
-  lights.insert(lights.end(), plan.always_lit.begin(), plan.always_lit.end());
-  visit_containing(plan.light_bvh, P, [&](std::int32_t item) {
-    lights.push_back(plan.culled_lights[static_cast<std::size_t>(item)]);
-  });
-  if (lights.size() > always + 1) std::sort(lights.begin() + static_cast<std::ptrdiff_t>(always), lights.end());
-  if (always > 0 && lights.size() > always)
-    std::inplace_merge(lights.begin(), lights.begin() + static_cast<std::ptrdiff_t>(always), lights.end());
-  return lights;
-}
-
 template <bool kSpecular, bool kAttenuation, bool kShadows, bool kCull, bool kRecord, bool kHints = false,
           bool kCells = false, bool kAnswered = false>
 inline Terms shade_impl(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface,
@@ -213,9 +198,27 @@ ShadeFunction pick(bool attenuation, bool shadows, bool cull, bool hints, bool c
 
 }  // namespace
 
+const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P, std::vector<int>& lights) {
+  lights.clear();
+  const std::size_t always = plan.always_lit.size();
+  lights.insert(lights.end(), plan.always_lit.begin(), plan.always_lit.end());
+  visit_containing(plan.light_bvh, P, [&](std::int32_t item) {
+    lights.push_back(plan.culled_lights[static_cast<std::size_t>(item)]);
+  });
+  if (lights.size() > always + 1) std::sort(lights.begin() + static_cast<std::ptrdiff_t>(always), lights.end());
+  if (always > 0 && lights.size() > always)
+    std::inplace_merge(lights.begin(), lights.begin() + static_cast<std::ptrdiff_t>(always), lights.end());
+  return lights;
+}
+
 ShadeScratch::ShadeScratch(const RenderPlan& plan) : hints(plan.lights.size()) {
   lights.reserve(plan.lights.size());
-  if (plan.shade_lanes) light_lanes.resize(plan.lights.size());
+  if (!plan.shade_lanes) return;
+  light_lanes.resize(plan.lights.size());
+  if (plan.cull_lights) {
+    group_lights.reserve(plan.lights.size());
+    group_lanes.assign(plan.lights.size(), 0);
+  }
 }
 ShadeScratch::~ShadeScratch() = default;
 

@@ -105,6 +105,11 @@ inline bool shadow_ray(const RenderPlan& plan, const LightPlan& light, const Hit
 // shadowed (1), or no ray asked for.
 inline constexpr std::uint8_t kNoShadowRay = 2;
 
+// The lights that may reach P where plan.cull_lights, in ascending index order: every light that
+// is not windowed, and the windowed ones whose padded box holds P (so every light whose f_att
+// at P is not 0), in `lights`, which it returns.
+const std::vector<int>& lights_in_range(const RenderPlan& plan, const Vec3& P, std::vector<int>& lights);
+
 // Shades the surface seen by `ray` (V = −ray.direction), with shadow rays as lights require.
 // The generic path: every light, every term (the reference the specialised paths must equal).
 Terms shade(const RenderPlan& plan, const Ray& ray, const Hit& hit, const Surface& surface);
@@ -160,8 +165,13 @@ struct ShadeScratch {
   // Where plan.shadow_packets: the sample's shadow answers, indexed like RenderPlan::lights, as
   // render.cpp traced them ahead; null where it did not (each ray is then traced as it comes).
   const std::uint8_t* shadowed = nullptr;
-  // Where plan.shade_lanes: each light's state for a group of samples (renderer/shade_lanes.h).
+  // Where plan.shade_lanes: each light's state for a group of samples (renderer/shade_lanes.h),
+  // and where the lights are culled too, the lights in range of some sample of the group,
+  // ascending, with each light's lanes in range as bits (indexed like RenderPlan::lights, 0
+  // between groups).
   std::vector<struct LightLanes> light_lanes;
+  std::vector<int> group_lights;
+  std::vector<std::uint8_t> group_lanes;
   explicit ShadeScratch(const RenderPlan& plan);
   ~ShadeScratch();
 };

@@ -800,11 +800,11 @@ assert [j["ray_packets"], j["shadow_packets"], j["avx2"], j["triangle_lanes"], j
     g == "on" for g in m.groups()[14:19]]
 # The showcase's camera rays go in packets; its BVH holds spheres beside a torus mesh, so neither
 # shadow packets nor triangle lanes; AVX2 as the CPU's own flags tell, and with it the shading in
-# lanes where no light is culled.
+# lanes.
 assert j["ray_packets"] and not j["shadow_packets"] and not j["triangle_lanes"], j
 avx2 = " avx2 " in open("/proc/cpuinfo").read().replace("\n", " ").replace("\t", " ")
 assert j["avx2"] == avx2, (j, avx2)
-assert j["shading_lanes"] == (avx2 and j["lights_in_light_bvh"] == 0), j
+assert j["shading_lanes"] == avx2, j
 parts = ["load_s", "build_s", "trace_s", "write_s"]
 assert all(isinstance(j[k], float) and j[k] >= 0 for k in parts + ["total_s", "image_library_wait_s"]), j
 assert abs(j["total_s"] - sum(j[k] for k in parts)) < 1e-9, j

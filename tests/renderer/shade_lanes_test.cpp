@@ -7,9 +7,9 @@
 // overflow), behind a light (N·L < 0), grazing it (N·L = 0), beyond a windowed light's radius
 // (f_att = 0), in shadow and lit; with exponents whole and not (0, 1, 7, 40, 1024, 1025, 2.5,
 // 1e6), ks = 0 beside ks > 0, and every attenuation model. Each scene is compiled with the
-// features specialised and with the generic path's (specialise off), and with occluder hints
-// and light buffers on and off. Without AVX2 there is no shading in lanes, and the test is
-// skipped.
+// features specialised and the windowed light culled, and with the generic path's (specialise
+// and culling off), and with occluder hints and light buffers on and off. Without AVX2 there is
+// no shading in lanes, and the test is skipped.
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -128,11 +128,13 @@ TEST(ShadeLanes, EachSampleHasTheGenericPathsBits) {
   std::mt19937_64 rng(20261224);
   for (const bool specialise : {true, false}) {
     for (const bool hints : {true, false}) {
+      // The windowed light culled (each lane visiting the lights in range of it) with the
+      // specialised shading, and not culled with the generic path's.
       const RenderPlan plan = compile(s, s.output,
-                                      {.specialise = specialise, .cull_lights = false, .occluder_hints = hints,
+                                      {.specialise = specialise, .cull_lights = specialise, .occluder_hints = hints,
                                        .light_buffers = hints});
       ASSERT_TRUE(plan.shade_lanes);
-      ASSERT_FALSE(plan.cull_lights);
+      ASSERT_EQ(plan.cull_lights, specialise);
       const std::vector<Sample> samples = adversary_samples(plan, rng);
       ASSERT_GT(samples.size(), 300u);
       // The samples take every branch, or the comparison proves little: some terms lit, some
@@ -145,7 +147,7 @@ TEST(ShadeLanes, EachSampleHasTheGenericPathsBits) {
       }
       for (int o = 0; o < 5; ++o)
         EXPECT_GT(outcomes[o], 0) << "no sample's light is " << to_string(static_cast<LightOutcome>(o));
-      expect_lanes_equal_generic(plan, samples, std::string("specialise ") + (specialise ? "on" : "off") +
+      expect_lanes_equal_generic(plan, samples, std::string("specialise and culling ") + (specialise ? "on" : "off") +
                                                     ", hints and light buffers " + (hints ? "on" : "off"));
     }
   }
@@ -159,8 +161,8 @@ TEST(ShadeLanes, RefusesAPlanWithoutLanesAndAnotherPlansScratch) {
   shaded.resize(4);
   EXPECT_THROW(shade_in_lanes(without, nullptr, 0, scratch, shaded), std::invalid_argument);
   if (!cpu_has_avx2()) return;
-  const RenderPlan with = compile(s, s.output, {.cull_lights = false});
-  ASSERT_TRUE(with.shade_lanes);
+  const RenderPlan with = compile(s, s.output);
+  ASSERT_TRUE(with.shade_lanes && with.cull_lights);
   EXPECT_THROW(shade_in_lanes(with, nullptr, 0, scratch, shaded), std::invalid_argument);  // no lanes' state
   ShadeScratch own(with);
   shaded.resize(3);

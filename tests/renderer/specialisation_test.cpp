@@ -119,10 +119,10 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
   specialised.push_back(defaults_but(&CompileOptions::avx2));
   specialised.push_back(defaults_but(&CompileOptions::triangle_lanes));
   specialised.push_back(defaults_but(&CompileOptions::shade_lanes));
-  // The shading in lanes, where the CPU has AVX2, alone and under the default options (where
-  // no light is culled).
+  // The shading in lanes, where the CPU has AVX2, alone and under the default options (with
+  // the lights culled where they are).
   ASSERT_EQ(compile(s, s.output, kLanesAlone).shade_lanes, cpu_has_avx2());
-  ASSERT_EQ(plan.shade_lanes, cpu_has_avx2() && !expect.cull_lights) << "the scene does not take the path under test";
+  ASSERT_EQ(plan.shade_lanes, cpu_has_avx2()) << "the scene does not take the path under test";
   specialised.push_back(kLanesAlone);
   for (const CompileOptions& options : specialised) {
     const ImageLayers im = render_with(s, options);
@@ -306,7 +306,7 @@ TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
       ASSERT_TRUE(std::any_of(generic.diffuse.begin(), generic.diffuse.end(), [](float v) { return v > 0; }));
       ASSERT_EQ(compile(s, s.output).triangle_lanes, cpu_has_avx2());
       const RenderPlan plan = compile(s, s.output);
-      ASSERT_EQ(plan.shade_lanes, cpu_has_avx2() && !plan.cull_lights);
+      ASSERT_EQ(plan.shade_lanes, cpu_has_avx2());
       ASSERT_EQ(compile(s, s.output, kLanesAlone).shade_lanes, cpu_has_avx2());
       for (const CompileOptions& options : {shadow_packets, ray_packets, CompileOptions{},
                                             defaults_but(&CompileOptions::avx2),
