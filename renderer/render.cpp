@@ -159,7 +159,12 @@ class Renderer {
     const int n = plan_.samples;
     if (n > kRowRaysSide) {  // a pixel's own samples are many enough to overlap
       for (int j = y0; j < y1; ++j)
-        for (int i = x0; i < x1; ++i) render_pixel(i, j, SampleTracer(plan_, i, j), scratch.shade);
+        for (int i = x0; i < x1; ++i) {
+          if (settings_.layers)
+            render_pixel<true>(i, j, SampleTracer(plan_, i, j), scratch.shade);
+          else
+            render_pixel<false>(i, j, SampleTracer(plan_, i, j), scratch.shade);
+        }
       return;
     }
     // The tile's rows, RayBlock::rows_made at a time: their camera rays first (PrimaryRay),
@@ -276,7 +281,7 @@ class Renderer {
 
   // sample_of(k, l): the TracedSample of sample (k, l) (sum_samples_of); kLayers: the render
   // fills every layer (settings_.layers), else the colour alone.
-  template <bool kLayers = true, class SampleOf>
+  template <bool kLayers, class SampleOf>
   void render_pixel(int i, int j, SampleOf&& sample_of, ShadeScratch& scratch) {
     const PixelSums sum = sum_samples_of<kLayers>(
         plan_, sample_of,
@@ -288,7 +293,7 @@ class Renderer {
     const auto pixel = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width()) +
                        static_cast<std::size_t>(i - window_.x0);
     store(out_.color, pixel, pixel_mean(plan_, sum.color));
-    if (!kLayers || !settings_.layers) return;
+    if constexpr (!kLayers) return;
     store(out_.ambient, pixel, pixel_mean(plan_, sum.ambient));
     store(out_.diffuse, pixel, pixel_mean(plan_, sum.diffuse));
     store(out_.specular, pixel, pixel_mean(plan_, sum.specular));

@@ -32,11 +32,11 @@ namespace {
 [[gnu::always_inline, gnu::target("avx2")]] inline Lanes4 abs_of(Lanes4 v) { return v < 0.0 ? -v : v; }
 
 // highlight_power of each lane: by repeated squaring where every lane's exponent is a whole
-// one up to 1024 (the lanes multiply by base exactly where the double would, and by nothing
-// elsewhere), else each lane by highlight_power.
+// one up to kSquaredExponentMax (the lanes multiply by base exactly where the double would, and
+// by nothing elsewhere), else each lane by highlight_power.
 [[gnu::always_inline, gnu::target("avx2")]] inline Lanes4 highlight_power_of(Lanes4 base, Lanes4 n) {
-  const LaneMask4 whole = (n >= 0.0) & (n <= 1024.0) & (n == __builtin_convertvector(
-                                                                __builtin_convertvector(n, LaneMask4), Lanes4));
+  const LaneMask4 whole = (n >= 0.0) & (n <= kSquaredExponentMax) &
+                          (n == __builtin_convertvector(__builtin_convertvector(n, LaneMask4), Lanes4));
   if (!all_in(whole)) {
     Lanes4 r;
     for (int w = 0; w < kLanes4; ++w) r[w] = highlight_power(base[w], n[w]);
@@ -59,28 +59,30 @@ struct LaneGroup {
 };
 
 // The group's direction, distance, N·L and f_att toward one light, and where it is lit so far
-// (add_light's first tests, lane by lane).
+// (add_light's first tests, lane by lane) of the lanes `in_range` (every lane, but where the
+// lights are culled).
 [[gnu::always_inline, gnu::target("avx2")]] inline void light_lanes(const RenderPlan& plan, const LightPlan& light,
-                                                                   const LaneGroup& g, LightLanes& out) {
+                                                                   const LaneGroup& g, LaneMask4 in_range,
+                                                                   LightLanes& out) {
   Lanes4 L[3], d;
   LaneMask4 lit;
   if (light.type == LightType::point) {  // toward_light
     const Lanes4 v[3] = {light.position.x - g.P[0], light.position.y - g.P[1], light.position.z - g.P[2]};
     const Lanes4 a[3] = {abs_of(v[0]), abs_of(v[1]), abs_of(v[2])};
-    // safe_length: where every |component| is below 1e150 and one above 1e-150, the plain
-    // length; elsewhere (and for NaN) safe_length itself.
-    const LaneMask4 plain = (a[0] < 1e150) & (a[1] < 1e150) & (a[2] < 1e150) &
-                            ((a[0] > 1e-150) | (a[1] > 1e-150) | (a[2] > 1e-150));
+    // safe_length: where every |component| is below kPlainLengthMax and one above
+    // kPlainLengthMin, the plain length; elsewhere (and for NaN) safe_length itself.
+    const LaneMask4 plain = (a[0] < kPlainLengthMax) & (a[1] < kPlainLengthMax) & (a[2] < kPlainLengthMax) &
+                            ((a[0] > kPlainLengthMin) | (a[1] > kPlainLengthMin) | (a[2] > kPlainLengthMin));
     d = lanes_sqrt(dot(v, v));
     if (!all_in(plain))
       for (int w = 0; w < kLanes4; ++w)
         if (!plain[w]) d[w] = safe_length(Vec3{v[0][w], v[1][w], v[2][w]});
-    lit = d != 0.0;
+    lit = in_range & (d != 0.0);
     for (int c = 0; c < 3; ++c) L[c] = v[c] / d;
   } else {
     for (int c = 0; c < 3; ++c) L[c] = broadcast(light.to_light[c]);
     d = broadcast(std::numeric_limits<double>::infinity());
-    lit = broadcast(0.0) == 0.0;
+    lit = in_range;
   }
   Lanes4 NdotL = dot(g.N, L);
   NdotL = 1.0 < NdotL ? broadcast(1.0) : NdotL;  // n_dot_l: std::min(N·L, 1)
@@ -226,13 +228,14 @@ struct LaneGroup {
   LightLanes* state = scratch.light_lanes.data();
   for (std::size_t k = 0; k < lights; ++k) {
     const std::size_t i = light_at(k);
-    light_lanes(plan, plan.lights[i], g, state[k]);
+    LaneMask4 in_range = broadcast(0.0) == 0.0;
     if (culled != nullptr) {
       const unsigned lanes = scratch.group_lanes[i];
       scratch.group_lanes[i] = 0;  // for the next group
-      state[k].lit &= LaneMask4{-static_cast<long>(lanes & 1u), -static_cast<long>((lanes >> 1) & 1u),
-                                -static_cast<long>((lanes >> 2) & 1u), -static_cast<long>((lanes >> 3) & 1u)};
+      in_range = LaneMask4{-static_cast<long>(lanes & 1u), -static_cast<long>((lanes >> 1) & 1u),
+                           -static_cast<long>((lanes >> 2) & 1u), -static_cast<long>((lanes >> 3) & 1u)};
     }
+    light_lanes(plan, plan.lights[i], g, in_range, state[k]);
   }
   if (plan.features.shadows)
     for (std::size_t k = 0; k < lights; ++k)

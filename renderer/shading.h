@@ -29,8 +29,9 @@ struct Terms {
 // Squaring doubles the relative error it is given, so the result is within (n − 1)·2^−53 of
 // the exact power (1.1e-13 at n = 1024, against the 1e-12 this project allows), where pow is
 // within an ulp; other exponents take pow. 0^0 = 1, as pow has it.
+inline constexpr double kSquaredExponentMax = 1024;  // the largest exponent taken by squaring
 inline double highlight_power(double base, double n) {
-  if (!(n >= 0 && n <= 1024) || n != static_cast<int>(n)) return std::pow(base, n);
+  if (!(n >= 0 && n <= kSquaredExponentMax) || n != static_cast<int>(n)) return std::pow(base, n);
   double result = 1;
   for (unsigned e = static_cast<unsigned>(n);; base *= base) {
     if (e & 1u) result *= base;

@@ -17,11 +17,15 @@ namespace phong {
 // The largest magnitude of v's components (its max-norm).
 inline double max_abs_component(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 
+// The largest |component| m for which safe_length takes the plain length: for
+// kPlainLengthMin < m < kPlainLengthMax the squares can neither underflow nor overflow.
+inline constexpr double kPlainLengthMin = 1e-150, kPlainLengthMax = 1e150;
+
 // |v|, exact to rounding for any finite v (0 for the zero vector).
 inline double safe_length(const Vec3& v) {
   const double m = max_abs_component(v);
   if (!(m > 0)) return 0;
-  if (m > 1e-150 && m < 1e150) return glm::length(v);  // the squares can neither underflow nor overflow
+  if (m > kPlainLengthMin && m < kPlainLengthMax) return glm::length(v);
   return m * glm::length(v / m);
 }
 
