@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "renderer/lanes.h"
@@ -233,6 +234,55 @@ struct RayPacketBoxTest {
   }
 };
 
+// The most rays traverse_packet walks at once.
+inline constexpr int kMaxPacketRays = 16;
+
+// The slab tests of a packet's rays (up to kMaxPacketRays, whose directions have the same sign
+// bits), four rays at a time in lanes (Lanes4, for code compiled for AVX2: renderer/lanes.h).
+// Each lane does RayBoxTest::hits's operations in its order (z, then x, then y), so its answer
+// is that ray's own; rays past the packet's count never meet a box.
+struct RayLanesBoxTest {
+  static constexpr int kGroups = kMaxPacketRays / kLanes4;
+  Lanes4 origin[3][kGroups], inv[3][kGroups];
+  int dir_neg[3];
+  int count;
+
+  [[gnu::always_inline]] RayLanesBoxTest(const RayBoxTest* const* tests, int count_) : count(count_) {
+    for (int a = 0; a < 3; ++a) {
+      dir_neg[a] = tests[0]->dir_neg[a];
+      for (int g = 0; g < kGroups; ++g) {
+        const auto test = [&](int l) { return tests[4 * g + l < count ? 4 * g + l : 0]; };
+        // Made in registers and stored whole (lanes.h: narrow stores read back wide stall).
+        origin[a][g] = Lanes4{test(0)->origin(a), test(1)->origin(a), test(2)->origin(a), test(3)->origin(a)};
+        inv[a][g] = Lanes4{test(0)->inverse(a), test(1)->inverse(a), test(2)->inverse(a), test(3)->inverse(a)};
+      }
+    }
+  }
+  // Bit l set where ray 4·group + l (< count) meets the node's box in [t_min, t_max[ray]]
+  // (t_max: every ray's, kMaxPacketRays of them).
+  [[gnu::always_inline]] unsigned hits(const BvhNode& n, int group, double t_min, const double* t_max) const {
+    Lanes4 lo_t = Lanes4{} + t_min, hi_t;
+    __builtin_memcpy(&hi_t, t_max + kLanes4 * group, sizeof hi_t);
+    const int order[3] = {2, 0, 1};
+    for (int a : order) {
+      const double lo = dir_neg[a] ? n.hi[a] : n.lo[a], hi = dir_neg[a] ? n.lo[a] : n.hi[a];
+      const Lanes4 t0 = (lo - origin[a][group]) * inv[a][group];
+      const Lanes4 t1 = widened((hi - origin[a][group]) * inv[a][group]);
+      lo_t = t0 > lo_t ? t0 : lo_t;
+      hi_t = t1 < hi_t ? t1 : hi_t;
+    }
+    const LaneMask4 met = lo_t <= hi_t;
+    const unsigned bits = static_cast<unsigned>((met[0] & 1) | (met[1] & 2) | (met[2] & 4) | (met[3] & 8));
+    const int real = count - kLanes4 * group;  // rays of this group within the packet
+    return real >= kLanes4 ? bits : bits & ((1u << (real > 0 ? real : 0)) - 1);
+  }
+  // RayBoxTest::widened, a lane at a time.
+  [[gnu::always_inline]] static Lanes4 widened(Lanes4 t) {
+    const Lanes4 abs_t = std::bit_cast<Lanes4>(std::bit_cast<LaneMask4>(t) & 0x7fffffffffffffffL);
+    return t + abs_t * (4 * std::numeric_limits<double>::epsilon());
+  }
+};
+
 // The traversal keeps the far children it has yet to visit on a fixed stack: one entry per level
 // at most, so the builder stops splitting at kMaxBvhDepth.
 inline constexpr int kBvhTraversalStack = 64;
@@ -342,9 +392,6 @@ void traverse_pair(const Bvh& bvh, const RayPairBoxTest& test, double t_min, Ray
       });
 }
 
-// The most rays traverse_packet walks at once.
-inline constexpr int kMaxPacketRays = 16;
-
 // traverse() for a packet of rays, tests[0 … count−1] (count ≤ kMaxPacketRays; RayPacketBoxTest
 // `packet` over them), in one walk. At each leaf, hit_leaf(n, met, k) is given the rays whose own
 // slab test passes the leaf's box with their own t_max, met[0 … k−1] in increasing order, and
@@ -358,12 +405,14 @@ inline constexpr int kMaxPacketRays = 16;
 // node, so they miss every node below it (the pair walk's argument), and are not tested there.
 // So each ray tests the items of exactly the leaves its own walk would, in its order (the
 // children's order is the sign bits', shared), with its own t_max.
+// With kLanes (for code compiled for AVX2), the later rays' tests at a node are made four rays
+// at a time (RayLanesBoxTest): the same answers, so the same walk.
 // Always inline, with its steps, so that a caller compiled for AVX2 (renderer/trace.cpp) has
 // the whole walk compiled so.
-template <typename HitLeaf>
+template <bool kLanes = false, typename HitLeaf>
 [[gnu::always_inline]] inline void traverse_packet(const Bvh& bvh, const RayPacketBoxTest& packet,
                                                    const RayBoxTest* const* tests, int count, double t_min,
-                                                   double* t_max, HitLeaf&& hit_leaf) {
+                                                   double (&t_max)[kMaxPacketRays], HitLeaf&& hit_leaf) {
   if (bvh.empty()) return;
   const auto largest = [&] {
     double m = t_max[0];
@@ -371,21 +420,53 @@ template <typename HitLeaf>
     return m;
   };
   double t_far = largest();
+  struct None {};
+  using Lanes = std::conditional_t<kLanes, RayLanesBoxTest, None>;
+  Lanes lanes = [&] {
+    if constexpr (kLanes) {
+      for (int r = count; r < kMaxPacketRays; ++r) t_max[r] = -std::numeric_limits<double>::infinity();
+      return RayLanesBoxTest(tests, count);
+    } else {
+      return None{};
+    }
+  }();
+  // The rays after `first` that meet the node, as bits (bit r: ray r), found four at a time.
+  const auto later_hits = [&](const BvhNode& n, int first) __attribute__((always_inline)) {
+    unsigned bits = 0;
+    if constexpr (kLanes)
+      for (int g = (first + 1) / kLanes4; g * kLanes4 < count; ++g)
+        bits |= lanes.hits(n, g, t_min, t_max) << (kLanes4 * g);
+    return bits & ~((2u << first) - 1);
+  };
   // The state: the first ray that may meet the node (the rays before it miss it).
   walk_near_to_far_with(
       bvh, packet.dir_neg, 0,
       [&](const BvhNode& n, int& first) __attribute__((always_inline)) {
         bool met = tests[first]->hits(n, t_min, t_max[first]);
-        if (!met && first + 1 < count && packet.may_hit(n, t_min, t_far))
-          while (!met && ++first < count) met = tests[first]->hits(n, t_min, t_max[first]);
+        if (!met && first + 1 < count && packet.may_hit(n, t_min, t_far)) {
+          if constexpr (kLanes) {
+            const unsigned later = later_hits(n, first);
+            if (later != 0) {
+              first = std::countr_zero(later);
+              met = true;
+            }
+          } else {
+            while (!met && ++first < count) met = tests[first]->hits(n, t_min, t_max[first]);
+          }
+        }
         return met;
       },
       [&](std::int32_t, const BvhNode& n, int first) __attribute__((always_inline)) {
         int met[kMaxPacketRays];
         int k = 0;
         met[k++] = first;
-        for (int r = first + 1; r < count; ++r)
-          if (tests[r]->hits(n, t_min, t_max[r])) met[k++] = r;
+        if constexpr (kLanes) {
+          for (unsigned later = later_hits(n, first); later != 0; later &= later - 1)
+            met[k++] = std::countr_zero(later);
+        } else {
+          for (int r = first + 1; r < count; ++r)
+            if (tests[r]->hits(n, t_min, t_max[r])) met[k++] = r;
+        }
         hit_leaf(n, met, k);
         t_far = largest();
         return false;

@@ -115,14 +115,15 @@ template <class OnHit>
 template <class Items>
 inline constexpr bool kTrianglesInLanes = std::is_same_v<Items, ItemsOfOneKind<TrianglePrim>>;
 
-// closest_in_bvh for a packet of rays whose directions' signs agree, in one walk (traverse_packet).
-template <class Items>
+// closest_in_bvh for a packet of rays whose directions' signs agree, in one walk (traverse_packet;
+// kBoxLanes: its slab tests four rays at a time, in AVX2 code).
+template <bool kBoxLanes, class Items>
 [[gnu::always_inline]] inline void closest_packet_walk(const Items& items, const Bvh& bvh, int count,
                                                        const Ray* const* rays, const RayBoxTest* const* tests,
                                                        double t_min, Hit* const* hits, bool lanes) {
   double t_max[kPacketRays];
   for (int r = 0; r < count; ++r) t_max[r] = hits[r]->t;
-  traverse_packet(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
+  traverse_packet<kBoxLanes>(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
                   [&](const BvhNode& n, const int* met, int k) __attribute__((always_inline)) {
                     if constexpr (kTrianglesInLanes<Items>) {
                       if (lanes) {
@@ -152,14 +153,14 @@ template <class Items>
 template <class Items>
 [[gnu::noinline]] void closest_packet_in_bvh(const Items& items, const Bvh& bvh, int count, const Ray* const* rays,
                                              const RayBoxTest* const* tests, double t_min, Hit* const* hits) {
-  closest_packet_walk(items, bvh, count, rays, tests, t_min, hits, false);
+  closest_packet_walk<false>(items, bvh, count, rays, tests, t_min, hits, false);
 }
 template <class Items>
 [[gnu::noinline, gnu::target("avx2")]] void closest_packet_in_bvh_avx2(const Items& items, const Bvh& bvh, int count,
                                                                       const Ray* const* rays,
                                                                       const RayBoxTest* const* tests, double t_min,
                                                                       Hit* const* hits, bool lanes) {
-  closest_packet_walk(items, bvh, count, rays, tests, t_min, hits, lanes);
+  closest_packet_walk<true>(items, bvh, count, rays, tests, t_min, hits, lanes);
 }
 
 // The shadow ray's own primitive skipped (ShadowOrigin), whether the item at `slot` lies on the
@@ -228,8 +229,8 @@ template <class Items>
 }
 
 // occluded_in_bvh for a packet of rays whose directions' signs agree, in one walk
-// (traverse_packet): shadowed[r] for each.
-template <class Items>
+// (traverse_packet; kBoxLanes as closest_packet_walk's): shadowed[r] for each.
+template <bool kBoxLanes, class Items>
 [[gnu::always_inline]] inline void occluded_packet_walk(const Items& items, const Bvh& bvh, int count,
                                                         const ShadowRay* const* rays, const RayBoxTest* const* tests,
                                                         double t_min, std::uint8_t* shadowed, bool lanes) {
@@ -240,7 +241,7 @@ template <class Items>
     t_max[r] = rays[r]->t_max;
     ray_of[r] = &rays[r]->ray;
   }
-  traverse_packet(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
+  traverse_packet<kBoxLanes>(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
                   [&](const BvhNode& n, const int* met, int k) __attribute__((always_inline)) {
                     if constexpr (kTrianglesInLanes<Items>) {
                       if (lanes) {
@@ -269,14 +270,14 @@ template <class Items>
 [[gnu::noinline]] void occluded_packet_in_bvh(const Items& items, const Bvh& bvh, int count,
                                               const ShadowRay* const* rays, const RayBoxTest* const* tests,
                                               double t_min, std::uint8_t* shadowed) {
-  occluded_packet_walk(items, bvh, count, rays, tests, t_min, shadowed, false);
+  occluded_packet_walk<false>(items, bvh, count, rays, tests, t_min, shadowed, false);
 }
 template <class Items>
 [[gnu::noinline, gnu::target("avx2")]] void occluded_packet_in_bvh_avx2(const Items& items, const Bvh& bvh, int count,
                                                                        const ShadowRay* const* rays,
                                                                        const RayBoxTest* const* tests, double t_min,
                                                                        std::uint8_t* shadowed, bool lanes) {
-  occluded_packet_walk(items, bvh, count, rays, tests, t_min, shadowed, lanes);
+  occluded_packet_walk<true>(items, bvh, count, rays, tests, t_min, shadowed, lanes);
 }
 
 // f(kind, index) for every primitive of the unbounded kinds (outside the BVH), in list order

@@ -1042,6 +1042,20 @@ const Keys& every_own_key() {
   static const Keys every = every_key_of(kObjectKinds, keys_of);
   return every;
 }
+// The keys an object of a row's kind takes: kCommonObjectKeys, then the row's own; made once,
+// not for each object.
+const Keys& object_keys_of(const ObjectKindRow& row) {
+  static const auto every = [] {
+    std::array<Keys, std::size(kObjectKinds)> keys;
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      keys[k] = kCommonObjectKeys.keys();
+      const Keys own = kObjectKinds[k].keys.keys();
+      keys[k].insert(keys[k].end(), own.begin(), own.end());
+    }
+    return keys;
+  }();
+  return every[static_cast<std::size_t>(&row - kObjectKinds)];
+}
 
 // ---------------------------------------------------------------------------------------------
 // The Loader's functions that read the tables
@@ -1074,6 +1088,7 @@ Attenuation Loader::attenuation(const Json& v, const At& at) {
 
 void Loader::objects(const Json& v, const At& at) {
   if (!is_array(v, at, "an array of objects")) return;
+  scene_.objects.reserve(scene_.objects.size() + v.size());  // no Object moved as the array grows
   for (std::size_t i = 0; i < v.size() && !out_.saturated(); ++i) object(v[i], at.element(i));
 }
 
@@ -1087,12 +1102,9 @@ void Loader::object(const Json& v, const At& at) {
 
   const ObjectKindRow& row = *std::find_if(std::begin(kObjectKinds), std::end(kObjectKinds),
                                            [&](const ObjectKindRow& r) { return *kind == r.name; });
-  const Keys own = row.keys.keys();
-  Keys allowed = kCommonObjectKeys.keys();
-  allowed.insert(allowed.end(), own.begin(), own.end());
-  check_keys(v, at, allowed, every_own_key(), [&](std::string_view key) {
+  check_keys(v, at, object_keys_of(row), every_own_key(), [&](std::string_view key) {
     return quote(key) + " does not apply to a " + *kind + " (a " + *kind + " takes " +
-           quoted_list(own, " and ") + ")";
+           quoted_list(row.keys.keys(), " and ") + ")";
   });
 
   Object object;

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/shading.h"
+#include "renderer/simd.h"
 #include "renderer/trace.h"
 #include "renderer/worker_pool.h"
 #include "scene_builder.h"
@@ -598,6 +599,59 @@ TEST(Bvh, PairSlabTestAnswersAsEachRaysOwn) {
     ++pairs;
   }
   EXPECT_GT(disagreements, pairs / 10);  // the lanes are really tested apart
+}
+
+// RayLanesBoxTest's bits for every group of a packet's rays, made in AVX2 code (as the packet
+// walks make them: renderer/trace.cpp); no lanes cross the call.
+[[gnu::noinline, gnu::target("avx2")]] unsigned lane_slab_bits_avx2(const RayBoxTest* const* tests, int count,
+                                                                    const BvhNode& n, double t_min,
+                                                                    const double* t_max) {
+  const RayLanesBoxTest lanes(tests, count);
+  unsigned bits = 0;
+  for (int g = 0; g < RayLanesBoxTest::kGroups; ++g) bits |= lanes.hits(n, g, t_min, t_max) << (kLanes4 * g);
+  return bits;
+}
+
+// RayLanesBoxTest (a packet's rays four at a time, a ray a lane) answers for each ray what its
+// own RayBoxTest answers with its own t_max, and nothing for the slots past the packet's
+// count (whose t_max are garbage here, and whose lanes repeat ray 0): on SlabCases' rays (zero
+// and signed-zero components, origins on the slab planes, infinite boxes and t_max), packets
+// of 1 to 16 rays given ray 0's sign bits.
+TEST(Bvh, LaneSlabTestAnswersAsEachRaysOwn) {
+  if (!cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU: the packet walks test no boxes in lanes";
+  SlabCases cases(16180);
+  std::mt19937_64 rng(339);
+  int disagreements = 0, hits = 0, tested = 0;
+  for (int k = 0; k < 30000; ++k) {
+    const int count = 1 + static_cast<int>(rng() % kMaxPacketRays);
+    std::vector<RayBoxTest> tests;
+    std::vector<const RayBoxTest*> of;
+    double t_max[kMaxPacketRays];
+    const BvhNode n = cases.node(k);
+    const double t_min = cases.t_min(k);
+    for (int r = 0; r < kMaxPacketRays; ++r) {
+      Ray ray = cases.ray(k + r);
+      if (r > 0)
+        for (int axis = 0; axis < 3; ++axis)
+          ray.direction[axis] = std::copysign(ray.direction[axis], tests[0].dir_neg[axis] ? -1.0 : 1.0);
+      tests.emplace_back(ray);
+      t_max[r] = r < count ? cases.t_max(k + r, t_min, 5) : (r % 2 ? std::numeric_limits<double>::infinity() : 1e300);
+    }
+    for (const RayBoxTest& t : tests) of.push_back(&t);
+    ASSERT_TRUE(RayPacketBoxTest::same_signs(of.data(), kMaxPacketRays));
+    const unsigned bits = lane_slab_bits_avx2(of.data(), count, n, t_min, t_max);
+    ASSERT_EQ(bits >> count, 0u) << "a slot past the packet's " << count << " rays met the box, k " << k;
+    for (int r = 0; r < count; ++r) {
+      const bool own = tests[static_cast<std::size_t>(r)].hits(n, t_min, t_max[r]);
+      ASSERT_EQ((bits >> r & 1u) != 0, own) << "ray " << r << " of " << count << ", k " << k;
+      hits += own;
+      disagreements += own != tests[0].hits(n, t_min, t_max[0]);
+      ++tested;
+    }
+  }
+  EXPECT_GT(hits, tested / 10);
+  EXPECT_GT(tested - hits, tested / 10);
+  EXPECT_GT(disagreements, tested / 10);  // the lanes are really tested apart
 }
 
 // A grid mesh of unit squares, two triangles each, in the plane y = 0 over [0, w] × [0, w],
