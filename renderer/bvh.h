@@ -272,7 +272,7 @@ struct RayLanesBoxTest {
       hi_t = t1 < hi_t ? t1 : hi_t;
     }
     const LaneMask4 met = lo_t <= hi_t;
-    const unsigned bits = static_cast<unsigned>((met[0] & 1) | (met[1] & 2) | (met[2] & 4) | (met[3] & 8));
+    const unsigned bits = lane_bits(met);
     const int real = count - kLanes4 * group;  // rays of this group within the packet
     return real >= kLanes4 ? bits : bits & ((1u << (real > 0 ? real : 0)) - 1);
   }

@@ -21,9 +21,21 @@ using MaskOf = decltype(T{} < T{});
 
 // A mask's operations, for code written once for a double and for lanes. Always inline, as all
 // code on lanes is: no call passes lanes, so SSE2 code's calling convention for 32-byte vectors
-// (GCC's -Wpsabi note, turned off in CMakeLists.txt) never applies.
+// (GCC's -Wpsabi note, turned off in CMakeLists.txt) never applies. The two tests of lanes are
+// the exception: they are AVX2 code (one instruction each, vptest and vmovmskpd, where GCC
+// made lane-by-lane extracts of portable code), for the AVX2 code that alone uses Lanes4, and
+// not always_inline, since GCC refuses to inline AVX2 code into a template (compiled for no
+// target of its own) before the template is inlined into its AVX2 caller. It inlines them
+// there, so no call passes lanes either (no walk or shading calls them: checked with objdump).
 [[gnu::always_inline]] inline bool none_of(bool m) { return !m; }
-[[gnu::always_inline]] inline bool none_of(LaneMask4 m) { return (m[0] | m[1] | m[2] | m[3]) == 0; }
+[[gnu::target("avx2")]] inline bool none_of(LaneMask4 m) {
+  using Bits = long long __attribute__((vector_size(32)));
+  return __builtin_ia32_ptestz256(Bits(m), Bits(m));
+}
+// Bit l set where lane l of the mask is.
+[[gnu::target("avx2")]] inline unsigned lane_bits(LaneMask4 m) {
+  return static_cast<unsigned>(__builtin_ia32_movmskpd256(Lanes4(m)));
+}
 [[gnu::always_inline]] inline bool lanes_not(bool m) { return !m; }
 [[gnu::always_inline]] inline LaneMask4 lanes_not(LaneMask4 m) { return ~m; }
 

@@ -16,15 +16,7 @@ namespace {
 // Every function here is AVX2 code, inlined whole into shade_in_lanes_avx2.
 
 [[gnu::always_inline, gnu::target("avx2")]] inline Lanes4 broadcast(double v) { return Lanes4{v, v, v, v}; }
-// A mask's tests, one instruction each (lanes.h's none_of is portable, for the templates on a
-// double and lanes; these are for this AVX2 code alone).
-[[gnu::always_inline, gnu::target("avx2")]] inline bool none_in(LaneMask4 m) {
-  using Bits = long long __attribute__((vector_size(32)));
-  return __builtin_ia32_ptestz256(Bits(m), Bits(m));
-}
-[[gnu::always_inline, gnu::target("avx2")]] inline bool all_in(LaneMask4 m) {
-  return __builtin_ia32_movmskpd256(Lanes4(m)) == 0xf;
-}
+[[gnu::always_inline, gnu::target("avx2")]] inline bool all_in(LaneMask4 m) { return lane_bits(m) == 0xf; }
 // glm::dot's order: (x·x' + y·y') + z·z'.
 [[gnu::always_inline, gnu::target("avx2")]] inline Lanes4 dot(const Lanes4 (&a)[3], const Lanes4 (&b)[3]) {
   return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
@@ -47,7 +39,7 @@ namespace {
   for (;; base *= base) {
     result = (e & 1) != 0 ? result * base : result;
     e >>= 1;
-    if (none_in(e != 0)) return result;
+    if (none_of(e != 0)) return result;
   }
 }
 
@@ -88,7 +80,7 @@ struct LaneGroup {
   NdotL = 1.0 < NdotL ? broadcast(1.0) : NdotL;  // n_dot_l: std::min(N·L, 1)
   lit &= lanes_not(NdotL <= 0.0);
   Lanes4 f_att = broadcast(1.0);
-  if (plan.features.attenuation && !none_in(lit)) {
+  if (plan.features.attenuation && !none_of(lit)) {
     for (int w = 0; w < kLanes4; ++w)
       if (lit[w]) f_att[w] = attenuation_of(light, d[w]);
     lit &= lanes_not(f_att == 0.0);
@@ -129,7 +121,7 @@ struct LaneGroup {
                                                                        const LaneGroup& g, const LightLanes& s,
                                                                        Lanes4 (&diffuse)[3], Lanes4 (&specular)[3]) {
   const LaneMask4 lit = s.lit;
-  if (none_in(lit)) return;
+  if (none_of(lit)) return;
   Lanes4 Ip[3];
   for (int c = 0; c < 3; ++c)
     Ip[c] = plan.features.attenuation ? light.intensity[c] * s.f_att : broadcast(light.intensity[c]);
@@ -138,7 +130,7 @@ struct LaneGroup {
   for (int c = 0; c < 3; ++c) diffuse[c] = lit ? diffuse[c] + (Ip[c] * kd_NdotL) * g.O[c] : diffuse[c];
   if (!plan.features.specular) return;
   const LaneMask4 highlit = lit & (g.ks > 0.0);
-  if (none_in(highlit)) return;
+  if (none_of(highlit)) return;
   const Lanes4 two_NdotL = 2.0 * NdotL;
   const Lanes4 R[3] = {two_NdotL * g.N[0] - s.L[0], two_NdotL * g.N[1] - s.L[1], two_NdotL * g.N[2] - s.L[2]};
   Lanes4 VdotR = dot(g.V, R);
@@ -239,7 +231,7 @@ struct LaneGroup {
   }
   if (plan.features.shadows)
     for (std::size_t k = 0; k < lights; ++k)
-      if (plan.lights[light_at(k)].shadows && !none_in(state[k].lit))
+      if (plan.lights[light_at(k)].shadows && !none_of(state[k].lit))
         shadow_lanes(plan, light_at(k), g, state[k], scratch);
   Lanes4 ambient[3], diffuse[3], specular[3];
   for (int c = 0; c < 3; ++c) {

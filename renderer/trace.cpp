@@ -115,17 +115,18 @@ template <class OnHit>
 template <class Items>
 inline constexpr bool kTrianglesInLanes = std::is_same_v<Items, ItemsOfOneKind<TrianglePrim>>;
 
-// closest_in_bvh for a packet of rays whose directions' signs agree, in one walk (traverse_packet;
-// kBoxLanes: its slab tests four rays at a time, in AVX2 code).
-template <bool kBoxLanes, class Items>
+// closest_in_bvh for a packet of rays whose directions' signs agree, in one walk (traverse_packet).
+// kAvx2: the walk compiled for AVX2, whose slab tests go four rays at a time, and whose
+// leaves of triangles test four rays at a time where `lanes`.
+template <bool kAvx2, class Items>
 [[gnu::always_inline]] inline void closest_packet_walk(const Items& items, const Bvh& bvh, int count,
                                                        const Ray* const* rays, const RayBoxTest* const* tests,
                                                        double t_min, Hit* const* hits, bool lanes) {
   double t_max[kPacketRays];
   for (int r = 0; r < count; ++r) t_max[r] = hits[r]->t;
-  traverse_packet<kBoxLanes>(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
+  traverse_packet<kAvx2>(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
                   [&](const BvhNode& n, const int* met, int k) __attribute__((always_inline)) {
-                    if constexpr (kTrianglesInLanes<Items>) {
+                    if constexpr (kAvx2 && kTrianglesInLanes<Items>) {
                       if (lanes) {
                         triangle_leaf_in_lanes(items.plan.template store<TrianglePrim>(), n, rays, met, k, t_min, t_max,
                                                [&](int r, std::int32_t slot, double t, double u, double v)
@@ -229,8 +230,8 @@ template <class Items>
 }
 
 // occluded_in_bvh for a packet of rays whose directions' signs agree, in one walk
-// (traverse_packet; kBoxLanes as closest_packet_walk's): shadowed[r] for each.
-template <bool kBoxLanes, class Items>
+// (traverse_packet; kAvx2 as closest_packet_walk's): shadowed[r] for each.
+template <bool kAvx2, class Items>
 [[gnu::always_inline]] inline void occluded_packet_walk(const Items& items, const Bvh& bvh, int count,
                                                         const ShadowRay* const* rays, const RayBoxTest* const* tests,
                                                         double t_min, std::uint8_t* shadowed, bool lanes) {
@@ -241,9 +242,9 @@ template <bool kBoxLanes, class Items>
     t_max[r] = rays[r]->t_max;
     ray_of[r] = &rays[r]->ray;
   }
-  traverse_packet<kBoxLanes>(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
+  traverse_packet<kAvx2>(bvh, RayPacketBoxTest(tests, count), tests, count, t_min, t_max,
                   [&](const BvhNode& n, const int* met, int k) __attribute__((always_inline)) {
-                    if constexpr (kTrianglesInLanes<Items>) {
+                    if constexpr (kAvx2 && kTrianglesInLanes<Items>) {
                       if (lanes) {
                         triangle_leaf_in_lanes(items.plan.template store<TrianglePrim>(), n, ray_of, met, k, t_min,
                                                t_max,
