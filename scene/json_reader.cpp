@@ -61,8 +61,9 @@ class DomBuilder : public nlohmann::json_sax<Json> {
 
   bool key(string_t& name) override {
     Frame& top = frames_.back();
-    auto [it, inserted] = top.positions.try_emplace(name, top.positions.size());
-    if (!inserted) {
+    const auto& members = static_cast<const Json::object_t::Container&>(top.json->get_ref<const Json::object_t&>());
+    const std::size_t position = position_of(top, members, name);
+    if (position < members.size()) {
       // Placed just before the member that follows the duplicate in the document.
       std::string pointer;
       std::vector<std::uint64_t> order;
@@ -70,12 +71,12 @@ class DomBuilder : public nlohmann::json_sax<Json> {
         pointer += "/" + frames_[i].token;
         order.push_back(2 * frames_[i].rank + 1);
       }
-      order.push_back(2 * static_cast<std::uint64_t>(top.positions.size()));
+      order.push_back(2 * static_cast<std::uint64_t>(members.size()));
       reporter_.add(reporter_.file() + "#" + pointer, std::move(order),
                     "duplicate key " + quote(name));
     }
     top.current_key = name;
-    top.current_rank = it->second;
+    top.current_rank = position;
     return true;
   }
 
@@ -98,10 +99,28 @@ class DomBuilder : public nlohmann::json_sax<Json> {
     Json* json = nullptr;
     std::string token;  // escaped pointer token of this container in its parent
     std::uint64_t rank = 0;
-    std::unordered_map<std::string, std::size_t> positions;  // objects: key → member position
+    // Objects with more than kLinearKeys members: key → member position (fewer are searched).
+    std::unordered_map<std::string, std::size_t> positions;
     std::string current_key;
     std::uint64_t current_rank = 0;  // objects: position of current_key; arrays: next index
   };
+
+  // An object's members are searched in place up to this many (a scene's objects have a few
+  // keys each, and a hash map of them cost more than its search); beyond, through `positions`.
+  static constexpr std::size_t kLinearKeys = 16;
+
+  // The position of key `name` among the members of the object being read (a member is placed
+  // before the next key arrives), or members.size() for a key not seen yet.
+  static std::size_t position_of(Frame& top, const Json::object_t::Container& members, const std::string& name) {
+    if (members.size() <= kLinearKeys) {
+      for (std::size_t i = 0; i < members.size(); ++i)
+        if (members[i].first == name) return i;
+      return members.size();
+    }
+    if (top.positions.empty())
+      for (std::size_t i = 0; i < members.size(); ++i) top.positions.emplace(members[i].first, i);
+    return top.positions.try_emplace(name, members.size()).first->second;
+  }
 
   // Stores a value where the document is, returning where it went. (A duplicate key overwrites
   // the earlier value in place, as nlohmann does; the duplicate is reported anyway.)

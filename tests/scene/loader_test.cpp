@@ -575,6 +575,25 @@ TEST(Loader, DuplicateKeyIsReported) {
             "test.json#/materials/red: error: duplicate key \"kd\"\n");
 }
 
+// Duplicates among an object's first members (searched in place) and past its first 16 (found
+// through a map of its keys, json_reader.cpp) are both reported, in document order, and a key
+// seen once is never taken for a duplicate: 40 materials with "m2" repeated at member 9 and
+// "m3" at member 31.
+TEST(Loader, DuplicateKeysOfABigObjectAreReportedInDocumentOrder) {
+  std::string materials;
+  const auto add = [&](int m) {
+    materials += (materials.empty() ? "" : ", ") + ("\"m" + std::to_string(m)) + "\": {\"kd\": 0.5}";
+  };
+  for (int m = 0; m <= 8; ++m) add(m);
+  add(2);
+  for (int m = 9; m <= 29; ++m) add(m);
+  add(3);
+  for (int m = 30; m <= 39; ++m) add(m);
+  EXPECT_EQ(errors_of(", \"materials\": {" + materials + "}"),
+            "test.json#/materials: error: duplicate key \"m2\"\n"
+            "test.json#/materials: error: duplicate key \"m3\"\n");
+}
+
 TEST(Loader, UnknownKeyGetsAHintOnlyWhenOneIsClose) {
   EXPECT_EQ(errors_of(R"(, "materials": {"m": {"shinyness": 5, "kdd": 1}})"),
             "test.json#/materials/m: error: unknown key \"shinyness\"\n"
