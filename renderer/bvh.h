@@ -110,8 +110,10 @@ struct RayBoxTest {
   // A slab's far side t widened by a few ULP, t + |t|·4ε, so that rounding cannot lose a
   // grazing hit (pbrt-v4 §6.8): for one double, and for a pair of lanes (each lane the same).
   static double widened(double t) { return t + std::abs(t) * (4 * std::numeric_limits<double>::epsilon()); }
-  static Pair widened(Pair t) {
-    const Pair abs_t = std::bit_cast<Pair>(std::bit_cast<PairMask>(t) & (PairMask{} + 0x7fffffffffffffffLL));
+  // L: lanes of doubles (Lanes2, Lanes4), each lane the double's operations.
+  template <class L>
+  [[gnu::always_inline]] static L widened(L t) {
+    const L abs_t = std::bit_cast<L>(std::bit_cast<MaskOf<L>>(t) & 0x7fffffffffffffffL);
     return t + abs_t * (4 * std::numeric_limits<double>::epsilon());
   }
 
@@ -146,6 +148,26 @@ struct RayBoxTest {
   }
 };
 
+// RayBoxTest::hits for rays in lanes (L: Lanes2 or Lanes4), whose directions have the same sign
+// bits (dir_neg): each lane does the lone ray's operations in its order (z, then x, then y), so
+// its answer is that ray's own. All ones where the lane's ray meets the node's box at some t in
+// [t_min, t_max of the lane].
+template <class L>
+[[gnu::always_inline]] inline MaskOf<L> slab_test_in_lanes(const BvhNode& n, const int (&dir_neg)[3],
+                                                           const L (&origin)[3], const L (&inv)[3], double t_min,
+                                                           L t_max) {
+  L lo_t = L{} + t_min, hi_t = t_max;
+  const int order[3] = {2, 0, 1};
+  for (int a : order) {
+    const double lo = dir_neg[a] ? n.hi[a] : n.lo[a], hi = dir_neg[a] ? n.lo[a] : n.hi[a];
+    const L t0 = (lo - origin[a]) * inv[a];
+    const L t1 = RayBoxTest::widened((hi - origin[a]) * inv[a]);
+    lo_t = t0 > lo_t ? t0 : lo_t;
+    hi_t = t1 < hi_t ? t1 : hi_t;
+  }
+  return lo_t <= hi_t;
+}
+
 // Two rays' slab tests at once, a ray a lane, for rays whose directions have the same sign bits
 // on every axis (so that the walk visits children in one order for both). Each lane does
 // RayBoxTest::hits's operations in its order, so its answer is that ray's own.
@@ -163,16 +185,7 @@ struct RayPairBoxTest {
   }
   // Lane masks (all ones where that ray meets the box in [t_min, t_max[lane]]).
   PairMask hits(const BvhNode& n, double t_min, Pair t_max) const {
-    Pair lo_t = Pair{} + t_min, hi_t = t_max;
-    const int order[3] = {2, 0, 1};
-    for (int a : order) {
-      const double lo = dir_neg[a] ? n.hi[a] : n.lo[a], hi = dir_neg[a] ? n.lo[a] : n.hi[a];
-      const Pair t0 = (lo - origin[a]) * inv[a];
-      const Pair t1 = RayBoxTest::widened((hi - origin[a]) * inv[a]);
-      lo_t = t0 > lo_t ? t0 : lo_t;
-      hi_t = t1 < hi_t ? t1 : hi_t;
-    }
-    return lo_t <= hi_t;
+    return PairMask(slab_test_in_lanes(n, dir_neg, origin, inv, t_min, t_max));
   }
 };
 
@@ -238,12 +251,12 @@ struct RayPacketBoxTest {
 inline constexpr int kMaxPacketRays = 16;
 
 // The slab tests of a packet's rays (up to kMaxPacketRays, whose directions have the same sign
-// bits), four rays at a time in lanes (Lanes4, for code compiled for AVX2: renderer/lanes.h).
-// Each lane does RayBoxTest::hits's operations in its order (z, then x, then y), so its answer
-// is that ray's own; rays past the packet's count never meet a box.
+// bits), four rays at a time in lanes (slab_test_in_lanes on Lanes4, for code compiled for
+// AVX2: renderer/lanes.h), so each ray's answer is its own; rays past the packet's count never
+// meet a box.
 struct RayLanesBoxTest {
   static constexpr int kGroups = kMaxPacketRays / kLanes4;
-  Lanes4 origin[3][kGroups], inv[3][kGroups];
+  Lanes4 origin[kGroups][3], inv[kGroups][3];  // group g: rays 4g … 4g + 3
   int dir_neg[3];
   int count;
 
@@ -253,33 +266,19 @@ struct RayLanesBoxTest {
       for (int g = 0; g < kGroups; ++g) {
         const auto test = [&](int l) { return tests[4 * g + l < count ? 4 * g + l : 0]; };
         // Made in registers and stored whole (lanes.h: narrow stores read back wide stall).
-        origin[a][g] = Lanes4{test(0)->origin(a), test(1)->origin(a), test(2)->origin(a), test(3)->origin(a)};
-        inv[a][g] = Lanes4{test(0)->inverse(a), test(1)->inverse(a), test(2)->inverse(a), test(3)->inverse(a)};
+        origin[g][a] = Lanes4{test(0)->origin(a), test(1)->origin(a), test(2)->origin(a), test(3)->origin(a)};
+        inv[g][a] = Lanes4{test(0)->inverse(a), test(1)->inverse(a), test(2)->inverse(a), test(3)->inverse(a)};
       }
     }
   }
   // Bit l set where ray 4·group + l (< count) meets the node's box in [t_min, t_max[ray]]
   // (t_max: every ray's, kMaxPacketRays of them).
   [[gnu::always_inline]] unsigned hits(const BvhNode& n, int group, double t_min, const double* t_max) const {
-    Lanes4 lo_t = Lanes4{} + t_min, hi_t;
-    __builtin_memcpy(&hi_t, t_max + kLanes4 * group, sizeof hi_t);
-    const int order[3] = {2, 0, 1};
-    for (int a : order) {
-      const double lo = dir_neg[a] ? n.hi[a] : n.lo[a], hi = dir_neg[a] ? n.lo[a] : n.hi[a];
-      const Lanes4 t0 = (lo - origin[a][group]) * inv[a][group];
-      const Lanes4 t1 = widened((hi - origin[a][group]) * inv[a][group]);
-      lo_t = t0 > lo_t ? t0 : lo_t;
-      hi_t = t1 < hi_t ? t1 : hi_t;
-    }
-    const LaneMask4 met = lo_t <= hi_t;
-    const unsigned bits = lane_bits(met);
+    Lanes4 t_max4;
+    __builtin_memcpy(&t_max4, t_max + kLanes4 * group, sizeof t_max4);
+    const unsigned bits = lane_bits(slab_test_in_lanes(n, dir_neg, origin[group], inv[group], t_min, t_max4));
     const int real = count - kLanes4 * group;  // rays of this group within the packet
     return real >= kLanes4 ? bits : bits & ((1u << (real > 0 ? real : 0)) - 1);
-  }
-  // RayBoxTest::widened, a lane at a time.
-  [[gnu::always_inline]] static Lanes4 widened(Lanes4 t) {
-    const Lanes4 abs_t = std::bit_cast<Lanes4>(std::bit_cast<LaneMask4>(t) & 0x7fffffffffffffffL);
-    return t + abs_t * (4 * std::numeric_limits<double>::epsilon());
   }
 };
 
