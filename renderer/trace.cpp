@@ -210,11 +210,9 @@ template <class Items>
 // occluded_in_bvh with the light's cells: the subtrees of the ray's cell walked instead of the
 // whole tree, which gives the same answer (light_buffer.h).
 template <class Items>
-[[gnu::noinline]] bool occluded_in_cells(const Items& items, const Bvh& bvh, const LightBuffer& cells, const Ray& ray,
-                                         double t_min, double t_max, const ShadowOrigin& origin, OccluderHint* hint) {
-  const std::span<const std::int32_t> subtrees = cells.subtrees_for(ray, t_max);
-  // Most shadow rays meet nothing, and an empty cell tells so without the slab constants.
-  if (subtrees.empty() && (hint == nullptr || hint->at.node < 0)) return false;
+[[gnu::noinline]] bool occluded_in_cells(const Items& items, const Bvh& bvh, std::span<const std::int32_t> subtrees,
+                                         const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
+                                         OccluderHint* hint) {
   const RayBoxTest test(ray);
   if (hint_blocks(items, bvh, ray, test, t_min, t_max, origin, hint)) return true;
   BvhSlot at;
@@ -363,9 +361,21 @@ bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max
               OccluderHint* hint, const LightBuffer* cells) {
   if (occluded_unbounded(plan, ray, t_min, t_max, origin)) return true;
   if (plan.bvh.empty()) return false;
+  if (cells == nullptr)
+    return with_items(plan, [&](const auto& items) {
+      return occluded_in_bvh(items, plan.bvh, ray, t_min, t_max, origin, hint);
+    });
+  // Most shadow rays meet nothing, and an empty cell tells so here, before the walks' dispatch
+  // on the kind of items and without the slab constants; and without the hint, which cannot
+  // block a ray that no subtree of its cell can (light_buffer.h). The hint is forgotten, as the
+  // walk forgets it where the ray is lit.
+  const std::span<const std::int32_t> subtrees = cells->subtrees_for(ray, t_max);
+  if (subtrees.empty()) {
+    if (hint != nullptr) hint->at = {};
+    return false;
+  }
   return with_items(plan, [&](const auto& items) {
-    if (cells != nullptr) return occluded_in_cells(items, plan.bvh, *cells, ray, t_min, t_max, origin, hint);
-    return occluded_in_bvh(items, plan.bvh, ray, t_min, t_max, origin, hint);
+    return occluded_in_cells(items, plan.bvh, subtrees, ray, t_min, t_max, origin, hint);
   });
 }
 

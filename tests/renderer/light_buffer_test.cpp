@@ -151,6 +151,51 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
   EXPECT_GT(leaves_seen / 12, 10u);
 }
 
+// A shadow ray whose cell lists nothing is answered where the cell is looked up: a hint left by
+// an occluded ray (the place of an occluder in this tree) cannot block it, and is forgotten, as
+// the walk forgets it where a ray is lit. Answers as the whole tree's walk (the floor plane,
+// which no cell lists, still shadows what lies under it).
+TEST(LightBuffer, AnEmptyCellAnswersAtOnceAndForgetsTheHint) {
+  const Scene s = random_scene(3, 40, Vec3(0));
+  const RenderPlan plan = compile(s, s.output);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-6, 6);
+  int forgotten = 0, under_the_plane = 0;
+  for (const LightPlan& light : plan.lights) {
+    if (light.type != LightType::point || light.cells.empty()) continue;
+    const auto shadow_ray = [&](const Vec3& P, double& t_max) {
+      const Vec3 to_light = light.position - P;
+      t_max = glm::length(to_light) - plan.epsilon;
+      return Ray{P, to_light / glm::length(to_light)};
+    };
+    OccluderHint hint;  // the occluder of some shadow ray
+    for (int k = 0; k < 5000 && hint.at.node < 0; ++k) {
+      double t_max;
+      const Ray ray = shadow_ray(Vec3(u(rng), u(rng), u(rng)), t_max);
+      occluded(plan, ray, plan.epsilon, t_max, {}, &hint, &light.cells);
+    }
+    if (hint.at.node < 0) continue;
+    for (int k = 0; k < 3000; ++k) {
+      double t_max;
+      const Ray ray = shadow_ray(Vec3(u(rng), u(rng), u(rng)), t_max);
+      if (!(t_max > 0) || !light.cells.subtrees_for(ray, t_max).empty()) continue;
+      OccluderHint h = hint;
+      const bool walk = occluded(plan, ray, plan.epsilon, t_max, {});
+      ASSERT_EQ(occluded(plan, ray, plan.epsilon, t_max, {}, &h, &light.cells), walk);
+      if (walk) {  // by the plane: the hint is neither tried nor changed
+        EXPECT_EQ(h.at.node, hint.at.node);
+        ++under_the_plane;
+        continue;
+      }
+      EXPECT_EQ(h.at.node, -1);
+      EXPECT_EQ(h.answered, hint.answered);
+      ++forgotten;
+    }
+  }
+  EXPECT_GT(forgotten, 100);
+  EXPECT_GT(under_the_plane, 10);
+}
+
 // Every direction from the light through a point of a leaf's box (its corners, the middles of
 // its edges and faces, random points), or every line along a directional light through one,
 // looks up a cell that lists a subtree holding that leaf (the leaf, an ancestor, the root).
