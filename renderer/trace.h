@@ -56,7 +56,8 @@ struct OccluderHint {
 // walk, and then set to the occluder the walk finds, or to none when the ray is not occluded.
 // With `cells`, the light buffer of the light the ray runs straight at (its direction the unit
 // vector toward it): only the subtrees of the ray's cell are walked, which gives the same
-// answer (light_buffer.h).
+// answer (light_buffer.h); where the cell lists none, only the unbounded kinds are tested, and
+// the hint, which could not block the ray either, is set to none without being tried.
 bool occluded(const RenderPlan& plan, const Ray& ray, double t_min, double t_max, const ShadowOrigin& origin,
               OccluderHint* hint = nullptr, const LightBuffer* cells = nullptr);
 
