@@ -128,19 +128,22 @@ void store_in_leaf_order(RenderPlan& plan, const ItemRefs& refs, std::optional<P
 // side and 4 to 32 subtrees a cell trace field-87, spheres100 and growth-spheres-10000 within
 // 2 % of one another, 16 a side 10 % slower. Subtrees are cut at 4 cells (growth-spheres-10000
 // traced 4 % slower at 16, 8 % at 64), or at 64 where every item is a triangle (mesh-327k 5 %
-// faster than without light buffers, 1 % more than at 4). A tree of one leaf gains nothing
-// (sphere-plane), and has none.
+// faster than without light buffers, 1 % more than at 4). A tree of one leaf has them too: its
+// empty cells answer most shadow rays without the slab test of its box (sphere-plane and
+// growth-spheres-1 7–10 % faster), and 16 cells a side do it as well as 96 (sphere-plane traced
+// alike at 8 to 96), built in a tenth of a millisecond instead of two.
 void build_light_buffers(RenderPlan& plan, bool triangles_alone, WorkerPool* pool) {
   constexpr std::size_t kMaxCells = 1 << 20;      // cells of all lights together (4 MiB of offsets)
   constexpr int kSide = 96;                       // cells a face side, halved while kMaxCells is exceeded
+  constexpr int kOneLeafSide = 16;                // for a tree of one leaf (above)
   constexpr std::size_t kMaxEntriesPerCell = 16;  // a light's cells covered by subtrees, on average
-  if (plan.bvh.empty() || plan.bvh.nodes[0].count > 0) return;
+  if (plan.bvh.empty()) return;
   std::vector<LightPlan*> lights;
   for (LightPlan& l : plan.lights)
     if (l.shadows) lights.push_back(&l);
   if (lights.empty()) return;
   // A point light's cube has 6 faces of side², a directional light's plane (2·side)².
-  int side = kSide;
+  int side = plan.bvh.nodes[0].count > 0 ? kOneLeafSide : kSide;
   auto sizes_of = [&](const LightPlan& l) {
     const bool point = l.type == LightType::point;
     const int s = point ? side : 2 * side;

@@ -1,8 +1,9 @@
 // The light buffer (renderer/light_buffer.h) must give every shadow ray the tree walk's answer:
 // checked on random scenes (every bounded kind, transformed, at large coordinates, point lights
-// inside and at the corners of objects, directional lights, rays from far away), on rays that
-// graze box edges lying exactly on cell boundaries, and directly on the cells (every direction
-// through a leaf's box, or every line along a directional light, finds that leaf).
+// inside and at the corners of objects, directional lights, rays from far away; trees of one
+// leaf too), on rays that graze box edges lying exactly on cell boundaries, and directly on the
+// cells (every direction through a leaf's box, or every line along a directional light, finds
+// that leaf).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,11 +21,12 @@
 namespace phong {
 namespace {
 
-// A random scene of `n` objects of every bounded kind (some rotated) around `offset`, with
+// A random scene of `n` objects of every bounded kind (some rotated; the i-th of kind
+// (first_kind + i) % 6) around `offset`, with
 // point lights at random places, at the centre of the first box (inside it), at the corner of
 // the second box, right at the surface of the first sphere, and far away; and two directional
 // lights, one of them along an axis.
-Scene random_scene(std::uint64_t seed, int n, Vec3 offset) {
+Scene random_scene(std::uint64_t seed, int n, Vec3 offset, int first_kind = 0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-4, 4), size(0.05, 1.2), unit(-1, 1);
   Scene s;
@@ -35,7 +37,7 @@ Scene random_scene(std::uint64_t seed, int n, Vec3 offset) {
   for (int i = 0; i < n; ++i) {
     const Vec3 c = offset + Vec3(u(rng), u(rng), u(rng));
     const double r = size(rng);
-    switch (i % 6) {
+    switch ((first_kind + i) % 6) {
       case 0: spheres.push_back(test::add_sphere(s, c, r, m)); break;
       case 1: boxes.push_back(test::add_box(s, c - Vec3(r, 0.5 * r, r), c + Vec3(r, 0.7 * r, 0.3 * r), m)); break;
       case 2:
@@ -92,6 +94,23 @@ void expect_same_answer(const RenderPlan& plan, const LightPlan& light, const Li
   ++(walk ? tally.occluded : tally.lit);
 }
 
+// expect_same_answer for 400 free points anywhere around `offset`, and for the shadow rays that
+// leave 400 surface points (hit by rays from the camera's side) as shading sends them.
+void expect_free_and_surface_points_answer(const RenderPlan& plan, const LightPlan& light, const Vec3& offset,
+                                           std::mt19937_64& rng, Tally& tally) {
+  std::uniform_real_distribution<double> u(-6, 6), unit(-1, 1);
+  for (int i = 0; i < 400; ++i)
+    expect_same_answer(plan, light, light.cells, offset + Vec3(u(rng), u(rng), u(rng)), {}, tally, "free point");
+  for (int i = 0; i < 400; ++i) {
+    const Ray probe{offset + Vec3(u(rng), u(rng), 12), glm::normalize(Vec3(unit(rng), unit(rng), -1.5))};
+    const Hit hit = closest_hit(plan, probe, plan.epsilon);
+    if (!hit.found()) continue;
+    const Surface surface = surface_at(plan, probe, hit);
+    const Vec3 L = light.type == LightType::point ? glm::normalize(light.position - surface.point) : light.to_light;
+    expect_same_answer(plan, light, light.cells, surface.point, shadow_origin(hit, surface, L), tally, "surface point");
+  }
+}
+
 TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
   Tally tally;
   std::size_t listed = 0, cells_seen = 0, leaves_seen = 0;
@@ -103,19 +122,7 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
     std::uniform_real_distribution<double> u(-6, 6), unit(-1, 1);
     for (const LightPlan& light : plan.lights) {
       ASSERT_FALSE(light.cells.empty()) << "seed " << seed << ": a shadow-casting point light without cells";
-      // Free points anywhere around.
-      for (int i = 0; i < 400; ++i)
-        expect_same_answer(plan, light, light.cells, offset + Vec3(u(rng), u(rng), u(rng)), {}, tally, "free point");
-      // Surface points, shadow rays leaving them as shading sends them.
-      for (int i = 0; i < 400; ++i) {
-        const Ray probe{offset + Vec3(u(rng), u(rng), 12), glm::normalize(Vec3(unit(rng), unit(rng), -1.5))};
-        const Hit hit = closest_hit(plan, probe, plan.epsilon);
-        if (!hit.found()) continue;
-        const Surface surface = surface_at(plan, probe, hit);
-        const Vec3 L = light.type == LightType::point ? glm::normalize(light.position - surface.point) : light.to_light;
-        expect_same_answer(plan, light, light.cells, surface.point, shadow_origin(hit, surface, L), tally,
-                           "surface point");
-      }
+      expect_free_and_surface_points_answer(plan, light, offset, rng, tally);
       // Points on the lines from the light through the corners of every leaf's box, beyond it:
       // rays that graze the boxes' edges.
       for (const BvhNode& n : plan.bvh.nodes) {
@@ -149,6 +156,26 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
   EXPECT_GT(tally.lit, 5000);
   EXPECT_LT(static_cast<double>(listed) / static_cast<double>(cells_seen), 3.0);
   EXPECT_GT(leaves_seen / 12, 10u);
+}
+
+// A tree of one leaf (an object alone beside the floor plane) has cells too: most of its shadow
+// rays look up an empty cell and are answered there, without the slab test of the leaf's box.
+// Answers as the walk, for every bounded kind alone.
+TEST(LightBuffer, ATreeOfOneLeafHasCellsThatAnswerAsTheWalk) {
+  Tally tally;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const Vec3 offset = seed > 6 ? Vec3(-2e5, 1e5, 4e5) : Vec3(0);
+    const Scene s = random_scene(seed, 1, offset, static_cast<int>(seed % 6));
+    const RenderPlan plan = compile(s, s.output);
+    ASSERT_EQ(plan.bvh.nodes.size(), 1u) << "seed " << seed;
+    std::mt19937_64 rng(seed * 104729);
+    for (const LightPlan& light : plan.lights) {
+      ASSERT_FALSE(light.cells.empty()) << "seed " << seed << ": a one-leaf tree's light without cells";
+      expect_free_and_surface_points_answer(plan, light, offset, rng, tally);
+    }
+  }
+  EXPECT_GT(tally.occluded, 500);
+  EXPECT_GT(tally.lit, 5000);
 }
 
 // A shadow ray whose cell lists nothing is answered where the cell is looked up: a hint left by
