@@ -12,12 +12,13 @@ std::size_t ImageWriter::bytes_of(const ImageLayers& image) {
          sizeof(float);
 }
 
-ImageWriter::ImageWriter(std::size_t max_pending_bytes)
-    : max_pending_bytes_(max_pending_bytes), thread_([this](std::stop_token stop) { work(stop); }) {}
+ImageWriter::ImageWriter(std::size_t max_pending_bytes) : max_pending_bytes_(max_pending_bytes) {
+  for (int i = 0; i < kThreads; ++i) threads_.emplace_back([this](std::stop_token stop) { work(stop); });
+}
 
 ImageWriter::~ImageWriter() {
   finish();
-  thread_.request_stop();
+  for (std::jthread& t : threads_) t.request_stop();
 }
 
 void ImageWriter::submit(Job job) {
@@ -25,32 +26,40 @@ void ImageWriter::submit(Job job) {
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return pending_bytes_ == 0 || pending_bytes_ + bytes <= max_pending_bytes_; });
   pending_bytes_ += bytes;
-  queue_.push_back(std::move(job));
+  queue_.emplace_back(submitted_++, std::move(job));
   changed_.notify_all();
 }
 
 std::vector<ImageWriter::Result> ImageWriter::take_done() {
   std::lock_guard lock(mutex_);
-  return std::exchange(done_, {});
+  std::vector<Result> results;  // in submit order, up to the first image not yet written
+  for (auto it = done_.begin(); it != done_.end() && it->first == taken_; it = done_.erase(it), ++taken_)
+    results.push_back(std::move(it->second));
+  return results;
 }
 
 std::vector<ImageWriter::Result> ImageWriter::finish() {
   {
     std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return queue_.empty() && !writing_; });
+    draining_ = true;
+    changed_.notify_all();
+    changed_.wait(lock, [&] { return queue_.empty() && writing_ == 0; });
+    draining_ = false;
   }
   return take_done();
 }
 
 void ImageWriter::work(std::stop_token stop) {
   for (;;) {
+    std::uint64_t number;
     Job job;
     {
       std::unique_lock lock(mutex_);
-      if (!changed_.wait(lock, stop, [&] { return !queue_.empty(); })) return;
-      job = std::move(queue_.front());
+      if (!changed_.wait(lock, stop, [&] { return !queue_.empty() && (writing_ == 0 || draining_); })) return;
+      number = queue_.front().first;
+      job = std::move(queue_.front().second);
       queue_.pop_front();
-      writing_ = true;
+      ++writing_;
     }
     const std::size_t bytes = bytes_of(job.image);
     Result result;
@@ -61,9 +70,9 @@ void ImageWriter::work(std::stop_token stop) {
     }
     result.image = std::move(job.image);
     std::lock_guard lock(mutex_);
-    done_.push_back(std::move(result));
+    done_.emplace(number, std::move(result));
     pending_bytes_ -= bytes;
-    writing_ = false;
+    --writing_;
     changed_.notify_all();
   }
 }

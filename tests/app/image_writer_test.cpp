@@ -1,6 +1,7 @@
-// The batch's write-behind thread (app/image_writer.h): images are written in the order they
-// were handed over, on another thread, each result comes back once and in order, and no more
-// than the bound of images waits.
+// The batch's write-behind threads (app/image_writer.h): images are written in the order they
+// were handed over, on other threads, one at a time while renders may still come and
+// ImageWriter::kThreads at a time once finish() is called; each result comes back once and in
+// submit order, and no more than the bound of images waits.
 #include "app/image_writer.h"
 
 #include <atomic>
@@ -52,6 +53,65 @@ TEST(ImageWriter, WritesInOrderOnItsOwnThreadAndReturnsEachResultOnce) {
   }
   EXPECT_EQ(on_caller, 0);
   EXPECT_TRUE(writer.finish().empty());
+}
+
+// The most images being written at once, as the writes count themselves in and out.
+struct Concurrency {
+  std::atomic<int> writing{0}, most{0};
+  void enter() {
+    const int now = ++writing;
+    for (int m = most; m < now && !most.compare_exchange_weak(m, now);) {}
+  }
+};
+
+// While renders may still come, one image is written at a time: a second waits, though a
+// thread is free.
+TEST(ImageWriter, WritesOneImageAtATimeBeforeFinish) {
+  ImageWriter writer;
+  Concurrency c;
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  const auto held = [&c, released] {
+    c.enter();
+    released.wait();
+    --c.writing;
+  };
+  writer.submit(job(10, "first", held));
+  writer.submit(job(10, "second", held));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(c.most, 1) << "a second image was written while renders could still come";
+  release.set_value();
+  const std::vector<ImageWriter::Result> results = writer.finish();
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].figures.path, "first");
+  EXPECT_EQ(results[1].figures.path, "second");
+}
+
+// Once finish() is called, the images still waiting are written at once; the results still
+// come back in submit order when a later image is written first.
+TEST(ImageWriter, FinishWritesTheWaitingImagesAtOnceAndKeepsTheirOrder) {
+  ASSERT_GE(ImageWriter::kThreads, 2);
+  ImageWriter writer;
+  Concurrency c;
+  std::atomic<bool> fast_done{false};
+  const auto together = [&c](bool slow) {
+    c.enter();
+    // Wait (up to 2 s) for the other image's write to start beside this one.
+    for (int i = 0; i < 400 && c.most < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (slow) std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the later one ends first
+    --c.writing;
+  };
+  writer.submit(job(10, "slow", [&] { together(true); }));
+  writer.submit(job(10, "fast", [&] {
+    together(false);
+    fast_done = true;
+  }));
+  const std::vector<ImageWriter::Result> results = writer.finish();
+  EXPECT_EQ(c.most, 2) << "finish() wrote the waiting images one at a time";
+  EXPECT_TRUE(fast_done);
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].figures.path, "slow");
+  EXPECT_EQ(results[1].figures.path, "fast");
 }
 
 TEST(ImageWriter, SubmitWaitsWhileTheWaitingImagesHoldTheBound) {
