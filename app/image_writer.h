@@ -1,11 +1,11 @@
 // `phong render` writes a batch's images behind its renders: each finished image goes to the
 // writer, whose threads write the images one at a time while the next image loads, builds and
-// traces, and hand back the results in the order the images were rendered. At the start of a run the
-// writer also takes the wait for OpenImageIO (image/image_library.h), so the first images of
-// a batch trace while it loads instead of waiting with their pixels done. Once the last image
-// is handed over (finish()), the images still waiting are written kThreads at a time. Images
-// waiting to be written hold memory, so at most `max_pending_bytes` of them wait (one always
-// may, however big); a render past that waits.
+// traces, and hand back the results in the order the images were rendered. At the start of a
+// run the writer also takes the wait for OpenImageIO (image/image_library.h), so the first
+// images of a batch trace while it loads instead of waiting with their pixels done. Once the
+// last image is handed over (finish()), the images still waiting are written kThreads at a
+// time. Images waiting to be written hold memory, so at most `max_pending_bytes` of them wait
+// (one always may, however big); a render past that waits.
 //
 // Nothing is printed from the writer's threads: the render loop takes the results (errors,
 // --stats figures) in order and reports them between images, so lines never interleave with
