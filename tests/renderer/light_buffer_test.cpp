@@ -21,11 +21,10 @@
 namespace phong {
 namespace {
 
-// A random scene of `n` objects of every bounded kind (some rotated; the i-th of kind
-// (first_kind + i) % 6) around `offset`, with
-// point lights at random places, at the centre of the first box (inside it), at the corner of
-// the second box, right at the surface of the first sphere, and far away; and two directional
-// lights, one of them along an axis.
+// A random scene of `n` objects of every bounded kind (some rotated; object i of kind
+// (first_kind + i) % 6) around `offset`, with point lights at random places, at the centre of
+// the first box (inside it), at the corner of the second box, right at the surface of the first
+// sphere, and far away; and two directional lights, one of them along an axis.
 Scene random_scene(std::uint64_t seed, int n, Vec3 offset, int first_kind = 0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-4, 4), size(0.05, 1.2), unit(-1, 1);
@@ -119,7 +118,7 @@ TEST(LightBuffer, ShadowRaysAnswerAsTheTreeWalk) {
     const Scene s = random_scene(seed, 24 + static_cast<int>(seed) * 8, offset);
     const RenderPlan plan = compile(s, s.output);
     std::mt19937_64 rng(seed * 7919);
-    std::uniform_real_distribution<double> u(-6, 6), unit(-1, 1);
+    std::uniform_real_distribution<double> unit(-1, 1);
     for (const LightPlan& light : plan.lights) {
       ASSERT_FALSE(light.cells.empty()) << "seed " << seed << ": a shadow-casting point light without cells";
       expect_free_and_surface_points_answer(plan, light, offset, rng, tally);
