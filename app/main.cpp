@@ -125,6 +125,26 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
   const std::size_t pixels = crop ? static_cast<std::size_t>(crop->width()) * static_cast<std::size_t>(crop->height())
                                   : static_cast<std::size_t>(output.width) * static_cast<std::size_t>(output.height);
   if (spare.color.capacity() < 3 * pixels || (args.layers && spare.depth.capacity() < pixels)) spare = {};
+  const phong::WriteOptions options{.bits = args.bits, .layers = args.layers, .identity = identity};
+  // An image that cannot be written is not traced: its folder is checked now, its format and
+  // options as soon as OpenImageIO has loaded (now, or by the first render thread to finish a
+  // tile after the load, which then stops the render).
+  if (const phong::Diagnostics e = phong::render_output_folder_problem(path); !e.empty()) {
+    report(e);
+    return false;
+  }
+  std::atomic<bool> output_checked{false}, stop{false};
+  phong::Diagnostics refused;  // written once, by whoever checks first
+  const auto check_output = [&] {
+    if (output_checked.exchange(true)) return;
+    refused = phong::render_output_problem(path, options, args.io);
+    if (!refused.empty()) stop = true;
+  };
+  if (phong::image_library_loaded()) check_output();
+  if (!refused.empty()) {
+    report(refused);
+    return false;
+  }
   const auto t1 = Clock::now();
   phong::ImageWriter::Job job;
   phong::RenderFigures figures;
@@ -133,7 +153,7 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
     if (place.total > 1) c.push_back({"images", place.done, place.total});
     return c;
   };
-  std::atomic<int> tiles{0};  // set by the render threads
+  std::atomic<int> tiles{0}, tiles_done{0};  // set by the render threads
   try {
     const phong::RenderPlan plan =
         last ? phong::compile(std::move(scene), output, {.pool = &pool}) : phong::compile(scene, output, {.pool = &pool});
@@ -143,11 +163,23 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
     job.image = phong::render(plan, {.layers = args.layers,
                                      .pool = &pool,
                                      .crop = crop,
-                                     .tile_done = [&](int done, int total) {
-                                       tiles = total;
-                                       progress.update(counts(done, total));
-                                     }},
+                                     .tile_done =
+                                         [&](int done, int total) {
+                                           tiles = total;
+                                           tiles_done = std::max(tiles_done.load(), done);
+                                           if (!output_checked.load(std::memory_order_relaxed) &&
+                                               phong::image_library_loaded())
+                                             check_output();
+                                           progress.update(counts(done, total));
+                                         },
+                                     .stop = &stop},
                               std::move(spare));
+    if (!refused.empty()) {  // the threads are done: `refused` is as the checking one left it
+      progress.finish(counts(tiles_done, tiles));  // how far it got
+      report(refused);
+      spare = std::move(job.image);
+      return false;
+    }
     figures = {scene_file, path, plan.width, plan.height, plan.samples, phong::stats_of(plan), load_s, build_s,
                seconds_since(t2)};
     ++place.done;
@@ -161,8 +193,7 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
     report({{scene_file, e.what()}});
     return false;
   }
-  job.write = [figures, path, options = phong::WriteOptions{.bits = args.bits, .layers = args.layers, .identity = identity},
-               io = args.io](const phong::ImageLayers& image) mutable {
+  job.write = [figures, path, options, io = args.io](const phong::ImageLayers& image) mutable {
     const auto waited = Clock::now();
     phong::Diagnostics errors = phong::image_library_ready();
     figures.wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)

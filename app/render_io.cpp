@@ -14,6 +14,7 @@
 #include "app/json_text.h"
 #include "image/image_library.h"
 #include "renderer/render_plan.h"
+#include "scene/file_io.h"
 #include "scene/obj_loader.h"
 #include "scene/text.h"
 
@@ -90,6 +91,17 @@ Diagnostics write_render_output(const ImageLayers& image, const std::string& pat
   if (written != bytes.size() || std::fflush(stdout) != 0)
     return {{"standard output", std::string("cannot write: ") + std::strerror(errno)}};
   return {};
+}
+
+Diagnostics render_output_folder_problem(const std::string& path) {
+  return path == kStandardStream ? Diagnostics{} : folder_problem(path);
+}
+
+Diagnostics render_output_problem(const std::string& path, WriteOptions options, const RenderIo& io) {
+  if (Diagnostics missing = image_library_ready(); !missing.empty()) return missing;
+  options.compression = io.compression;
+  if (path != kStandardStream) return check_image_output(path, options);
+  return check_image_encoding(io.format, options, "standard output");
 }
 
 void print_render_stats(const RenderFigures& f, bool json) {

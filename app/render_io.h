@@ -49,6 +49,14 @@ std::string image_identity(std::uint64_t text_hash, const Output& output);
 Diagnostics write_render_output(const ImageLayers& image, const std::string& path, WriteOptions options,
                                 const RenderIo& io);
 
+// What write_render_output would refuse before looking at a pixel, asked before the render so
+// that an image that cannot be written is not traced first: the output's folder
+// (folder_problem; nothing for `-`), which needs no OpenImageIO; and, once OpenImageIO has
+// loaded (this waits for it), the format and the options for it (check_image_output,
+// check_image_encoding), or the load's own failure.
+Diagnostics render_output_folder_problem(const std::string& path);
+Diagnostics render_output_problem(const std::string& path, WriteOptions options, const RenderIo& io);
+
 // One image's --stats figures.
 struct RenderFigures {
   std::string scene, path;

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <future>
@@ -80,6 +81,8 @@ Diagnostics image_library_ready() {
   return {};
 }
 
+bool image_library_loaded() { return loading().wait_for(std::chrono::seconds(0)) == std::future_status::ready; }
+
 std::filesystem::path loaded_image_module() {
   const Loaded& loaded = loading().get();
   return loaded.functions != nullptr ? loaded.path : std::filesystem::path();
@@ -101,6 +104,14 @@ ErrorStats compare_images(const ImageData& a, const ImageData& b, std::span<cons
 Diagnostics encode_image(const ImageLayers& image, const std::string& format, const WriteOptions& options,
                          std::vector<unsigned char>& bytes, const std::string& where) {
   return functions().encode_image(image, format, options, bytes, where);
+}
+
+Diagnostics check_image_output(const std::filesystem::path& path, const WriteOptions& options) {
+  return functions().check_image_output(path, options);
+}
+
+Diagnostics check_image_encoding(const std::string& format, const WriteOptions& options, const std::string& where) {
+  return functions().check_image_encoding(format, options, where);
 }
 
 ImageLibraryVersion image_library_version() { return functions().image_library_version(); }

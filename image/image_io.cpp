@@ -63,32 +63,57 @@ struct Prepared {
   const float* pixels = nullptr;
 };
 
+// The file format's writer and sample type for `name`, whose extension `ext` (lower case, with
+// the dot) picks the format, once the options are known to suit that format: everything a
+// write can refuse before it looks at a pixel (check_image_output, prepare).
+struct Writer {
+  std::unique_ptr<OIIO::ImageOutput> out;
+  OIIO::TypeDesc format;
+  bool exr = false;
+  std::string compression;
+};
+
+Diagnostics open_writer(const std::string& name, const std::string& ext, const WriteOptions& options,
+                        const std::string& where, Writer& w) {
+  w.exr = ext == ".exr";
+  if (options.layers && !w.exr) return {{where, "--layers needs an OpenEXR output (.exr), got \"" + ext + "\""}};
+  if (!options.compression.empty() && !w.exr)
+    return {{where, "--compression applies to OpenEXR output (.exr) only, got \"" + ext + "\""}};
+  w.compression = options.compression.empty() ? std::string(kDefaultExrCompression) : options.compression;
+  if (std::find(kExrCompressions.begin(), kExrCompressions.end(), w.compression) == kExrCompressions.end())
+    return {{where, "unknown EXR compression \"" + w.compression + "\""}};
+
+  w.out = OIIO::ImageOutput::create(name);
+  if (!w.out) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
+  const bool float_format = w.exr || ext == ".hdr" || ext == ".pfm";
+  int bits = options.bits;
+  if (bits == 0) bits = float_format ? 32 : 8;
+  if (bits != 8 && bits != 16 && bits != 32) return {{where, "--bits must be 8, 16 or 32, got " + std::to_string(bits)}};
+  w.format = bits == 8 ? OIIO::TypeDesc::UINT8 : bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
+  if (w.exr && bits == 16) w.format = OIIO::TypeDesc::HALF;
+  if (float_format && bits == 8) return {{where, ext + " stores floating point: use --bits 16 (half, EXR only) or 32"}};
+  return {};
+}
+
+// encode_image's format as an extension: "png" or ".png" → ".png".
+std::string encoding_extension(const std::string& format) {
+  return lower_extension("stdout." + (format.starts_with(".") ? format.substr(1) : format));
+}
+
 // `name` picks the format by its extension `ext` (lower case, with the dot); `proxy`, if
 // given, receives the bytes instead of a file.
 Diagnostics prepare(const ImageLayers& image, const std::string& name, const std::string& ext,
                     const WriteOptions& options, const std::string& where, OIIO::Filesystem::IOProxy* proxy,
                     Prepared& p) {
-  const bool exr = ext == ".exr";
-  if (options.layers && !exr) return {{where, "--layers needs an OpenEXR output (.exr), got \"" + ext + "\""}};
+  Writer w;
+  if (Diagnostics e = open_writer(name, ext, options, where, w); !e.empty()) return e;
   if (options.layers && !image.has_layers()) return {{where, "the render holds no layers"}};
-  if (!options.compression.empty() && !exr)
-    return {{where, "--compression applies to OpenEXR output (.exr) only, got \"" + ext + "\""}};
-  const std::string compression =
-      options.compression.empty() ? std::string(kDefaultExrCompression) : options.compression;
-  if (std::find(kExrCompressions.begin(), kExrCompressions.end(), compression) == kExrCompressions.end())
-    return {{where, "unknown EXR compression \"" + compression + "\""}};
-
-  p.out = OIIO::ImageOutput::create(name);
-  if (!p.out) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
+  p.out = std::move(w.out);
   if (proxy != nullptr && !p.out->set_ioproxy(proxy))
     return {{where, std::string("OpenImageIO's ") + p.out->format_name() + " writer cannot write to memory"}};
-  const bool float_format = exr || ext == ".hdr" || ext == ".pfm";
-  int bits = options.bits;
-  if (bits == 0) bits = float_format ? 32 : 8;
-  if (bits != 8 && bits != 16 && bits != 32) return {{where, "--bits must be 8, 16 or 32, got " + std::to_string(bits)}};
-  OIIO::TypeDesc format = bits == 8 ? OIIO::TypeDesc::UINT8 : bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
-  if (exr && bits == 16) format = OIIO::TypeDesc::HALF;
-  if (float_format && bits == 8) return {{where, ext + " stores floating point: use --bits 16 (half, EXR only) or 32"}};
+  const bool exr = w.exr;
+  const OIIO::TypeDesc format = w.format;
+  const std::string& compression = w.compression;
   const bool srgb = format == OIIO::TypeDesc::UINT8;  // 8-bit files are display-encoded
   const bool convert_to_srgb = srgb && !options.display_encoded;
 
@@ -174,19 +199,30 @@ Diagnostics write_prepared(Prepared& p, const std::string& target, const std::st
 
 }  // namespace
 
+Diagnostics check_image_output(const fs::path& path, const WriteOptions& options) {
+  const std::string where = path.string();
+  Writer w;
+  if (Diagnostics e = open_writer(where, lower_extension(path), options, where, w); !e.empty()) return e;
+  return folder_problem(path);
+}
+
+Diagnostics check_image_encoding(const std::string& format, const WriteOptions& options, const std::string& where) {
+  const std::string ext = encoding_extension(format);
+  Writer w;
+  return open_writer("stdout" + ext, ext, options, where, w);
+}
+
 Diagnostics write_image(const ImageLayers& image, const fs::path& path, const WriteOptions& options) {
   const std::string where = path.string();
-  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  std::error_code folder_error;
   Prepared p;
   if (Diagnostics e = prepare(image, where, lower_extension(path), options, where, nullptr, p); !e.empty()) return e;
-  if (!fs::is_directory(folder, folder_error)) return {{where, "cannot write: no folder " + folder.string()}};
+  if (Diagnostics e = folder_problem(path); !e.empty()) return e;
   return replace_file({path, [&](const fs::path& temporary) { return write_prepared(p, temporary.string(), where); }});
 }
 
 Diagnostics encode_image(const ImageLayers& image, const std::string& format, const WriteOptions& options,
                          std::vector<unsigned char>& bytes, const std::string& where) {
-  const std::string ext = lower_extension("stdout." + (format.starts_with(".") ? format.substr(1) : format));  // "png" or ".png"
+  const std::string ext = encoding_extension(format);
   const std::string name = "stdout" + ext;
   bytes.clear();
   const auto probe = OIIO::ImageOutput::create(name);

@@ -60,6 +60,13 @@ inline std::vector<ImageChannel> image_channels(bool layers) {
 // bytes, so golden files can be compared by hash.
 Diagnostics write_image(const ImageLayers& image, const std::filesystem::path& path, const WriteOptions& options);
 
+// What write_image(path) or encode_image(format) would refuse before looking at a pixel (the
+// format for the extension, the options for that format, and for a file its folder:
+// folder_problem, scene/file_io.h), with the messages they give: asked before a render, so
+// that an image that cannot be written is not traced first.
+Diagnostics check_image_output(const std::filesystem::path& path, const WriteOptions& options);
+Diagnostics check_image_encoding(const std::string& format, const WriteOptions& options, const std::string& where);
+
 // The same file's bytes in memory, for standard output: `format` is an extension without its
 // dot ("png", "exr", "tif", …). Refused, naming the format, where OpenImageIO's writer for it
 // needs a real file (no "ioproxy" support). `where` names the output in messages.

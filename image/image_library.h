@@ -30,6 +30,8 @@ struct ImageFunctions {
   Diagnostics (*encode_image)(const ImageLayers&, const std::string&, const WriteOptions&, std::vector<unsigned char>&,
                               const std::string&);
   ImageLibraryVersion (*image_library_version)();
+  Diagnostics (*check_image_output)(const std::filesystem::path&, const WriteOptions&);
+  Diagnostics (*check_image_encoding)(const std::string&, const WriteOptions&, const std::string&);
 };
 
 // The module's one exported symbol.
@@ -50,5 +52,7 @@ std::filesystem::path loaded_image_module();
 // image_library_ready() before the first of them to turn a failed load into a diagnostic.
 void start_loading_image_library();
 Diagnostics image_library_ready();
+// Whether the load has finished (either way), without waiting for it.
+bool image_library_loaded();
 
 }  // namespace phong

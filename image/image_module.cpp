@@ -4,8 +4,9 @@
 namespace phong {
 
 extern "C" __attribute__((visibility("default"))) const ImageFunctions* phong_image_functions() {
-  static const ImageFunctions functions{&write_image,    &read_image,    &compare_images,       &box_downsample,
-                                        &write_heatmap, &encode_image, &image_library_version};
+  static const ImageFunctions functions{&write_image,          &read_image,         &compare_images,
+                                        &box_downsample,       &write_heatmap,      &encode_image,
+                                        &image_library_version, &check_image_output, &check_image_encoding};
   return &functions;
 }
 

@@ -432,7 +432,8 @@ ImageLayers render(const RenderPlan& plan, const RenderSettings& settings, Image
   std::atomic<int> next{0}, done{0};
   const std::function<void()> work = [&] {
     Renderer::ThreadState scratch(plan);  // this thread's, for this render
-    for (int tile = next++; tile < tiles; tile = next++) {
+    const auto stopped = [stop = settings.stop] { return stop != nullptr && stop->load(std::memory_order_relaxed); };
+    for (int tile = next++; tile < tiles && !stopped(); tile = next++) {
       renderer.render_tile(tile, scratch);
       if (settings.tile_done) settings.tile_done(++done, tiles);
     }

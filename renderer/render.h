@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -44,6 +45,9 @@ struct RenderSettings {
   // Called after each finished tile by the thread that rendered it (so from several threads at
   // once), with the tiles finished so far and the total: for progress reports. Must be cheap.
   std::function<void(int done, int total)> tile_done = {};
+  // Set (by any thread) to stop the render: no tile is begun after the threads see it, and the
+  // image is then incomplete, for the caller to discard.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // All float, row 0 at the top, channels interleaved. `color` is always filled; the others

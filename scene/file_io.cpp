@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <random>
 
@@ -37,6 +39,19 @@ FileWrite text_file(fs::path path, const std::string& text, bool executable) {
   };
   f.path = std::move(path);
   return f;
+}
+
+Diagnostics folder_problem(const fs::path& path) {
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  const fs::file_status status = fs::status(folder, ec);
+  const std::string where = path.string();
+  if (!fs::exists(status)) return {{where, "cannot write: no folder " + folder.string()}};
+  if (!fs::is_directory(status)) return {{where, "cannot write: " + folder.string() + " is not a folder"}};
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    return {{where, "cannot write: no new file can be made in " + folder.string() + " (" + std::strerror(errno) + ")"}};
+  if (fs::is_directory(path, ec)) return {{where, "cannot write: " + where + " is a folder"}};
+  return {};
 }
 
 Diagnostics replace_files(const std::vector<FileWrite>& files) {

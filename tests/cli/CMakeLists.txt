@@ -1,6 +1,7 @@
 # The command line end to end (exit codes, messages, files), through tests/cli/cli_test.sh.
 foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_output
-        syntax_error_has_line_and_column unwritable_output_is_an_error full_disk_keeps_existing_output
+        syntax_error_has_line_and_column unwritable_output_is_an_error unwritable_output_is_refused_before_the_render
+        full_disk_keeps_existing_output
         export_pov_writes_sdl_command_and_report batch_renders_every_scene_at_every_size
         batch_output_pattern_errors batch_reports_bad_scene_and_renders_the_rest batch_write_failure_is_reported_and_the_rest_written
         batch_never_overwrites_its_own_image

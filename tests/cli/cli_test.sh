@@ -37,6 +37,30 @@ case $case in
     "$phong" render "$src/scenes/01-ambient.json" -o "$work/no/such/dir/o.png" --width 8 --height 8 2> "$work/err" && fail "exit 0"
     grep -q "error: cannot write" "$work/err" || fail "message: $(cat "$work/err")"
     ;;
+  unwritable_output_is_refused_before_the_render)
+    # At 4096×4096 with 64×64 samples a render takes hours on two cores: each of these outputs
+    # must be refused before it (its folder) or within a tile of OpenImageIO's load (its format,
+    # its options for that format), not after it. `timeout` exits 124 if phong rendered on.
+    touch "$work/file"
+    mkdir "$work/folder.png"
+    while IFS='|' read -r target options message; do
+      # shellcheck disable=SC2086  # the options are words
+      timeout 120 "$phong" render "$src/scenes/05-all-terms.json" -o "$target" --size 4096x4096 --samples 64 $options \
+        2> "$work/err"
+      code=$?
+      [ $code -ne 124 ] || fail "$target $options: rendered on instead of refusing the output"
+      [ $code -eq 1 ] || fail "$target $options: exit $code, expected 1: $(cat "$work/err")"
+      grep -qF "$target: error: $message" "$work/err" || fail "$target $options: message: $(cat "$work/err")"
+    done <<TARGETS
+$work/no/such/dir/o.png||cannot write: no folder $work/no/such/dir
+$work/file/o.png||cannot write: $work/file is not a folder
+$work/folder.png||cannot write: $work/folder.png is a folder
+$work/o.nosuchformat||no image format for extension ".nosuchformat"
+$work/o.png|--layers|--layers needs an OpenEXR output (.exr), got ".png"
+$work/o.exr|--bits 8|.exr stores floating point
+TARGETS
+    [ "$(ls -A "$work" | sort | tr '\n' ' ')" = "err file folder.png " ] || fail "stray files: $(ls -A "$work")"
+    ;;
   full_disk_keeps_existing_output)
     # A 64 KiB tmpfs holds the old image; the new one (256×256 float EXR, 768 KiB) cannot fit.
     mkdir "$work/disk"

@@ -163,5 +163,46 @@ TEST_F(ImageIo, UnknownExtensionIsAnError) {
   EXPECT_EQ(files_in_dir(), 0u);
 }
 
+// check_image_output refuses, before any pixel, what write_image would, with write_image's
+// message; and accepts what it writes. check_image_encoding likewise for encode_image.
+TEST_F(ImageIo, TheChecksBeforeARenderRefuseWhatTheWriteWould) {
+  ImageLayers im = row({0.5f});
+  im.ambient = im.diffuse = im.specular = im.normal = im.color;
+  im.depth = im.id = {1.0f};
+  const std::vector<std::pair<fs::path, WriteOptions>> refused = {
+      {dir_ / "x.nosuchformat", {}},
+      {dir_ / "l.png", {.layers = true}},
+      {dir_ / "c.png", {.compression = "zip"}},
+      {dir_ / "u.exr", {.compression = "nosuch"}},
+      {dir_ / "b.png", {.bits = 12}},
+      {dir_ / "f.exr", {.bits = 8}},
+      {dir_ / "no" / "x.png", {}},
+  };
+  for (const auto& [path, options] : refused) {
+    const Diagnostics checked = check_image_output(path, options);
+    const Diagnostics written = write_image(im, path, options);
+    ASSERT_EQ(checked.size(), 1u) << path;
+    ASSERT_EQ(written.size(), 1u) << path;
+    EXPECT_EQ(checked[0].location, written[0].location);
+    EXPECT_EQ(checked[0].message, written[0].message);
+  }
+  EXPECT_EQ(files_in_dir(), 0u);
+  for (const auto& [path, options] : std::vector<std::pair<fs::path, WriteOptions>>{
+           {dir_ / "a.png", {}}, {dir_ / "a.exr", {.layers = true}}, {dir_ / "h.exr", {.bits = 16, .compression = "zip"}}}) {
+    EXPECT_TRUE(check_image_output(path, options).empty()) << path;
+    EXPECT_TRUE(write_image(im, path, options).empty()) << path;
+  }
+  std::vector<unsigned char> bytes;
+  for (const auto& [format, options] : std::vector<std::pair<std::string, WriteOptions>>{
+           {"nosuchformat", {}}, {"png", {.layers = true}}, {".tif", {.compression = "zip"}}}) {
+    const Diagnostics checked = check_image_encoding(format, options, "standard output");
+    const Diagnostics encoded = encode_image(im, format, options, bytes, "standard output");
+    ASSERT_EQ(checked.size(), 1u) << format;
+    ASSERT_EQ(encoded.size(), 1u) << format;
+    EXPECT_EQ(checked[0].message, encoded[0].message);
+  }
+  EXPECT_TRUE(check_image_encoding("png", {}, "standard output").empty());
+}
+
 }  // namespace
 }  // namespace phong

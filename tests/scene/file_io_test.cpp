@@ -94,5 +94,31 @@ TEST(ReplaceFiles, TheTemporaryKeepsTheTargetsExtensionAndFolder) {
   fs::remove_all(dir);
 }
 
+// folder_problem: what the folders alone decide, for a file in one, in a relative name, in
+// place of a folder and in a folder this process may not write (the last only where it is not root, whom access()
+// lets write anywhere but on a read-only file system).
+TEST(FolderProblem, NamesAMissingFolderAFileInItsPlaceATargetThatIsAFolderAndAFolderNotWritable) {
+  const fs::path dir = fresh_dir("folder");
+  EXPECT_TRUE(folder_problem(dir / "a.png").empty());
+  EXPECT_TRUE(folder_problem("a.png").empty());  // the current folder
+  const auto message = [](const fs::path& p) {
+    const Diagnostics e = folder_problem(p);
+    EXPECT_EQ(e.size(), 1u);
+    if (e.size() == 1) EXPECT_EQ(e[0].location, p.string());
+    return e.empty() ? std::string() : e[0].message;
+  };
+  EXPECT_EQ(message(dir / "no" / "a.png"), "cannot write: no folder " + (dir / "no").string());
+  std::ofstream(dir / "file") << "x";
+  EXPECT_EQ(message(dir / "file" / "a.png"), "cannot write: " + (dir / "file").string() + " is not a folder");
+  EXPECT_EQ(message(dir), "cannot write: " + dir.string() + " is a folder");
+  fs::create_directory(dir / "locked");
+  fs::permissions(dir / "locked", fs::perms::owner_read | fs::perms::owner_exec);
+  if (::geteuid() != 0)
+    EXPECT_EQ(message(dir / "locked" / "a.png"),
+              "cannot write: no new file can be made in " + (dir / "locked").string() + " (Permission denied)");
+  fs::permissions(dir / "locked", fs::perms::owner_all);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace phong
