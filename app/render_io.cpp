@@ -157,12 +157,18 @@ void print_render_stats(const RenderFigures& f, bool json) {
 }
 
 void print_batch_stats(int images, int failed, double seconds, bool json) {
-  const double per_image = seconds / std::max(images, 1);
+  const double per_image = images > 0 ? seconds / images : 0;
   if (json) {
     using json_text::Json;
-    const Json object = Json::Object{
-        {"images_written", images}, {"failed", failed}, {"total_s", seconds}, {"per_image_s", per_image}};
+    const Json object = Json::Object{{"images_written", images},
+                                     {"failed", failed},
+                                     {"total_s", seconds},
+                                     {"per_image_s", images > 0 ? Json(per_image) : Json(nullptr)}};
     std::fprintf(stderr, "%s\n", json_text::to_text(object, true).c_str());
+    return;
+  }
+  if (images == 0) {
+    std::fprintf(stderr, "phong: 0 images written, %d failed, %.4f s in all\n", failed, seconds);
     return;
   }
   std::fprintf(stderr, "phong: %d images written, %d failed, %.4f s in all (%.4f s per image)\n", images, failed,

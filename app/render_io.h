@@ -66,7 +66,8 @@ struct RenderFigures {
 };
 // Two lines of text, or one JSON object on one line (docs in the README), on stderr.
 void print_render_stats(const RenderFigures& figures, bool json);
-// A batch's closing line: images written, failed, seconds in all and per image.
+// A batch's closing line: images written, failed, seconds in all and per image written (none
+// when none was written: JSON null).
 void print_batch_stats(int images, int failed, double seconds, bool json);
 
 }  // namespace phong

@@ -840,7 +840,20 @@ import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1])]
 assert len(lines) == 3 and [l["width"] for l in lines[:2]] == [16, 16], lines
 assert lines[2]["images_written"] == 2 and lines[2]["failed"] == 0 and lines[2]["total_s"] > 0, lines[2]
+assert abs(lines[2]["per_image_s"] - lines[2]["total_s"] / 2) < 1e-9, lines[2]
 ' "$work/batch" || fail "batch: $(cat "$work/batch")"
+    # No image written: no time per image (null), and the text line says none.
+    printf '{ "format": "phong-scene", "version": 2 }' > "$work/bad.json"
+    "$phong" render "$work/bad.json" "$work/bad.json" -o "$work/{scene}.png" --stats --json 2> "$work/none"
+    [ $? -eq 1 ] || fail "batch of bad scenes: exit code"
+    python3 -c '
+import json, sys
+last = json.loads(open(sys.argv[1]).read().splitlines()[-1])
+assert last["images_written"] == 0 and last["failed"] == 2 and last["per_image_s"] is None, last
+' "$work/none" || fail "none written: $(cat "$work/none")"
+    "$phong" render "$work/bad.json" "$work/bad.json" -o "$work/{scene}.png" --stats 2> "$work/none"
+    tail -n 1 "$work/none" | grep -qE "^phong: 0 images written, 2 failed, [0-9.]+ s in all$" ||
+      fail "none written: $(cat "$work/none")"
     "$phong" render "$scene" -o "$work/b.png" --json 2> "$work/err"
     [ $? -eq 1 ] || fail "--json without --stats: exit code"
     grep -qF -- "--json requires --stats" "$work/err" || fail "message: $(cat "$work/err")"
