@@ -188,6 +188,10 @@ class Renderer {
         if (plan_.shade_lanes) {  // a row at a time, while its rays are in the nearest cache
           if (!plan_.shadow_packets) surfaces_of_rays(scratch, begin, begin + block.row_rays);
           shade_rays(scratch, begin, begin + block.row_rays);
+          if (n == 1 && !settings_.layers) {
+            colours_of_row(x0, x1, j, begin, scratch);
+            continue;
+          }
           pixels_of_row(x0, x1, j, begin, scratch, [&](std::size_t e) {
             return TracedSample{scratch.rays[e].ray, scratch.hits[e], &scratch.surfaces[e], nullptr, &scratch.shaded,
                                 scratch.shaded_at[e]};
@@ -258,6 +262,29 @@ class Renderer {
       }
     scratch.shaded.resize(scratch.to_shade.size());
     shade_in_lanes(plan_, scratch.to_shade.data(), scratch.to_shade.size(), scratch.shade, scratch.shaded);
+  }
+
+  // At one sample a pixel and without layers, the colours of pixels x0 … x1−1 of row j (their
+  // rays from `begin`) straight from the row's shaded terms, by the operations render_pixel
+  // makes (ambient + diffuse + specular, summed from 0, the mean of one sample), without its
+  // per-sample loop and lambdas (sphere-plane traced 1.05–1.07× faster). The terms' rows are
+  // found once (ShadedTerms::at for each pixel, re-reading them, made the loop slower than
+  // render_pixel).
+  void colours_of_row(int x0, int x1, int j, std::size_t begin, const ThreadState& scratch) {
+    const std::size_t row = static_cast<std::size_t>(j - window_.y0) * static_cast<std::size_t>(window_.width());
+    const double* t[9];  // term t[3a + c]: component c of ambient (a = 0), diffuse, specular
+    for (int k = 0; k < 9; ++k) t[k] = scratch.shaded.term(k / 3, k % 3);
+    for (int i = x0; i < x1; ++i) {
+      const std::size_t e = begin + static_cast<std::size_t>(i - x0);
+      Color value;
+      if (scratch.hits[e].found()) {
+        const std::size_t k = scratch.shaded_at[e];
+        value = Color(t[0][k], t[1][k], t[2][k]) + Color(t[3][k], t[4][k], t[5][k]) + Color(t[6][k], t[7][k], t[8][k]);
+      } else {
+        value = plan_.background;
+      }
+      store(out_.color, row + static_cast<std::size_t>(i - window_.x0), pixel_mean(plan_, Color(0) + value));
+    }
   }
 
   // The pixels x0 … x1−1 of row j, whose samples' rays start at `begin` in the thread's rays:

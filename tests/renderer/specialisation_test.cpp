@@ -42,8 +42,9 @@ CompileOptions defaults_but(bool CompileOptions::*off) {
   return o;
 }
 
-ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2) {
-  return render(compile(s, s.output, options), {.threads = threads, .layers = true});
+// With every layer unless `layers` is false (the colour alone, which takes paths of its own).
+ImageLayers render_with(const Scene& s, const CompileOptions& options, int threads = 2, bool layers = true) {
+  return render(compile(s, s.output, options), {.threads = threads, .layers = layers});
 }
 
 // Bit for bit (so −0 against +0 counts, and a NaN would not compare equal to itself), with the
@@ -136,6 +137,7 @@ void expect_identical_to_generic(const Scene& s, const Expect& expect) {
                              (options.triangle_lanes ? "on" : "off") + ", shading lanes " +
                              (options.shade_lanes ? "on" : "off") + ", AVX2 " + (options.avx2 ? "on" : "off");
     expect_bits_equal(generic.color, im.color, "color", what);
+    expect_bits_equal(generic.color, render_with(s, options, 2, false).color, "color without layers", what);
     expect_bits_equal(generic.ambient, im.ambient, "ambient", what);
     expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", what);
     expect_bits_equal(generic.specular, im.specular, "specular", what);
@@ -314,6 +316,7 @@ TEST(Specialisation, PacketsGiveTheGenericImageAtEverySizeAndSampleCount) {
                                             defaults_but(&CompileOptions::shade_lanes), kLanesAlone}) {
         const ImageLayers im = render_with(s, options);
         expect_bits_equal(generic.color, im.color, "color", "packets");
+        expect_bits_equal(generic.color, render_with(s, options, 2, false).color, "color without layers", "packets");
         expect_bits_equal(generic.diffuse, im.diffuse, "diffuse", "packets");
         expect_bits_equal(generic.specular, im.specular, "specular", "packets");
         expect_bits_equal(generic.depth, im.depth, "depth", "packets");
