@@ -145,7 +145,16 @@ Diagnostics prepare(const ImageLayers& image, const std::string& name, const std
   spec.full_height = image.display_height();
   spec.channelnames.clear();
   for (const Channel& c : channels) spec.channelnames.push_back(c.name);
-  if (options.layers) spec.channelformats.assign(static_cast<std::size_t>(nc), format);
+  if (options.layers) {
+    // Per channel; in a half EXR (--bits 16) depth and id stay float: half holds integers
+    // exactly only up to 2048 (object 2049 read back as 2048) and overflows past 65504 (a far
+    // depth became inf), where float holds every index up to 2^24 and every depth.
+    spec.channelformats.assign(static_cast<std::size_t>(nc), format);
+    for (int c = 0; c < nc; ++c) {
+      const std::string& channel = channels[static_cast<std::size_t>(c)].name;
+      if (channel == "depth.Z" || channel == "id") spec.channelformats[static_cast<std::size_t>(c)] = OIIO::TypeDesc::FLOAT;
+    }
+  }
   spec.attribute("oiio:ColorSpace", srgb || options.display_encoded ? "sRGB" : "linear");
   spec.attribute("Software", "phong");
   if (!options.identity.empty()) spec.attribute("phong:image", options.identity);
@@ -189,12 +198,62 @@ Diagnostics prepare(const ImageLayers& image, const std::string& name, const std
   return {};
 }
 
+// A file for OpenImageIO's writers that keeps the first failed write's reason (errno) for the
+// caller, where some writers drop it: PNG's ignores a short write (a full disk left a
+// truncated file and success), and libjpeg's exits the process on one. So every write reports
+// success to the writer, which finishes, and the file's own failure is looked at after close.
+class CheckedFile : public OIIO::Filesystem::IOFile {
+ public:
+  explicit CheckedFile(const std::string& path) : IOFile(path, Write) {
+    if (m_file == nullptr) failed(errno);
+  }
+  // Not "file": the JPEG writer hands a "file" proxy's FILE* to libjpeg's own stdio output,
+  // which would bypass write() below.
+  const char* proxytype() const override { return "checked file"; }
+  size_t write(const void* buf, size_t size) override { return checked(IOFile::write(buf, size), size); }
+  size_t pwrite(const void* buf, size_t size, int64_t offset) override {
+    return checked(IOFile::pwrite(buf, size, offset), size);
+  }
+  void close() override {
+    if (m_file != nullptr && (std::fflush(m_file) != 0 || std::ferror(m_file) != 0)) failed(errno);
+    IOFile::close();
+  }
+  // The first failure's reason, or "" if every write and the flush succeeded.
+  const std::string& failure() const { return failure_; }
+
+ private:
+  size_t checked(size_t written, size_t size) {
+    if (written != size) failed(errno);
+    return size;
+  }
+  void failed(int error) {
+    if (failure_.empty()) failure_ = error != 0 ? std::strerror(error) : "a short write";
+  }
+  std::string failure_;
+};
+
+// Writes the prepared image to `target` (a file, or the proxy prepare() set).
 Diagnostics write_prepared(Prepared& p, const std::string& target, const std::string& where) {
   if (!p.out->open(target, p.spec)) return {{where, "cannot write: " + p.out->geterror()}};
   const bool written = p.out->write_image(OIIO::TypeDesc::FLOAT, p.pixels);
   const std::string write_error = written ? std::string() : p.out->geterror();
   if (!p.out->close() || !written) return {{where, "cannot write: " + write_error + p.out->geterror()}};
   return {};
+}
+
+// write_prepared into the file `target`, through CheckedFile where the writer takes a proxy
+// (TIFF's is left to write its own file: it reports its write failures, and its proxy path is
+// unreliable, see encode_image).
+Diagnostics write_prepared_file(Prepared& p, const std::string& target, const std::string& where) {
+  if (!p.out->supports("ioproxy") || std::string_view(p.out->format_name()) == "tiff")
+    return write_prepared(p, target, where);
+  CheckedFile file(target);
+  if (!file.failure().empty()) return {{where, "cannot write: " + file.failure()}};
+  if (!p.out->set_ioproxy(&file)) return {{where, "cannot write: " + p.out->geterror()}};
+  Diagnostics errors = write_prepared(p, target, where);
+  file.close();
+  if (errors.empty() && !file.failure().empty()) errors = {{where, "cannot write: " + file.failure()}};
+  return errors;
 }
 
 }  // namespace
@@ -217,7 +276,8 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   Prepared p;
   if (Diagnostics e = prepare(image, where, lower_extension(path), options, where, nullptr, p); !e.empty()) return e;
   if (Diagnostics e = folder_problem(path); !e.empty()) return e;
-  return replace_file({path, [&](const fs::path& temporary) { return write_prepared(p, temporary.string(), where); }});
+  return replace_file(
+      {path, [&](const fs::path& temporary) { return write_prepared_file(p, temporary.string(), where); }});
 }
 
 Diagnostics encode_image(const ImageLayers& image, const std::string& format, const WriteOptions& options,
@@ -270,7 +330,7 @@ bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {
   }
   out = to_image_data(buf);
   out.file_format = std::string(buf.file_format_name());
-  out.data_type = buf.nativespec().format.c_str();
+  out.data_type = buf.nativespec().channelformat(0).c_str();  // the colour's (depth and id may be float)
   out.color_space = buf.spec().get_string_attribute("oiio:ColorSpace");
   out.compression = buf.spec().get_string_attribute("compression");
   out.identity = buf.spec().get_string_attribute("phong:image");

@@ -90,7 +90,8 @@ struct ImageData {
   std::vector<std::string> channel_names;
   std::vector<float> pixels;  // interleaved
   // Set by read_image only: the file's format as OIIO names it ("png", "openexr", "jpeg", …)
-  // and its stored sample type ("uint8", "uint16", "half", "float", …).
+  // and its first channel's stored sample type ("uint8", "uint16", "half", "float", …): the
+  // colour's, where a half EXR with layers keeps depth and id in float.
   std::string file_format, data_type;
   // The colour space the file declares, as OIIO reads it ("linear" for a PNG with gAMA 1, as
   // phong writes 16-bit PNGs; "sRGB"; …), or "" when it declares none.

@@ -71,6 +71,25 @@ TARGETS
     grep -q "out.exr: error: cannot write" "$work/err" || fail "message: $(cat "$work/err")"
     [ "$(cat "$work/disk/out.exr")" = precious ] || fail "existing output was touched"
     [ "$(ls -A "$work/disk" | wc -l)" -eq 1 ] || fail "stray files: $(ls -A "$work/disk")"
+    # PNG's and JPEG's writers drop a short write (PNG left a truncated file and exit 0; libjpeg
+    # exited the process, which crashed a batch): the file's own failure is reported. 40 KiB
+    # of the disk filled, the 24 KiB left hold neither image.
+    dd if=/dev/zero of="$work/disk/fill" bs=1k count=40 2>/dev/null
+    echo precious > "$work/disk/out.png"
+    "$phong" render "$src/scenes/showcase.json" -o "$work/disk/out.png" --size 320x240 2> "$work/err" &&
+      fail "png: exit 0 on a full disk"
+    grep -qF "$work/disk/out.png: error: cannot write: No space left on device" "$work/err" ||
+      fail "png message: $(cat "$work/err")"
+    [ "$(cat "$work/disk/out.png")" = precious ] || fail "existing png was touched"
+    "$phong" render "$src/scenes/showcase.json" -o "$work/disk/{width}x{height}.jpg" --size 320x240 --size 480x360 \
+      2> "$work/err"
+    code=$?
+    [ $code -eq 1 ] || fail "jpeg batch: exit $code, expected 1: $(cat "$work/err")"
+    for size in 320x240 480x360; do
+      grep -qF "$work/disk/$size.jpg: error: cannot write: No space left on device" "$work/err" ||
+        fail "jpeg message: $(cat "$work/err")"
+    done
+    [ "$(ls -A "$work/disk" | sort | tr '\n' ' ')" = "fill out.exr out.png " ] || fail "stray files: $(ls -A "$work/disk")"
     ;;
   out_of_memory_is_a_clear_error)
     # 8192×8192 (the largest image allowed) with every layer needs 5 GiB of image buffers;

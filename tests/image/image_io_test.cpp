@@ -1,5 +1,6 @@
 // Image files: quantisation and encoding match POV-Ray's (docs/model.md, "Header and output"), layers
 // land in EXR channels, and a failed write leaves nothing behind and harms no existing file.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -202,6 +203,28 @@ TEST_F(ImageIo, TheChecksBeforeARenderRefuseWhatTheWriteWould) {
     EXPECT_EQ(checked[0].message, encoded[0].message);
   }
   EXPECT_TRUE(check_image_encoding("png", {}, "standard output").empty());
+}
+
+// --layers with --bits 16: every channel half but depth and id, which stay float: object 2049
+// and a depth of 1e6 read back exactly (in half they would be 2048 and inf).
+TEST_F(ImageIo, HalfLayersKeepDepthAndIdInFloat) {
+  ImageLayers im = row({0.1f});
+  im.ambient = im.diffuse = im.specular = im.normal = im.color;
+  im.depth = {1e6f};
+  im.id = {2049.0f};
+  const fs::path p = dir_ / "half.exr";
+  ASSERT_TRUE(write_image(im, p, {.bits = 16, .layers = true}).empty());
+  ImageData data;
+  Diagnostics errors;
+  ASSERT_TRUE(read_image(p, data, errors)) << format(errors);
+  const auto value = [&](const std::string& name) {
+    const auto it = std::find(data.channel_names.begin(), data.channel_names.end(), name);
+    EXPECT_NE(it, data.channel_names.end()) << name;
+    return data.pixels[static_cast<std::size_t>(it - data.channel_names.begin())];
+  };
+  EXPECT_EQ(value("id"), 2049.0f);
+  EXPECT_EQ(value("depth.Z"), 1e6f);
+  EXPECT_EQ(value("R"), 0.0999755859375f) << "the colour channels must still be half (0.1 rounded to 11 bits)";
 }
 
 }  // namespace
