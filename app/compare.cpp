@@ -49,6 +49,12 @@ std::shared_ptr<CompareCommand> add_compare_command(CLI::App& app) {
 bool parsed(const CompareCommand& command) { return command.cmd->parsed(); }
 
 int run_compare(const CompareCommand& c) {
+  // Before the scene is even loaded; no status line, as nothing was compared.
+  if (!c.report.empty())
+    if (const Diagnostics e = compare_report_problem(c.report, c.scene, c.image); !e.empty()) {
+      std::fputs(format(e).c_str(), stderr);
+      return static_cast<int>(CompareStatus::unreadable);
+    }
   if (const Diagnostics missing = image_library_ready(); !missing.empty()) {
     std::fputs(format(missing).c_str(), stderr);
     return static_cast<int>(CompareStatus::unreadable);

@@ -1,6 +1,7 @@
 // `phong compare SCENE.json IMAGE`: another renderer's image against phong's reference
 // (validation/compare_image.h), with idiff's exit status: 0 pass, 1 warning, 2 failure,
-// 3 the image's size does not fit the scene, 4 a file cannot be read.
+// 3 the image's size does not fit the scene, 4 a file cannot be read or the report cannot be
+// written (its folder and inputs checked before the comparison: compare_report_problem).
 #pragma once
 
 #include <memory>

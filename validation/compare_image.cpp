@@ -16,12 +16,14 @@
 #include <chrono>
 #include <cmath>
 #include <new>
+#include <utility>
 
 #include "renderer/render.h"
 #include "renderer/trace.h"
 #include "renderer/worker_pool.h"
-#include "validation/harness.h"
+#include "scene/file_io.h"
 #include "scene/loader.h"
+#include "validation/harness.h"
 
 namespace phong {
 
@@ -173,11 +175,34 @@ CompareReport compare_image(const fs::path& scene_file, const fs::path& image_fi
   return compare_image(std::move(loaded.scene), image_file, options);
 }
 
+Diagnostics compare_report_problem(const fs::path& dir, const fs::path& scene_file, const fs::path& image_file) {
+  Diagnostics problems = report_folder_problem(dir);
+  if (!problems.empty()) return problems;
+  // The same rule as every command that writes beside its inputs (same_file): a link or a
+  // second name of an input counts, whichever side it is on.
+  const std::pair<const fs::path*, const char*> inputs[] = {{&scene_file, "the scene"},
+                                                            {&image_file, "the image under test"}};
+  for (const auto& [input, what] : inputs) {
+    std::error_code ec;
+    if (input->empty() || !fs::exists(*input, ec)) continue;  // nothing to lose; the read will say so
+    for (const char* name : kCompareReportFiles)
+      if (same_file(dir / name, *input))
+        problems.push_back({input->string(), std::string("is ") + what + ", and the report would replace it with its " +
+                                                 name + " in " + dir.string() + ": give --report another folder"});
+  }
+  return problems;
+}
+
 CompareReport compare_image(Scene scene, const fs::path& image_file, const CompareOptions& options) {
   CompareReport r;
   r.scene = scene.source;
   r.image = image_file;
   r.scene_name = scene.source.stem().string();
+  // A report that could not be written is found now, not after the render (status unreadable).
+  if (!options.report_dir.empty()) {
+    r.errors = compare_report_problem(options.report_dir, scene.source, image_file);
+    if (!r.errors.empty()) return r;
+  }
 
   ImageData file;
   if (!read_image(image_file, file, r.errors)) return r;

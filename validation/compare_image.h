@@ -51,7 +51,7 @@ struct ComparePixel {
 
 struct CompareReport {
   CompareStatus status = CompareStatus::unreadable;
-  Diagnostics errors;        // why the image could not be compared (status sizes_differ / unreadable)
+  Diagnostics errors;        // why the image could not be compared (status sizes_differ / unreadable), or the report written
   std::filesystem::path scene, image;
   std::string scene_name;
   int width = 0, height = 0, samples = 1;      // the comparison (the image's size)
@@ -87,6 +87,19 @@ CompareReport compare_image(const std::filesystem::path& scene_file, const std::
                             const CompareOptions& options);
 // The same for a scene already loaded (its `source` names it in the report).
 CompareReport compare_image(Scene scene, const std::filesystem::path& image_file, const CompareOptions& options);
+
+// Every file a comparison writes into its report folder: the images (compare_image) and the
+// reports (write_compare_report).
+inline constexpr const char* kCompareReportFiles[] = {"phong.png",   "image.png", "heatmap.png",
+                                                      "report.json", "report.md", "report.html"};
+
+// Why the report of comparing `scene_file` with `image_file` could not be written into `dir`,
+// asked before the comparison, or nothing: the folder's problem (report_folder_problem,
+// validation/harness.h), or a report file that would replace the scene or the image
+// (same_file, scene/file_io.h: symbolic links, second names and ".." count). compare_image
+// asks it itself.
+Diagnostics compare_report_problem(const std::filesystem::path& dir, const std::filesystem::path& scene_file,
+                                   const std::filesystem::path& image_file);
 
 // The report as report.json holds it (JSON text).
 std::string compare_report_json(const CompareReport& report);

@@ -11,10 +11,12 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include "povexport/exporter.h"
 #include "renderer/render.h"
+#include "scene/file_io.h"
 #include "scene/loader.h"
 #include "validation/pixel_classes.h"
 #include "validation/povray_runner.h"
@@ -115,7 +117,7 @@ class SceneValidation {
                   SceneReport& report)
       : options_(options), adjust_(adjust), report_(report) {
     report_.scene = file;
-    report_.name = file.stem().string();
+    report_.name = report_name(file);
     dir_ = options.report_dir / report_.name;
   }
 
@@ -463,6 +465,36 @@ class SceneValidation {
 };
 
 }  // namespace
+
+std::string report_name(const fs::path& scene_file) { return scene_file.stem().string(); }
+
+Diagnostics validate_report_problem(const std::vector<fs::path>& scenes, const ValidateOptions& options) {
+  Diagnostics problems = report_folder_problem(options.report_dir);
+  if (!problems.empty()) return problems;  // each scene's folder would only repeat it
+  std::map<std::string, fs::path> first;  // report_name → the scene that has it
+  for (const fs::path& scene : scenes) {
+    const std::string name = report_name(scene);
+    const fs::path folder = options.report_dir / name;
+    const auto [it, fresh] = first.emplace(name, scene);
+    if (fresh) {
+      for (const Diagnostic& d : report_folder_problem(folder)) problems.push_back(d);
+      continue;
+    }
+    // The same file twice (same_file: by another path or link too) is told apart from two files
+    // that share a name, since the fix differs.
+    if (same_file(scene, it->second))
+      problems.push_back({scene.string(), "is given twice (also as " + it->second.string() +
+                                              "), and both would write the report folder " + folder.string() +
+                                              ": give each scene once"});
+    else
+      problems.push_back({scene.string(), "its report folder " + folder.string() + " is already written by this run from " +
+                                              it->second.string() +
+                                              " (a scene's report folder takes its file name without the extension): "
+                                              "rename one of them, or validate them in runs with different --report "
+                                              "folders"});
+  }
+  return problems;
+}
 
 std::string object_label(const Scene& scene, std::size_t k) {
   const Object& object = scene.objects[k];

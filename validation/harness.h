@@ -119,6 +119,22 @@ std::string object_label(const Scene& scene, std::size_t k);
 // output, so that a printed `phong explain` command shows the pixel the comparison saw.
 std::string explain_options(const Output& own, const Output& used);
 
+// The name of a scene's report, and of its folder inside the report folder: the scene file's
+// name without its extension (a.json → a), so a.json of two folders share one.
+std::string report_name(const std::filesystem::path& scene_file);
+
+// Why no report could be written into the folder `dir`, asked before the work whose results it
+// holds, or nothing. The folder need not exist (writing the report makes it, and any missing
+// folders above it), but then the nearest folder above it that exists must be one this process
+// may make folders in; if it exists, it must be a folder this process may make files in.
+Diagnostics report_folder_problem(const std::filesystem::path& dir);
+
+// Why `phong validate` could not keep the reports of `scenes` apart in options.report_dir, asked
+// before any scene is validated, or nothing: the report folder's problem, a scene's own folder
+// in it that cannot be written, a scene given twice, or two scenes of one report_name (a.json of
+// two folders), whose reports would overwrite each other. Every problem, in the scenes' order.
+Diagnostics validate_report_problem(const std::vector<std::filesystem::path>& scenes, const ValidateOptions& options);
+
 // `adjust` may change the loaded scene before anything is rendered (e.g. the output size).
 SceneReport validate_scene(const std::filesystem::path& scene_file, const ValidateOptions& options,
                            const std::function<void(Scene&)>& adjust = {});

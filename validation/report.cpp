@@ -4,10 +4,14 @@
 // the folder's report.json files, so separate runs into one folder (ctest's one test per
 // scene) share one index. The images themselves are the harness's; this file only links them,
 // and only those the scene's report says were written.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -910,6 +914,35 @@ Diagnostics write_index(const fs::path& report_dir) {
 }
 
 }  // namespace
+
+Diagnostics report_folder_problem(const fs::path& dir) {
+  const std::string where = dir.string();
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status))
+      return {{where, "cannot write the report into it: it is not a folder (move it away, or give --report another "
+                      "folder)"}};
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      return {{where, "cannot write the report into it: no new file can be made in it (" +
+                          std::string(std::strerror(errno)) + ")"}};
+    return {};
+  }
+  if (fs::is_symlink(fs::symlink_status(dir, ec)))
+    return {{where, "cannot make the report folder: it is a symbolic link to nothing (to " +
+                        fs::read_symlink(dir, ec).string() + ")"}};
+  // create_directories makes every missing folder from the nearest one that exists, which
+  // decides. An absolute path, so that a relative one ends at the current folder, not at "".
+  fs::path existing = fs::absolute(dir, ec);
+  while (existing.has_relative_path() && !fs::exists(fs::status(existing, ec))) existing = existing.parent_path();
+  const fs::file_status above = fs::status(existing, ec);
+  if (!fs::is_directory(above))
+    return {{where, "cannot make the report folder: " + existing.string() + " is not a folder"}};
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    return {{where, "cannot make the report folder: no new folder can be made in " + existing.string() + " (" +
+                        std::strerror(errno) + ")"}};
+  return {};
+}
 
 Diagnostics write_reports(const std::vector<SceneReport>& reports, const ValidateOptions& options) {
   Diagnostics errors;

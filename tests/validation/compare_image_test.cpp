@@ -2,9 +2,14 @@
 // and read back, passes; one interior pixel changed fails by its LSB and is named; an edge pixel
 // changed is excluded and counted; the encoding decides sRGB against linear; a different aspect
 // ratio is "sizes differ" (3) and an unreadable file 4.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -256,8 +261,15 @@ TEST(CompareImage, ReportHoldsStatusThresholdsStatsDiagnosisAndExplainHints) {
   o.report_dir = f.dir / "report";
   const CompareReport r = compare_image(f.scene, f.png16, o);
   ASSERT_TRUE(r.errors.empty()) << format(r.errors);
-  for (const char* file : {"report.json", "report.md", "report.html", "heatmap.png", "phong.png", "image.png"})
-    EXPECT_TRUE(fs::exists(o.report_dir / file)) << file;
+  // kCompareReportFiles, which compare_report_problem checks the inputs against, is every file written.
+  std::vector<std::string> listed(std::begin(kCompareReportFiles), std::end(kCompareReportFiles)), written = r.files;
+  std::sort(listed.begin(), listed.end());
+  std::sort(written.begin(), written.end());
+  EXPECT_EQ(written, listed);
+  std::vector<std::string> in_folder;
+  for (const auto& entry : fs::directory_iterator(o.report_dir)) in_folder.push_back(entry.path().filename().string());
+  std::sort(in_folder.begin(), in_folder.end());
+  EXPECT_EQ(in_folder, listed);
   std::ifstream in(o.report_dir / "report.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["status"], "FAILURE");
@@ -279,6 +291,68 @@ TEST(CompareImage, ReportHoldsStatusThresholdsStatsDiagnosisAndExplainHints) {
   pixel += std::to_string(f.iy);
   pixel += ")";
   EXPECT_NE(text.find(pixel), std::string::npos) << pixel;
+}
+
+// A report folder that cannot be written, or whose files would replace the scene or the image
+// under test (image.png, report.json), is refused before anything is rendered: status
+// unreadable (4), the input untouched and nothing written. Links count (same_file): the folder
+// reached through a symbolic link, the image given as a link into the folder, and a link in the
+// folder to the image are refused too. Another folder gets the report.
+TEST(CompareImage, ReportThatCannotBeWrittenOrWouldReplaceAnInputIsRefusedBeforeTheRender) {
+  const fs::path dir = temp_dir("report_inputs");
+  const fs::path scene = write_scene(dir);
+  fs::create_directories(dir / "r");
+  const fs::path image = write(render_scene(scene), dir / "r" / "image.png", 16);
+  const auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string original = bytes(image);
+  CompareOptions o = quiet();
+  int renders = 0;
+  o.tile_done = [&](int, int) { ++renders; };
+  fs::create_directory_symlink(dir / "r", dir / "r-link");
+  fs::create_symlink(image, dir / "link.png");
+  fs::create_directories(dir / "linked");
+  fs::create_symlink(image, dir / "linked" / "image.png");
+  const std::pair<fs::path, fs::path> refused[] = {
+      {dir / "r", image}, {dir / "r-link", image}, {dir / "r", dir / "link.png"}, {dir / "linked", image}};
+  for (const auto& [report_dir, tested] : refused) {
+    o.report_dir = report_dir;
+    const CompareReport r = compare_image(scene, tested, o);
+    EXPECT_EQ(r.status, CompareStatus::unreadable) << report_dir;
+    ASSERT_EQ(r.errors.size(), 1u) << format(r.errors);
+    EXPECT_EQ(r.errors[0].location, tested.string());
+    EXPECT_EQ(r.errors[0].message, "is the image under test, and the report would replace it with its image.png in " +
+                                       report_dir.string() + ": give --report another folder");
+  }
+  // The scene as report.json of the folder.
+  fs::copy_file(scene, dir / "r" / "report.json");
+  o.report_dir = dir / "r";
+  const CompareReport scene_in_folder = compare_image(dir / "r" / "report.json", dir / "link.png", o);
+  ASSERT_EQ(scene_in_folder.errors.size(), 2u) << format(scene_in_folder.errors);
+  EXPECT_EQ(scene_in_folder.errors[0].message, "is the scene, and the report would replace it with its report.json in " +
+                                                   (dir / "r").string() + ": give --report another folder");
+  // A file where the folder would be.
+  std::ofstream(dir / "file") << "x";
+  o.report_dir = dir / "file";
+  const CompareReport file = compare_image(scene, image, o);
+  ASSERT_EQ(file.errors.size(), 1u);
+  EXPECT_EQ(file.errors[0].location, (dir / "file").string());
+  EXPECT_EQ(renders, 0);
+  EXPECT_EQ(bytes(image), original);
+  EXPECT_EQ(bytes(dir / "r" / "report.json"), bytes(scene));
+  EXPECT_EQ(bytes(dir / "file"), "x");
+
+  EXPECT_TRUE(fs::is_symlink(dir / "linked" / "image.png"));
+
+  o.report_dir = dir / "elsewhere";
+  const CompareReport elsewhere = compare_image(scene, image, o);
+  EXPECT_TRUE(elsewhere.errors.empty()) << format(elsewhere.errors);
+  EXPECT_EQ(elsewhere.status, CompareStatus::pass);
+  EXPECT_TRUE(fs::exists(dir / "elsewhere" / "image.png"));
+  EXPECT_EQ(bytes(image), original);
+  fs::remove_all(dir);
 }
 
 }  // namespace

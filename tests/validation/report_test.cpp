@@ -234,5 +234,82 @@ TEST(Heatmap, ImageTooNarrowForTheLegendIsWrittenAtItsOwnSize) {
   EXPECT_EQ(m.height, 12);
 }
 
+// report_folder_problem: a folder that exists or can be made (several levels at once, as
+// create_directories makes them) is fine; a file in its place, a file where a folder above it
+// would be and a symbolic link to nothing are each named. (A folder this process may not write
+// is the access() check folder_problem's test covers; as root it cannot be tested.)
+TEST(ReportFolderProblem, NamesAFileInItsPlaceAFileAboveItAndALinkToNothing) {
+  const fs::path dir = fs::temp_directory_path() / ("phong_report_folder_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  EXPECT_TRUE(report_folder_problem(dir).empty());
+  EXPECT_TRUE(report_folder_problem(dir / "new" / "deeper").empty());
+  std::ofstream(dir / "file") << "x";
+  const auto message = [](const fs::path& p) {
+    const Diagnostics e = report_folder_problem(p);
+    EXPECT_EQ(e.size(), 1u) << p;
+    if (e.size() == 1) {
+      EXPECT_EQ(e[0].location, p.string());
+    }
+    return e.empty() ? std::string() : e[0].message;
+  };
+  EXPECT_EQ(message(dir / "file"),
+            "cannot write the report into it: it is not a folder (move it away, or give --report another folder)");
+  EXPECT_EQ(message(dir / "file" / "r"), "cannot make the report folder: " + (dir / "file").string() + " is not a folder");
+  fs::create_symlink("nowhere", dir / "dangling");
+  EXPECT_EQ(message(dir / "dangling"), "cannot make the report folder: it is a symbolic link to nothing (to nowhere)");
+  fs::remove_all(dir);
+}
+
+// validate_report_problem: a scene's report folder is named after its file name without the
+// extension, so a.json of two folders would write one folder (the second scene's report
+// replacing the first's, and the index showing one); that, and one file given twice (by a path
+// through "..", and through a symbolic link of the same name), are refused with both scene
+// files named. Scenes of other names share
+// the report folder without a problem, and a file where a scene's own folder would be is named.
+TEST(ValidateReportProblem, NamesBothScenesOfOneReportFolderAndAFileGivenTwice) {
+  const fs::path dir = fs::temp_directory_path() / ("phong_validate_clash_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "b1");
+  fs::create_directories(dir / "b2");
+  for (const fs::path& p : {dir / "b1" / "a.json", dir / "b2" / "a.json", dir / "b1" / "b.json"}) std::ofstream(p) << "{}";
+  fs::create_symlink(dir / "b1" / "a.json", dir / "b2" / "link.json");
+  const ValidateOptions options{.report_dir = dir / "rr"};
+  EXPECT_TRUE(validate_report_problem({dir / "b1" / "a.json", dir / "b1" / "b.json"}, options).empty());
+
+  const Diagnostics clash = validate_report_problem({dir / "b1" / "a.json", dir / "b1" / "b.json", dir / "b2" / "a.json"}, options);
+  ASSERT_EQ(clash.size(), 1u);
+  EXPECT_EQ(clash[0].location, (dir / "b2" / "a.json").string());
+  EXPECT_EQ(clash[0].message, "its report folder " + (dir / "rr" / "a").string() + " is already written by this run from " +
+                                  (dir / "b1" / "a.json").string() +
+                                  " (a scene's report folder takes its file name without the extension): rename one of "
+                                  "them, or validate them in runs with different --report folders");
+
+  // One file under another name has a report folder of its own: no clash.
+  EXPECT_TRUE(validate_report_problem({dir / "b1" / "a.json", dir / "b2" / "link.json"}, options).empty());
+  for (const fs::path& again : {dir / "b1" / ".." / "b1" / "a.json", dir / "b3" / "a.json"}) {
+    if (again.parent_path() == dir / "b3") {
+      fs::create_directories(dir / "b3");
+      fs::create_symlink(dir / "b1" / "a.json", again);
+    }
+    const Diagnostics twice = validate_report_problem({dir / "b1" / "a.json", again}, options);
+    ASSERT_EQ(twice.size(), 1u) << again;
+    EXPECT_EQ(twice[0].location, again.string());
+    EXPECT_EQ(twice[0].message, "is given twice (also as " + (dir / "b1" / "a.json").string() +
+                                    "), and both would write the report folder " + (dir / "rr" / "a").string() +
+                                    ": give each scene once");
+  }
+
+  fs::create_directories(dir / "rr");
+  std::ofstream(dir / "rr" / "b") << "x";  // where b.json's report folder would be
+  const Diagnostics taken = validate_report_problem({dir / "b1" / "a.json", dir / "b1" / "b.json"}, options);
+  ASSERT_EQ(taken.size(), 1u);
+  EXPECT_EQ(taken[0].location, (dir / "rr" / "b").string());
+  // The report folder itself a file: one problem, not one per scene.
+  EXPECT_EQ(validate_report_problem({dir / "b1" / "a.json", dir / "b1" / "b.json"}, {.report_dir = dir / "b1" / "a.json"}).size(),
+            1u);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace phong
