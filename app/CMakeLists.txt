@@ -15,7 +15,7 @@ add_library(phong_image_writer STATIC image_writer.cpp)
 target_link_libraries(phong_image_writer PUBLIC phong_renderer CLI11::CLI11 Threads::Threads PRIVATE phong_warnings)
 target_include_directories(phong_image_writer PUBLIC ${PROJECT_SOURCE_DIR})
 
-add_executable(phong main.cpp render_jobs.cpp explain.cpp compare.cpp import.cpp merge.cpp progress.cpp warnings.cpp cli.cpp json_text.cpp render_io.cpp version.cpp
+add_executable(phong main.cpp render_jobs.cpp explain.cpp compare.cpp import.cpp interrupts.cpp merge.cpp progress.cpp warnings.cpp cli.cpp json_text.cpp render_io.cpp version.cpp
   ${PHONG_BUILD_INFO})
 add_dependencies(phong phong_build_info)
 # phong_image_deferred, not phong_image: OpenImageIO is loaded from libphong-oiio.so (built

@@ -31,6 +31,7 @@
 #include "app/explain.h"
 #include "app/image_writer.h"
 #include "app/import.h"
+#include "app/interrupts.h"
 #include "app/merge.h"
 #include "app/progress.h"
 #include "app/render_io.h"
@@ -129,9 +130,12 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
   // An image that cannot be written is not traced: its folder is checked now, its format and
   // options as soon as OpenImageIO has loaded (now, or by the first render thread to finish a
   // tile after the load, which then stops the render).
-  if (const phong::Diagnostics e = phong::render_output_folder_problem(path); !e.empty()) {
-    report(e);
-    return false;
+  for (const phong::Diagnostics& e :
+       {phong::render_output_replaces_a_scene(path, args.scenes), phong::render_output_folder_problem(path)}) {
+    if (!e.empty()) {
+      report(e);
+      return false;
+    }
   }
   std::atomic<bool> output_checked{false}, stop{false};
   phong::Diagnostics refused;  // written once, by whoever checks first
@@ -340,7 +344,7 @@ int run_export(const ExportArgs& args) {
   options.per_light = args.per_light;
   const phong::pov::Export e = phong::pov::export_scene(loaded.scene, options);
   if (!e.errors.empty()) return report(e.errors);
-  return report(phong::pov::write_export(e, args.output));
+  return report(phong::pov::write_export(e, args.output, {args.scene}));
 }
 
 struct ValidateArgs {
@@ -354,8 +358,14 @@ struct ValidateArgs {
 
 // Validates every scene, `jobs` at a time; prints one line per scene as it finishes (PASS,
 // FAIL with the failing comparisons and classes, ERROR with its cause). Exit status 0 when all
-// passed, 1 when some failed, 2 when some could not be validated (or the reports not written).
+// passed, 1 when some failed, 2 when some could not be validated (or the reports not written,
+// or, found before any scene is loaded, could not be: validate_report_problem).
 int run_validate(ValidateArgs& args) {
+  const std::vector<std::filesystem::path> scenes(args.scenes.begin(), args.scenes.end());
+  if (const phong::Diagnostics e = phong::validate_report_problem(scenes, args.options); !e.empty()) {
+    report(e);
+    return 2;
+  }
   if (const phong::Diagnostics missing = phong::image_library_ready(); !missing.empty()) {
     report(missing);
     return 2;
@@ -484,7 +494,8 @@ int main(int argc, char** argv) {
   CLI::App* validate_cmd = app.add_subcommand("validate", "render with phong and POV-Ray and compare, pixel by pixel");
   validate_cmd->add_option("scenes", val.scenes, "scene files (JSON)")->required();
   validate_cmd->add_option("--report", val.options.report_dir, "report folder")->capture_default_str();
-  validate_cmd->add_option("--threads", val.options.threads, "phong render threads per scene (0: all)");
+  validate_cmd->add_option("--threads", val.options.threads, "phong render threads per scene (0: all)")
+      ->check(CLI::Range(0, 1024));
   validate_cmd->add_option("--jobs", val.jobs, "scenes validated at once (0: one per hardware thread)")
       ->check(CLI::Range(0, 256));
   validate_cmd->add_option("--povray-jobs", val.options.povray_jobs,
@@ -502,6 +513,7 @@ int main(int argc, char** argv) {
   if (const std::optional<int> status = phong::parse_command_line(app, argc, argv)) return *status;
   // OpenImageIO loads on its own thread while the scene is parsed, compiled and traced; the
   // render threads are made first, as no thread can start while it loads (worker_pool.h).
+  phong::undo_writes_on_interrupt();  // Ctrl-C or a cancel leaves no partial file (app/interrupts.h)
   std::optional<phong::WorkerPool> pool;
   std::optional<phong::ImageWriter> writer;
   if (cmd->parsed()) {

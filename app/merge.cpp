@@ -8,6 +8,7 @@
 
 #include "image/image_io.h"
 #include "image/image_library.h"
+#include "scene/file_io.h"
 #include "scene/loader.h"
 #include "scene/text.h"
 
@@ -86,6 +87,9 @@ int run_merge(const MergeCommand& c) {
     return 1;
   };
   if (Diagnostics missing = image_library_ready(); !missing.empty()) return fail(missing);
+  for (const std::string& tile : c.tiles)
+    if (same_file(c.output, tile))
+      return fail({{c.output, "is the tile " + tile + ": write the whole image to another file"}});
 
   // Read every tile into the whole image as it comes; keep only each tile's window.
   Whole whole;

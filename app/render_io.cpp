@@ -45,6 +45,7 @@ Diagnostics check_render_io(const std::vector<std::string>& scenes, const std::s
   if (from_stdin > 1) errors.push_back({"-", "standard input can be read once: give \"-\" as one scene only"});
   if (from_stdin > 0 && isatty(STDIN_FILENO) != 0)
     errors.push_back({"-", "standard input is a terminal: pipe or redirect a scene into it (phong render - < scene.json)"});
+  if (output.empty()) errors.push_back({"-o", "is empty: name the image file (.png, .exr, …), or - for standard output"});
   if (output == kStandardStream) {
     if (io.format.empty())
       errors.push_back({"-o -", "standard output has no file name to take the format from: add --format png, exr, "
@@ -95,6 +96,14 @@ Diagnostics write_render_output(const ImageLayers& image, const std::string& pat
 
 Diagnostics render_output_folder_problem(const std::string& path) {
   return path == kStandardStream ? Diagnostics{} : folder_problem(path);
+}
+
+Diagnostics render_output_replaces_a_scene(const std::string& path, const std::vector<std::string>& scenes) {
+  if (path == kStandardStream) return {};
+  for (const std::string& scene : scenes)
+    if (scene != kStandardStream && same_file(path, scene))
+      return {{path, "is the scene file " + scene + ": write the image to another file"}};
+  return {};
 }
 
 Diagnostics render_output_problem(const std::string& path, WriteOptions options, const RenderIo& io) {

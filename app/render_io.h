@@ -55,6 +55,8 @@ Diagnostics write_render_output(const ImageLayers& image, const std::string& pat
 // loaded (this waits for it), the format and the options for it (check_image_output,
 // check_image_encoding), or the load's own failure.
 Diagnostics render_output_folder_problem(const std::string& path);
+// `path` names one of the run's scene files (same_file): it would be replaced by the image.
+Diagnostics render_output_replaces_a_scene(const std::string& path, const std::vector<std::string>& scenes);
 Diagnostics render_output_problem(const std::string& path, WriteOptions options, const RenderIo& io);
 
 // One image's --stats figures.

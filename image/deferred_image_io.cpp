@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -51,9 +52,16 @@ Loaded load_module() {
   return {entry(), path, {}};
 }
 
+// The module's functions once loaded, for a signal handler (which may not wait on the future).
+std::atomic<const ImageFunctions*> loaded_functions{nullptr};
+
 // Started by the first call (the static is initialised once, thread-safely).
 const std::shared_future<Loaded>& loading() {
-  static const std::shared_future<Loaded> future = std::async(std::launch::async, load_module).share();
+  static const std::shared_future<Loaded> future = std::async(std::launch::async, [] {
+                                                     Loaded loaded = load_module();
+                                                     loaded_functions = loaded.functions;
+                                                     return loaded;
+                                                   }).share();
   return future;
 }
 
@@ -79,6 +87,10 @@ Diagnostics image_library_ready() {
   const Loaded& loaded = loading().get();
   if (loaded.functions == nullptr) return {{loaded.path.string(), loaded.error}};
   return {};
+}
+
+void undo_unfinished_image_writes() {
+  if (const ImageFunctions* f = loaded_functions.load(); f != nullptr) f->undo_unfinished_replacements();
 }
 
 bool image_library_loaded() { return loading().wait_for(std::chrono::seconds(0)) == std::future_status::ready; }

@@ -83,6 +83,8 @@ Diagnostics open_writer(const std::string& name, const std::string& ext, const W
   if (std::find(kExrCompressions.begin(), kExrCompressions.end(), w.compression) == kExrCompressions.end())
     return {{where, "unknown EXR compression \"" + w.compression + "\""}};
 
+  if (ext.empty() || ext == ".")
+    return {{where, "has no extension to take the image format from: name it .png, .exr, .tif or another format's"}};
   w.out = OIIO::ImageOutput::create(name);
   if (!w.out) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
   const bool float_format = w.exr || ext == ".hdr" || ext == ".pfm";
@@ -233,12 +235,26 @@ class CheckedFile : public OIIO::Filesystem::IOFile {
 };
 
 // Writes the prepared image to `target` (a file, or the proxy prepare() set).
+// A writer opened with `asked` that stores another sample type (PNG's stores 32-bit floats as
+// uint8, JPEG's 16-bit as uint8, without a word): refused, naming both.
+Diagnostics stored_type_problem(const OIIO::ImageOutput& out, OIIO::TypeDesc asked, int bits, const std::string& ext,
+                                const std::string& where) {
+  const OIIO::TypeDesc stored = out.spec().format;
+  if (stored == asked) return {};
+  return {{where, ext + " cannot hold the " + std::to_string(bits) + "-bit samples --bits asks for (OpenImageIO's " +
+                      out.format_name() + " writer would store " + stored.c_str() + "): choose another --bits"}};
+}
+
 Diagnostics write_prepared(Prepared& p, const std::string& target, const std::string& where) {
   if (!p.out->open(target, p.spec)) return {{where, "cannot write: " + p.out->geterror()}};
+  // Refused after the write (closing PNG's writer on no pixels makes libpng complain on
+  // stderr); replace_files then removes the file.
+  Diagnostics stored = stored_type_problem(*p.out, p.spec.format, static_cast<int>(p.spec.format.size() * 8),
+                                           lower_extension(target), where);
   const bool written = p.out->write_image(OIIO::TypeDesc::FLOAT, p.pixels);
   const std::string write_error = written ? std::string() : p.out->geterror();
   if (!p.out->close() || !written) return {{where, "cannot write: " + write_error + p.out->geterror()}};
-  return {};
+  return stored;
 }
 
 // write_prepared into the file `target`, through CheckedFile where the writer takes a proxy
@@ -258,17 +274,36 @@ Diagnostics write_prepared_file(Prepared& p, const std::string& target, const st
 
 }  // namespace
 
+// The sample type `w`'s writer stores for the one asked, found by opening it on a 1×1 image in
+// memory where it takes a proxy (TIFF's is unreliable there, and takes what it is given).
+Diagnostics trial_open_problem(Writer& w, const std::string& ext, const std::string& where) {
+  if (!w.out->supports("ioproxy") || std::string_view(w.out->format_name()) == "tiff") return {};
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  if (!w.out->set_ioproxy(&memory)) return {};
+  const OIIO::ImageSpec spec(1, 1, 3, w.format);
+  if (!w.out->open("trial" + ext, spec)) return {};  // the write itself will say why
+  Diagnostics e = stored_type_problem(*w.out, w.format, static_cast<int>(w.format.size() * 8), ext, where);
+  const float pixel[3] = {0, 0, 0};  // written, since PNG's writer complains when closed on none
+  w.out->write_image(OIIO::TypeDesc::FLOAT, pixel);
+  w.out->close();
+  return e;
+}
+
 Diagnostics check_image_output(const fs::path& path, const WriteOptions& options) {
   const std::string where = path.string();
+  const std::string ext = lower_extension(path);
   Writer w;
-  if (Diagnostics e = open_writer(where, lower_extension(path), options, where, w); !e.empty()) return e;
+  if (Diagnostics e = open_writer(where, ext, options, where, w); !e.empty()) return e;
+  if (Diagnostics e = trial_open_problem(w, ext, where); !e.empty()) return e;
   return folder_problem(path);
 }
 
 Diagnostics check_image_encoding(const std::string& format, const WriteOptions& options, const std::string& where) {
   const std::string ext = encoding_extension(format);
   Writer w;
-  return open_writer("stdout" + ext, ext, options, where, w);
+  if (Diagnostics e = open_writer("stdout" + ext, ext, options, where, w); !e.empty()) return e;
+  return trial_open_problem(w, ext, where);
 }
 
 Diagnostics write_image(const ImageLayers& image, const fs::path& path, const WriteOptions& options) {

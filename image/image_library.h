@@ -32,6 +32,7 @@ struct ImageFunctions {
   ImageLibraryVersion (*image_library_version)();
   Diagnostics (*check_image_output)(const std::filesystem::path&, const WriteOptions&);
   Diagnostics (*check_image_encoding)(const std::string&, const WriteOptions&, const std::string&);
+  void (*undo_unfinished_replacements)();  // the module's own copy's (scene/file_io.h)
 };
 
 // The module's one exported symbol.
@@ -54,5 +55,8 @@ void start_loading_image_library();
 Diagnostics image_library_ready();
 // Whether the load has finished (either way), without waiting for it.
 bool image_library_loaded();
+// The module's undo_unfinished_replacements (its image writes' files), if it has loaded;
+// async-signal-safe (app/interrupts.h), so it does not wait for the load.
+void undo_unfinished_image_writes();
 
 }  // namespace phong

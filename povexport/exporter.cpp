@@ -296,7 +296,7 @@ std::string script_text(const Export& e, const fs::path& out_pov) {
   return s;
 }
 
-Diagnostics write_files(const Export& e, const fs::path& out_pov) {
+Diagnostics write_files(const Export& e, const fs::path& out_pov, const std::vector<fs::path>& inputs) {
   if (e.passes.empty()) return {{out_pov.string(), "nothing to write: the export has no passes"}};
   const fs::path base = without_extension(out_pov);
   const fs::path driver = base.string() + ".pov";
@@ -317,6 +317,12 @@ Diagnostics write_files(const Export& e, const fs::path& out_pov) {
   for (const SdlFile& f : e.includes) files.push_back(text_file(driver.parent_path() / f.name, f.text));
   files.push_back(text_file(base.string() + ".sh", script, true));
   files.push_back(text_file(base.string() + ".export.md", e.report_markdown));
+  for (const FileWrite& f : files)
+    for (const fs::path& input : inputs)
+      if (same_file(f.path, input))
+        return {{f.path.string(), "is the export's input " + input.string() +
+                                      ": export to another name (-o), whose files are NAME.pov, NAME.sh and "
+                                      "NAME.export.md"}};
   return replace_files(files);
 }
 
@@ -383,10 +389,11 @@ std::vector<std::string> oiiotool_arguments(const Export& e, const std::filesyst
   return args;
 }
 
-Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov) {
+Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov,
+                         const std::vector<std::filesystem::path>& inputs) {
   if (!e.errors.empty()) return e.errors;
   try {
-    return write_files(e, out_pov);
+    return write_files(e, out_pov, inputs);
   } catch (const std::exception& ex) {
     return {{out_pov.string(), std::string("cannot write the export: ") + ex.what()}};
   }

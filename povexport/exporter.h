@@ -130,7 +130,10 @@ std::vector<std::string> oiiotool_arguments(const Export& e, const std::filesyst
 // file. A multi-pass OUT must be printable ASCII without '"' or '\' (the driver names the pass
 // files in SDL strings). Returns diagnostics on failure (e.errors included); never throws,
 // never prints.
-Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov);
+// Nothing is written where a file of the export would replace one of `inputs` (same_file,
+// scene/file_io.h): the scene file it came from.
+Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov,
+                         const std::vector<std::filesystem::path>& inputs = {});
 
 // Writes Export::includes into `dir` (atomically, as write_export), for a caller that writes
 // the pass texts there itself, as the validation harness does. Nothing to do without meshes.

@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cerrno>
+#include <climits>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -13,6 +15,50 @@ namespace fs = std::filesystem;
 namespace phong {
 
 namespace {
+
+// What undo_unfinished_replacements must undo for one file of a replace_files under way: its
+// paths as C strings (a signal handler may not allocate), and how far it has come. A slot is
+// taken by a compare-and-swap of `state` from kFree to kFilling, and published (kActive) once
+// its paths are set; the writer then moves `stage` on, and frees the slot when done.
+struct UndoSlot {
+  static constexpr int kFree = 0, kFilling = 1, kActive = 2;
+  std::atomic<int> state{kFree};
+  // 0: the temporary may exist; 1: the target was kept as backup too; 2: the temporary was
+  // renamed over the target (with a backup if `had_target`).
+  std::atomic<int> stage{0};
+  bool had_target = false;
+  char tmp[PATH_MAX], backup[PATH_MAX], target[PATH_MAX];
+};
+UndoSlot undo_slots[kUndoableFiles];
+
+bool copy_path(char (&to)[PATH_MAX], const fs::path& from) {
+  const std::string& s = from.native();
+  if (s.size() >= PATH_MAX) return false;
+  std::memcpy(to, s.c_str(), s.size() + 1);
+  return true;
+}
+
+// A slot for one file (tmp, backup and target as replace_files names them), or null where
+// every slot is taken or a path is too long.
+UndoSlot* take_undo_slot(const fs::path& tmp, const fs::path& backup, const fs::path& target) {
+  for (UndoSlot& slot : undo_slots) {
+    int expected = UndoSlot::kFree;
+    if (!slot.state.compare_exchange_strong(expected, UndoSlot::kFilling)) continue;
+    slot.stage.store(0);
+    slot.had_target = false;
+    if (!copy_path(slot.tmp, tmp) || !copy_path(slot.backup, backup) || !copy_path(slot.target, target)) {
+      slot.state.store(UndoSlot::kFree);
+      return nullptr;
+    }
+    slot.state.store(UndoSlot::kActive);
+    return &slot;
+  }
+  return nullptr;
+}
+
+void free_undo_slot(UndoSlot* slot) {
+  if (slot != nullptr) slot->state.store(UndoSlot::kFree);
+}
 
 // ".<stem>.tmp<pid>-<n><extension>" beside the target: hidden, unique within and across
 // processes, and with the target's extension last.
@@ -54,6 +100,12 @@ Diagnostics folder_problem(const fs::path& path) {
   return {};
 }
 
+bool same_file(const fs::path& output, const fs::path& input) {
+  std::error_code ec;
+  if (fs::absolute(output, ec).lexically_normal() == fs::absolute(input, ec).lexically_normal()) return true;
+  return fs::equivalent(output, input, ec);  // false (an error) where either does not exist
+}
+
 Diagnostics replace_files(const std::vector<FileWrite>& files) {
   // Unique per process (pid), per call (counter) and per copy of this code: the OIIO module
   // carries its own copy, with its own counter, hence the random part.
@@ -64,8 +116,16 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
   struct Slot {
     fs::path tmp, backup;
     bool written = false, backed_up = false, renamed = false;
+    UndoSlot* undo = nullptr;  // for a signal's undo_unfinished_replacements, if a slot was free
   };
   std::vector<Slot> slots(files.size());
+  // Every return frees the signal handler's slots (after undo(), which has done their work).
+  struct FreeUndoSlots {
+    std::vector<Slot>& slots;
+    ~FreeUndoSlots() {
+      for (Slot& s : slots) free_undo_slot(s.undo);
+    }
+  } free_undo_slots{slots};
   const auto undo = [&] {
     std::error_code ec;
     for (std::size_t i = files.size(); i-- > 0;) {
@@ -81,6 +141,8 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
   for (std::size_t i = 0; i < files.size(); ++i) {
     Slot& s = slots[i];
     s.tmp = temporary_for(files[i].path, tag + "-" + std::to_string(i));
+    s.backup = temporary_for(files[i].path, tag + "-" + std::to_string(i) + ".old");
+    s.undo = take_undo_slot(s.tmp, s.backup, files[i].path);
     s.written = true;  // whatever write() left is removed on failure
     Diagnostics errors = files[i].write(s.tmp);
     if (!errors.empty()) {
@@ -102,7 +164,6 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
       return {{files[i].path.string(), "cannot write file: it is a directory"}};
     }
     if (!fs::exists(st)) continue;
-    s.backup = temporary_for(files[i].path, tag + "-" + std::to_string(i) + ".old");
     fs::create_hard_link(files[i].path, s.backup, ec);
     if (ec) {
       ec.clear();
@@ -113,6 +174,10 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
       return {{files[i].path.string(), "cannot keep the existing file while replacing it: " + ec.message()}};
     }
     s.backed_up = true;
+    if (s.undo != nullptr) {
+      s.undo->had_target = true;
+      s.undo->stage.store(1);
+    }
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
     std::error_code ec;
@@ -122,11 +187,35 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
       return {{files[i].path.string(), "cannot replace the file: " + ec.message()}};
     }
     slots[i].renamed = true;
+    if (slots[i].undo != nullptr) slots[i].undo->stage.store(2);
+  }
+  // Done: from here on a signal leaves the new files (the slots are freed first).
+  for (Slot& s : slots) {
+    free_undo_slot(s.undo);
+    s.undo = nullptr;
   }
   std::error_code ec;
   for (const Slot& s : slots)
     if (s.backed_up) fs::remove(s.backup, ec);
   return {};
+}
+
+void undo_unfinished_replacements() {
+  for (UndoSlot& slot : undo_slots) {
+    if (slot.state.load() != UndoSlot::kActive) continue;
+    switch (slot.stage.load()) {
+      case 2:  // renamed: the old file back, or the new one gone
+        if (slot.had_target) ::rename(slot.backup, slot.target);
+        else ::unlink(slot.target);
+        break;
+      case 1:
+        ::unlink(slot.backup);
+        ::unlink(slot.tmp);
+        break;
+      default:
+        ::unlink(slot.tmp);
+    }
+  }
 }
 
 }  // namespace phong

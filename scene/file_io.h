@@ -31,11 +31,25 @@ FileWrite text_file(std::filesystem::path path, const std::string& text, bool ex
 
 inline Diagnostics replace_file(FileWrite file) { return replace_files({std::move(file)}); }
 
+// Undoes every replace_files under way in this copy of the code (the executable's, or the
+// image module's: image_library.h), as its own failure would: temporaries removed, replaced
+// files put back from their backups, new ones removed. Async-signal-safe (unlink and rename
+// alone), for a handler of SIGINT or SIGTERM that then lets the signal end the process
+// (app/interrupts.h). A set of more than kUndoableFiles files at once, across calls, is
+// written without this cover for the files past that number.
+void undo_unfinished_replacements();
+inline constexpr int kUndoableFiles = 64;
+
 // Why a file could not be written at `path` for a reason the folders alone decide, or nothing:
 // its folder (".": the current one) does not exist, is not a folder, or this process may not
 // make files in it (a read-only file system included), or `path` is a folder itself (the rename
 // into place would fail). Checked by replace_files' users before
 // long work whose result would otherwise be lost at the end (`phong render` before a render).
 Diagnostics folder_problem(const std::filesystem::path& path);
+
+// Whether writing `output` would replace the file `input`: the same name once made absolute
+// and normal, or the same file reached by another (a link, a second name). For commands that
+// refuse to write over their own inputs (render, export-pov, merge, import).
+bool same_file(const std::filesystem::path& output, const std::filesystem::path& input);
 
 }  // namespace phong

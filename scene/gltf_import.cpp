@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/aabb.h"
+#include "scene/file_io.h"
 #include "scene/gltf_document.h"
 #include "scene/loader.h"
 #include "scene/mesh_file.h"
@@ -179,8 +180,7 @@ class Importer {
 
     const fs::path out_dir = fs::absolute(output).lexically_normal().parent_path();
     const fs::path gltf_abs = fs::absolute(path_).lexically_normal();
-    std::error_code same_error;
-    if (fs::absolute(output).lexically_normal() == gltf_abs || fs::equivalent(output, path_, same_error))
+    if (same_file(output, path_))
       return error("", "the output " + output.string() + " is the glTF file itself; write the scene to another file");
     fs::path relative = gltf_abs.lexically_relative(out_dir);
     if (relative.empty()) relative = gltf_abs;

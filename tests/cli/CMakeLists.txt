@@ -1,6 +1,7 @@
 # The command line end to end (exit codes, messages, files), through tests/cli/cli_test.sh.
 foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_output
         syntax_error_has_line_and_column unwritable_output_is_an_error unwritable_output_is_refused_before_the_render
+        outputs_never_replace_their_inputs interrupted_write_leaves_no_partial_file
         full_disk_keeps_existing_output
         export_pov_writes_sdl_command_and_report batch_renders_every_scene_at_every_size
         batch_output_pattern_errors batch_reports_bad_scene_and_renders_the_rest batch_write_failure_is_reported_and_the_rest_written
@@ -13,6 +14,8 @@ foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_out
         explain_text_names_the_object_and_lights explain_json_value_is_the_rendered_pixel explain_errors_exit_1
         explain_command_printed_by_validate_works
         compare_exit_status_0_to_4 compare_writes_its_reports
+        validate_refuses_scenes_that_share_a_report_folder validate_threads_are_range_checked
+        report_folder_is_checked_before_the_work compare_report_never_replaces_its_inputs
         mesh_formats_render_the_same_pixels import_gltf_then_render
         version_names_revision_and_openimageio git_revision_is_taken_at_build_time misuse_exits_1_with_the_usage_line
         renders_are_byte_for_byte_reproducible exr_compression_option stats_json_has_the_stats_figures

@@ -37,6 +37,60 @@ case $case in
     "$phong" render "$src/scenes/01-ambient.json" -o "$work/no/such/dir/o.png" --width 8 --height 8 2> "$work/err" && fail "exit 0"
     grep -q "error: cannot write" "$work/err" || fail "message: $(cat "$work/err")"
     ;;
+  interrupted_write_leaves_no_partial_file)
+    # SIGTERM and SIGINT while an image is being written (a 4000×3000 EXR, zip: a second or
+    # more): the process ends as the signal ends it (143, 130), its hidden temporary is gone and
+    # the file it was replacing is as it was. (`env --default-signal`: a background job of a
+    # script starts with SIGINT ignored, which phong leaves so.)
+    cd "$work" || fail "cd"
+    for sig in TERM INT; do
+      echo precious > out.exr
+      env --default-signal=INT "$phong" render "$src/scenes/02-diffuse.json" -o out.exr --size 4000x3000 \
+        --compression zip -q &
+      pid=$!
+      for _ in $(seq 1 6000); do
+        compgen -G ".out.tmp*" > /dev/null && break
+        sleep 0.01
+      done
+      compgen -G ".out.tmp*" > /dev/null || fail "$sig: no temporary seen while writing"
+      kill -"$sig" "$pid"
+      wait "$pid"
+      code=$?
+      [ $code -eq $((128 + $(kill -l "$sig"))) ] || fail "$sig: exit $code"
+      [ "$(cat out.exr)" = precious ] || fail "$sig: the old file was replaced"
+      [ "$(ls -A | tr '\n' ' ')" = "out.exr " ] || fail "$sig: left $(ls -A)"
+    done
+    ;;
+  outputs_never_replace_their_inputs)
+    # An output that names one of the command's own inputs, by the same name or another (a
+    # link), is refused and the input left as it was: render's scene (a scene file may have any
+    # name), export-pov's scene (its OUT.pov or OUT.sh), merge's tiles.
+    cp "$src/scenes/02-diffuse.json" "$work/scene.png"
+    ln -s scene.png "$work/link.png"
+    cp "$work/scene.png" "$work/keep"
+    for out in "$work/scene.png" "$work/link.png" "$work/./scene.png"; do
+      "$phong" render "$work/scene.png" -o "$out" --size 16x12 2> "$work/err" && fail "render -o $out: exit 0"
+      grep -qF "$out: error: is the scene file $work/scene.png: write the image to another file" "$work/err" ||
+        fail "render message: $(cat "$work/err")"
+    done
+    cmp -s "$work/scene.png" "$work/keep" || fail "render replaced its scene"
+    cp "$work/keep" "$work/x.pov"
+    cp "$work/keep" "$work/y.sh"
+    "$phong" export-pov "$work/x.pov" -o "$work/x.pov" 2> "$work/err" && fail "export-pov over its scene: exit 0"
+    grep -qF "$work/x.pov: error: is the export's input $work/x.pov" "$work/err" || fail "export message: $(cat "$work/err")"
+    "$phong" export-pov "$work/y.sh" -o "$work/y.pov" 2> "$work/err" && fail "export-pov over its scene (.sh): exit 0"
+    grep -qF "$work/y.sh: error: is the export's input $work/y.sh" "$work/err" || fail "export message: $(cat "$work/err")"
+    cmp -s "$work/x.pov" "$work/keep" && cmp -s "$work/y.sh" "$work/keep" || fail "export-pov replaced its scene"
+    [ ! -e "$work/y.pov" ] || fail "export-pov wrote part of the export"
+    "$phong" render "$work/keep" --crop 0,0,8,12 -o "$work/t0.exr" --size 16x12 -q || fail "tile 0"
+    "$phong" render "$work/keep" --crop 8,0,16,12 -o "$work/t1.exr" --size 16x12 -q || fail "tile 1"
+    cp "$work/t0.exr" "$work/t0.keep"
+    "$phong" merge "$work/t0.exr" "$work/t1.exr" -o "$work/t0.exr" 2> "$work/err" && fail "merge over a tile: exit 0"
+    grep -qF "$work/t0.exr: error: is the tile $work/t0.exr: write the whole image to another file" "$work/err" ||
+      fail "merge message: $(cat "$work/err")"
+    cmp -s "$work/t0.exr" "$work/t0.keep" || fail "merge replaced a tile"
+    "$phong" merge "$work/t0.exr" "$work/t1.exr" -o "$work/whole.exr" || fail "merge to another file"
+    ;;
   unwritable_output_is_refused_before_the_render)
     # At 4096×4096 with 64×64 samples a render takes hours on two cores: each of these outputs
     # must be refused before it (its folder) or within a tile of OpenImageIO's load (its format,
@@ -58,6 +112,8 @@ $work/folder.png||cannot write: $work/folder.png is a folder
 $work/o.nosuchformat||no image format for extension ".nosuchformat"
 $work/o.png|--layers|--layers needs an OpenEXR output (.exr), got ".png"
 $work/o.exr|--bits 8|.exr stores floating point
+$work/o.png|--bits 32|.png cannot hold the 32-bit samples --bits asks for (OpenImageIO's png writer would store uint8)
+$work/noextension||has no extension to take the image format from
 TARGETS
     [ "$(ls -A "$work" | sort | tr '\n' ' ')" = "err file folder.png " ] || fail "stray files: $(ls -A "$work")"
     ;;
@@ -920,6 +976,133 @@ assert last["images_written"] == 0 and last["failed"] == 2 and last["per_image_s
       grep -qF "standard input is a terminal: pipe or redirect a scene into it" "$work/tty" || fail "terminal: $(cat -v "$work/tty" | head -3)"
     fi
     [ "$(ls -A "$work" | grep -v -E '^(file|stdin|pipe|stdout|both)\.|^(err|o|tty)$')" = "" ] || fail "stray files: $(ls -A "$work")"
+    ;;
+  validate_refuses_scenes_that_share_a_report_folder)
+    # A scene's report folder takes its file name without the extension, so a.json of two
+    # folders would write one (one PASS, one false FAIL, one row in index.md): refused before any
+    # scene is loaded, both files named, exit 2 (could not be validated); one file given twice
+    # likewise. POV-Ray (a stand-in that records being started) never runs; nothing is written.
+    mkdir -p "$work/b1" "$work/b2"
+    cp "$src/scenes/02-diffuse.json" "$work/b1/a.json"
+    cp "$src/scenes/04-specular.json" "$work/b2/a.json"
+    printf '#!/bin/sh\ntouch "%s/povray-ran"\nexit 1\n' "$work" > "$work/povray"
+    chmod +x "$work/povray"
+    PHONG_POVRAY="$work/povray" "$phong" validate "$work/b1/a.json" "$work/b2/a.json" --width 16 --height 12 \
+      --report "$work/rr" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 2 ] || fail "exit $code, expected 2: $(cat "$work/out" "$work/err")"
+    grep -qF "$work/b2/a.json: error: its report folder $work/rr/a is already written by this run from $work/b1/a.json (a scene's report folder takes its file name without the extension): rename one of them, or validate them in runs with different --report folders" "$work/err" ||
+      fail "message: $(cat "$work/err")"
+    PHONG_POVRAY="$work/povray" "$phong" validate "$work/b1/a.json" "$work/b2/../b1/a.json" --width 16 --height 12 \
+      --report "$work/rr" > "$work/out2" 2> "$work/err"
+    code=$?
+    [ $code -eq 2 ] || fail "twice: exit $code, expected 2: $(cat "$work/out2" "$work/err")"
+    grep -qF "$work/b2/../b1/a.json: error: is given twice (also as $work/b1/a.json), and both would write the report folder $work/rr/a: give each scene once" "$work/err" ||
+      fail "twice: message: $(cat "$work/err")"
+    [ -s "$work/out" ] || [ -s "$work/out2" ] && fail "stdout: $(cat "$work/out" "$work/out2")"
+    [ -e "$work/rr" ] && fail "the report folder was made: $(ls -R "$work/rr")"
+    [ -e "$work/povray-ran" ] && fail "POV-Ray ran"
+    ;;
+  validate_threads_are_range_checked)
+    # As render's and compare's: [0, 1024] (a negative count was taken silently, 100000 made
+    # 32055 threads). A value outside is command-line misuse (exit 1, the usage line), and
+    # nothing is validated.
+    for threads in -5 100000; do
+      "$phong" validate "$src/scenes/01-ambient.json" --threads $threads --width 16 --height 12 --report "$work/r" \
+        > "$work/out" 2> "$work/err"
+      code=$?
+      [ $code -eq 1 ] || fail "--threads $threads: exit $code, expected 1: $(cat "$work/out" "$work/err")"
+      grep -qF -- "phong validate: error: --threads: Value $threads not in range 0 to 1024" "$work/err" ||
+        fail "--threads $threads: message: $(cat "$work/err")"
+      grep -qF "Usage: phong validate SCENES..." "$work/err" || fail "--threads $threads: no usage line: $(cat "$work/err")"
+      [ -e "$work/r" ] && fail "--threads $threads: validated anyway"
+    done
+    "$phong" validate --help | grep -qF -- "--threads INT:INT in [0 - 1024]" || fail "help: $("$phong" validate --help | grep -F -- --threads)"
+    ;;
+  report_folder_is_checked_before_the_work)
+    # compare and validate check their report folder before loading a scene: it may not exist
+    # yet (every missing folder is made, from the nearest that exists), but a file in its place,
+    # or above it, is refused at once (compare: exit 4, nothing compared or printed on stdout;
+    # validate: exit 2, POV-Ray never started), and so is a file where a scene's own folder in it
+    # would be. Before, compare printed its whole result and PASS, then failed.
+    scene="$src/scenes/02-diffuse.json"
+    "$phong" render "$scene" -o "$work/a.png" --size 64x48 || fail "render"
+    touch "$work/rep"
+    "$phong" compare "$scene" "$work/a.png" --report "$work/rep" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 4 ] || fail "compare, a file: exit $code, expected 4: $(cat "$work/out" "$work/err")"
+    grep -qxF "$work/rep: error: cannot write the report into it: it is not a folder (move it away, or give --report another folder)" "$work/err" ||
+      fail "compare, a file: message: $(cat "$work/err")"
+    [ -s "$work/out" ] && fail "compare, a file: compared anyway: $(cat "$work/out")"
+    "$phong" compare "$scene" "$work/a.png" --report "$work/rep/sub" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 4 ] || fail "compare, below a file: exit $code, expected 4: $(cat "$work/out" "$work/err")"
+    grep -qxF "$work/rep/sub: error: cannot make the report folder: $work/rep is not a folder" "$work/err" ||
+      fail "compare, below a file: message: $(cat "$work/err")"
+    [ -s "$work/out" ] && fail "compare, below a file: compared anyway: $(cat "$work/out")"
+    "$phong" compare "$scene" "$work/a.png" --report "$work/new/deeper" > "$work/out" 2> "$work/err" ||
+      fail "compare, a folder to make: exit $?: $(cat "$work/err")"
+    [ -f "$work/new/deeper/report.json" ] || fail "compare, a folder to make: no report: $(ls -R "$work/new")"
+    printf '#!/bin/sh\ntouch "%s/povray-ran"\nexit 1\n' "$work" > "$work/povray"
+    chmod +x "$work/povray"
+    cp "$scene" "$work/s.json"
+    PHONG_POVRAY="$work/povray" "$phong" validate "$work/s.json" --report "$work/s.json" --width 16 --height 12 \
+      > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 2 ] || fail "validate, the scene as the folder: exit $code, expected 2: $(cat "$work/out" "$work/err")"
+    grep -qxF "$work/s.json: error: cannot write the report into it: it is not a folder (move it away, or give --report another folder)" "$work/err" ||
+      fail "validate, the scene as the folder: message: $(cat "$work/err")"
+    cmp -s "$scene" "$work/s.json" || fail "the scene was changed"
+    mkdir "$work/rr"
+    touch "$work/rr/s"
+    PHONG_POVRAY="$work/povray" "$phong" validate "$work/s.json" --report "$work/rr" --width 16 --height 12 \
+      > "$work/out2" 2> "$work/err"
+    code=$?
+    [ $code -eq 2 ] || fail "validate, a file for the scene's folder: exit $code, expected 2: $(cat "$work/out2" "$work/err")"
+    grep -qxF "$work/rr/s: error: cannot write the report into it: it is not a folder (move it away, or give --report another folder)" "$work/err" ||
+      fail "validate, a file for the scene's folder: message: $(cat "$work/err")"
+    [ -s "$work/out" ] || [ -s "$work/out2" ] && fail "validate: stdout: $(cat "$work/out" "$work/out2")"
+    [ -e "$work/povray-ran" ] && fail "validate: POV-Ray ran"
+    [ "$(ls -A "$work/rr")" = s ] || fail "validate: files written: $(ls -A "$work/rr")"
+    ;;
+  compare_report_never_replaces_its_inputs)
+    # compare --report DIR with the image under test (or the scene) in DIR would replace it
+    # with the report's image.png (report.json): refused before the comparison, exit 4, the
+    # input untouched and nothing written. Links count, as for render's outputs (same_file): DIR
+    # through a symbolic link, the image through one, and a link in DIR to the image.
+    scene="$src/scenes/02-diffuse.json"
+    mkdir "$work/crep"
+    "$phong" render "$scene" -o "$work/crep/image.png" --bits 16 --size 64x48 || fail "render"
+    "$phong" render "$scene" -o "$work/b.png" --size 64x48 || fail "render b"
+    before=$(md5sum < "$work/crep/image.png")
+    ln -s crep "$work/link"
+    ln -s crep/image.png "$work/i.png"
+    mkdir "$work/other"
+    ln -s ../crep/image.png "$work/other/image.png"
+    for args in "$work/crep/image.png --report $work/crep" "$work/crep/image.png --report $work/link" \
+                "$work/i.png --report $work/crep/" "$work/crep/image.png --report $work/other"; do
+      set -- $args
+      "$phong" compare "$scene" "$@" > "$work/out" 2> "$work/err"
+      code=$?
+      [ $code -eq 4 ] || fail "$args: exit $code, expected 4: $(cat "$work/out" "$work/err")"
+      grep -qxF "$1: error: is the image under test, and the report would replace it with its image.png in $3: give --report another folder" "$work/err" ||
+        fail "$args: message: $(cat "$work/err")"
+      [ -s "$work/out" ] && fail "$args: compared anyway: $(cat "$work/out")"
+    done
+    cp "$scene" "$work/crep/report.json"
+    "$phong" compare "$work/crep/report.json" "$work/b.png" --report "$work/crep" > "$work/out" 2> "$work/err"
+    code=$?
+    [ $code -eq 4 ] || fail "the scene: exit $code, expected 4: $(cat "$work/out" "$work/err")"
+    grep -qxF "$work/crep/report.json: error: is the scene, and the report would replace it with its report.json in $work/crep: give --report another folder" "$work/err" ||
+      fail "the scene: message: $(cat "$work/err")"
+    cmp -s "$scene" "$work/crep/report.json" || fail "the scene was changed"
+    [ "$(md5sum < "$work/crep/image.png")" = "$before" ] || fail "the image under test was replaced"
+    [ "$(ls -A "$work/crep" | tr '\n' ' ')" = "image.png report.json " ] || fail "files written: $(ls -A "$work/crep")"
+    # Elsewhere, the report is written and the image is still the one tested.
+    "$phong" compare "$scene" "$work/crep/image.png" --report "$work/r" > "$work/out" 2> "$work/err" ||
+      fail "another folder: exit $?: $(cat "$work/out" "$work/err")"
+    [ -f "$work/r/image.png" ] || fail "another folder: no image.png"
+    [ "$(md5sum < "$work/crep/image.png")" = "$before" ] || fail "the image under test was replaced"
     ;;
   *) fail "unknown case $case" ;;
 esac

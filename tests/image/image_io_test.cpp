@@ -172,11 +172,14 @@ TEST_F(ImageIo, TheChecksBeforeARenderRefuseWhatTheWriteWould) {
   im.depth = im.id = {1.0f};
   const std::vector<std::pair<fs::path, WriteOptions>> refused = {
       {dir_ / "x.nosuchformat", {}},
+      {dir_ / "noextension", {}},
       {dir_ / "l.png", {.layers = true}},
       {dir_ / "c.png", {.compression = "zip"}},
       {dir_ / "u.exr", {.compression = "nosuch"}},
       {dir_ / "b.png", {.bits = 12}},
       {dir_ / "f.exr", {.bits = 8}},
+      {dir_ / "p.png", {.bits = 32}},  // PNG's writer would store uint8 (and JPEG's below)
+      {dir_ / "j.jpg", {.bits = 16}},
       {dir_ / "no" / "x.png", {}},
   };
   for (const auto& [path, options] : refused) {
@@ -195,7 +198,7 @@ TEST_F(ImageIo, TheChecksBeforeARenderRefuseWhatTheWriteWould) {
   }
   std::vector<unsigned char> bytes;
   for (const auto& [format, options] : std::vector<std::pair<std::string, WriteOptions>>{
-           {"nosuchformat", {}}, {"png", {.layers = true}}, {".tif", {.compression = "zip"}}}) {
+           {"nosuchformat", {}}, {"png", {.layers = true}}, {".tif", {.compression = "zip"}}, {"png", {.bits = 32}}}) {
     const Diagnostics checked = check_image_encoding(format, options, "standard output");
     const Diagnostics encoded = encode_image(im, format, options, bytes, "standard output");
     ASSERT_EQ(checked.size(), 1u) << format;

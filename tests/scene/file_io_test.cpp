@@ -94,6 +94,24 @@ TEST(ReplaceFiles, TheTemporaryKeepsTheTargetsExtensionAndFolder) {
   fs::remove_all(dir);
 }
 
+// same_file: the same name, made absolute and normal, or the same file by another name (a
+// symbolic or hard link); never a file and a name that does not exist, nor two files.
+TEST(SameFile, IsTheSameNameOrTheSameFileByAnotherName) {
+  const fs::path dir = fresh_dir("same");
+  std::ofstream(dir / "a") << "a";
+  std::ofstream(dir / "b") << "b";
+  fs::create_symlink(dir / "a", dir / "link");
+  fs::create_hard_link(dir / "a", dir / "hard");
+  EXPECT_TRUE(same_file(dir / "a", dir / "a"));
+  EXPECT_TRUE(same_file(dir / "." / "a", dir / "sub" / ".." / "a"));
+  EXPECT_TRUE(same_file(dir / "link", dir / "a"));
+  EXPECT_TRUE(same_file(dir / "hard", dir / "a"));
+  EXPECT_TRUE(same_file(dir / "new", dir / "new"));  // neither exists: the same name
+  EXPECT_FALSE(same_file(dir / "a", dir / "b"));
+  EXPECT_FALSE(same_file(dir / "new", dir / "a"));
+  fs::remove_all(dir);
+}
+
 // folder_problem: what the folders alone decide, for a file in one, in a relative name, in
 // place of a folder and in a folder this process may not write (the last only where it is not root, whom access()
 // lets write anywhere but on a read-only file system).
@@ -104,7 +122,9 @@ TEST(FolderProblem, NamesAMissingFolderAFileInItsPlaceATargetThatIsAFolderAndAFo
   const auto message = [](const fs::path& p) {
     const Diagnostics e = folder_problem(p);
     EXPECT_EQ(e.size(), 1u);
-    if (e.size() == 1) EXPECT_EQ(e[0].location, p.string());
+    if (e.size() == 1) {
+      EXPECT_EQ(e[0].location, p.string());
+    }
     return e.empty() ? std::string() : e[0].message;
   };
   EXPECT_EQ(message(dir / "no" / "a.png"), "cannot write: no folder " + (dir / "no").string());
@@ -113,10 +133,44 @@ TEST(FolderProblem, NamesAMissingFolderAFileInItsPlaceATargetThatIsAFolderAndAFo
   EXPECT_EQ(message(dir), "cannot write: " + dir.string() + " is a folder");
   fs::create_directory(dir / "locked");
   fs::permissions(dir / "locked", fs::perms::owner_read | fs::perms::owner_exec);
-  if (::geteuid() != 0)
+  if (::geteuid() != 0) {
     EXPECT_EQ(message(dir / "locked" / "a.png"),
               "cannot write: no new file can be made in " + (dir / "locked").string() + " (Permission denied)");
+  }
   fs::permissions(dir / "locked", fs::perms::owner_all);
+  fs::remove_all(dir);
+}
+
+// What a SIGINT handler does (undo_unfinished_replacements), asked in the middle of the second
+// file's write: both temporaries gone, the old file as it was, no new one; and once a
+// replacement has finished it no longer undoes it.
+TEST(ReplaceFiles, AnInterruptionUndoesWhatIsUnderWayAndNothingFinished) {
+  const fs::path dir = fresh_dir("interrupted");
+  std::ofstream(dir / "a.txt") << "old a";
+  std::vector<fs::path> temporaries;
+  bool checked = false;
+  const auto writer = [&](const std::string& text, bool interrupt) {
+    return [&, text, interrupt](const fs::path& temporary) -> Diagnostics {
+      std::ofstream(temporary) << text;
+      temporaries.push_back(temporary);
+      if (!interrupt) return {};
+      undo_unfinished_replacements();
+      for (const fs::path& t : temporaries) EXPECT_FALSE(fs::exists(t)) << t;
+      EXPECT_EQ(read(dir / "a.txt"), "old a");
+      EXPECT_FALSE(fs::exists(dir / "b.txt"));
+      checked = true;
+      return {{"test", "interrupted"}};  // where a signal would end the process
+    };
+  };
+  EXPECT_FALSE(replace_files({{dir / "a.txt", writer("new a", false)}, {dir / "b.txt", writer("new b", true)}}).empty());
+  EXPECT_TRUE(checked);
+  EXPECT_EQ(temporaries.size(), 2u);
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt"}));
+  ASSERT_TRUE(replace_files({{dir / "a.txt", writer("new a", false)}, {dir / "b.txt", writer("new b", false)}}).empty());
+  undo_unfinished_replacements();
+  EXPECT_EQ(read(dir / "a.txt"), "new a");
+  EXPECT_EQ(read(dir / "b.txt"), "new b");
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt", "b.txt"}));
   fs::remove_all(dir);
 }
 
