@@ -276,8 +276,10 @@ Diagnostics write_prepared_file(Prepared& p, const std::string& target, const st
 
 // The sample type `w`'s writer stores for the one asked, found by opening it on a 1×1 image in
 // memory where it takes a proxy (TIFF's is unreliable there, and takes what it is given).
+// Not for EXR, which stores both half and float (open_writer refuses its --bits 8): opening
+// OpenEXR's writer starts its thread pool, which held 1.2 MB more through mesh-1.3M's render.
 Diagnostics trial_open_problem(Writer& w, const std::string& ext, const std::string& where) {
-  if (!w.out->supports("ioproxy") || std::string_view(w.out->format_name()) == "tiff") return {};
+  if (w.exr || !w.out->supports("ioproxy") || std::string_view(w.out->format_name()) == "tiff") return {};
   std::vector<unsigned char> bytes;
   OIIO::Filesystem::IOVecOutput memory(bytes);
   if (!w.out->set_ioproxy(&memory)) return {};

@@ -27,9 +27,11 @@ struct UndoSlot {
   // renamed over the target (with a backup if `had_target`).
   std::atomic<int> stage{0};
   bool had_target = false;
-  char tmp[PATH_MAX], backup[PATH_MAX], target[PATH_MAX];
+  char tmp[PATH_MAX]{}, backup[PATH_MAX]{}, target[PATH_MAX]{};
 };
-UndoSlot undo_slots[kUndoableFiles];
+// Constant-initialised (zeros, in .bss): its 786 KB are never written, so never resident,
+// but for the slots taken (in the executable and again in the image module).
+constinit UndoSlot undo_slots[kUndoableFiles];
 
 bool copy_path(char (&to)[PATH_MAX], const fs::path& from) {
   const std::string& s = from.native();
