@@ -97,6 +97,13 @@ Diagnostics open_writer(const std::string& name, const std::string& ext, const W
   return {};
 }
 
+// Whether `out` writes through an I/O proxy reliably: OIIO 2.4's TIFF writer takes one but
+// loses the image's directory in it (the result does not read back), and some writers (SGI,
+// FITS, ICO, RLA, HEIF) take none. Those write a file of their own.
+bool writes_through_proxy(const OIIO::ImageOutput& out) {
+  return out.supports("ioproxy") && std::string_view(out.format_name()) != "tiff";
+}
+
 // encode_image's format as an extension: "png" or ".png" → ".png".
 std::string encoding_extension(const std::string& format) {
   return lower_extension("stdout." + (format.starts_with(".") ? format.substr(1) : format));
@@ -234,23 +241,23 @@ class CheckedFile : public OIIO::Filesystem::IOFile {
   std::string failure_;
 };
 
-// Writes the prepared image to `target` (a file, or the proxy prepare() set).
 // A writer opened with `asked` that stores another sample type (PNG's stores 32-bit floats as
 // uint8, JPEG's 16-bit as uint8, without a word): refused, naming both.
-Diagnostics stored_type_problem(const OIIO::ImageOutput& out, OIIO::TypeDesc asked, int bits, const std::string& ext,
+Diagnostics stored_type_problem(const OIIO::ImageOutput& out, OIIO::TypeDesc asked, const std::string& ext,
                                 const std::string& where) {
   const OIIO::TypeDesc stored = out.spec().format;
   if (stored == asked) return {};
-  return {{where, ext + " cannot hold the " + std::to_string(bits) + "-bit samples --bits asks for (OpenImageIO's " +
-                      out.format_name() + " writer would store " + stored.c_str() + "): choose another --bits"}};
+  return {{where, ext + " cannot hold the " + std::to_string(asked.size() * 8) +
+                      "-bit samples --bits asks for (OpenImageIO's " + out.format_name() + " writer would store " +
+                      stored.c_str() + "): choose another --bits"}};
 }
 
+// Writes the prepared image to `target` (a file, or the proxy prepare() set).
 Diagnostics write_prepared(Prepared& p, const std::string& target, const std::string& where) {
   if (!p.out->open(target, p.spec)) return {{where, "cannot write: " + p.out->geterror()}};
   // Refused after the write (closing PNG's writer on no pixels makes libpng complain on
   // stderr); replace_files then removes the file.
-  Diagnostics stored = stored_type_problem(*p.out, p.spec.format, static_cast<int>(p.spec.format.size() * 8),
-                                           lower_extension(target), where);
+  Diagnostics stored = stored_type_problem(*p.out, p.spec.format, lower_extension(target), where);
   const bool written = p.out->write_image(OIIO::TypeDesc::FLOAT, p.pixels);
   const std::string write_error = written ? std::string() : p.out->geterror();
   if (!p.out->close() || !written) return {{where, "cannot write: " + write_error + p.out->geterror()}};
@@ -258,11 +265,9 @@ Diagnostics write_prepared(Prepared& p, const std::string& target, const std::st
 }
 
 // write_prepared into the file `target`, through CheckedFile where the writer takes a proxy
-// (TIFF's is left to write its own file: it reports its write failures, and its proxy path is
-// unreliable, see encode_image).
+// (TIFF's writes its own file, and reports its write failures).
 Diagnostics write_prepared_file(Prepared& p, const std::string& target, const std::string& where) {
-  if (!p.out->supports("ioproxy") || std::string_view(p.out->format_name()) == "tiff")
-    return write_prepared(p, target, where);
+  if (!writes_through_proxy(*p.out)) return write_prepared(p, target, where);
   CheckedFile file(target);
   if (!file.failure().empty()) return {{where, "cannot write: " + file.failure()}};
   if (!p.out->set_ioproxy(&file)) return {{where, "cannot write: " + p.out->geterror()}};
@@ -272,25 +277,25 @@ Diagnostics write_prepared_file(Prepared& p, const std::string& target, const st
   return errors;
 }
 
-}  // namespace
-
 // The sample type `w`'s writer stores for the one asked, found by opening it on a 1×1 image in
-// memory where it takes a proxy (TIFF's is unreliable there, and takes what it is given).
+// memory where it takes a proxy (TIFF's writer takes what it is given).
 // Not for EXR, which stores both half and float (open_writer refuses its --bits 8): opening
 // OpenEXR's writer starts its thread pool, which held 1.2 MB more through mesh-1.3M's render.
 Diagnostics trial_open_problem(Writer& w, const std::string& ext, const std::string& where) {
-  if (w.exr || !w.out->supports("ioproxy") || std::string_view(w.out->format_name()) == "tiff") return {};
+  if (w.exr || !writes_through_proxy(*w.out)) return {};
   std::vector<unsigned char> bytes;
   OIIO::Filesystem::IOVecOutput memory(bytes);
   if (!w.out->set_ioproxy(&memory)) return {};
   const OIIO::ImageSpec spec(1, 1, 3, w.format);
   if (!w.out->open("trial" + ext, spec)) return {};  // the write itself will say why
-  Diagnostics e = stored_type_problem(*w.out, w.format, static_cast<int>(w.format.size() * 8), ext, where);
+  Diagnostics e = stored_type_problem(*w.out, w.format, ext, where);
   const float pixel[3] = {0, 0, 0};  // written, since PNG's writer complains when closed on none
   w.out->write_image(OIIO::TypeDesc::FLOAT, pixel);
   w.out->close();
   return e;
 }
+
+}  // namespace
 
 Diagnostics check_image_output(const fs::path& path, const WriteOptions& options) {
   const std::string where = path.string();
@@ -324,11 +329,10 @@ Diagnostics encode_image(const ImageLayers& image, const std::string& format, co
   bytes.clear();
   const auto probe = OIIO::ImageOutput::create(name);
   if (!probe) return {{where, "no image format for extension \"" + ext + "\": " + OIIO::geterror()}};
-  // In memory where the writer takes an ioproxy and its bytes there are the file's. OIIO
-  // 2.4's TIFF writer takes one but loses the image's directory in it (the result does not
-  // read back), and some writers (SGI, FITS, ICO, RLA, HEIF) take none: those write a file in
-  // a private temporary folder, which is read back and removed.
-  if (probe->supports("ioproxy") && std::string_view(probe->format_name()) != "tiff") {
+  // In memory where the writer takes an ioproxy and its bytes there are the file's; the others
+  // (writes_through_proxy) write a file in a private temporary folder, which is read back and
+  // removed.
+  if (writes_through_proxy(*probe)) {
     OIIO::Filesystem::IOVecOutput proxy(bytes);
     Prepared p;
     if (Diagnostics e = prepare(image, name, ext, options, where, &proxy, p); !e.empty()) return e;

@@ -23,8 +23,10 @@ namespace {
 struct UndoSlot {
   static constexpr int kFree = 0, kFilling = 1, kActive = 2;
   std::atomic<int> state{kFree};
-  // 0: the temporary may exist; 1: the target was kept as backup too; 2: the temporary was
-  // renamed over the target (with a backup if `had_target`).
+  // 0: the temporary may exist; 1: a backup of the target may exist too; 2: the temporary may
+  // have been renamed over the target (kept as the backup if `had_target`). Each is set just
+  // before its step, so a signal between the two finds the files at most one step behind,
+  // which the undo's unlinks and rename allow for (a missing file is no harm).
   std::atomic<int> stage{0};
   bool had_target = false;
   char tmp[PATH_MAX]{}, backup[PATH_MAX]{}, target[PATH_MAX]{};
@@ -166,6 +168,10 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
       return {{files[i].path.string(), "cannot write file: it is a directory"}};
     }
     if (!fs::exists(st)) continue;
+    if (s.undo != nullptr) {
+      s.undo->had_target = true;
+      s.undo->stage.store(1);
+    }
     fs::create_hard_link(files[i].path, s.backup, ec);
     if (ec) {
       ec.clear();
@@ -176,20 +182,16 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
       return {{files[i].path.string(), "cannot keep the existing file while replacing it: " + ec.message()}};
     }
     s.backed_up = true;
-    if (s.undo != nullptr) {
-      s.undo->had_target = true;
-      s.undo->stage.store(1);
-    }
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
     std::error_code ec;
+    if (slots[i].undo != nullptr) slots[i].undo->stage.store(2);
     fs::rename(slots[i].tmp, files[i].path, ec);
     if (ec) {
       undo();
       return {{files[i].path.string(), "cannot replace the file: " + ec.message()}};
     }
     slots[i].renamed = true;
-    if (slots[i].undo != nullptr) slots[i].undo->stage.store(2);
   }
   // Done: from here on a signal leaves the new files (the slots are freed first).
   for (Slot& s : slots) {
@@ -206,9 +208,10 @@ void undo_unfinished_replacements() {
   for (UndoSlot& slot : undo_slots) {
     if (slot.state.load() != UndoSlot::kActive) continue;
     switch (slot.stage.load()) {
-      case 2:  // renamed: the old file back, or the new one gone
+      case 2:  // renamed, or about to be: the old file back, or the new one gone
         if (slot.had_target) ::rename(slot.backup, slot.target);
         else ::unlink(slot.target);
+        ::unlink(slot.tmp);
         break;
       case 1:
         ::unlink(slot.backup);

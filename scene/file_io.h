@@ -43,8 +43,8 @@ inline constexpr int kUndoableFiles = 64;
 // Why a file could not be written at `path` for a reason the folders alone decide, or nothing:
 // its folder (".": the current one) does not exist, is not a folder, or this process may not
 // make files in it (a read-only file system included), or `path` is a folder itself (the rename
-// into place would fail). Checked by replace_files' users before
-// long work whose result would otherwise be lost at the end (`phong render` before a render).
+// into place would fail). Checked by replace_files' users before long work whose result would
+// otherwise be lost at the end (`phong render` before a render).
 Diagnostics folder_problem(const std::filesystem::path& path);
 
 // Whether writing `output` would replace the file `input`: the same name once made absolute
