@@ -506,6 +506,7 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
   const auto n = static_cast<std::int32_t>(count);
   if (!parallel) {
     b.build(0, n, 0, root, root_centroids);
+    release_unused_tail(bvh.nodes);
     return bvh;
   }
   // The root's two subtrees at once, the left one in place (its nodes follow the root, as
@@ -537,6 +538,7 @@ Bvh build_bvh(std::size_t count, const std::function<Aabb(std::size_t)>& bounds_
     bvh.nodes.push_back(node);
   }
   b.set_inner(0, base, s.axis);
+  release_unused_tail(bvh.nodes);
   return bvh;
 }
 

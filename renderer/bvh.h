@@ -46,9 +46,10 @@ struct BvhNode {
 };
 static_assert(sizeof(BvhNode) == 32, "two nodes to a cache line");
 
-// Both arrays are large for big meshes (~1.2 nodes of 32 B per triangle): LargeBufferAllocator
+// Both arrays are large for big meshes (~0.85 nodes of 32 B per triangle): LargeBufferAllocator
 // maps them as huge pages, since touching fresh 4 KiB pages one at a time cost more here than
-// building the tree.
+// building the tree. The nodes are reserved for the most a tree can have (2n - 1); the builder
+// hands back the rest of the huge page its last node falls in (release_unused_tail).
 struct Bvh {
   std::vector<BvhNode, LargeBufferAllocator<BvhNode>> nodes;
   // The items in leaf order: leaf ranges point into this (a "slot" is a position in it). Empty

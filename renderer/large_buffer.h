@@ -12,8 +12,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <new>
+#include <type_traits>
 #include <vector>
 
 #include <sys/mman.h>
@@ -96,6 +98,29 @@ void release_pages(const std::vector<T, LargeBufferAllocator<T>>& v, std::size_t
   const std::uintptr_t begin = (address + page - 1) & ~(page - 1);
   const std::uintptr_t end = (address + count * sizeof(T)) & ~(page - 1);
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);
+}
+
+// Hands back the unused part of the huge page v's last element falls in, where most of it is
+// unused: a buffer reserved for more than it came to hold (a BVH's nodes, reserved for the most
+// a tree can have, fill about 0.4 of it) had that whole 2 MiB page made resident by its first
+// write there. The part in use is copied aside, the whole huge page dropped (dropping only the
+// unused part would split it, and the kernel keeps a split page whole until memory runs short),
+// the page kept to ordinary 4 KiB pages and the copy written back. Contents are unchanged; a
+// no-op for a buffer the allocator did not map, or whose last huge page is half full or more.
+template <class T>
+void release_unused_tail(std::vector<T, LargeBufferAllocator<T>>& v) {
+  static_assert(std::is_trivially_copyable_v<T>, "the part in use is copied as bytes");
+  constexpr std::size_t kHuge = kHugePageBytes;
+  if (!LargeBufferAllocator<T>::kMapped || v.capacity() * sizeof(T) < kHuge) return;
+  auto* const data = reinterpret_cast<unsigned char*>(v.data());  // on a huge page boundary
+  const std::size_t used = v.size() * sizeof(T);
+  unsigned char* const last = data + used / kHuge * kHuge;
+  const std::size_t kept = used % kHuge;
+  if (kept == 0 || kept >= kHuge / 2) return;
+  const std::vector<unsigned char> copy(last, last + kept);
+  if (::madvise(last, kHuge, MADV_NOHUGEPAGE) != 0) return;  // advice only: nothing changed
+  ::madvise(last, kHuge, MADV_DONTNEED);
+  std::memcpy(last, copy.data(), kept);
 }
 
 // A float image layer (or any big float array).

@@ -9,6 +9,8 @@
 #include <limits>
 #include <new>
 #include <numeric>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -142,6 +144,65 @@ TEST(LargeBuffer, AFreedBigBufferLeavesTheResidentSetAtOnce) {
   ASSERT_GT(filled, freed);
   EXPECT_GE(filled - freed, kBytes / 10 * 9) << "resident " << filled << " bytes filled, " << freed << " freed";
   EXPECT_EQ(after.back(), 1);
+}
+
+// The anonymous huge pages of the mapping that holds p, from /proc/self/smaps (bytes).
+std::size_t anon_huge_bytes_at(const void* p) {
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t begin = 0, end = 0;
+    char dash = 0;
+    std::istringstream head(line);
+    if (head >> std::hex >> begin >> dash >> end && dash == '-') {
+      inside = begin <= address_of(p) && address_of(p) < end;
+    } else if (inside && line.rfind("AnonHugePages:", 0) == 0) {
+      return std::stoul(line.substr(14)) << 10;
+    }
+  }
+  return 0;
+}
+
+// A buffer reserved for more than it holds (as a BVH's nodes are) gives back the huge page its
+// last element falls in, but for the 4 KiB pages that element's part of it needs: here 2 MiB +
+// 40 KiB in use of 8 MiB reserved, so 2 MiB - 40 KiB leaves the resident set, where the huge
+// page was granted, less the pages of the copy made aside (freed, but kept by malloc): at least
+// 3/4 of 2 MiB here. The contents stay, and the buffer still grows as a vector does.
+TEST(LargeBuffer, TheUnusedPartOfTheLastHugePageLeavesTheResidentSet) {
+  using Words = std::vector<std::uint32_t, LargeBufferAllocator<std::uint32_t>>;
+  constexpr std::size_t kUsed = (kTwoMiB + (40 << 10)) / sizeof(std::uint32_t);
+  Words v;
+  v.reserve(4 * kTwoMiB / sizeof(std::uint32_t));
+  for (std::size_t i = 0; i < kUsed; ++i) v.push_back(static_cast<std::uint32_t>(i * 2654435761u));
+  const void* const last = v.data() + kTwoMiB / sizeof(std::uint32_t);
+  const bool huge = LargeBufferAllocator<std::uint32_t>::kMapped && anon_huge_bytes_at(last) >= 2 * kTwoMiB;
+  const std::size_t before = resident_bytes();
+  release_unused_tail(v);
+  const std::size_t after = resident_bytes();
+  ASSERT_EQ(v.size(), kUsed);
+  for (std::size_t i = 0; i < kUsed; ++i) ASSERT_EQ(v[i], static_cast<std::uint32_t>(i * 2654435761u)) << i;
+  v.push_back(7);
+  EXPECT_EQ(v.back(), 7u);
+  if (!huge) GTEST_SKIP() << "the kernel granted no huge pages here (contents checked)";
+  ASSERT_GT(before, after);
+  EXPECT_GE(before - after, kTwoMiB / 4 * 3) << "resident " << before << " bytes before, " << after << " after";
+}
+
+// Where the last huge page is half used or more, or the buffer ends on a huge page's end,
+// nothing moves: handing back less than 1 MiB is not worth up to 256 page faults.
+TEST(LargeBuffer, AHalfUsedLastHugePageStays) {
+  using Words = std::vector<std::uint32_t, LargeBufferAllocator<std::uint32_t>>;
+  for (const std::size_t used : {kTwoMiB + kTwoMiB / 2, 2 * kTwoMiB}) {
+    Words v;
+    v.reserve(4 * kTwoMiB / sizeof(std::uint32_t));
+    v.resize(used / sizeof(std::uint32_t), 5u);
+    const std::size_t before = resident_bytes();
+    release_unused_tail(v);
+    const std::size_t after = resident_bytes();
+    EXPECT_EQ(std::count(v.begin(), v.end(), 5u), static_cast<std::ptrdiff_t>(v.size())) << used;
+    EXPECT_LT(before - std::min(before, after), std::size_t{64} << 10) << used << " bytes used";
+  }
 }
 
 }  // namespace
