@@ -38,6 +38,7 @@ class ImageWriter {
 
   struct Result {
     Diagnostics errors;     // empty: written
+    Diagnostics warnings;   // the write's (WriteOptions::warnings)
     RenderFigures figures;  // the image's --stats figures, write_s and wait_s included
     ImageLayers image;      // the image, written: its buffers can be the next render's (render.h)
   };

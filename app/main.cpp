@@ -199,29 +199,34 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
   }
   job.write = [figures, path, options, io = args.io](const phong::ImageLayers& image) mutable {
     const auto waited = Clock::now();
-    phong::Diagnostics errors = phong::image_library_ready();
+    phong::Diagnostics errors = phong::image_library_ready(), warnings;
     figures.wait_s = seconds_since(waited);  // OpenImageIO still loading (image_library.h)
     if (errors.empty()) {
       const auto t3 = Clock::now();
+      phong::WriteOptions write_options = options;
+      write_options.warnings = &warnings;
       try {
-        errors = phong::write_render_output(image, path, options, io);
+        errors = phong::write_render_output(image, path, write_options, io);
       } catch (const std::bad_alloc&) {
         errors = {{path, "out of memory writing the image: write it without --layers, or on a machine with more memory"}};
       }
       figures.write_s = seconds_since(t3);
     }
-    return phong::ImageWriter::Result{std::move(errors), std::move(figures), {}};
+    return phong::ImageWriter::Result{std::move(errors), std::move(warnings), std::move(figures), {}};
   };
   writer.submit(std::move(job));  // the plan is gone now; the image is the writer's
   return true;
 }
 
-// The writer's results in order: errors reported, --stats lines printed, each image counted;
-// the last image is kept as the next render's `spare` buffers.
+// The writer's results in order: errors reported, warnings printed (as the scene's are, unless
+// --no-warnings or --quiet), --stats lines printed, each image counted; the last image is kept
+// as the next render's `spare` buffers.
 void report_written(std::vector<phong::ImageWriter::Result> results, const RenderArgs& args, int& images,
                     int& failed, phong::ImageLayers& spare) {
   for (phong::ImageWriter::Result& r : results) {
     spare = std::move(r.image);
+    if (!args.no_warnings && !args.progress.quiet)
+      for (const phong::Diagnostic& w : r.warnings) std::fprintf(stderr, "%s\n", w.format("warning").c_str());
     if (!r.errors.empty()) {
       report(r.errors);
       ++failed;

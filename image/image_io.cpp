@@ -129,20 +129,39 @@ Diagnostics prepare(const ImageLayers& image, const std::string& name, const std
   const std::vector<Channel> channels = channels_of(image, options.layers);
   const int nc = static_cast<int>(channels.size());
   const auto pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-  // Which non-finite value comes first is looked for only where some buffer holds one.
+  // Which non-finite value comes first is looked for only where some buffer holds one. An
+  // integer format stores a +inf as its largest value, as it does every value above 1 (a light
+  // of intensity 1e308 is finite in double, +inf once stored as float): written, with one
+  // warning. NaN and -inf have no such value, and a float format would store any of them as
+  // it is: refused.
+  const bool integer_format = format == OIIO::TypeDesc::UINT8 || format == OIIO::TypeDesc::UINT16;
   const bool all_finite = std::all_of(channels.begin(), channels.end(), [&](const Channel& ch) {
     return all_finite_floats(*ch.buffer, pixels * static_cast<std::size_t>(ch.stride));
   });
+  const auto pixel_name = [&](std::size_t px) {
+    return "pixel (" + std::to_string(image.x + static_cast<int>(px % static_cast<std::size_t>(image.width))) + ", " +
+           std::to_string(image.y + static_cast<int>(px / static_cast<std::size_t>(image.width))) + ")";
+  };
+  std::size_t clipped = 0;
+  std::string first_clipped;
   for (std::size_t px = 0; px < pixels && !all_finite; ++px) {
     for (const Channel& ch : channels) {
       const float v = (*ch.buffer)[px * static_cast<std::size_t>(ch.stride) + static_cast<std::size_t>(ch.offset)];
-      if (!std::isfinite(v)) {
-        return {{where, "refusing to write a non-finite value (" + std::to_string(v) + ") in channel " + ch.name +
-                            " at pixel (" + std::to_string(image.x + static_cast<int>(px % static_cast<std::size_t>(image.width))) + ", " +
-                            std::to_string(image.y + static_cast<int>(px / static_cast<std::size_t>(image.width))) + ")"}};
+      if (std::isfinite(v)) continue;
+      if (integer_format && v > 0) {
+        if (clipped++ == 0) first_clipped = "channel " + ch.name + " of " + pixel_name(px);
+        continue;
       }
+      return {{where, "refusing to write a non-finite value (" + std::to_string(v) + ") in channel " + ch.name +
+                          " at " + pixel_name(px)}};
     }
   }
+  if (clipped > 0 && options.warnings != nullptr)
+    options.warnings->push_back(
+        {where, std::to_string(clipped) + (clipped == 1 ? " colour value is" : " colour values are") +
+                    " +inf (the first: " + first_clipped + "), written as " +
+                    (format == OIIO::TypeDesc::UINT8 ? "255" : "65535") +
+                    ", the largest sample, as every value above 1 is; a float output (.exr) refuses them"});
 
   OIIO::ImageSpec& spec = p.spec;
   spec = OIIO::ImageSpec(image.width, image.height, nc, format);

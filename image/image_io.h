@@ -30,6 +30,8 @@ struct WriteOptions {
   bool display_encoded = false;  // values are sRGB-encoded already (e.g. a colour map): write as is
   std::string compression{};     // EXR only, one of kExrCompressions; "": kDefaultExrCompression
   std::string identity{};        // written as the attribute "phong:image" unless empty (app/render_io.h)
+  // Receives the write's warnings, if set: the +inf colour values an integer format clips.
+  Diagnostics* warnings = nullptr;
 };
 
 // The channels of an image file as phong writes them, in this order: R, G, B, then with the
@@ -55,9 +57,11 @@ inline std::vector<ImageChannel> image_channels(bool layers) {
   return c;
 }
 
-// Refuses images holding NaN or Inf, naming the first such pixel. The file holds no time or
-// host stamp (OpenImageIO would add a DateTime to EXR and TIFF): the same image is the same
-// bytes, so golden files can be compared by hash.
+// Refuses images holding NaN or Inf, naming the first such pixel, but for +inf colour values
+// in an integer format (8 or 16 bits), which clip to its largest value as any value above 1
+// does: those are written, and counted in one warning (WriteOptions::warnings). The file holds
+// no time or host stamp (OpenImageIO would add a DateTime to EXR and TIFF): the same image is
+// the same bytes, so golden files can be compared by hash.
 Diagnostics write_image(const ImageLayers& image, const std::filesystem::path& path, const WriteOptions& options);
 
 // What write_image(path) or encode_image(format) would refuse before looking at a pixel (the

@@ -16,7 +16,7 @@ struct Diagnostic {
   std::string location;  // "scene.json:3:14" or "scene.json#/objects/2/radius"
   std::string message;   // "expected a number > 0, got -1"
 
-  std::string format() const { return location + ": error: " + message; }
+  std::string format(const std::string& severity = "error") const { return location + ": " + severity + ": " + message; }
 };
 
 using Diagnostics = std::vector<Diagnostic>;

@@ -147,6 +147,38 @@ TARGETS
     done
     [ "$(ls -A "$work/disk" | sort | tr '\n' ' ')" = "fill out.exr out.png " ] || fail "stray files: $(ls -A "$work/disk")"
     ;;
+  inf_pixels_clip_in_integer_outputs_with_a_warning)
+    # A light of intensity 1e308 is finite in double, but its lit pixels are +inf once stored
+    # as float. An integer output stores +inf as its largest sample, as any value above 1: the
+    # image is written, with one warning that counts the values; a float output (EXR) would
+    # store inf itself and refuses it as before, keeping the old file.
+    cat > "$work/s.json" <<'EOF'
+{"format": "phong-scene", "version": 1, "output": {"width": 16, "height": 12},
+ "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40},
+ "lights": [{"type": "point", "position": [5, 5, 5], "intensity": [1e308, 1, 1]}],
+ "materials": {"m": {"color": [1, 1, 1], "kd": 0.7}},
+ "objects": [{"type": "sphere", "radius": 1, "material": "m"}]}
+EOF
+    for out in a.png:8 b.png:16 c.tif:16 d.jpg:8; do
+      file=${out%%:*} bits=${out#*:} max=65535
+      [ "$bits" = 8 ] && max=255
+      "$phong" render "$work/s.json" -o "$work/$file" --bits "$bits" 2> "$work/err" || fail "$file: exit $?: $(cat "$work/err")"
+      [ "$(wc -l < "$work/err")" -eq 1 ] || fail "$file: not one line: $(cat "$work/err")"
+      grep -qE "^$work/$file: warning: [0-9]+ colour values are \+inf \(the first: channel R of pixel \([0-9]+, [0-9]+\)\), written as $max, the largest sample" "$work/err" ||
+        fail "$file: message: $(cat "$work/err")"
+      oiiotool "$work/$file" --printstats | grep -q "Stats Max: $max " ||
+        fail "$file: no clipped pixel: $(oiiotool "$work/$file" --printstats)"
+    done
+    for quiet in --quiet --no-warnings; do
+      "$phong" render "$work/s.json" -o "$work/q.png" $quiet 2> "$work/err" || fail "$quiet: exit $?"
+      [ -s "$work/err" ] && fail "$quiet printed: $(cat "$work/err")"
+    done
+    echo precious > "$work/e.exr"
+    "$phong" render "$work/s.json" -o "$work/e.exr" 2> "$work/err" && fail "exr: exit 0"
+    grep -qF "$work/e.exr: error: refusing to write a non-finite value (inf) in channel R at pixel (" "$work/err" ||
+      fail "exr message: $(cat "$work/err")"
+    [ "$(cat "$work/e.exr")" = precious ] || fail "exr: the old file was replaced"
+    ;;
   out_of_memory_is_a_clear_error)
     # 8192×8192 (the largest image allowed) with every layer needs 5 GiB of image buffers;
     # 2 GB of address space is enough to start phong (and load OpenImageIO) but not for those.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -140,6 +141,43 @@ TEST_F(ImageIo, NonFiniteValueIsRefusedAndExistingFileIsUntouched) {
   in >> content;
   EXPECT_EQ(content, "precious");
   EXPECT_EQ(files_in_dir(), 1u);
+}
+
+// An integer format stores +inf as its largest sample, as it does every value above 1: written,
+// with one warning counting them and naming the first. NaN and -inf there, and +inf in a float
+// format (which would store it), are refused as before, and a refusal leaves no file.
+TEST_F(ImageIo, PlusInfinityClipsInIntegerFormatsWithOneWarning) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const ImageLayers im = row({0.5f, inf, 2.0f, inf});
+  for (const auto& [name, bits, levels] : {std::tuple{"a.png", 8, 255}, {"b.png", 16, 65535}, {"c.tif", 16, 65535}}) {
+    Diagnostics warnings;
+    const Diagnostics errors = write_image(im, dir_ / name, {.bits = bits, .warnings = &warnings});
+    ASSERT_TRUE(errors.empty()) << name << ": " << format(errors);
+    ASSERT_EQ(warnings.size(), 1u) << name;
+    EXPECT_EQ(warnings[0].location, (dir_ / name).string());
+    EXPECT_EQ(warnings[0].message, "6 colour values are +inf (the first: channel R of pixel (1, 0)), written as " +
+                                       std::to_string(levels) +
+                                       ", the largest sample, as every value above 1 is; a float output (.exr) "
+                                       "refuses them")
+        << name;
+    const std::vector<int> values = read_ints(dir_ / name, levels);
+    EXPECT_EQ(values[1], levels) << name;
+    EXPECT_EQ(values[1], values[2]) << name << ": +inf is stored as 2 is";
+    EXPECT_EQ(values[3], levels) << name;
+  }
+  EXPECT_TRUE(write_image(im, dir_ / "quiet.png", {}).empty()) << "no warnings asked for: still written";
+  for (const auto& [name, bits, value, message] :
+       {std::tuple{"nan.png", 8, std::numeric_limits<float>::quiet_NaN(), "(nan) in channel R at pixel (1, 0)"},
+        {"minus.png", 16, -inf, "(-inf) in channel R at pixel (1, 0)"},
+        {"float.exr", 0, inf, "(inf) in channel R at pixel (1, 0)"},
+        {"half.exr", 16, inf, "(inf) in channel R at pixel (1, 0)"}}) {
+    Diagnostics warnings;
+    const Diagnostics errors = write_image(row({0.5f, value, inf}), dir_ / name, {.bits = bits, .warnings = &warnings});
+    ASSERT_EQ(errors.size(), 1u) << name;
+    EXPECT_EQ(errors[0].message, std::string("refusing to write a non-finite value ") + message) << name;
+    EXPECT_TRUE(warnings.empty()) << name;
+    EXPECT_FALSE(fs::exists(dir_ / name)) << name;
+  }
 }
 
 TEST_F(ImageIo, UnwritableDirectoryGivesAnErrorAndNoFile) {
