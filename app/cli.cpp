@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "scene/loader.h"
 #include "scene/text.h"
 
 namespace phong {
@@ -70,6 +71,25 @@ int misuse(const CLI::App& command, const std::string& message) {
 }
 
 }  // namespace
+
+void OutputOverrides::add_to(CLI::App* cmd) {
+  cmd->add_option("--width", width, "override output.width")->check(CLI::Range(1, kMaxImageSide));
+  cmd->add_option("--height", height, "override output.height")->check(CLI::Range(1, kMaxImageSide));
+  cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, kMaxSamples));
+}
+
+void OutputOverrides::apply(Scene& scene) const {
+  if (width) scene.output.width = *width;
+  if (height) scene.output.height = *height;
+  if (samples) scene.output.samples = *samples;
+}
+
+std::string OutputOverrides::size_options() const {
+  std::string s;
+  if (width) s = "--width " + std::to_string(*width);
+  if (height) s += (s.empty() ? "" : " ") + std::string("--height ") + std::to_string(*height);
+  return s;
+}
 
 std::string usage_line(const CLI::App& command) {
   std::vector<std::string> words;

@@ -10,7 +10,20 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scene/scene.h"
+
 namespace phong {
+
+// The command-line overrides of the scene's "output": --width, --height, --samples.
+struct OutputOverrides {
+  std::optional<int> width, height, samples;
+
+  void add_to(CLI::App* cmd);
+  void apply(Scene& scene) const;
+  // The options given that set the image's size, as typed ("--width 640 --height 480"), or "":
+  // for image_size_problem (scene/loader.h).
+  std::string size_options() const;
+};
 
 // Parses argv into `app` (whose subcommands are registered). An exit status when the process
 // should end now (0 after --help/--version, 1 after misuse); nothing when a command is to run.

@@ -235,18 +235,16 @@ ExplainCommand::ExplainCommand(CLI::App& app) {
   cmd_->add_option("y", y_, "pixel row, 0 at the top")->required();
   cmd_->add_option("--sample", sample_, "only sample K (0-based, row-major in the N×N grid)");
   cmd_->add_flag("--json", json_, "write JSON (numbers round-trip exactly)");
-  cmd_->add_option("--width", width_, "override output.width")->check(CLI::Range(1, kMaxImageSide));
-  cmd_->add_option("--height", height_, "override output.height")->check(CLI::Range(1, kMaxImageSide));
-  cmd_->add_option("--samples", samples_, "override output.samples (N×N per pixel)")->check(CLI::Range(1, kMaxSamples));
+  overrides_.add_to(cmd_);
 }
 
 int ExplainCommand::run() const {
   LoadResult loaded = load_scene_file(scene_);
   if (!loaded.ok()) return report(loaded.errors);
   Scene& scene = loaded.scene;
-  if (width_) scene.output.width = *width_;
-  if (height_) scene.output.height = *height_;
-  if (samples_) scene.output.samples = *samples_;
+  overrides_.apply(scene);
+  if (const Diagnostics e = image_size_problem(scene.source, scene.output, overrides_.size_options()); !e.empty())
+    return report(e);
   const Output& o = scene.output;
   if (x_ < 0 || x_ >= o.width || y_ < 0 || y_ >= o.height)
     return report({{scene_, "pixel (" + std::to_string(x_) + ", " + std::to_string(y_) + ") is outside the " +

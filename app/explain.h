@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.h"
+
 namespace phong {
 
 class ExplainCommand {
@@ -24,7 +26,8 @@ class ExplainCommand {
   CLI::App* cmd_ = nullptr;
   std::string scene_;
   int x_ = 0, y_ = 0;
-  std::optional<int> sample_, width_, height_, samples_;
+  std::optional<int> sample_;
+  OutputOverrides overrides_;
   bool json_ = false;
 };
 

@@ -59,26 +59,10 @@ int report(const phong::Diagnostics& errors) {
   return errors.empty() ? 0 : 1;
 }
 
-// Command-line overrides of the scene's "output".
-struct OutputOverrides {
-  std::optional<int> width, height, samples;
-
-  void add_to(CLI::App* cmd) {
-    cmd->add_option("--width", width, "override output.width")->check(CLI::Range(1, phong::kMaxImageSide));
-    cmd->add_option("--height", height, "override output.height")->check(CLI::Range(1, phong::kMaxImageSide));
-    cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, phong::kMaxSamples));
-  }
-  void apply(phong::Scene& scene) const {
-    if (width) scene.output.width = *width;
-    if (height) scene.output.height = *height;
-    if (samples) scene.output.samples = *samples;
-  }
-};
-
 struct RenderArgs {
   std::vector<std::string> scenes, sizes;
   std::string output, crop, shard;
-  OutputOverrides overrides;
+  phong::OutputOverrides overrides;
   int threads = 0, bits = 0;
   bool layers = false, stats = false, no_warnings = false;
   phong::RenderIo io;  // standard streams, EXR compression, --json (app/render_io.h)
@@ -298,9 +282,9 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool, phong::ImageWrit
         output.height = size->height;
       }
       const std::string path = pattern->expand(scene_file, output.width, output.height, output.samples);
-      // The loader checked the scene's own size; an override gets the same limit.
-      if (const std::string e = phong::image_size_error(output.width, output.height); !e.empty()) {
-        report({{scene_file, e}});
+      const std::string asked = size ? "--size " + args.sizes[size_index] : args.overrides.size_options();
+      if (const phong::Diagnostics e = phong::image_size_problem(loaded.scene.source, output, asked); !e.empty()) {
+        report(e);
         ++failed;
         continue;
       }
@@ -337,7 +321,7 @@ int run_render(const RenderArgs& args, phong::WorkerPool& pool, phong::ImageWrit
 
 struct ExportArgs {
   std::string scene, output;
-  OutputOverrides overrides;
+  phong::OutputOverrides overrides;
   bool per_light = false;
 };
 
@@ -345,6 +329,11 @@ int run_export(const ExportArgs& args) {
   phong::LoadResult loaded = phong::load_scene_file(args.scene);
   if (!loaded.ok()) return report(loaded.errors);
   args.overrides.apply(loaded.scene);
+  // POV-Ray would render it, but phong could neither render nor validate the image.
+  if (const phong::Diagnostics e =
+          phong::image_size_problem(loaded.scene.source, loaded.scene.output, args.overrides.size_options());
+      !e.empty())
+    return report(e);
   phong::pov::ExportOptions options;
   options.per_light = args.per_light;
   const phong::pov::Export e = phong::pov::export_scene(loaded.scene, options);
@@ -354,7 +343,7 @@ int run_export(const ExportArgs& args) {
 
 struct ValidateArgs {
   std::vector<std::string> scenes;
-  OutputOverrides overrides;
+  phong::OutputOverrides overrides;
   phong::ValidateOptions options;
   int jobs = 0;
   bool no_warnings = false;

@@ -163,13 +163,10 @@ class Loader : public json::Reader {
     if (auto f = field(v, at, "samples")) {
       if (auto s = integer(*f->value, f->at, 1, kMaxSamples)) scene_.output.samples = static_cast<int>(*s);
     }
+    // Their product is held to kMaxImagePixels by the command that renders the image, at the
+    // size it renders (image_size_problem): the command line may replace this one.
     if (width) scene_.output.width = static_cast<int>(*width);
     if (height) scene_.output.height = static_cast<int>(*height);
-    // Said before anything is allocated.
-    if (width || height) {
-      if (const std::string e = image_size_error(scene_.output.width, scene_.output.height); !e.empty())
-        out_.error(at, e);
-    }
   }
 
   void validation(const Json& v, const At& at) {
@@ -1175,6 +1172,13 @@ std::string image_size_error(long long width, long long height) {
   return "image of " + std::to_string(width) + "×" + std::to_string(height) + " pixels is too large (limit " +
          std::to_string(kMaxImagePixels) + " pixels; its colour layer alone would need " + std::to_string(mib) +
          " MiB)";
+}
+
+Diagnostics image_size_problem(const std::filesystem::path& scene, const Output& output, const std::string& asked) {
+  const std::string e = image_size_error(output.width, output.height);
+  if (e.empty()) return {};
+  if (asked.empty()) return {{scene.string() + "#/output", e}};
+  return {{scene.string(), asked + ": " + e}};
 }
 
 LoadResult load_scene_file(const std::filesystem::path& path) {

@@ -26,6 +26,12 @@ inline constexpr long long kMaxImagePixels = 1LL << 26;
 // Why an image of width × height pixels (sides already within 1…kMaxImageSide) is refused,
 // or an empty string if it is not.
 std::string image_size_error(long long width, long long height);
+// The same for the image a command renders, at the size it renders (the loader checks each
+// side only, as a command may replace the scene's size), said before anything is allocated:
+// nothing, or one error at the scene's "output" (SCENE#/output) where `output` has the scene's
+// own size (`asked` empty), else at the scene file, naming the options that set the size
+// (`asked`: "--size 640x480", "--width 20000").
+Diagnostics image_size_problem(const std::filesystem::path& scene, const Output& output, const std::string& asked);
 
 // Whether the upper-left 3×3 block of an affine matrix is singular by the rule of the "matrix"
 // transform step: |det| ≤ 1e-12 × the product of its row lengths (Hadamard's bound), a

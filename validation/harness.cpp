@@ -71,6 +71,13 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// "--width W --height H" where `used` has another size than `own` (validate's options set it),
+// else "".
+std::string size_options(const Output& own, const Output& used) {
+  if (used.width == own.width && used.height == own.height) return {};
+  return "--width " + std::to_string(used.width) + " --height " + std::to_string(used.height);
+}
+
 ImageData read_or_throw(const fs::path& p) {
   ImageData d;
   Diagnostics errors;
@@ -127,6 +134,9 @@ class SceneValidation {
     scene_ = std::move(loaded.scene);
     const Output own = scene_.output;
     if (adjust_) adjust_(scene_);
+    if (const Diagnostics e = image_size_problem(report_.scene, scene_.output, size_options(own, scene_.output));
+        !e.empty())
+      throw Failure(format(e));
     report_.explain_options = explain_options(own, scene_.output);
     name_everything();
     povray_ = find_povray();
@@ -502,9 +512,8 @@ std::string object_label(const Scene& scene, std::size_t k) {
 }
 
 std::string explain_options(const Output& own, const Output& used) {
-  std::string s;
-  if (used.width != own.width || used.height != own.height)
-    s += " --width " + std::to_string(used.width) + " --height " + std::to_string(used.height);
+  std::string s = size_options(own, used);
+  if (!s.empty()) s = " " + s;
   if (used.samples != own.samples) s += " --samples " + std::to_string(used.samples);
   return s;
 }

@@ -8,7 +8,8 @@ foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_out
         batch_never_overwrites_its_own_image
         missing_image_library_is_a_clear_error out_of_memory_is_a_clear_error
         inf_pixels_clip_in_integer_outputs_with_a_warning
-        size_override_beyond_the_pixel_limit_is_refused validate_exit_status_pass_fail_error
+        size_override_beyond_the_pixel_limit_is_refused scene_over_the_pixel_limit_renders_at_a_smaller_size
+        validate_exit_status_pass_fail_error
         validate_retries_povray_startup_timeouts validate_progress_on_a_terminal_only render_progress_bar_on_a_terminal_json_when_asked compare_progress_json
         crop_tiles_merge_into_the_whole_image merge_refuses_gaps_overlaps_and_mismatches crop_and_shard_values_are_checked
         shards_together_render_exactly_the_batch

@@ -192,16 +192,60 @@ EOF
     [ "$(ls -A "$work" | wc -l)" -eq 2 ] || fail "stray files: $(ls -A "$work")"
     ;;
   size_override_beyond_the_pixel_limit_is_refused)
-    # The scene's own size is checked by the loader; --size gets the same limit, before any
-    # allocation, and the other sizes still render.
+    # --size gets the limit the scene's own size has, before any allocation, naming itself, and
+    # the other sizes still render.
     "$phong" render "$src/scenes/01-ambient.json" -o "$work/{width}x{height}.png" --size 16384x16384 --size 8x8 \
       2> "$work/err"
     code=$?
     [ $code -eq 1 ] || fail "exit $code, expected 1: $(cat "$work/err")"
-    grep -qF "01-ambient.json: error: image of 16384×16384 pixels is too large (limit 67108864 pixels; its colour layer alone would need 3072 MiB)" "$work/err" ||
+    grep -qF "01-ambient.json: error: --size 16384x16384: image of 16384×16384 pixels is too large (limit 67108864 pixels; its colour layer alone would need 3072 MiB)" "$work/err" ||
       fail "message: $(cat "$work/err")"
     [ -f "$work/8x8.png" ] || fail "the 8x8 image was not rendered"
     [ "$(ls -A "$work" | wc -l)" -eq 2 ] || fail "stray files: $(ls -A "$work")"
+    ;;
+  scene_over_the_pixel_limit_renders_at_a_smaller_size)
+    # The pixel limit holds the size rendered, once the command line has set it: a scene whose
+    # own size is over it renders with --size, --width/--height (a --crop of that size too);
+    # at its own size it is refused at its "output", and an override over it names itself.
+    # Each command that renders or exports it alike. (The loader refused the scene itself.)
+    cat > "$work/big.json" <<'EOF'
+{"format": "phong-scene", "version": 1, "output": {"width": 16384, "height": 16384},
+ "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40},
+ "lights": [{"type": "point", "position": [5, 5, 5]}],
+ "materials": {"m": {"kd": 0.7}},
+ "objects": [{"type": "sphere", "radius": 1, "material": "m"}]}
+EOF
+    too_large="image of 16384×16384 pixels is too large (limit 67108864 pixels; its colour layer alone would need 3072 MiB)"
+    "$phong" render "$work/big.json" -o "$work/a.png" --size 16x16 2> "$work/err" || fail "--size: exit $?: $(cat "$work/err")"
+    "$phong" render "$work/big.json" -o "$work/b.png" --width 16 --height 16 2> "$work/err" ||
+      fail "--width --height: exit $?: $(cat "$work/err")"
+    cmp -s "$work/a.png" "$work/b.png" || fail "--size and --width --height give other images"
+    "$phong" render "$work/big.json" -o "$work/c.exr" --size 16x16 --crop 0,0,8,8 2> "$work/err" ||
+      fail "--crop: exit $?: $(cat "$work/err")"
+    "$phong" render "$work/big.json" -o "$work/d.png" --width 16 2> "$work/err" ||
+      fail "--width alone (16x16384): exit $?: $(cat "$work/err")"
+    expect_refused() {  # MESSAGE COMMAND ARGS...
+      local message=$1; shift
+      "$phong" "$@" > "$work/out" 2> "$work/err"
+      local code=$?
+      [ $code -ne 0 ] || fail "$*: exit 0"
+      grep -qF -- "$message" "$work/out" "$work/err" || fail "$*: message: $(cat "$work/out" "$work/err")"
+    }
+    expect_refused "$work/big.json#/output: error: $too_large" render "$work/big.json" -o "$work/e.png"
+    expect_refused "$work/big.json#/output: error: $too_large" render "$work/big.json" -o "$work/e.png" --crop 0,0,8,8
+    expect_refused "$work/big.json: error: --width 8192: image of 8192×16384 pixels is too large" \
+      render "$work/big.json" -o "$work/e.png" --width 8192
+    expect_refused "$work/big.json#/output: error: $too_large" export-pov "$work/big.json" -o "$work/e.pov"
+    expect_refused "$work/big.json#/output: error: $too_large" explain "$work/big.json" 1 1
+    expect_refused "ERROR big: $work/big.json#/output: error: $too_large" validate "$work/big.json" --report "$work/r1"
+    [ -e "$work/e.png" ] || [ -e "$work/e.pov" ] && fail "written: $(ls "$work")"
+    "$phong" export-pov "$work/big.json" -o "$work/f.pov" --width 16 --height 16 || fail "export-pov --width --height"
+    "$phong" explain "$work/big.json" 8 8 --width 16 --height 16 > "$work/out" || fail "explain --width --height"
+    grep -qF "pixel (8, 8) of 16x16" "$work/out" || fail "explain: $(head -3 "$work/out")"
+    if command -v povray > /dev/null; then
+      "$phong" validate "$work/big.json" --report "$work/r2" --width 16 --height 16 > "$work/out" 2>&1 ||
+        fail "validate --width --height: $(cat "$work/out")"
+    fi
     ;;
   export_pov_writes_sdl_command_and_report)
     # Multi-pass (windowed lights): OUT.pov is a driver of the pass files; OUT.sh renders every

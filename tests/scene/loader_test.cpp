@@ -550,6 +550,25 @@ TEST(Transform, EmptyListIsTheIdentity) {
 
 // Diagnostics.
 
+// A scene's own size may exceed the pixel limit: a command may render it at another (--size,
+// --width, --height). The limit holds the size rendered, located at the scene's "output" for
+// its own size and at the scene file, naming the options, for theirs.
+TEST(Loader, ThePixelLimitHoldsTheSizeRenderedNotTheScenesOwn) {
+  const LoadResult r = load(R"(, "output": {"width": 16384, "height": 8192})", "big.json");
+  ASSERT_TRUE(r.ok()) << format(r.errors);
+  EXPECT_EQ(r.scene.output.width, 16384);
+  const std::string too_large =
+      "image of 16384×8192 pixels is too large (limit 67108864 pixels; its colour layer alone would need 1536 MiB)";
+  EXPECT_EQ(format(image_size_problem(r.scene.source, r.scene.output, "")), "big.json#/output: error: " + too_large + "\n");
+  EXPECT_EQ(format(image_size_problem(r.scene.source, r.scene.output, "--width 16384")),
+            "big.json: error: --width 16384: " + too_large + "\n");
+  EXPECT_TRUE(image_size_problem(r.scene.source, Output{.width = 640, .height = 480}, "--size 640x480").empty());
+  EXPECT_TRUE(image_size_problem(r.scene.source, Output{.width = 8192, .height = 8192}, "").empty()) << "2^26 pixels";
+  // Each side is still the format's: 1 … 16384.
+  EXPECT_NE(errors_of(R"(, "output": {"width": 16385})").find("#/output/width: error: expected an integer in [1, 16384]"),
+            std::string::npos);
+}
+
 TEST(Loader, SyntaxErrorNamesLineAndColumn) {
   // Line 3 is `  "output": }`: the '}' is its 13th character.
   const std::string text = "{\n  \"format\": \"phong-scene\",\n  \"output\": }\n";

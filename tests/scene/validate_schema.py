@@ -25,7 +25,6 @@ LOADER_ONLY = {
     "default_up_parallel_to_view",     # up must not be parallel to look_at - position
     "up_parallel_to_view",
     "look_at_equals_position",
-    "image_too_large",                 # width * height <= 2^26
     "duplicate_key",                   # Python's json keeps the last of duplicate keys
     "duplicate_top_level_key",
     "unknown_material",                # names must refer to "materials"
