@@ -386,8 +386,7 @@ class Loader : public json::Reader {
 
   void sphere(const Json& v, const At& at, const Object&, Sphere& s) {
     if (auto f = field(v, at, "center")) assign(s.center, vec3(*f->value, f->at));
-    if (auto f = required(v, at, "radius"))
-      assign(s.radius, number(*f->value, f->at, Bound::positive));
+    if (auto f = required(v, at, "radius")) assign(s.radius, radius(*f->value, f->at, Bound::positive));
   }
 
   void plane(const Json& v, const At& at, const Object&, Plane& p) {
@@ -423,8 +422,7 @@ class Loader : public json::Reader {
     const auto cap = required(v, at, "cap");
     const bool ok_base = base && read(c.base, vec3(*base->value, base->at));
     const bool ok_cap = cap && read(c.cap, vec3(*cap->value, cap->at));
-    if (auto f = required(v, at, "radius"))
-      assign(c.radius, number(*f->value, f->at, Bound::positive));
+    if (auto f = required(v, at, "radius")) assign(c.radius, radius(*f->value, f->at, Bound::positive));
     if (auto f = field(v, at, "open")) assign(c.open, boolean(*f->value, f->at));
     if (ok_base && ok_cap) axis(c.base, c.cap, cap->at);
   }
@@ -436,10 +434,10 @@ class Loader : public json::Reader {
     const auto cap_radius = required(v, at, "cap_radius");
     const bool ok_base = base && read(c.base, vec3(*base->value, base->at));
     const bool ok_base_radius =
-        base_radius && read(c.base_radius, number(*base_radius->value, base_radius->at, Bound::non_negative));
+        base_radius && read(c.base_radius, radius(*base_radius->value, base_radius->at, Bound::non_negative));
     const bool ok_cap = cap && read(c.cap, vec3(*cap->value, cap->at));
     const bool ok_cap_radius =
-        cap_radius && read(c.cap_radius, number(*cap_radius->value, cap_radius->at, Bound::non_negative));
+        cap_radius && read(c.cap_radius, radius(*cap_radius->value, cap_radius->at, Bound::non_negative));
     if (auto f = field(v, at, "open")) assign(c.open, boolean(*f->value, f->at));
     if (ok_base_radius && ok_cap_radius && c.base_radius == 0 && c.cap_radius == 0)
       out_.error(cap_radius->at,
@@ -451,9 +449,9 @@ class Loader : public json::Reader {
   void disc(const Json& v, const At& at, const Object&, Disc& d) {
     if (auto f = field(v, at, "center")) assign(d.center, vec3(*f->value, f->at));
     if (auto f = required(v, at, "normal")) assign(d.normal, direction(*f->value, f->at));
-    const auto radius = required(v, at, "radius");
+    const auto outer = required(v, at, "radius");
     const auto hole = field(v, at, "hole_radius");
-    const bool ok_radius = radius && read(d.radius, number(*radius->value, radius->at, Bound::positive));
+    const bool ok_radius = outer && read(d.radius, radius(*outer->value, outer->at, Bound::positive));
     const bool ok_hole = hole && read(d.hole_radius, number(*hole->value, hole->at, Bound::non_negative));
     if (ok_radius && ok_hole && !(d.hole_radius < d.radius))
       out_.error(hole->at, "hole_radius " + format_number(d.hole_radius) + " is not below radius " +
@@ -462,6 +460,18 @@ class Loader : public json::Reader {
   }
 
  private:
+  // A sphere's, cylinder's, cone's or disc's radius: intersecting one squares it and the
+  // distances of its size, so above kMaxRadius the object would vanish from the image (a
+  // radius of 1e300: r² is +inf, every root NaN).
+  std::optional<double> radius(const Json& v, const At& at, Bound bound) {
+    const std::optional<double> r = number(v, at, bound);
+    if (!r || *r <= kMaxRadius) return r;
+    out_.error(at, "radius " + describe(v) + " is too large: phong squares a radius, and the distances of its "
+                   "size, so it must be at most " + format_number(kMaxRadius) +
+                   " (a square overflows a double beyond 1.3e+154); scale the scene down");
+    return std::nullopt;
+  }
+
   // The axis of a cylinder or cone runs from base to cap: it needs a direction, and the
   // renderer and the exporter need its length as a finite double.
   void axis(const Vec3& base, const Vec3& cap, const At& cap_at) {

@@ -23,6 +23,11 @@ struct LoadResult {
 // (the colour layer alone of 2^26 pixels is 768 MiB of floats).
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr long long kMaxImagePixels = 1LL << 26;
+// The largest radius of a sphere, cylinder, cone or disc: the renderer squares radii, and the
+// distances of their size between a camera or light some radii away and the object, and a
+// square overflows a double beyond sqrt(1.8e308) = 1.3e154; this leaves 10^4 radii of room.
+inline constexpr double kMaxRadius = 1e150;
+
 // Why an image of width × height pixels (sides already within 1…kMaxImageSide) is refused,
 // or an empty string if it is not.
 std::string image_size_error(long long width, long long height);

@@ -8,6 +8,7 @@
 #include "renderer/kinds.h"
 #include "renderer/render_plan.h"
 #include "renderer/trace.h"
+#include "scene/loader.h"
 #include "scene_builder.h"
 
 namespace phong {
@@ -220,6 +221,25 @@ TEST(Transform, TransformedPlaneKeepsUnitNormal) {
   ASSERT_TRUE(hit.found());
   EXPECT_NEAR(hit.t, 4.0, kExact);
   EXPECT_NEAR(glm::length(plan.of<PlanePrim>()[0].normal), 1.0, kExact);
+}
+
+// The loader's largest radius (kMaxRadius) keeps every kind that has one in the image: a ray
+// from 3 radii away meets its near face, at z = 0, 3 radii on. (At a radius of 1e300, which the
+// loader refuses, r² is +inf and this ray misses the sphere, the cylinder and the cone.)
+TEST(LargestRadius, EveryKindWithARadiusIsHitAtTheLoadersLimit) {
+  const double r = kMaxRadius;
+  const auto hit_at_3r = [&](const auto& shape, double x, const char* what) {
+    Scene s;
+    test::add_material(s, Color(1), 0, 1, 0, 1);
+    test::add_object(s, shape, 0);
+    const Hit h = closest_hit(compile(s, s.output), ray({x, 0, 3 * r}, {0, 0, -1}), 1e-9 * r);
+    ASSERT_TRUE(h.found()) << what;
+    EXPECT_NEAR(h.t, 3 * r, 1e-12 * r) << what;
+  };
+  hit_at_3r(Sphere{{0, 0, -r}, r}, 0, "sphere");
+  hit_at_3r(Cylinder{{0, 0, -r}, {0, 0, 0}, r, false}, 0, "cylinder");
+  hit_at_3r(Cone{{0, 0, -r}, r, {0, 0, 0}, r / 2, false}, 0, "cone");
+  hit_at_3r(Disc{{0, 0, 0}, {0, 0, 1}, r, r / 2}, 0.75 * r, "disc (beside its hole)");
 }
 
 }  // namespace

@@ -732,7 +732,7 @@ const Degenerate kDegenerate[] = {
     {"zero-size box", R"([{"type": "box", "material": "m", "min": [0,0,0], "max": [0,1,1]}])", "", "#/objects/0"},
     {"zero scale", R"([{"type": "sphere", "material": "m", "radius": 1, "transform": [{"scale": [1,0,1]}]}])", "", "#/objects/0/transform"},
     {"tiny but valid sphere", R"([{"type": "sphere", "material": "m", "radius": 1e-300}])", "", ""},
-    {"huge sphere", R"([{"type": "sphere", "material": "m", "radius": 1e300}])", "", ""},
+    {"huge sphere (its radius squared overflows)", R"([{"type": "sphere", "material": "m", "radius": 1e300}])", "", "#/objects/0/radius"},
     {"scales that overflow together",
      R"([{"type": "sphere", "material": "m", "radius": 1, "transform": [{"scale": [1e200,1,1]}, {"scale": [1e200,1,1]}]}])", "", "#/objects/0/transform"},
     {"translations that overflow together",
