@@ -91,6 +91,14 @@ std::string OutputOverrides::size_options() const {
   return s;
 }
 
+CLI::Validator value_of_form(std::function<bool(const std::string&)> parses, const std::string& form) {
+  return CLI::Validator(
+      [parses = std::move(parses), form](std::string& value) {
+        return parses(value) ? std::string() : value + " is not " + form;
+      },
+      "");  // no description: the help shows the option's own type name ("X0,Y0,X1,Y1")
+}
+
 std::string usage_line(const CLI::App& command) {
   std::vector<std::string> words;
   for (const CLI::Option* o : command.get_options()) {

@@ -5,6 +5,7 @@
 // "did you mean" rule, the loader's):  phong: error: unknown command "rendr"; did you mean "render"?
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,11 @@ struct OutputOverrides {
   // for image_size_problem (scene/loader.h).
   std::string size_options() const;
 };
+
+// The check of an option whose value has a form of its own ("--crop X0,Y0,X1,Y1"): a value
+// `parses` refuses is command-line misuse, "--crop: 1,2,3 is not X0,Y0,X1,Y1: …" with the
+// usage line, refused before any work. `form` says what is expected, with an example.
+CLI::Validator value_of_form(std::function<bool(const std::string&)> parses, const std::string& form);
 
 // Parses argv into `app` (whose subcommands are registered). An exit status when the process
 // should end now (0 after --help/--version, 1 after misuse); nothing when a command is to run.

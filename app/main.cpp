@@ -226,21 +226,13 @@ void report_written(std::vector<phong::ImageWriter::Result> results, const Rende
 int run_render(const RenderArgs& args, phong::WorkerPool& pool, phong::ImageWriter& writer) {
   const auto start = Clock::now();
   phong::Diagnostics errors = phong::check_render_io(args.scenes, args.output, args.io);
+  // --crop, --shard and --size are well-formed: the command line checked them (value_of_form).
   std::optional<phong::PixelWindow> crop;
-  if (!args.crop.empty() && !(crop = parse_crop(args.crop)))
-    errors.push_back({"--crop " + args.crop, "expected X0,Y0,X1,Y1: the pixels X0 ≤ x < X1, Y0 ≤ y < Y1, e.g. 0,0,960,540"});
+  if (!args.crop.empty()) crop = parse_crop(args.crop);
   Shard shard;
-  if (!args.shard.empty()) {
-    if (const auto s = parse_shard(args.shard)) shard = *s;
-    else errors.push_back({"--shard " + args.shard, "expected I/N with 0 ≤ I < N, e.g. 0/4 … 3/4"});
-  }
+  if (!args.shard.empty()) shard = *parse_shard(args.shard);
   std::vector<std::optional<phong::ImageSize>> sizes;
-  for (const std::string& text : args.sizes) {
-    sizes.push_back(phong::parse_image_size(text));
-    if (!sizes.back())
-      errors.push_back({"--size " + text, "expected WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…" +
-                                              std::to_string(phong::kMaxImageSide) + ")"});
-  }
+  for (const std::string& text : args.sizes) sizes.push_back(phong::parse_image_size(text));
   if (sizes.empty()) sizes.emplace_back();  // the scene's own (or --width/--height) size
   const auto pattern = phong::OutputPattern::parse(args.output, args.scenes.size(), sizes.size(), errors);
   if (!errors.empty()) return report(errors);
@@ -458,7 +450,10 @@ int main(int argc, char** argv) {
   render.overrides.add_to(cmd);
   cmd->add_option("--size", render.sizes, "render at WIDTHxHEIGHT (repeat for several sizes)")
       ->excludes("--width")
-      ->excludes("--height");
+      ->excludes("--height")
+      ->check(phong::value_of_form([](const std::string& s) { return phong::parse_image_size(s).has_value(); },
+                                   "WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…" + std::to_string(phong::kMaxImageSide) +
+                                       ")"));
   cmd->add_option("--threads", render.threads, "render threads (0: all hardware threads)")->check(CLI::Range(0, 1024));
   cmd->add_option("--bits", render.bits, "bits per channel: 8 (sRGB), 16 (linear; half in EXR), 32 (float)")
       ->check(CLI::IsMember({8, 16, 32}));
@@ -469,10 +464,14 @@ int main(int argc, char** argv) {
   cmd->add_option("--crop", render.crop,
                   "render only the pixels X0 <= x < X1, Y0 <= y < Y1 (EXR: the whole image stays the display "
                   "window; phong merge assembles the tiles)")
-      ->type_name("X0,Y0,X1,Y1");
+      ->type_name("X0,Y0,X1,Y1")
+      ->check(phong::value_of_form([](const std::string& s) { return parse_crop(s).has_value(); },
+                                   "X0,Y0,X1,Y1: the pixels X0 ≤ x < X1, Y0 ≤ y < Y1, e.g. 0,0,960,540"));
   cmd->add_option("--shard", render.shard,
                   "render only the batch's images k (numbered from 0, scene by scene, size by size) with k % N == I")
-      ->type_name("I/N");
+      ->type_name("I/N")
+      ->check(phong::value_of_form([](const std::string& s) { return parse_shard(s).has_value(); },
+                                   "I/N with 0 ≤ I < N, e.g. 0/4 … 3/4"));
   phong::add_no_warnings_flag(cmd, render.no_warnings);
   phong::add_render_io_options(*cmd, render.io);
   phong::add_progress_options(*cmd, render.progress);

@@ -287,8 +287,6 @@ EOF
     grep -qF "error: 2 sizes would be written to one file: put {width} and {height}" "$work/err" || fail "message: $(cat "$work/err")"
     "$phong" render "$src/scenes/01-ambient.json" -o "$work/{name}.png" 2> "$work/err" && fail "exit 0"
     grep -qF "error: unknown placeholder {name}: the placeholders are {scene}, {width}, {height} and {samples}" "$work/err" || fail "message: $(cat "$work/err")"
-    "$phong" render "$src/scenes/01-ambient.json" -o "$work/{scene}.png" --size 8by8 2> "$work/err" && fail "exit 0"
-    grep -qF -- "--size 8by8: error: expected WIDTHxHEIGHT" "$work/err" || fail "message: $(cat "$work/err")"
     [ "$(ls -A "$work" | wc -l)" -eq 1 ] || fail "files written: $(ls -A "$work")"
     ;;
   batch_reports_bad_scene_and_renders_the_rest)
@@ -592,11 +590,10 @@ PY
       [ -e "$work/x.png" ] && fail "$*: wrote an image"
       return 0
     }
-    expect_error "--crop 1,2,3: error: expected X0,Y0,X1,Y1" --crop 1,2,3
+    # A value of the wrong form is command-line misuse (misuse_exits_1_with_the_usage_line); one
+    # that does not fit the image is bad input.
     expect_error "--crop 0,0,41,30: error: is not a window of $work/x.png's 40x30 pixels: need 0 ≤ X0 < X1 ≤ 40" --crop 0,0,41,30
     expect_error "--crop 5,5,5,9: error: is not a window" --crop 5,5,5,9
-    expect_error "--shard 2/2: error: expected I/N with 0 ≤ I < N" --shard 2/2
-    expect_error "--shard 1: error: expected I/N" --shard 1
     # A shard with no image of the batch: nothing to do, said so, exit 0.
     "$phong" render "$scene" -o "$work/x.png" --shard 1/2 2> "$work/err" || fail "empty shard: exit $?"
     grep -qF "no image of this batch of 1 is this shard's" "$work/err" || fail "empty shard: $(cat "$work/err")"
@@ -886,6 +883,16 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
     expect_misuse "phong export-pov: error: --output is required" "phong export-pov SCENE -o OUTPUT" export-pov "$scene"
     expect_misuse "phong merge: error: --output is required" "phong merge TILES... -o OUTPUT" merge "$work/a.exr"
     expect_misuse "phong render: error: --progress: loud not in {auto,bar,json,none}" "phong render " render "$scene" -o "$work/x.png" --progress loud
+    # Values of a form of their own (they were bad-input errors without the prefix or the usage
+    # line): refused before any scene is loaded.
+    expect_misuse "phong render: error: --size: 8by8 is not WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…16384)" "phong render " \
+      render "$scene" -o "$work/{width}.png" --size 8x8 --size 8by8
+    expect_misuse "phong render: error: --size: 20000x10 is not WIDTHxHEIGHT" "phong render " render "$scene" -o "$work/x.png" --size 20000x10
+    expect_misuse "phong render: error: --crop: 1,2,3 is not X0,Y0,X1,Y1: the pixels X0 ≤ x < X1, Y0 ≤ y < Y1, e.g. 0,0,960,540" \
+      "phong render " render "$scene" -o "$work/x.png" --crop 1,2,3
+    expect_misuse "phong render: error: --shard: 2/2 is not I/N with 0 ≤ I < N, e.g. 0/4 … 3/4" "phong render " \
+      render "$scene" -o "$work/x.png" --shard 2/2
+    expect_misuse "phong render: error: --shard: 1 is not I/N" "phong render " render "$scene" -o "$work/x.png" --shard 1
     [ "$(ls -A "$work" | grep -v -E '^(out|err)$')" = "" ] || fail "files written: $(ls -A "$work")"
     for args in "--help" "render --help" "compare --help"; do
       "$phong" $args > "$work/out" 2> "$work/err" || fail "phong $args: exit $?"
