@@ -73,9 +73,9 @@ int misuse(const CLI::App& command, const std::string& message) {
 }  // namespace
 
 void OutputOverrides::add_to(CLI::App* cmd) {
-  cmd->add_option("--width", width, "override output.width")->check(CLI::Range(1, kMaxImageSide));
-  cmd->add_option("--height", height, "override output.height")->check(CLI::Range(1, kMaxImageSide));
-  cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, kMaxSamples));
+  cmd->add_option("--width", width, "override output.width")->check(whole_number_in(1, kMaxImageSide));
+  cmd->add_option("--height", height, "override output.height")->check(whole_number_in(1, kMaxImageSide));
+  cmd->add_option("--samples", samples, "override output.samples (N×N per pixel)")->check(whole_number_in(1, kMaxSamples));
 }
 
 void OutputOverrides::apply(Scene& scene) const {
@@ -89,6 +89,17 @@ std::string OutputOverrides::size_options() const {
   if (width) s = "--width " + std::to_string(*width);
   if (height) s += (s.empty() ? "" : " ") + std::string("--height ") + std::to_string(*height);
   return s;
+}
+
+CLI::Validator whole_number_in(int min, int max) {
+  const CLI::Range range(min, max);
+  return CLI::Validator(
+      [range](std::string& value) {
+        long long n = 0;
+        if (!CLI::detail::lexical_cast(value, n)) return "must be a whole number, got " + value;
+        return range(value);
+      },
+      range.get_description());
 }
 
 CLI::Validator value_of_form(std::function<bool(const std::string&)> parses, const std::string& form) {

@@ -26,6 +26,11 @@ struct OutputOverrides {
   std::string size_options() const;
 };
 
+// CLI::Range(min, max) for a count (--samples, --width, --threads, …), which first says so where
+// the value is not a whole number: "--samples: must be a whole number, got 2.5", where Range
+// said "Value 2.5 not in range 1 to 64". Its help is Range's ("INT in [1 - 64]").
+CLI::Validator whole_number_in(int min, int max);
+
 // The check of an option whose value has a form of its own ("--crop X0,Y0,X1,Y1"): a value
 // `parses` refuses is command-line misuse, "--crop: 1,2,3 is not X0,Y0,X1,Y1: …" with the
 // usage line, refused before any work. `form` says what is expected, with an example.

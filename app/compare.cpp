@@ -1,5 +1,6 @@
 // phong compare: options, terminal output and exit status (app/compare.h).
 #include "app/compare.h"
+#include "app/cli.h"
 #include "app/progress.h"
 #include "app/warnings.h"
 
@@ -39,8 +40,8 @@ std::shared_ptr<CompareCommand> add_compare_command(CLI::App& app) {
   c->cmd->add_option("--fail-percent", c->fail_percent, "fail only if more than P % of interior pixels exceed --fail")
       ->check(CLI::Range(0.0, 100.0));
   c->cmd->add_option("--report", c->report, "write report.json, report.md, report.html and images into this folder");
-  c->cmd->add_option("--samples", c->samples, "override output.samples (N×N per pixel)")->check(CLI::Range(1, kMaxSamples));
-  c->cmd->add_option("--threads", c->threads, "phong render threads (0: all)")->check(CLI::Range(0, 1024));
+  c->cmd->add_option("--samples", c->samples, "override output.samples (N×N per pixel)")->check(whole_number_in(1, kMaxSamples));
+  c->cmd->add_option("--threads", c->threads, "phong render threads (0: all)")->check(whole_number_in(0, 1024));
   add_no_warnings_flag(c->cmd, c->no_warnings);
   add_progress_options(*c->cmd, c->progress);
   return c;

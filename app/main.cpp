@@ -454,7 +454,7 @@ int main(int argc, char** argv) {
       ->check(phong::value_of_form([](const std::string& s) { return phong::parse_image_size(s).has_value(); },
                                    "WIDTHxHEIGHT, e.g. 1920x1080 (sides 1…" + std::to_string(phong::kMaxImageSide) +
                                        ")"));
-  cmd->add_option("--threads", render.threads, "render threads (0: all hardware threads)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--threads", render.threads, "render threads (0: all hardware threads)")->check(phong::whole_number_in(0, 1024));
   cmd->add_option("--bits", render.bits, "bits per channel: 8 (sRGB), 16 (linear; half in EXR), 32 (float)")
       ->check(CLI::IsMember({8, 16, 32}));
   cmd->add_flag("--layers", render.layers, "EXR: also write ambient, diffuse, specular, normal, depth and id layers");
@@ -488,12 +488,12 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("scenes", val.scenes, "scene files (JSON)")->required();
   validate_cmd->add_option("--report", val.options.report_dir, "report folder")->capture_default_str();
   validate_cmd->add_option("--threads", val.options.threads, "phong render threads per scene (0: all)")
-      ->check(CLI::Range(0, 1024));
+      ->check(phong::whole_number_in(0, 1024));
   validate_cmd->add_option("--jobs", val.jobs, "scenes validated at once (0: one per hardware thread)")
-      ->check(CLI::Range(0, 256));
+      ->check(phong::whole_number_in(0, 256));
   validate_cmd->add_option("--povray-jobs", val.options.povray_jobs,
                            "POV-Ray processes at once per scene (0: four per hardware thread)")
-      ->check(CLI::Range(0, 256));
+      ->check(phong::whole_number_in(0, 256));
   val.overrides.add_to(validate_cmd);
   phong::add_no_warnings_flag(validate_cmd, val.no_warnings);
   phong::add_progress_options(*validate_cmd, val.progress);

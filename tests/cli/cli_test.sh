@@ -876,7 +876,13 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
     expect_misuse "phong render: error: --output: 1 required TEXT missing" "phong render " render "$scene" -o
     expect_misuse "phong render: error: --bits: 7 not in {8,16,32}" "phong render " render "$scene" -o "$work/x.png" --bits 7
     expect_misuse "phong render: error: --width: Value 0 not in range 1 to 16384" "phong render " render "$scene" -o "$work/x.png" --width 0
-    expect_misuse "phong render: error: --width: Value ten not in range 1 to 16384" "phong render " render "$scene" -o "$work/x.png" --width ten
+    expect_misuse "phong render: error: --width: must be a whole number, got ten" "phong render " render "$scene" -o "$work/x.png" --width ten
+    # Not a whole number is not "out of range" (CLI11's Range said "Value 2.5 not in range 1 to 64").
+    expect_misuse "phong render: error: --samples: must be a whole number, got 2.5" "phong render " render "$scene" -o "$work/x.png" --samples 2.5
+    expect_misuse "phong render: error: --threads: must be a whole number, got 1.5" "phong render " render "$scene" -o "$work/x.png" --threads 1.5
+    expect_misuse "phong compare: error: --samples: must be a whole number, got 2.5" "phong compare " compare "$scene" "$work/x.png" --samples 2.5
+    expect_misuse "phong validate: error: --jobs: must be a whole number, got 0.5" "phong validate " validate "$scene" --jobs 0.5
+    expect_misuse "phong explain: error: --height: must be a whole number, got 2.5" "phong explain " explain "$scene" 0 0 --height 2.5
     expect_misuse "phong explain: error: The following argument was not expected: 3" "phong explain SCENE X Y" explain "$scene" 1 2 3
     expect_misuse "phong compare: error: scene is required" "phong compare SCENE IMAGE" compare
     expect_misuse "phong validate: error: The following argument was not expected: --bogus" "phong validate SCENES..." validate "$scene" --bogus
