@@ -177,6 +177,11 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const
     std::string message = e.what();
     if (&command == &app && e.get_name() == "RequiredError")  // CLI11: "A subcommand is required"
       message = "a command is required: " + plain_list(command_names(app));
+    // CLI11 names a missing argument by its own name ("scenes is required"): name it as the
+    // usage line shows it ("SCENES is required").
+    for (const CLI::Option* o : command.get_options())
+      if (o->get_positional() && message == o->get_name(true) + " is required")
+        message = upper(o->get_name(true)) + " is required";
     return misuse(command, message);
   }
 }

@@ -884,7 +884,12 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
     expect_misuse "phong validate: error: --jobs: must be a whole number, got 0.5" "phong validate " validate "$scene" --jobs 0.5
     expect_misuse "phong explain: error: --height: must be a whole number, got 2.5" "phong explain " explain "$scene" 0 0 --height 2.5
     expect_misuse "phong explain: error: The following argument was not expected: 3" "phong explain SCENE X Y" explain "$scene" 1 2 3
-    expect_misuse "phong compare: error: scene is required" "phong compare SCENE IMAGE" compare
+    expect_misuse "phong compare: error: SCENE is required" "phong compare SCENE IMAGE" compare
+    # A missing argument is named as the usage line shows it (CLI11 said "scenes is required").
+    expect_misuse "phong render: error: SCENES is required" "phong render SCENES..." render -o "$work/x.png"
+    expect_misuse "phong validate: error: SCENES is required" "phong validate SCENES..." validate
+    expect_misuse "phong explain: error: Y is required" "phong explain SCENE X Y" explain "$scene" 1
+    expect_misuse "phong merge: error: TILES is required" "phong merge TILES..." merge -o "$work/x.exr"
     expect_misuse "phong validate: error: The following argument was not expected: --bogus" "phong validate SCENES..." validate "$scene" --bogus
     expect_misuse "phong export-pov: error: --output is required" "phong export-pov SCENE -o OUTPUT" export-pov "$scene"
     expect_misuse "phong merge: error: --output is required" "phong merge TILES... -o OUTPUT" merge "$work/a.exr"
