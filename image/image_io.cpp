@@ -336,7 +336,6 @@ Diagnostics write_image(const ImageLayers& image, const fs::path& path, const Wr
   const std::string where = path.string();
   Prepared p;
   if (Diagnostics e = prepare(image, where, lower_extension(path), options, where, nullptr, p); !e.empty()) return e;
-  if (Diagnostics e = folder_problem(path); !e.empty()) return e;
   return replace_file(
       {path, [&](const fs::path& temporary) { return write_prepared_file(p, temporary.string(), where); }});
 }

@@ -122,6 +122,10 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
     bool written = false, backed_up = false, renamed = false;
     UndoSlot* undo = nullptr;  // for a signal's undo_unfinished_replacements, if a slot was free
   };
+  // What the folders alone refuse (folder_problem), for every file before any is written, with
+  // its reason: a text file's write could only say "cannot write file".
+  for (const FileWrite& f : files)
+    if (Diagnostics e = folder_problem(f.path); !e.empty()) return e;
   std::vector<Slot> slots(files.size());
   // Every return frees the signal handler's slots (after undo(), which has done their work).
   struct FreeUndoSlots {
@@ -162,12 +166,7 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
   for (std::size_t i = 0; i < files.size(); ++i) {
     Slot& s = slots[i];
     std::error_code ec;
-    const fs::file_status st = fs::symlink_status(files[i].path, ec);
-    if (fs::is_directory(st)) {
-      undo();
-      return {{files[i].path.string(), "cannot write file: it is a directory"}};
-    }
-    if (!fs::exists(st)) continue;
+    if (!fs::exists(fs::symlink_status(files[i].path, ec))) continue;
     if (s.undo != nullptr) {
       s.undo->had_target = true;
       s.undo->stage.store(1);

@@ -23,7 +23,7 @@ struct FileWrite {
 
 // All or nothing: the files are renamed into place only once every one is written. A target
 // that existed is first kept under a backup name, so that a failed rename can put every file
-// back.
+// back. Before any is written, each target is held to folder_problem.
 Diagnostics replace_files(const std::vector<FileWrite>& files);
 
 // One file whose content is `text`, which must outlive the replace_files call.
@@ -44,7 +44,7 @@ inline constexpr int kUndoableFiles = 64;
 // its folder (".": the current one) does not exist, is not a folder, or this process may not
 // make files in it (a read-only file system included), or `path` is a folder itself (the rename
 // into place would fail). Checked by replace_files' users before long work whose result would
-// otherwise be lost at the end (`phong render` before a render).
+// otherwise be lost at the end (`phong render` before a render), and by replace_files itself.
 Diagnostics folder_problem(const std::filesystem::path& path);
 
 // Whether writing `output` would replace the file `input`: the same name once made absolute

@@ -3,7 +3,8 @@ foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_out
         syntax_error_has_line_and_column unwritable_output_is_an_error unwritable_output_is_refused_before_the_render
         outputs_never_replace_their_inputs interrupted_write_leaves_no_partial_file
         full_disk_keeps_existing_output
-        export_pov_writes_sdl_command_and_report batch_renders_every_scene_at_every_size
+        export_pov_writes_sdl_command_and_report export_and_import_say_why_an_output_cannot_be_written
+        batch_renders_every_scene_at_every_size
         batch_output_pattern_errors batch_reports_bad_scene_and_renders_the_rest batch_write_failure_is_reported_and_the_rest_written
         batch_never_overwrites_its_own_image
         missing_image_library_is_a_clear_error out_of_memory_is_a_clear_error

@@ -247,6 +247,25 @@ EOF
         fail "validate --width --height: $(cat "$work/out")"
     fi
     ;;
+  export_and_import_say_why_an_output_cannot_be_written)
+    # Every command's outputs are held to the same folder checks before anything is written,
+    # with their reasons (export-pov and import said only "cannot write file").
+    "$phong" export-pov "$src/scenes/01-ambient.json" -o "$work/no/x.pov" 2> "$work/err" && fail "export-pov: exit 0"
+    grep -qxF "$work/no/x.pov: error: cannot write: no folder $work/no" "$work/err" || fail "export-pov: $(cat "$work/err")"
+    "$phong" export-pov "$src/scenes/validation/04-attenuation.json" -o "$work/no/m.pov" 2> "$work/err" &&
+      fail "multi-pass export-pov: exit 0"
+    grep -qE "^$work/no/m\.[a-z0-9]+\.pov: error: cannot write: no folder $work/no$" "$work/err" ||
+      fail "multi-pass export-pov: $(cat "$work/err")"
+    touch "$work/file"
+    "$phong" export-pov "$src/scenes/01-ambient.json" -o "$work/file/x.pov" 2> "$work/err" && fail "below a file: exit 0"
+    grep -qxF "$work/file/x.pov: error: cannot write: $work/file is not a folder" "$work/err" || fail "below a file: $(cat "$work/err")"
+    m=/usr/share/assimp/models/glTF2
+    if [ -f "$m/cameras/Cameras.gltf" ]; then
+      "$phong" import "$m/cameras/Cameras.gltf" -o "$work/no/c.json" 2> "$work/err" && fail "import: exit 0"
+      grep -qxF "$work/no/c.json: error: cannot write: no folder $work/no" "$work/err" || fail "import: $(cat "$work/err")"
+    fi
+    [ "$(ls -A "$work" | tr '\n' ' ')" = "err file " ] || fail "written: $(ls -A "$work")"
+    ;;
   export_pov_writes_sdl_command_and_report)
     # Multi-pass (windowed lights): OUT.pov is a driver of the pass files; OUT.sh renders every
     # pass and writes the final image, run from any folder. Single pass: OUT.pov is the scene.

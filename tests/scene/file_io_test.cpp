@@ -63,18 +63,39 @@ TEST(ReplaceFiles, AFailedWriteChangesNoFileAndLeavesNoTemporary) {
   fs::remove_all(dir);
 }
 
-TEST(ReplaceFiles, ATargetThatIsAFolderChangesNoFile) {
-  // The second target is a directory, which a file cannot replace: the first file, whose new
-  // content is already written under its temporary name, must keep its old content.
+TEST(ReplaceFiles, AFailedRenameChangesNoFile) {
+  // The second file's temporary is gone by the time it is renamed (its writer claims a write
+  // it did not make), so its rename fails: the first file, already renamed into place, must get
+  // its old content back.
   const fs::path dir = fresh_dir("rename-fails");
+  std::ofstream(dir / "a.txt") << "old a";
+  const std::string a = "new a";
+  FileWrite b{dir / "b.txt", [](const fs::path&) -> Diagnostics { return {}; }};
+  const Diagnostics errors = replace_files({text_file(dir / "a.txt", a), b});
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("cannot replace the file"), std::string::npos) << errors[0].message;
+  EXPECT_EQ(read(dir / "a.txt"), "old a");
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt"}));
+  fs::remove_all(dir);
+}
+
+// Every target is held to folder_problem before any file is written, with its reason (a text
+// file's own write said only "cannot write file"): a missing folder, a folder in a target's
+// place. Nothing is written, the first file keeps its content.
+TEST(ReplaceFiles, EveryTargetsFolderIsCheckedBeforeAnyWrite) {
+  const fs::path dir = fresh_dir("folders");
   std::ofstream(dir / "a.txt") << "old a";
   fs::create_directory(dir / "b.txt");
   const std::string a = "new a", b = "new b";
-  const Diagnostics errors = replace_files({text_file(dir / "a.txt", a), text_file(dir / "b.txt", b)});
-  ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].message.find("directory"), std::string::npos) << errors[0].message;
-  EXPECT_EQ(read(dir / "a.txt"), "old a");
-  EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt", "b.txt"}));
+  for (const fs::path& bad : {dir / "no" / "b.txt", dir / "b.txt"}) {
+    const Diagnostics errors = replace_files({text_file(dir / "a.txt", a), text_file(bad, b)});
+    ASSERT_EQ(errors.size(), 1u) << bad;
+    EXPECT_EQ(format(errors), format(folder_problem(bad))) << bad;
+    EXPECT_EQ(read(dir / "a.txt"), "old a") << bad;
+    EXPECT_EQ(listing(dir), (std::set<std::string>{"a.txt", "b.txt"})) << bad;
+  }
+  EXPECT_EQ(format(replace_file(text_file(dir / "no" / "b.txt", b))),
+            (dir / "no" / "b.txt").string() + ": error: cannot write: no folder " + (dir / "no").string() + "\n");
   fs::remove_all(dir);
 }
 
