@@ -299,6 +299,10 @@ std::string script_text(const Export& e, const fs::path& out_pov) {
 Diagnostics write_files(const Export& e, const fs::path& out_pov, const std::vector<fs::path>& inputs) {
   if (e.passes.empty()) return {{out_pov.string(), "nothing to write: the export has no passes"}};
   const fs::path base = without_extension(out_pov);
+  // Every file's name is OUT's: an out.txt would have been written as out.pov, beside out.sh.
+  if (out_pov.extension() != ".pov")
+    return {{out_pov.string(), "is not a .pov file: the export writes OUT.pov, with OUT.sh and OUT.export.md beside "
+                               "it, so name it " + base.filename().string() + ".pov"}};
   const fs::path driver = base.string() + ".pov";
   if (e.passes.size() > 1) {
     if (!is_sdl_string_safe(base.filename().string()))

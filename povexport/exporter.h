@@ -131,7 +131,8 @@ std::vector<std::string> oiiotool_arguments(const Export& e, const std::filesyst
 // files in SDL strings). Returns diagnostics on failure (e.errors included); never throws,
 // never prints.
 // Nothing is written where a file of the export would replace one of `inputs` (same_file,
-// scene/file_io.h): the scene file it came from.
+// scene/file_io.h): the scene file it came from; nor where out_pov is not named OUT.pov (an
+// out.txt would be written as out.pov).
 Diagnostics write_export(const Export& e, const std::filesystem::path& out_pov,
                          const std::vector<std::filesystem::path>& inputs = {});
 

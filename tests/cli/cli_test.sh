@@ -278,6 +278,14 @@ EOF
     grep -q '#include "scene.ambient.pov"' "$work/my dir/scene.pov" || fail "scene.pov is not the driver"
     "$phong" export-pov "$src/scenes/01-ambient.json" -o "$work/single.pov" || fail "single pass: exit $?"
     grep -q "^camera {" "$work/single.pov" || fail "single.pov is not the scene"
+    # Every file is named after OUT.pov: another name is refused, not written as OUT.pov.
+    mkdir "$work/other"
+    for name in out.txt out out.POV; do
+      "$phong" export-pov "$src/scenes/01-ambient.json" -o "$work/other/$name" 2> "$work/err" && fail "-o $name: exit 0"
+      grep -qxF "$work/other/$name: error: is not a .pov file: the export writes OUT.pov, with OUT.sh and OUT.export.md beside it, so name it out.pov" \
+        "$work/err" || fail "-o $name: $(cat "$work/err")"
+    done
+    [ -z "$(ls -A "$work/other")" ] || fail "written: $(ls -A "$work/other")"
     if command -v povray > /dev/null && command -v oiiotool > /dev/null; then
       (cd / && "$work/my dir/scene.sh") > "$work/log" 2>&1 || fail "scene.sh: $(tail -5 "$work/log")"
       oiiotool --info "$work/my dir/scene.final.exr" | grep -q "16 x   12, 3 channel, float" ||
