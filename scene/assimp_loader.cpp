@@ -275,6 +275,10 @@ MeshLoadResult load_with_assimp(const std::filesystem::path& path, MeshFormat fo
     result.errors.push_back(cannot_read_file(path, reason));
     return result;
   }
+  if (bytes.empty()) {
+    result.errors.push_back(empty_mesh_file(path, format));
+    return result;
+  }
   CappedDiagnostics errors(file);
   if (format == MeshFormat::ply) check_ply_header(bytes, file, errors);
   if (format == MeshFormat::off) check_off_indices(bytes, file, errors);

@@ -375,6 +375,10 @@ GltfFileResult read_gltf_file(const std::filesystem::path& path, MeshFormat form
     result.errors.push_back(cannot_read_file(path, reason));
     return result;
   }
+  if (bytes.empty()) {
+    result.errors.push_back(empty_mesh_file(path, format));
+    return result;
+  }
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&mesh_detail::skip_image, nullptr);
   auto parsed = std::make_shared<GltfFile>();

@@ -34,6 +34,13 @@ std::string_view mesh_format_name(MeshFormat format);
 // The extensions mesh_format_of knows, for messages: ".obj, .ply, .stl, .off, .gltf, .glb".
 std::string_view mesh_file_extensions();
 
+// The error of a mesh file of 0 bytes, said by phong before a reader sees it: assimp's said
+// "Invalid parameters passed to ReadFileFromMemory()" (STL, OFF), tinygltf's "JSON string too
+// short". (An empty OBJ is one without faces, which obj_loader.h says.)
+inline Diagnostic empty_mesh_file(const std::filesystem::path& path, MeshFormat format) {
+  return {path.string(), "is empty (0 bytes), so it holds no " + std::string(mesh_format_name(format)) + " mesh"};
+}
+
 // Reads the file in its format. mesh_name (glTF only, else it must be empty) picks one mesh of
 // the file by its "name", in the mesh's own coordinates; without it the mesh is every triangle
 // of the file's default scene, each node's mesh moved by the node's world transform (normals

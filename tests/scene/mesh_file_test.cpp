@@ -317,6 +317,21 @@ TEST_F(TempDir, BrokenFilesAreErrorsNamingTheFileAndTheReader) {
   EXPECT_EQ(missing.errors[0].message.rfind("cannot read file: ", 0), 0u) << missing.errors[0].message;
 }
 
+// A file of 0 bytes is said to be empty, by phong, in every format but OBJ (whose empty file
+// is one without faces): assimp said "Invalid parameters passed to ReadFileFromMemory()" (STL,
+// OFF), tinygltf "JSON string too short" (glTF).
+TEST_F(TempDir, EmptyFilesAreSaidToBeEmpty) {
+  for (const char* name : {"empty.ply", "empty.stl", "empty.off", "empty.gltf", "empty.glb"}) {
+    const fs::path path = write(name, "");
+    const MeshLoadResult r = load(path);
+    ASSERT_EQ(r.errors.size(), 1u) << name << ": " << errors_of(r);
+    EXPECT_EQ(r.errors[0].location, path.string()) << name;
+    EXPECT_EQ(r.errors[0].message,
+              "is empty (0 bytes), so it holds no " + std::string(mesh_format_name(*mesh_format_of(path))) + " mesh")
+        << name;
+  }
+}
+
 // ----- glTF 2.0 -----
 
 TEST(Gltf, BinaryEmbeddedAndExternalBuffersGiveTheSameBox) {

@@ -52,6 +52,7 @@ LOADER_ONLY = {
     "mesh_key_on_ply",                  # "mesh" only with a glTF file
     "mesh_ply_no_faces",                # the mesh files themselves
     "mesh_stl_truncated",
+    "mesh_stl_empty",
     "mesh_gltf_lines",
     "mesh_gltf_unknown_mesh",
     "mesh_gltf_mesh_index_out_of_range",  # the glTF file's meshes and primitives
