@@ -75,6 +75,28 @@ fs::path temporary_for(const fs::path& target, const std::string& tag) {
   return target.parent_path() / name;
 }
 
+// The file writing `path` replaces: the end of its chain of symbolic links (a relative one read
+// from its link's folder, a dangling one's target all the same), or `path` itself; empty for a
+// chain of more than 40 links (Linux's own limit: a loop).
+fs::path link_target(const fs::path& path) {
+  fs::path p = path;
+  for (int links = 0; links <= 40; ++links) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) return p;
+    const fs::path to = fs::read_symlink(p, ec);
+    if (ec) return p;  // gone since: the write sees what is there then
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  return {};
+}
+
+// An existing file that may not be written: this process may not (access), or, as root may
+// write anything, its mode lets no one.
+bool read_only(const fs::path& file, const fs::file_status& status) {
+  constexpr fs::perms writable = fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write;
+  return (status.permissions() & writable) == fs::perms::none || ::access(file.c_str(), W_OK) != 0;
+}
+
 }  // namespace
 
 FileWrite text_file(fs::path path, const std::string& text, bool executable) {
@@ -92,15 +114,23 @@ FileWrite text_file(fs::path path, const std::string& text, bool executable) {
 }
 
 Diagnostics folder_problem(const fs::path& path) {
-  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  const std::string where = path.string();
+  const fs::path target = link_target(path);
+  if (target.empty()) return {{where, "cannot write: it is a symbolic link in a loop (more than 40 links)"}};
+  // A link is written through: what counts is its target's folder and its target.
+  const std::string link = target == path ? "" : " (" + where + " is a symbolic link to " + target.string() + ")";
+  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
   const fs::file_status status = fs::status(folder, ec);
-  const std::string where = path.string();
-  if (!fs::exists(status)) return {{where, "cannot write: no folder " + folder.string()}};
-  if (!fs::is_directory(status)) return {{where, "cannot write: " + folder.string() + " is not a folder"}};
+  if (!fs::exists(status)) return {{where, "cannot write: no folder " + folder.string() + link}};
+  if (!fs::is_directory(status)) return {{where, "cannot write: " + folder.string() + " is not a folder" + link}};
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
-    return {{where, "cannot write: no new file can be made in " + folder.string() + " (" + std::strerror(errno) + ")"}};
-  if (fs::is_directory(path, ec)) return {{where, "cannot write: " + where + " is a folder"}};
+    return {{where, "cannot write: no new file can be made in " + folder.string() + " (" + std::strerror(errno) + ")" +
+                        link}};
+  const fs::file_status file = fs::status(target, ec);
+  if (fs::is_directory(file)) return {{where, "cannot write: " + target.string() + " is a folder" + link}};
+  if (fs::exists(file) && read_only(target, file))
+    return {{where, "is read-only; remove it or make it writable" + link}};
   return {};
 }
 
@@ -118,6 +148,7 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
   const std::string tag = std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(copy % 1000000u) + "-" +
                           std::to_string(counter++);
   struct Slot {
+    fs::path target;  // the file replaced: files[i].path, or where its links lead (link_target)
     fs::path tmp, backup;
     bool written = false, backed_up = false, renamed = false;
     UndoSlot* undo = nullptr;  // for a signal's undo_unfinished_replacements, if a slot was free
@@ -139,8 +170,8 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
     for (std::size_t i = files.size(); i-- > 0;) {
       Slot& s = slots[i];
       if (s.renamed) {
-        if (s.backed_up) fs::rename(s.backup, files[i].path, ec);
-        else fs::remove(files[i].path, ec);
+        if (s.backed_up) fs::rename(s.backup, s.target, ec);
+        else fs::remove(s.target, ec);
       }
       if (s.written && !s.renamed) fs::remove(s.tmp, ec);
       if (s.backed_up && !s.renamed) fs::remove(s.backup, ec);
@@ -148,9 +179,10 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
   };
   for (std::size_t i = 0; i < files.size(); ++i) {
     Slot& s = slots[i];
-    s.tmp = temporary_for(files[i].path, tag + "-" + std::to_string(i));
-    s.backup = temporary_for(files[i].path, tag + "-" + std::to_string(i) + ".old");
-    s.undo = take_undo_slot(s.tmp, s.backup, files[i].path);
+    s.target = link_target(files[i].path);  // not empty: folder_problem refused a loop
+    s.tmp = temporary_for(s.target, tag + "-" + std::to_string(i));
+    s.backup = temporary_for(s.target, tag + "-" + std::to_string(i) + ".old");
+    s.undo = take_undo_slot(s.tmp, s.backup, s.target);
     s.written = true;  // whatever write() left is removed on failure
     Diagnostics errors = files[i].write(s.tmp);
     if (!errors.empty()) {
@@ -166,15 +198,15 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
   for (std::size_t i = 0; i < files.size(); ++i) {
     Slot& s = slots[i];
     std::error_code ec;
-    if (!fs::exists(fs::symlink_status(files[i].path, ec))) continue;
+    if (!fs::exists(fs::symlink_status(s.target, ec))) continue;
     if (s.undo != nullptr) {
       s.undo->had_target = true;
       s.undo->stage.store(1);
     }
-    fs::create_hard_link(files[i].path, s.backup, ec);
+    fs::create_hard_link(s.target, s.backup, ec);
     if (ec) {
       ec.clear();
-      fs::copy_file(files[i].path, s.backup, ec);
+      fs::copy_file(s.target, s.backup, ec);
     }
     if (ec) {
       undo();
@@ -185,7 +217,7 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
   for (std::size_t i = 0; i < files.size(); ++i) {
     std::error_code ec;
     if (slots[i].undo != nullptr) slots[i].undo->stage.store(2);
-    fs::rename(slots[i].tmp, files[i].path, ec);
+    fs::rename(slots[i].tmp, slots[i].target, ec);
     if (ec) {
       undo();
       return {{files[i].path.string(), "cannot replace the file: " + ec.message()}};

@@ -23,7 +23,10 @@ struct FileWrite {
 
 // All or nothing: the files are renamed into place only once every one is written. A target
 // that existed is first kept under a backup name, so that a failed rename can put every file
-// back. Before any is written, each target is held to folder_problem.
+// back. Before any is written, each target is held to folder_problem. A target that is a
+// symbolic link is written through, as writing to it would: the file at the end of its links
+// is the one replaced, in its own folder, and the links stay (a rename over the link made it
+// a file of its own).
 Diagnostics replace_files(const std::vector<FileWrite>& files);
 
 // One file whose content is `text`, which must outlive the replace_files call.
@@ -40,10 +43,13 @@ inline Diagnostics replace_file(FileWrite file) { return replace_files({std::mov
 void undo_unfinished_replacements();
 inline constexpr int kUndoableFiles = 64;
 
-// Why a file could not be written at `path` for a reason the folders alone decide, or nothing:
-// its folder (".": the current one) does not exist, is not a folder, or this process may not
-// make files in it (a read-only file system included), or `path` is a folder itself (the rename
-// into place would fail). Checked by replace_files' users before long work whose result would
+// Why a file could not be written at `path` before anything is written, or nothing: its folder
+// (".": the current one) does not exist, is not a folder, or this process may not make files
+// in it (a read-only file system included); `path` is a folder itself (the rename into place
+// would fail); or it is an existing file that is read-only (its mode lets no one write it, or
+// this process may not: replacing it would drop what its owner protected; "remove it or make
+// it writable"). Of a symbolic link, its target's (replace_files writes through links); a loop
+// of links is refused. Checked by replace_files' users before long work whose result would
 // otherwise be lost at the end (`phong render` before a render), and by replace_files itself.
 Diagnostics folder_problem(const std::filesystem::path& path);
 

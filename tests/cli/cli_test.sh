@@ -91,6 +91,55 @@ case $case in
     cmp -s "$work/t0.exr" "$work/t0.keep" || fail "merge replaced a tile"
     "$phong" merge "$work/t0.exr" "$work/t1.exr" -o "$work/whole.exr" || fail "merge to another file"
     ;;
+  outputs_through_links_and_read_only_outputs)
+    # An output that is a symbolic link is written through: the file it leads to (in its own
+    # folder) is replaced and the link stays, for every command's outputs (render, export-pov,
+    # merge, import). A read-only output is refused, and for render before the render (at
+    # 4096×4096 with 64×64 samples it takes hours: `timeout` exits 124 if phong rendered on).
+    scene="$src/scenes/02-diffuse.json"
+    mkdir "$work/real" "$work/links"
+    echo old > "$work/real/a.png"
+    ln -s ../real/a.png "$work/links/a.png"
+    "$phong" render "$scene" -o "$work/links/a.png" --size 16x12 2> "$work/err" || fail "render through a link: $(cat "$work/err")"
+    [ "$(readlink "$work/links/a.png")" = ../real/a.png ] || fail "render: the link was replaced: $(ls -l "$work/links")"
+    "$phong" render "$scene" -o "$work/direct.png" --size 16x12 || fail "direct render"
+    cmp -s "$work/real/a.png" "$work/direct.png" || fail "render: the link's target is not the image"
+    echo old > "$work/real/s.pov"
+    ln -s ../real/s.pov "$work/links/s.pov"
+    "$phong" export-pov "$scene" -o "$work/links/s.pov" 2> "$work/err" || fail "export-pov through a link: $(cat "$work/err")"
+    [ -L "$work/links/s.pov" ] && grep -q "^camera {" "$work/real/s.pov" || fail "export-pov: $(ls -l "$work/links" "$work/real")"
+    "$phong" render "$scene" --crop 0,0,8,12 -o "$work/t0.exr" --size 16x12 -q && \
+      "$phong" render "$scene" --crop 8,0,16,12 -o "$work/t1.exr" --size 16x12 -q || fail "tiles"
+    ln -s ../real/m.png "$work/links/m.png"
+    "$phong" merge "$work/t0.exr" "$work/t1.exr" -o "$work/links/m.png" 2> "$work/err" || fail "merge through a link: $(cat "$work/err")"
+    [ -L "$work/links/m.png" ] && cmp -s "$work/real/m.png" "$work/direct.png" || fail "merge: $(ls -l "$work/links" "$work/real")"
+    m=/usr/share/assimp/models/glTF2/cameras/Cameras.gltf
+    if [ -f "$m" ]; then
+      ln -s ../real/c.json "$work/links/c.json"
+      "$phong" import "$m" -o "$work/links/c.json" 2> "$work/err" || fail "import through a link: $(cat "$work/err")"
+      [ -L "$work/links/c.json" ] && grep -q '"phong-scene"' "$work/real/c.json" || fail "import: $(ls -l "$work/links" "$work/real")"
+    fi
+    [ "$(ls -A "$work/real" | grep -c tmp)" -eq 0 ] && [ "$(ls -A "$work/links" | grep -c tmp)" -eq 0 ] ||
+      fail "temporaries left: $(ls -A "$work/real" "$work/links")"
+    # Read-only: refused, the file kept; through a link too.
+    echo precious > "$work/ro.png"
+    chmod 444 "$work/ro.png"
+    ln -s ro.png "$work/ro-link.png"
+    for out in ro.png ro-link.png; do
+      timeout 120 "$phong" render "$src/scenes/05-all-terms.json" -o "$work/$out" --size 4096x4096 --samples 64 2> "$work/err"
+      code=$?
+      [ $code -ne 124 ] || fail "$out: rendered on instead of refusing the output"
+      [ $code -eq 1 ] || fail "$out: exit $code: $(cat "$work/err")"
+      grep -qF "$work/$out: error: is read-only; remove it or make it writable" "$work/err" || fail "$out: message: $(cat "$work/err")"
+    done
+    echo precious > "$work/ro.pov"
+    chmod 444 "$work/ro.pov"
+    "$phong" export-pov "$scene" -o "$work/ro.pov" 2> "$work/err" && fail "export-pov over a read-only file: exit 0"
+    grep -qxF "$work/ro.pov: error: is read-only; remove it or make it writable" "$work/err" || fail "export-pov: $(cat "$work/err")"
+    [ "$(cat "$work/ro.png")" = precious ] && [ "$(cat "$work/ro.pov")" = precious ] || fail "a read-only file was replaced"
+    [ -L "$work/ro-link.png" ] || fail "the link to the read-only file was replaced"
+    [ ! -e "$work/ro.sh" ] || fail "export-pov wrote part of the export"
+    ;;
   unwritable_output_is_refused_before_the_render)
     # At 4096×4096 with 64×64 samples a render takes hours on two cores: each of these outputs
     # must be refused before it (its folder) or within a tile of OpenImageIO's load (its format,

@@ -115,6 +115,33 @@ TEST(ReplaceFiles, TheTemporaryKeepsTheTargetsExtensionAndFolder) {
   fs::remove_all(dir);
 }
 
+// An output that is a symbolic link is written through, as writing to it would: the file at
+// the end of its links (a relative link read from its own folder, a chain, a dangling link's
+// target, made) gets the content, in its own folder, and every link stays a link. The rename
+// over the link made it a file of its own.
+TEST(ReplaceFiles, ALinkIsWrittenThroughAndKept) {
+  const fs::path dir = fresh_dir("links");
+  fs::create_directories(dir / "real");
+  fs::create_directories(dir / "links");
+  std::ofstream(dir / "real" / "a.txt") << "old a";
+  fs::create_symlink("../real/a.txt", dir / "links" / "a.txt");
+  fs::create_symlink("a.txt", dir / "links" / "chain.txt");
+  fs::create_symlink("../real/new.txt", dir / "links" / "dangling.txt");
+  const std::string a = "new a", b = "via the chain", c = "made";
+  ASSERT_TRUE(replace_file(text_file(dir / "links" / "a.txt", a)).empty());
+  EXPECT_EQ(read(dir / "real" / "a.txt"), "new a");
+  ASSERT_TRUE(replace_file(text_file(dir / "links" / "chain.txt", b)).empty());
+  EXPECT_EQ(read(dir / "real" / "a.txt"), "via the chain");
+  ASSERT_TRUE(replace_file(text_file(dir / "links" / "dangling.txt", c)).empty());
+  EXPECT_EQ(read(dir / "real" / "new.txt"), "made");
+  EXPECT_EQ(fs::read_symlink(dir / "links" / "a.txt"), "../real/a.txt");
+  EXPECT_EQ(fs::read_symlink(dir / "links" / "chain.txt"), "a.txt");
+  EXPECT_EQ(fs::read_symlink(dir / "links" / "dangling.txt"), "../real/new.txt");
+  EXPECT_EQ(listing(dir / "real"), (std::set<std::string>{"a.txt", "new.txt"}));
+  EXPECT_EQ(listing(dir / "links"), (std::set<std::string>{"a.txt", "chain.txt", "dangling.txt"}));
+  fs::remove_all(dir);
+}
+
 // same_file: the same name, made absolute and normal, or the same file by another name (a
 // symbolic or hard link); never a file and a name that does not exist, nor two files.
 TEST(SameFile, IsTheSameNameOrTheSameFileByAnotherName) {
@@ -136,7 +163,7 @@ TEST(SameFile, IsTheSameNameOrTheSameFileByAnotherName) {
 // folder_problem: what the folders alone decide, for a file in one, in a relative name, in
 // place of a folder and in a folder this process may not write (the last only where it is not root, whom access()
 // lets write anywhere but on a read-only file system).
-TEST(FolderProblem, NamesAMissingFolderAFileInItsPlaceATargetThatIsAFolderAndAFolderNotWritable) {
+TEST(FolderProblem, NamesAMissingFolderAFileInItsPlaceATargetThatIsAFolderAFolderNotWritableAndAReadOnlyFile) {
   const fs::path dir = fresh_dir("folder");
   EXPECT_TRUE(folder_problem(dir / "a.png").empty());
   EXPECT_TRUE(folder_problem("a.png").empty());  // the current folder
@@ -159,6 +186,24 @@ TEST(FolderProblem, NamesAMissingFolderAFileInItsPlaceATargetThatIsAFolderAndAFo
               "cannot write: no new file can be made in " + (dir / "locked").string() + " (Permission denied)");
   }
   fs::permissions(dir / "locked", fs::perms::owner_all);
+  // A read-only file (its mode: root may write anything) is not replaced, nor one a link
+  // leads to; a link is judged by its target's folder; a loop of links is refused.
+  std::ofstream(dir / "ro.png") << "x";
+  fs::permissions(dir / "ro.png", fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  EXPECT_EQ(message(dir / "ro.png"), "is read-only; remove it or make it writable");
+  fs::create_symlink("ro.png", dir / "link.png");
+  EXPECT_EQ(message(dir / "link.png"), "is read-only; remove it or make it writable (" + (dir / "link.png").string() +
+                                           " is a symbolic link to " + (dir / "ro.png").string() + ")");
+  fs::create_symlink("nowhere/x.png", dir / "dangling.png");
+  EXPECT_EQ(message(dir / "dangling.png"), "cannot write: no folder " + (dir / "nowhere").string() + " (" +
+                                               (dir / "dangling.png").string() + " is a symbolic link to " +
+                                               (dir / "nowhere" / "x.png").string() + ")");
+  fs::create_symlink("loop2", dir / "loop1");
+  fs::create_symlink("loop1", dir / "loop2");
+  EXPECT_EQ(message(dir / "loop1"), "cannot write: it is a symbolic link in a loop (more than 40 links)");
+  fs::permissions(dir / "ro.png", fs::perms::owner_all);
+  EXPECT_TRUE(folder_problem(dir / "ro.png").empty());
+  EXPECT_TRUE(folder_problem(dir / "link.png").empty());
   fs::remove_all(dir);
 }
 
