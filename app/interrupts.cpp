@@ -5,6 +5,7 @@
 
 #include "image/image_library.h"
 #include "scene/file_io.h"
+#include "validation/povray_runner.h"
 
 namespace phong {
 
@@ -12,8 +13,10 @@ namespace {
 
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
-// Async-signal-safe throughout: unlink and rename (the undo), sigaction and raise.
+// Async-signal-safe throughout: kill and waitpid (the POV-Ray runs), unlink and rename (the
+// undo), sigaction and raise.
 extern "C" void undo_and_end(int signal) {
+  end_povray_runs();               // validate's: none keeps running, nor starts
   undo_unfinished_replacements();  // the executable's own writes (exports, reports)
   undo_unfinished_image_writes();  // the image module's (its own copy of file_io)
   struct sigaction default_action {};

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <mutex>
@@ -11,6 +12,8 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,6 +34,35 @@ fs::path find_povray() {
 }
 
 namespace {
+
+// The POV-Ray processes running, for end_povray_runs: a slot holds a pid (0: free) from just
+// after its fork until just before it is reaped, so a pid found here is never one the system
+// has given to another process since. `forking` counts the runs between deciding to fork and
+// recording the pid, which end_povray_runs waits out; `ending` (set by it) stops new forks.
+constinit std::atomic<pid_t> running[kRecordedPovrayRuns]{};
+constinit std::atomic<int> forking{0};
+constinit std::atomic<bool> ending{false};
+
+std::atomic<pid_t>* record_run(pid_t pid) {
+  for (std::atomic<pid_t>& slot : running) {
+    pid_t free = 0;
+    if (slot.compare_exchange_strong(free, pid)) return &slot;
+  }
+  return nullptr;
+}
+
+// Waits for `pid` to end and returns its status (-1 if it was reaped elsewhere: by
+// end_povray_runs): until it may be reaped (WNOWAIT), when its slot is freed, then reaps it.
+int wait_for_run(pid_t pid, std::atomic<pid_t>* slot) {
+  siginfo_t info{};
+  while (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) != 0)
+    if (errno != EINTR) break;
+  if (slot != nullptr) slot->store(0);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return status;
+}
 
 std::string log_tail(const fs::path& log, std::size_t lines) {
   std::ifstream in(log);
@@ -64,12 +96,27 @@ Diagnostics run_povray_once(const fs::path& povray, std::vector<std::string>& ar
 
   const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) return {{log.string(), "cannot create the POV-Ray log file"}};
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fd);
-    return {{povray.string(), "cannot start POV-Ray (fork failed)"}};
-  }
+  // From the decision to fork until the pid is recorded, end_povray_runs waits (`forking`), and
+  // this thread takes no signal: a handler running end_povray_runs here would wait for itself.
+  sigset_t all, previous;
+  sigfillset(&all);
+  pthread_sigmask(SIG_BLOCK, &all, &previous);
+  ++forking;
+  const pid_t pid = ending ? -1 : fork();
   if (pid == 0) {
+    // A process group of its own, killed whole by end_povray_runs; a terminal's Ctrl-C reaches
+    // phong alone, which ends it. Every signal handled as exec will leave it (phong's handlers
+    // back to the default, ignored ones ignored) before any is let in.
+    setpgid(0, 0);
+    for (int s = 1; s < NSIG; ++s) {
+      struct sigaction action {};
+      if (sigaction(s, nullptr, &action) != 0 || action.sa_handler == SIG_IGN || action.sa_handler == SIG_DFL)
+        continue;
+      action.sa_handler = SIG_DFL;
+      action.sa_flags &= ~SA_SIGINFO;
+      sigaction(s, &action, nullptr);
+    }
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
     const int null_in = open("/dev/null", O_RDONLY);
@@ -77,9 +124,18 @@ Diagnostics run_povray_once(const fs::path& povray, std::vector<std::string>& ar
     execv(program.c_str(), argv.data());
     _exit(127);
   }
+  std::atomic<pid_t>* slot = nullptr;
+  if (pid > 0) {
+    setpgid(pid, pid);  // as the child does, so that a kill of the group cannot come first
+    slot = record_run(pid);
+  }
+  --forking;
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   close(fd);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  if (pid < 0)
+    return {{povray.string(), ending ? "not started: phong is ending" : "cannot start POV-Ray (fork failed)"}};
+  const int status = wait_for_run(pid, slot);
+  if (status < 0) return {{povray.string(), "POV-Ray was ended by phong"}};
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
     return {{povray.string(), "cannot run POV-Ray (is the Debian package povray installed?); log " + log.string()}};
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
@@ -93,6 +149,17 @@ Diagnostics run_povray_once(const fs::path& povray, std::vector<std::string>& ar
 }
 
 }  // namespace
+
+void end_povray_runs() {
+  ending = true;
+  // Runs on other threads between their fork and its record: a few instructions each.
+  while (forking > 0) {
+  }
+  for (const std::atomic<pid_t>& slot : running)
+    if (const pid_t pid = slot.load(); pid > 0) kill(-pid, SIGKILL);
+  for (const std::atomic<pid_t>& slot : running)
+    if (const pid_t pid = slot.load(); pid > 0) waitpid(pid, nullptr, 0);
+}
 
 Diagnostics run_povray(const fs::path& povray, std::vector<std::string> args, const fs::path& input,
                        const fs::path& output, const fs::path& log) {

@@ -27,6 +27,15 @@ struct PovrayJob {
   Diagnostics errors;
 };
 
+// Ends every POV-Ray process run_povray has running, and stops it from starting more: each is
+// the leader of a process group of its own (a wrapper script's children with it), killed
+// (SIGKILL) as a group and waited for. For app/interrupts.h's handler of SIGINT, SIGTERM and
+// SIGHUP, so that an interrupted `phong validate` leaves no POV-Ray running: async-signal-safe
+// (atomics, kill, waitpid). More than kRecordedPovrayRuns at once run without this cover for
+// those past that number.
+void end_povray_runs();
+inline constexpr int kRecordedPovrayRuns = 4096;
+
 // Runs every job, `concurrency` POV-Ray processes at a time (at least 1), calling `done` (from
 // the runner's threads, one call at a time) after each. POV-Ray's wall time is mostly idle
 // (a 160×120 render: 0.85 s wall for 0.04 s of CPU), so runs overlap almost perfectly.

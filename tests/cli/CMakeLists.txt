@@ -2,6 +2,7 @@
 foreach(case render_png render_png16_and_exr_layers bad_scene_keeps_existing_output
         syntax_error_has_line_and_column unwritable_output_is_an_error unwritable_output_is_refused_before_the_render
         outputs_never_replace_their_inputs outputs_through_links_and_read_only_outputs interrupted_write_leaves_no_partial_file
+        interrupted_validate_leaves_no_povray_running
         full_disk_keeps_existing_output
         export_pov_writes_sdl_command_and_report export_and_import_say_why_an_output_cannot_be_written
         batch_renders_every_scene_at_every_size

@@ -61,6 +61,54 @@ case $case in
       [ "$(ls -A | tr '\n' ' ')" = "out.exr " ] || fail "$sig: left $(ls -A)"
     done
     ;;
+  interrupted_validate_leaves_no_povray_running)
+    # SIGINT, SIGTERM or SIGHUP while validate's POV-Ray passes run: phong ends as the signal
+    # ends it (130, 143, 129), and no POV-Ray it started runs on, nor a child of one: each is
+    # the leader of a process group of its own, killed whole and waited for (they ran on for as
+    # long as their renders took). A stand-in for POV-Ray that records its pid and waits in a
+    # child (sleep); then the real POV-Ray, through a wrapper that records its pid, on a large
+    # image. (`env --default-signal`: a background job of a script starts with SIGINT ignored.)
+    # On a failure, what this case started is ended by its pids: each recorded one, its children
+    # and its group.
+    trap 'for p in $(cat "$work/pids" 2>/dev/null); do kill -KILL $(pgrep -P "$p") "$p" -- -"$p" 2>/dev/null; done; rm -rf "$work"' EXIT
+    printf '#!/bin/sh\necho $$ >> "%s/pids"\nsleep 300\n' "$work" > "$work/stand-in"
+    printf '#!/bin/sh\necho $$ >> "%s/pids"\nexec "%s" "$@"\n' "$work" "$(command -v povray)" > "$work/wrapper"
+    chmod +x "$work/stand-in" "$work/wrapper"
+    running() {  # PID: it, a child of it or a process of its group has not ended (a zombie has)
+      local q
+      for q in "$1" $(pgrep -P "$1") $(pgrep -g "$1"); do
+        case "$(ps -o stat= -p "$q")" in Z*|"") ;; *) return 0 ;; esac
+      done
+      return 1
+    }
+    for run in "INT stand-in 01-ambient.json 16 12" "TERM stand-in 01-ambient.json 16 12" "HUP stand-in 01-ambient.json 16 12" \
+               "INT wrapper showcase.json 1600 1200"; do
+      set -- $run
+      sig=$1 povray=$work/$2 scene=$src/scenes/$3
+      : > "$work/pids"
+      PHONG_POVRAY="$povray" env --default-signal=INT,TERM,HUP "$phong" validate "$scene" --report "$work/r-$sig-$2" \
+        --width "$4" --height "$5" > "$work/out" 2>&1 &
+      pid=$!
+      for _ in $(seq 1 6000); do
+        [ -s "$work/pids" ] && break
+        sleep 0.01
+      done
+      [ -s "$work/pids" ] || fail "$sig $2: POV-Ray was never started: $(cat "$work/out")"
+      sleep 0.3  # the scene's other passes start too
+      kill -"$sig" "$pid"
+      wait "$pid"
+      code=$?
+      [ $code -eq $((128 + $(kill -l "$sig"))) ] || fail "$sig $2: exit $code: $(cat "$work/out")"
+      for p in $(cat "$work/pids"); do
+        for _ in $(seq 1 200); do
+          running "$p" || break
+          sleep 0.01
+        done
+        running "$p" && fail "$sig $2: POV-Ray $p runs on: $(ps -o pid,stat,args -p "$(echo "$p" $(pgrep -P "$p") | tr ' ' ,)")"
+      done
+    done
+    true
+    ;;
   outputs_never_replace_their_inputs)
     # An output that names one of the command's own inputs, by the same name or another (a
     # link), is refused and the input left as it was: render's scene (a scene file may have any
