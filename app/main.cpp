@@ -154,7 +154,10 @@ bool render_image(phong::Scene& scene, bool last, const std::string& scene_file,
                                      .tile_done =
                                          [&](int done, int total) {
                                            tiles = total;
-                                           tiles_done = std::max(tiles_done.load(), done);
+                                           // the largest count any thread has reported
+                                           for (int seen = tiles_done.load(); seen < done &&
+                                                !tiles_done.compare_exchange_weak(seen, done);) {
+                                           }
                                            if (!output_checked.load(std::memory_order_relaxed) &&
                                                phong::image_library_loaded())
                                              check_output();
