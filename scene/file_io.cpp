@@ -1,5 +1,6 @@
 #include "scene/file_io.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -7,7 +8,6 @@
 #include <climits>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <random>
 
 namespace fs = std::filesystem;
@@ -102,11 +102,25 @@ bool read_only(const fs::path& file, const fs::file_status& status) {
 FileWrite text_file(fs::path path, const std::string& text, bool executable) {
   FileWrite f;
   f.executable = executable;
+  // Through the system calls, not a stream, whose failure keeps no reason (a full disk, a file
+  // over the size limit): the reason is said as an image write's is.
   f.write = [&text, where = path.string()](const fs::path& temporary) -> Diagnostics {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) return {{where, "cannot write file"}};
+    const auto failed = [&where](int error) -> Diagnostics {
+      return {{where, std::string("cannot write: ") + std::strerror(error)}};
+    };
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) return failed(errno);
+    for (std::size_t done = 0; done < text.size();) {
+      const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int error = n < 0 ? errno : ENOSPC;
+        ::close(fd);
+        return failed(error);
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    if (::close(fd) != 0) return failed(errno);
     return {};
   };
   f.path = std::move(path);

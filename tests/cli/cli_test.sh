@@ -242,7 +242,12 @@ TARGETS
       grep -qF "$work/disk/$size.jpg: error: cannot write: No space left on device" "$work/err" ||
         fail "jpeg message: $(cat "$work/err")"
     done
-    [ "$(ls -A "$work/disk" | sort | tr '\n' ' ')" = "fill out.exr out.png " ] || fail "stray files: $(ls -A "$work/disk")"
+    # Text files (export-pov's) say the system's reason too (a stream's failure kept none).
+    echo precious > "$work/disk/x.pov"
+    "$phong" export-pov "$src/scenes/showcase.json" -o "$work/disk/x.pov" 2> "$work/err" && fail "export-pov: exit 0 on a full disk"
+    grep -qF ": error: cannot write: No space left on device" "$work/err" || fail "export-pov message: $(cat "$work/err")"
+    [ "$(cat "$work/disk/x.pov")" = precious ] || fail "existing pov was touched"
+    [ "$(ls -A "$work/disk" | sort | tr '\n' ' ')" = "fill out.exr out.png x.pov " ] || fail "stray files: $(ls -A "$work/disk")"
     ;;
   inf_pixels_clip_in_integer_outputs_with_a_warning)
     # A light of intensity 1e308 is finite in double, but its lit pixels are +inf once stored

@@ -558,7 +558,7 @@ TEST(Exporter, WriteExportLeavesNoPartialFileWhenAWriteFails) {
     const rlimit limit{65536, 65536};
     ::setrlimit(RLIMIT_FSIZE, &limit);
     const Diagnostics d = write_export(e, dir.path / "m.pov");
-    ::_exit(d.size() == 1 && d[0].message == "cannot write file" ? 0 : 1);
+    ::_exit(d.size() == 1 && d[0].message == "cannot write: File too large" ? 0 : 1);
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
