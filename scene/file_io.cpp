@@ -167,8 +167,8 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
     bool written = false, backed_up = false, renamed = false;
     UndoSlot* undo = nullptr;  // for a signal's undo_unfinished_replacements, if a slot was free
   };
-  // What the folders alone refuse (folder_problem), for every file before any is written, with
-  // its reason: a text file's write could only say "cannot write file".
+  // What the folders alone refuse (folder_problem), for every file before any is written: a
+  // later file's missing folder is then said before the earlier files' writes, not after them.
   for (const FileWrite& f : files)
     if (Diagnostics e = folder_problem(f.path); !e.empty()) return e;
   std::vector<Slot> slots(files.size());
