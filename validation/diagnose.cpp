@@ -9,7 +9,8 @@
 //    half vector, no shadows, another falloff, the raw normal, …). A variant image is phong's
 //    render plus (variant − recomputed): the recomputation's rounding cancels.
 // 3. Camera hypotheses (pixel corners, the horizontal fov) are phong's own shading of the
-//    variant camera's rays; the flipped row order is the reference image flipped.
+//    variant camera's rays; the rows or columns in reverse order are the reference image
+//    flipped, mirrored or both.
 // 4. Each hypothesis gives an RMS residual over the interior pixels; it is accepted only when it
 //    leaves less than kExplains of the residual before it. Findings are the best hypothesis of
 //    each accepted code, best first, keeping only those close to the best one.
@@ -768,15 +769,27 @@ void Diagnoser::camera_hypotheses() {
                   "samples) before mapping to the image plane",
               -1, rms_with(plan_.camera, c[0], c[1]), "rays through " + where, 0});
   }
-  {
-    const std::size_t H = static_cast<std::size_t>(image_.height);
-    consider({"pixel_offset", "the image is upside down: row 0 must be the top of the image (y0 = 0.5 − (j + 0.5)/H)",
-              -1, rms_of([&](std::size_t k) {
-                const std::size_t p = mask_[k / 3], x = p % W, y = p / W;
-                return static_cast<double>(ref_full_[((H - 1 - y) * W + x) * 3 + k % 3]);
-              }),
-              "rows flipped", 0});
-  }
+  // The reference image read with its rows, its columns or both in reverse order. Exact for
+  // every sample count: the sample grid is symmetric about the pixel centres, so reversing the
+  // pixels is what turning U, R or both round does to the camera rays.
+  const std::size_t H = static_cast<std::size_t>(image_.height);
+  const auto rms_reversed = [&](bool rows, bool columns) {
+    return rms_of([&](std::size_t k) {
+      const std::size_t p = mask_[k / 3], x = p % W, y = p / W;
+      const std::size_t xr = columns ? W - 1 - x : x, yr = rows ? H - 1 - y : y;
+      return static_cast<double>(ref_full_[(yr * W + xr) * 3 + k % 3]);
+    });
+  };
+  consider({"pixel_offset", "the image is upside down: row 0 must be the top of the image (y0 = 0.5 − (j + 0.5)/H)",
+            -1, rms_reversed(true, false), "rows flipped", 0});
+  consider({"mirrored",
+            "the image is mirrored left to right: R must point to the image's right, R = normalize(D × up); "
+            "R = up × D (a left-handed frame) mirrors it",
+            -1, rms_reversed(false, true), "columns reversed", 0});
+  consider({"mirrored",
+            "the image is turned half a turn (mirrored both ways): R and U both point the wrong way, as when the "
+            "camera's up vector is negated; R = normalize(D × up), U = R × D, row 0 at the top",
+            -1, rms_reversed(true, true), "rows and columns reversed", 0});
   if (image_.width != image_.height) {
     Camera cam = scene_.camera;
     const double ratio = static_cast<double>(image_.height) / static_cast<double>(image_.width);

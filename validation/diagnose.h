@@ -16,7 +16,7 @@ namespace phong {
 
 struct DiagnosisFinding {
   std::string code;         // "encoding", "blinn_phong", "missing_shadows", "specular_without_light",
-                            // "no_face_forward", "pixel_offset", "fov_axis", "attenuation_model", "term_gain",
+                            // "no_face_forward", "pixel_offset", "mirrored", "fov_axis", "attenuation_model", "term_gain",
                             // "shadow_acne"
   std::string message;      // one sentence: what the image shows and what to check in the renderer
   int light = -1;           // the light concerned, or -1

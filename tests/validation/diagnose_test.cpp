@@ -39,6 +39,8 @@ struct Mistakes {
   bool no_face_forward = false;       // the outward normal, never turned to the viewer
   bool pixel_corner = false;          // rays through (i, j) instead of (i + 0.5, j + 0.5)
   bool fov_horizontal = false;        // the fov spans the width instead of the height
+  bool right_reversed = false;        // R = up × D, a left-handed frame: the image mirrored
+  bool up_negated = false;            // the camera's up vector taken as −up: R and U turned round
   int falloff_light = -1;             // this light falls off by `falloff` instead of its model
   Falloff falloff = Falloff::scene;
   double window_radius = 1;           // Falloff::window: max(1 − (d/r)², 0)
@@ -89,11 +91,12 @@ std::vector<float> test_shader(const Scene& s, const Mistakes& m = {}) {
   const Camera& cam = s.camera;
   const double aspect = static_cast<double>(W) / H;
   const Vec3 forward = glm::normalize(cam.look_at - cam.position);
-  const Vec3 right = glm::normalize(glm::cross(forward, cam.up));
+  const Vec3 given_up = m.up_negated ? -cam.up : cam.up;
+  const Vec3 right = glm::normalize(glm::cross(forward, given_up));
   const Vec3 up = glm::cross(right, forward);
   const double half_tan = std::tan(glm::radians(cam.fov) * 0.5);
   const Vec3 D = forward * (0.5 / half_tan * (m.fov_horizontal ? aspect : 1.0));
-  const Vec3 R = right * aspect, U = up;
+  const Vec3 R = right * (m.right_reversed ? -aspect : aspect), U = up;
   const double eps = 1e-7;
   std::vector<float> out(static_cast<std::size_t>(W) * H * 3);
   for (int j = 0; j < H; ++j) {
@@ -374,6 +377,22 @@ TEST(Diagnose, FlippedRows) {
   const auto f = diagnose(s, under_test(s, flipped), 2);
   expect_top(f, "pixel_offset");
   EXPECT_EQ(f.front().parameter, "rows flipped");
+}
+
+// A renderer whose R points left mirrors the image, and one given −up turns it half a turn
+// (R and U both reversed): each is named, not taken for rows flipped or a pixel offset.
+TEST(Diagnose, MirroredAndTurnedImages) {
+  const Scene s = spheres_on_floor();
+  Mistakes mirror;
+  mirror.right_reversed = true;
+  auto f = run(s, mirror);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "mirrored"));
+  EXPECT_EQ(f.front().parameter, "columns reversed");
+  Mistakes turned;
+  turned.up_negated = true;
+  f = run(s, turned);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "mirrored"));
+  EXPECT_EQ(f.front().parameter, "rows and columns reversed");
 }
 
 TEST(Diagnose, FovAxis) {
