@@ -6,8 +6,9 @@
 //    also where L·N ≤ 0, so that variants which light the back of a surface have one).
 // 2. From that geometry it recomputes phong's terms per light (ambient, and each light's diffuse
 //    and specular) exactly as renderer/shading.cpp does, and any named variant of them (the
-//    half vector, no shadows, another falloff, the raw normal, …). A variant image is phong's
-//    render plus (variant − recomputed): the recomputation's rounding cancels.
+//    half vector, no shadows, another falloff, the raw normal, the object's colour added to or
+//    left out of a term, …). A variant image is phong's render plus (variant − recomputed):
+//    the recomputation's rounding cancels.
 // 3. Camera hypotheses (pixel corners, the horizontal fov) are phong's own shading of the
 //    variant camera's rays; the rows or columns in reverse order are the reference image
 //    flipped, mirrored or both.
@@ -145,6 +146,8 @@ struct LightOpts {
   bool spec_without_light = false;  // the specular term also where L·N ≤ 0
   bool shadow_unlit = true;         // … and then shadowed by the verdict there too
   bool no_ff = false;               // the normal as the surface gives it, never turned
+  bool diffuse_by_color = true;     // false: Ip·Kd·max(N·L, 0), the object's colour left out
+  bool specular_by_color = false;   // true: Ip·Ks·O·max(V·R, 0)^n, tinted by the object's colour
 };
 
 // Light li's contribution at sample s, following renderer/shading.cpp's add_light.
@@ -197,7 +200,7 @@ Color light_sample(const RenderPlan& plan, const Geometry& g, std::size_t s, std
   if (o.shadows && (active || o.shadow_unlit) && !g.lit[s * g.lights + li]) return Color(0);
   const Color Ip = attenuated ? light.intensity * f : light.intensity;
   Color c(0);
-  if (active && o.diffuse) c += Ip * (m.kd * NdotL) * m.color;
+  if (active && o.diffuse) c += o.diffuse_by_color ? Ip * (m.kd * NdotL) * m.color : Ip * (m.kd * NdotL);
   if (o.specular && m.ks > 0) {
     double cosine = 0, exponent = m.n;
     if (o.blinn) {
@@ -207,7 +210,8 @@ Color light_sample(const RenderPlan& plan, const Geometry& g, std::size_t s, std
       const Vec3 R = 2.0 * NdotL * N - L;
       cosine = std::clamp(glm::dot(V, R), 0.0, 1.0);
     }
-    c += Ip * (m.ks * std::pow(cosine, exponent));
+    const Color specular = Ip * (m.ks * std::pow(cosine, exponent));
+    c += o.specular_by_color ? specular * m.color : specular;
   }
   return c;
 }
@@ -232,8 +236,9 @@ Layer light_layer(const RenderPlan& plan, const Geometry& g, const std::vector<s
   return out;
 }
 
-// The ambient term where a sample hits, plus (with_background) the background where it misses.
-Layer ambient_layer(const RenderPlan& plan, const Geometry& g, bool with_background) {
+// The ambient term where a sample hits (Ia·Ka·O, or Ia·Ka without by_color), plus
+// (with_background) the background where it misses.
+Layer ambient_layer(const RenderPlan& plan, const Geometry& g, bool with_background, bool by_color = true) {
   Layer out(g.pixels * 3, 0.0);
   const std::size_t spp = g.samples_per_pixel();
   for (std::size_t q = 0; q < g.pixels; ++q) {
@@ -244,7 +249,7 @@ Layer ambient_layer(const RenderPlan& plan, const Geometry& g, bool with_backgro
         if (with_background) sum += plan.background;
       } else {
         const Material& m = plan.materials[static_cast<std::size_t>(mi)];
-        sum += plan.ambient * m.ka * m.color;
+        sum += by_color ? plan.ambient * m.ka * m.color : plan.ambient * m.ka;
       }
     }
     for (int c = 0; c < 3; ++c) out[q * 3 + static_cast<std::size_t>(c)] = sum[c] / static_cast<double>(spp);
@@ -386,6 +391,7 @@ class Diagnoser {
 
   void encoding();
   void term_gain();
+  void object_color();
   void missing_shadows();
   void shadow_acne();
   void blinn_phong();
@@ -467,14 +473,46 @@ void Diagnoser::term_gain() {
     const double after = rms_of([&](std::size_t k) { return ref_[k] + (gain - 1.0) * c.term[k]; });
     // An earlier (simpler) candidate wins ties: a light before its terms.
     if (after < best.after * 0.99) {
+      // A factor within 1 % of 0 is a term left out, not a coefficient (a specular term whose
+      // R points away from the mirror direction fits as "× −4.5e-09").
+      const bool missing = std::abs(gain) < 0.01;
       best = {"term_gain",
-              c.what + " is scaled by " + fmt("%.4g", gain) +
-                  " relative to phong: check that term's coefficient, the light's intensity and any extra factor "
-                  "(π, 2, a normalisation) applied to it",
-              c.light, after, c.what + " × " + fmt("%.4g", gain), gain};
+              missing ? c.what + " is missing from the image (it fits as " + fmt("%.2g", gain) +
+                            " times phong's): check that the renderer adds it, and for a specular term that "
+                            "R = 2(N·L)N − L points along the mirror direction"
+                      : c.what + " is scaled by " + fmt("%.4g", gain) +
+                            " relative to phong: check that term's coefficient, the light's intensity and any extra "
+                            "factor (π, 2, a normalisation) applied to it",
+              c.light, after, c.what + (missing ? " missing" : " × " + fmt("%.4g", gain)), gain};
     }
   }
   if (best.after < std::numeric_limits<double>::infinity()) consider(best);
+}
+
+void Diagnoser::object_color() {
+  // Each term with the object's colour O where the model has none, or without it where the
+  // model has it: the specular term tinted, the diffuse or the ambient term untinted.
+  const auto lights = all_lights();
+  Layer phong_lights(ref_.size(), 0.0);
+  for (const Layer& l : light_)
+    for (std::size_t k = 0; k < l.size(); ++k) phong_lights[k] += l[k];
+  if (!lights.empty()) {
+    LightOpts tinted;
+    tinted.specular_by_color = true;
+    consider({"object_color",
+              "the specular term is tinted by the object's colour: in the Phong model it is "
+              "Ip·Ks·max(V·R, 0)^n, the light's colour alone (a white light's highlight is white on any object)",
+              -1, rms_shifted(light_layer(plan_, g_, lights, tinted, pool_), phong_lights), "specular × O", 0});
+    LightOpts untinted;
+    untinted.diffuse_by_color = false;
+    consider({"object_color",
+              "the diffuse term lacks the object's colour: it is Ip·Kd·O·max(N·L, 0), O the material's colour",
+              -1, rms_shifted(light_layer(plan_, g_, lights, untinted, pool_), phong_lights), "diffuse without O",
+              0});
+  }
+  consider({"object_color", "the ambient term lacks the object's colour: it is Ia·Ka·O, O the material's colour", -1,
+            rms_shifted(ambient_layer(plan_, g_, false, false), ambient_layer(plan_, g_, false)), "ambient without O",
+            0});
 }
 
 void Diagnoser::missing_shadows() {
@@ -862,6 +900,7 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
 
   encoding();
   term_gain();
+  object_color();
   missing_shadows();
   shadow_acne();
   blinn_phong();

@@ -41,6 +41,10 @@ struct Mistakes {
   bool fov_horizontal = false;        // the fov spans the width instead of the height
   bool right_reversed = false;        // R = up × D, a left-handed frame: the image mirrored
   bool up_negated = false;            // the camera's up vector taken as −up: R and U turned round
+  bool specular_tinted = false;       // Ip·Ks·O·max(V·R, 0)^n: the highlight in the object's colour
+  bool diffuse_untinted = false;      // Ip·Kd·max(N·L, 0): the object's colour left out
+  bool ambient_untinted = false;      // Ia·Ka: the object's colour left out
+  bool reflect_reversed = false;      // R = L − 2(N·L)N: the mirror direction turned round
   int falloff_light = -1;             // this light falls off by `falloff` instead of its model
   Falloff falloff = Falloff::scene;
   double window_radius = 1;           // Falloff::window: max(1 − (d/r)², 0)
@@ -119,7 +123,7 @@ std::vector<float> test_shader(const Scene& s, const Mistakes& m = {}) {
         Vec3 N = outward;
         if (!m.no_face_forward && glm::dot(N, dir) > 0) N = -N;  // face-forwarding
         const Vec3 V = -dir;
-        c = s.ambient * mat.ka * mat.color;
+        c = m.ambient_untinted ? s.ambient * mat.ka : s.ambient * mat.ka * mat.color;
         for (std::size_t li = 0; li < s.lights.size(); ++li) {
           const Light& light = s.lights[li];
           Vec3 L;
@@ -157,16 +161,17 @@ std::vector<float> test_shader(const Scene& s, const Mistakes& m = {}) {
           }
           const double g = static_cast<int>(li) == m.gain_light ? m.gain : 1.0;
           const Color Ip = light.intensity * f * g;
-          if (active) c += Ip * (mat.kd * NdotL) * mat.color;
+          if (active) c += m.diffuse_untinted ? Ip * (mat.kd * NdotL) : Ip * (mat.kd * NdotL) * mat.color;
           if (mat.ks > 0) {
             double cosine, n = mat.n;
             if (m.blinn_exponent > 0) {
               cosine = glm::dot(N, glm::normalize(L + V));
               n = m.blinn_exponent;
             } else {
-              cosine = glm::dot(V, 2.0 * NdotL * N - L);
+              cosine = glm::dot(V, m.reflect_reversed ? L - 2.0 * NdotL * N : 2.0 * NdotL * N - L);
             }
-            c += Ip * (mat.ks * std::pow(std::clamp(cosine, 0.0, 1.0), n));
+            const Color specular = Ip * (mat.ks * std::pow(std::clamp(cosine, 0.0, 1.0), n));
+            c += m.specular_tinted ? specular * mat.color : specular;
           }
         }
       }
@@ -393,6 +398,32 @@ TEST(Diagnose, MirroredAndTurnedImages) {
   f = run(s, turned);
   ASSERT_NO_FATAL_FAILURE(expect_top(f, "mirrored"));
   EXPECT_EQ(f.front().parameter, "rows and columns reversed");
+}
+
+// The object's colour where the model has none (the highlight) or left out where it has it.
+TEST(Diagnose, ObjectColor) {
+  const Scene s = spheres_on_floor();
+  Mistakes specular, diffuse, ambient;
+  specular.specular_tinted = true;
+  diffuse.diffuse_untinted = true;
+  ambient.ambient_untinted = true;
+  for (const auto& [m, parameter] : {std::pair{specular, "specular × O"}, std::pair{diffuse, "diffuse without O"},
+                                     std::pair{ambient, "ambient without O"}}) {
+    const auto f = run(s, m);
+    ASSERT_NO_FATAL_FAILURE(expect_top(f, "object_color"));
+    EXPECT_EQ(f.front().parameter, parameter);
+  }
+}
+
+// A specular term whose R is turned round lights almost nothing: it is named as missing, not as
+// scaled by a factor of 1e-9.
+TEST(Diagnose, AMissingTermIsSaidToBeMissing) {
+  Mistakes m;
+  m.reflect_reversed = true;
+  const auto f = run(spheres_on_floor(), m);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "term_gain"));
+  EXPECT_EQ(f.front().parameter, "the specular term (every light) missing");
+  EXPECT_NE(f.front().message.find("is missing"), std::string::npos) << f.front().message;
 }
 
 TEST(Diagnose, FovAxis) {
