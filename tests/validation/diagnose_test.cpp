@@ -319,6 +319,26 @@ TEST(Diagnose, Encoding) {
   expect_top(run(spheres_on_floor(), m), "encoding");
 }
 
+// An 8-bit file encoded with the power 1/2.2 instead of the sRGB curve: at most 4 LSB away, and
+// named; phong's own 8-bit file beside it is not.
+TEST(Diagnose, PowerEncodingForTheSrgbCurve) {
+  const Scene s = spheres_on_floor();
+  const auto through_8_bits = [](std::vector<float> rgb, bool power) {
+    for (float& v : rgb) {  // stored as 8 bits, read back as sRGB (as compare reads a PNG)
+      const double x = std::clamp(static_cast<double>(v), 0.0, 1.0);
+      const double e = std::round((power ? std::pow(x, 1 / 2.2) : encode(x)) * 255.0) / 255.0;
+      v = static_cast<float>(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
+    }
+    return rgb;
+  };
+  const auto f = diagnose(s, under_test(s, through_8_bits(test_shader(s), true)), 2);
+  std::printf("power 1/2.2:\n%s", describe(f).c_str());
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "encoding"));
+  EXPECT_EQ(f.front().parameter, "power 1/2.2 for the sRGB curve");
+  const auto correct = diagnose(s, under_test(s, through_8_bits(test_shader(s), false)), 2);
+  EXPECT_TRUE(correct.empty()) << describe(correct);
+}
+
 TEST(Diagnose, BlinnPhongAndItsExponent) {
   Mistakes m;
   m.blinn_exponent = 160;  // 4 × n, the usual Blinn stand-in for Phong's n = 40
