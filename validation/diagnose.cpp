@@ -398,11 +398,13 @@ class Diagnoser {
   void specular_without_light();
   void no_face_forward();
   void attenuation_model();
+  void light_direction();
   void camera_hypotheses();
 
   const Scene& scene_;
   const ImageUnderTest& image_;
   WorkerPool pool_;
+  Output output_;  // the scene's output at the image's size
   RenderPlan plan_;
   std::vector<std::size_t> mask_;    // the interior pixels; every Layer is over this list
   Layer img_, ref_;
@@ -787,6 +789,24 @@ void Diagnoser::attenuation_model() {
   }
 }
 
+void Diagnoser::light_direction() {
+  // A directional light taken the wrong way round (L = direction, where phong's L is
+  // −direction): the scene with that light reversed, compiled and traced again, since its shadow
+  // rays then go the other way too.
+  for (std::size_t i = 0; i < scene_.lights.size(); ++i) {
+    if (scene_.lights[i].type != LightType::directional) continue;
+    Scene reversed = scene_;
+    reversed.lights[i].direction = -reversed.lights[i].direction;
+    const RenderPlan plan = compile(reversed, output_);
+    const Geometry g = trace_geometry(plan, plan.camera, 0.5, 0.5, mask_, pool_);
+    consider({"light_direction",
+              light_name(i) + " shines the wrong way: a directional light's direction is the way its light "
+                              "travels, from the light into the scene, so L = −direction at every point",
+              static_cast<int>(i), rms_shifted(light_layer(plan, g, {i}, LightOpts{}, pool_), light_[i]),
+              "direction reversed", 0});
+  }
+}
+
 void Diagnoser::camera_hypotheses() {
   // phong's own shading of the variant camera rays, summed over the samples as render() does.
   const std::size_t W = static_cast<std::size_t>(image_.width);
@@ -862,16 +882,16 @@ void Diagnoser::camera_hypotheses() {
 }
 
 std::vector<DiagnosisFinding> Diagnoser::run() {
-  Output output = scene_.output;
-  output.width = image_.width;
-  output.height = image_.height;
+  output_ = scene_.output;
+  output_.width = image_.width;
+  output_.height = image_.height;
   const std::size_t pixels = static_cast<std::size_t>(image_.width) * static_cast<std::size_t>(image_.height);
   if (image_.width <= 0 || image_.height <= 0 || image_.rgb.size() != pixels * 3 || image_.interior.size() != pixels)
     throw std::invalid_argument("diagnose: the image's size, rgb and interior arrays do not agree");
   for (std::size_t p = 0; p < pixels; ++p)
     if (image_.interior[p]) mask_.push_back(p);
   if (mask_.empty()) return {};
-  plan_ = compile(scene_, output);
+  plan_ = compile(scene_, output_);
   RenderSettings settings;
   settings.pool = &pool_;
   const ImageLayers reference = render(plan_, settings);
@@ -923,6 +943,7 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
   specular_without_light();
   no_face_forward();
   attenuation_model();
+  light_direction();
   camera_hypotheses();
 
   std::vector<Hypothesis> accepted;

@@ -23,6 +23,7 @@ namespace {
 
 using test::add_material;
 using test::add_plane;
+using test::add_directional_light;
 using test::add_point_light;
 using test::add_sphere;
 
@@ -45,6 +46,7 @@ struct Mistakes {
   bool diffuse_untinted = false;      // Ip·Kd·max(N·L, 0): the object's colour left out
   bool ambient_untinted = false;      // Ia·Ka: the object's colour left out
   bool reflect_reversed = false;      // R = L − 2(N·L)N: the mirror direction turned round
+  bool directional_reversed = false;  // a directional light's L = direction, not −direction
   int falloff_light = -1;             // this light falls off by `falloff` instead of its model
   Falloff falloff = Falloff::scene;
   double window_radius = 1;           // Falloff::window: max(1 − (d/r)², 0)
@@ -133,7 +135,7 @@ std::vector<float> test_shader(const Scene& s, const Mistakes& m = {}) {
             if (d == 0) continue;
             L = (light.position - P) / d;
           } else {
-            L = -light.direction;
+            L = m.directional_reversed ? light.direction : -light.direction;
             d = std::numeric_limits<double>::infinity();
           }
           const double NdotL = std::min(glm::dot(N, L), 1.0);
@@ -433,6 +435,23 @@ TEST(Diagnose, ObjectColor) {
     ASSERT_NO_FATAL_FAILURE(expect_top(f, "object_color"));
     EXPECT_EQ(f.front().parameter, parameter);
   }
+}
+
+// A directional light taken the wrong way round lights the sides of the spheres it should leave
+// dark: named for that light, the scene's point light left as it is. (Reversed into the floor,
+// where it lights nothing the camera sees, it is as well explained by the light missing, and
+// both are listed.)
+TEST(Diagnose, DirectionalLightReversed) {
+  Scene s = spheres_on_floor();
+  s.lights.pop_back();
+  add_directional_light(s, glm::normalize(Vec3(1, 0, 0.3)), Color(0.6));
+  Mistakes m;
+  m.directional_reversed = true;
+  const auto f = run(s, m);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "light_direction"));
+  EXPECT_EQ(f.front().light, 1);
+  const auto correct = run(s, Mistakes{});
+  EXPECT_TRUE(correct.empty()) << describe(correct);
 }
 
 // A specular term whose R is turned round lights almost nothing: it is named as missing, not as
