@@ -29,6 +29,7 @@
 #include <thread>
 
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
 
 #include "renderer/render.h"
@@ -67,6 +68,7 @@ struct Geometry {
   std::size_t pixels = 0;
   std::vector<Vec3> P, N, V;
   std::vector<int> material;              // −1: the ray hit nothing
+  std::vector<int> object;                // the scene's object hit (where material ≥ 0)
   std::vector<unsigned char> flipped;     // 1: face-forwarding turned the normal
   std::vector<unsigned char> lit;         // [s·lights + i]: 1 unless an occluder blocks light i
   std::size_t lights = 0;
@@ -85,6 +87,7 @@ Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, doubl
   g.N.assign(count, Vec3(0));
   g.V.assign(count, Vec3(0));
   g.material.assign(count, -1);
+  g.object.assign(count, -1);
   g.flipped.assign(count, 0);
   g.lit.assign(count * g.lights, 0);
   const int n = g.n;
@@ -103,6 +106,7 @@ Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, doubl
         g.N[s] = surface.normal;
         g.V[s] = -ray.direction;
         g.material[s] = surface.material;
+        g.object[s] = surface.object;
         g.flipped[s] = glm::dot(surface.normal, surface.outward) < 0 ? 1 : 0;
         for (std::size_t li = 0; li < g.lights; ++li) {
           const LightPlan& light = plan.lights[li];
@@ -148,6 +152,9 @@ struct LightOpts {
   bool no_ff = false;               // the normal as the surface gives it, never turned
   bool diffuse_by_color = true;     // false: Ip·Kd·max(N·L, 0), the object's colour left out
   bool specular_by_color = false;   // true: Ip·Ks·O·max(V·R, 0)^n, tinted by the object's colour
+  // Per object, if set: the normal taken as normalize(map·N), turned to the viewer (see
+  // Diagnoser::normal_transform).
+  const std::vector<glm::dmat3>* normal_maps = nullptr;
 };
 
 // Light li's contribution at sample s, following renderer/shading.cpp's add_light.
@@ -156,9 +163,13 @@ Color light_sample(const RenderPlan& plan, const Geometry& g, std::size_t s, std
   if (mi < 0) return Color(0);
   const LightPlan& light = plan.lights[li];
   const Material& m = plan.materials[static_cast<std::size_t>(mi)];
-  const Vec3 N = o.no_ff && g.flipped[s] ? -g.N[s] : g.N[s];
+  Vec3 N = o.no_ff && g.flipped[s] ? -g.N[s] : g.N[s];
   const Vec3& P = g.P[s];
   const Vec3& V = g.V[s];
+  if (o.normal_maps != nullptr) {
+    N = glm::normalize((*o.normal_maps)[static_cast<std::size_t>(g.object[s])] * N);
+    if (glm::dot(N, V) < 0) N = -N;
+  }
   Vec3 L;
   double d;
   if (light.type == LightType::point) {
@@ -399,6 +410,7 @@ class Diagnoser {
   void no_face_forward();
   void attenuation_model();
   void light_direction();
+  void normal_transform();
   void camera_hypotheses();
 
   const Scene& scene_;
@@ -415,6 +427,7 @@ class Diagnoser {
   Geometry g_;
   std::vector<Layer> light_;         // per light, recomputed
   std::vector<Layer> diffuse_;       // per light, diffuse only
+  Layer lights_;                     // every light's terms, recomputed
   std::map<std::string, Hypothesis> best_;
 };
 
@@ -460,14 +473,13 @@ void Diagnoser::term_gain() {
   const std::size_t nl = plan_.lights.size();
   for (std::size_t i = 0; i < nl; ++i) cands.push_back({light_[i], light_name(i), static_cast<int>(i)});
   cands.push_back({ambient_layer(plan_, g_, false), "the ambient term", -1});
-  Layer all(ref_.size(), 0.0), alld(ref_.size(), 0.0), alls(ref_.size(), 0.0);
+  Layer alld(ref_.size(), 0.0), alls(ref_.size(), 0.0);
   for (std::size_t i = 0; i < nl; ++i)
-    for (std::size_t k = 0; k < all.size(); ++k) {
-      all[k] += light_[i][k];
+    for (std::size_t k = 0; k < alld.size(); ++k) {
       alld[k] += diffuse_[i][k];
       alls[k] += light_[i][k] - diffuse_[i][k];
     }
-  if (nl > 1) cands.push_back({all, "every light", -1});
+  if (nl > 1) cands.push_back({lights_, "every light", -1});
   cands.push_back({alld, "the diffuse term (every light)", -1});
   cands.push_back({alls, "the specular term (every light)", -1});
   if (nl > 1) {
@@ -511,21 +523,18 @@ void Diagnoser::object_color() {
   // Each term with the object's colour O where the model has none, or without it where the
   // model has it: the specular term tinted, the diffuse or the ambient term untinted.
   const auto lights = all_lights();
-  Layer phong_lights(ref_.size(), 0.0);
-  for (const Layer& l : light_)
-    for (std::size_t k = 0; k < l.size(); ++k) phong_lights[k] += l[k];
   if (!lights.empty()) {
     LightOpts tinted;
     tinted.specular_by_color = true;
     consider({"object_color",
               "the specular term is tinted by the object's colour: in the Phong model it is "
               "Ip·Ks·max(V·R, 0)^n, the light's colour alone (a white light's highlight is white on any object)",
-              -1, rms_shifted(light_layer(plan_, g_, lights, tinted, pool_), phong_lights), "specular × O", 0});
+              -1, rms_shifted(light_layer(plan_, g_, lights, tinted, pool_), lights_), "specular × O", 0});
     LightOpts untinted;
     untinted.diffuse_by_color = false;
     consider({"object_color",
               "the diffuse term lacks the object's colour: it is Ip·Kd·O·max(N·L, 0), O the material's colour",
-              -1, rms_shifted(light_layer(plan_, g_, lights, untinted, pool_), phong_lights), "diffuse without O",
+              -1, rms_shifted(light_layer(plan_, g_, lights, untinted, pool_), lights_), "diffuse without O",
               0});
   }
   consider({"object_color", "the ambient term lacks the object's colour: it is Ia·Ka·O, O the material's colour", -1,
@@ -733,13 +742,10 @@ void Diagnoser::no_face_forward() {
   if (!any) return;
   LightOpts o;
   o.no_ff = true;
-  Layer phong_lights(ref_.size(), 0.0);
-  for (const Layer& l : light_)
-    for (std::size_t k = 0; k < l.size(); ++k) phong_lights[k] += l[k];
   consider({"no_face_forward",
             "surfaces whose normal points away from the camera are shaded with that normal: turn N toward the viewer "
             "(N := −N where N·D > 0) before any lighting, for every primitive and interpolated normal",
-            -1, rms_shifted(light_layer(plan_, g_, all_lights(), o, pool_), phong_lights), "", 0});
+            -1, rms_shifted(light_layer(plan_, g_, all_lights(), o, pool_), lights_), "", 0});
 }
 
 void Diagnoser::attenuation_model() {
@@ -805,6 +811,31 @@ void Diagnoser::light_direction() {
               static_cast<int>(i), rms_shifted(light_layer(plan, g, {i}, LightOpts{}, pool_), light_[i]),
               "direction reversed", 0});
   }
+}
+
+void Diagnoser::normal_transform() {
+  // Normals mapped by the object's transform M instead of its inverse transpose. The object-space
+  // normal n is proportional to Mᵀ·N (N = M⁻ᵀ·n normalised, phong's), so the wrong normal is
+  // M·n ∝ M·Mᵀ·N: phong's normal through M·Mᵀ, which is a multiple of the identity unless M
+  // scales unevenly or shears, where the two readings differ.
+  std::vector<glm::dmat3> maps;
+  bool uneven = false;
+  for (const Object& object : scene_.objects) {
+    const glm::dmat3 m(object.transform);
+    const glm::dmat3 map = m * glm::transpose(m);
+    const double scale = (map[0][0] + map[1][1] + map[2][2]) / 3;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r)
+        uneven = uneven || std::abs(map[c][r] - (c == r ? scale : 0.0)) > 1e-9 * scale;
+    maps.push_back(map);
+  }
+  if (!uneven) return;
+  LightOpts o;
+  o.normal_maps = &maps;
+  consider({"normal_transform",
+            "normals were mapped by the object's transform M instead of its inverse transpose: an uneven scale or a "
+            "shear then tilts them; N = normalize(M⁻ᵀ·n), n the object-space normal",
+            -1, rms_shifted(light_layer(plan_, g_, all_lights(), o, pool_), lights_), "normals by M", 0});
 }
 
 void Diagnoser::camera_hypotheses() {
@@ -929,9 +960,11 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
   g_ = trace_geometry(plan_, plan_.camera, 0.5, 0.5, mask_, pool_);
   LightOpts diffuse_only;
   diffuse_only.specular = false;
+  lights_.assign(ref_.size(), 0.0);
   for (std::size_t i = 0; i < plan_.lights.size(); ++i) {
     light_.push_back(light_layer(plan_, g_, {i}, LightOpts{}, pool_));
     diffuse_.push_back(light_layer(plan_, g_, {i}, diffuse_only, pool_));
+    for (std::size_t k = 0; k < lights_.size(); ++k) lights_[k] += light_.back()[k];
   }
 
   encoding();
@@ -944,6 +977,7 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
   no_face_forward();
   attenuation_model();
   light_direction();
+  normal_transform();
   camera_hypotheses();
 
   std::vector<Hypothesis> accepted;

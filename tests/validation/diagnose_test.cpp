@@ -10,6 +10,8 @@
 #include <optional>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 
@@ -47,6 +49,7 @@ struct Mistakes {
   bool ambient_untinted = false;      // Ia·Ka: the object's colour left out
   bool reflect_reversed = false;      // R = L − 2(N·L)N: the mirror direction turned round
   bool directional_reversed = false;  // a directional light's L = direction, not −direction
+  bool normals_by_transform = false;  // a transformed sphere's normal mapped by M, not M⁻ᵀ
   int falloff_light = -1;             // this light falls off by `falloff` instead of its model
   Falloff falloff = Falloff::scene;
   double window_radius = 1;           // Falloff::window: max(1 − (d/r)², 0)
@@ -66,7 +69,17 @@ TestHit intersect(const Scene& s, const Vec3& o, const Vec3& d, double t_min, do
   for (std::size_t k = 0; k < s.objects.size(); ++k) {
     if (static_cast<int>(k) == skip) continue;
     double t = std::numeric_limits<double>::infinity();
-    if (const auto* sp = std::get_if<Sphere>(&s.objects[k].shape)) {
+    const Mat4& M = s.objects[k].transform;
+    if (const auto* sp = std::get_if<Sphere>(&s.objects[k].shape); sp != nullptr && M != Mat4(1.0)) {
+      // In object space, where the ray's direction is no longer unit: a·t² + 2b·t + c = 0.
+      const Mat4 inverse = glm::inverse(M);
+      const Vec3 oc = Vec3(inverse * glm::dvec4(o, 1.0)) - sp->center, dd = Vec3(inverse * glm::dvec4(d, 0.0));
+      const double a = glm::dot(dd, dd), b = glm::dot(oc, dd), c = glm::dot(oc, oc) - sp->radius * sp->radius;
+      const double disc = b * b - a * c;
+      if (disc < 0) continue;
+      const double q = std::sqrt(disc);
+      t = (-b - q) / a > t_min ? (-b - q) / a : (-b + q) / a;
+    } else if (sp != nullptr) {
       const Vec3 oc = o - sp->center;
       const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - sp->radius * sp->radius;
       const double disc = b * b - c;
@@ -118,7 +131,10 @@ std::vector<float> test_shader(const Scene& s, const Mistakes& m = {}) {
         const Vec3 P = cam.position + hit.t * dir;
         Vec3 outward;
         if (const auto* sp = std::get_if<Sphere>(&obj.shape)) {
-          outward = (P - sp->center) / sp->radius;
+          // The object-space normal, mapped to the world by M⁻ᵀ (by M, the mistake).
+          const glm::dmat3 linear(obj.transform);
+          const Vec3 n = (Vec3(glm::inverse(obj.transform) * glm::dvec4(P, 1.0)) - sp->center) / sp->radius;
+          outward = glm::normalize(m.normals_by_transform ? linear * n : glm::transpose(glm::inverse(linear)) * n);
         } else {
           outward = std::get<Plane>(obj.shape).normal;
         }
@@ -450,6 +466,20 @@ TEST(Diagnose, DirectionalLightReversed) {
   const auto f = run(s, m);
   ASSERT_NO_FATAL_FAILURE(expect_top(f, "light_direction"));
   EXPECT_EQ(f.front().light, 1);
+  const auto correct = run(s, Mistakes{});
+  EXPECT_TRUE(correct.empty()) << describe(correct);
+}
+
+// A sphere stretched along x (an ellipsoid) whose normals are mapped by M instead of M⁻ᵀ: named.
+// The correct image of the same scene gives no finding (the test shader's ellipsoid is phong's).
+TEST(Diagnose, NormalsMappedByTheTransform) {
+  Scene s = spheres_on_floor();
+  s.objects[1].transform = glm::translate(Mat4(1.0), Vec3(0, 1, 0)) * glm::scale(Mat4(1.0), Vec3(1.6, 1, 0.7)) *
+                           glm::translate(Mat4(1.0), Vec3(0, -1, 0));
+  Mistakes m;
+  m.normals_by_transform = true;
+  const auto f = run(s, m);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "normal_transform"));
   const auto correct = run(s, Mistakes{});
   EXPECT_TRUE(correct.empty()) << describe(correct);
 }
