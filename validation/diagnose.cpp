@@ -48,6 +48,8 @@ namespace {
 constexpr double kSignificant = 2e-5;
 // A hypothesis explains the image when it leaves less than this fraction of the residual.
 constexpr double kExplains = 0.25;
+// A fit's trial evaluations use about this many interior pixels (Diagnoser::fit_stride).
+constexpr std::size_t kFitPixels = 40000;
 
 using Layer = std::vector<double>;  // 3 values per pixel of the interior list, linear
 
@@ -221,19 +223,22 @@ Color light_sample(const RenderPlan& plan, const Geometry& g, std::size_t s, std
       const Vec3 R = 2.0 * NdotL * N - L;
       cosine = std::clamp(glm::dot(V, R), 0.0, 1.0);
     }
-    const Color specular = Ip * (m.ks * std::pow(cosine, exponent));
+    const Color specular = Ip * (m.ks * highlight_power(cosine, exponent));
     c += o.specular_by_color ? specular * m.color : specular;
   }
   return c;
 }
 
-// Σ over `lights` of their contribution with `o`, averaged per pixel, into `out`.
+// Σ over `lights` of their contribution with `o`, averaged per pixel, into `out`: for every
+// pixel of the list, or with a stride for every stride-th one (q = 0, stride, 2·stride, …; the
+// others are left as they were), as a fit's trial values are.
 void light_layer(const RenderPlan& plan, const Geometry& g, const std::vector<std::size_t>& lights, const LightOpts& o,
-                 WorkerPool& pool, Layer& out) {
+                 WorkerPool& pool, Layer& out, std::size_t stride = 1) {
   out.resize(g.pixels * 3);
   const std::size_t spp = g.samples_per_pixel();
   const double w = 1.0 / static_cast<double>(spp);
-  parallel_for(pool, g.pixels, [&](std::size_t q) {
+  parallel_for(pool, (g.pixels + stride - 1) / stride, [&](std::size_t j) {
+    const std::size_t q = j * stride;
     Color sum(0);
     for (std::size_t s = q * spp; s < (q + 1) * spp; ++s)
       for (std::size_t li : lights) sum += light_sample(plan, g, s, li, o);
@@ -301,6 +306,27 @@ double srgb_decode(double x) {
   return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
 }
 
+// Linear values through 8-bit sRGB and back, srgb_decode(round(srgb_encode(v)·255)/255), by a
+// search of the 255 code boundaries instead of two calls to pow a value: every hypothesis's
+// residual quantises each of the image's values (1.7 M at 960×600), and the curve's pow was
+// most of the diagnosis' time. The boundary of code k is the linear value whose encoding is
+// (k − ½)/255, so the two differ only for values within rounding of a boundary.
+class Srgb8Grid {
+ public:
+  Srgb8Grid() {
+    for (int k = 0; k < 256; ++k) decoded_[static_cast<std::size_t>(k)] = srgb_decode(k / 255.0);
+    for (int k = 1; k < 256; ++k) boundary_[static_cast<std::size_t>(k - 1)] = srgb_decode((k - 0.5) / 255.0);
+  }
+  double quantize(double v) const {
+    const auto code = std::upper_bound(boundary_.begin(), boundary_.end(), v) - boundary_.begin();
+    return decoded_[static_cast<std::size_t>(code)];
+  }
+
+ private:
+  std::array<double, 256> decoded_;
+  std::array<double, 255> boundary_;
+};
+
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
@@ -355,18 +381,20 @@ class Diagnoser {
 
  private:
   // RMS over the interior pixels of image − cand(k), k = 3·q + channel (cand clipped to
-  // [0, 1] when the image is).
+  // [0, 1] when the image is); with a stride, over every stride-th pixel of the list alone.
   template <class F>
-  double rms_of(F&& cand) const {
+  double rms_of(F&& cand, std::size_t stride = 1) const {
     double sum = 0;
-    for (std::size_t k = 0; k < img_.size(); ++k) {
-      double v = cand(k);
-      if (clip_) v = std::clamp(v, 0.0, 1.0);
-      v = quantize(v);
-      const double e = img_[k] - v;
-      sum += e * e;
-    }
-    return std::sqrt(sum / static_cast<double>(img_.size()));
+    std::size_t count = 0;
+    for (std::size_t q = 0; q < mask_.size(); q += stride)
+      for (std::size_t k = 3 * q; k < 3 * q + 3; ++k, ++count) {
+        double v = cand(k);
+        if (clip_) v = std::clamp(v, 0.0, 1.0);
+        v = quantize(v);
+        const double e = img_[k] - v;
+        sum += e * e;
+      }
+    return std::sqrt(sum / static_cast<double>(count));
   }
   // The candidate through the image's own integer format, when it has one: a hypothesis that
   // is right then matches the image to its rounding.
@@ -375,17 +403,21 @@ class Diagnoser {
       case Grid::none: return v;
       case Grid::linear16: return std::round(v * 65535.0) / 65535.0;
       case Grid::linear8: return std::round(v * 255.0) / 255.0;
-      case Grid::srgb8: return srgb_decode(std::round(srgb_encode(v) * 255.0) / 255.0);
+      case Grid::srgb8: return srgb8_.quantize(v);
     }
     return v;
   }
   double rms(const Layer& cand) const {
     return rms_of([&](std::size_t k) { return cand[k]; });
   }
-  // phong's image with `original` replaced by `variant`
-  double rms_shifted(const Layer& variant, const Layer& original) const {
-    return rms_of([&](std::size_t k) { return ref_[k] + (variant[k] - original[k]); });
+  // phong's image with `original` replaced by `variant` (over every stride-th pixel: rms_of)
+  double rms_shifted(const Layer& variant, const Layer& original, std::size_t stride = 1) const {
+    return rms_of([&](std::size_t k) { return ref_[k] + (variant[k] - original[k]); }, stride);
   }
+  // The stride of a fit's trial evaluations (blinn_phong, attenuation_model's window): about
+  // kFitPixels of the interior pixels, spread over the whole image. The value it finds is then
+  // measured on every pixel.
+  std::size_t fit_stride() const { return std::max<std::size_t>(1, mask_.size() / kFitPixels); }
   void consider(Hypothesis h) {
     if (!(h.after < best_[h.code].after)) return;
     best_[h.code] = std::move(h);
@@ -423,6 +455,7 @@ class Diagnoser {
   std::vector<float> ref_full_;      // phong's whole image
   bool clip_ = false;
   enum class Grid { none, linear16, linear8, srgb8 } grid_ = Grid::none;  // the image's integer format
+  Srgb8Grid srgb8_;
   double before_ = 0;
   Geometry g_;
   std::vector<Layer> light_;         // per light, recomputed
@@ -701,15 +734,16 @@ void Diagnoser::blinn_phong() {
   spec.diffuse = false;
   const Layer phong_spec = light_layer(plan_, g_, lights, spec, pool_);
   Layer buffer;
-  const auto eval = [&](double log2_mult) {
+  const auto eval = [&](double log2_mult, std::size_t stride) {
     LightOpts b = spec;
     b.blinn = true;
     b.blinn_mult = std::exp2(log2_mult);
-    light_layer(plan_, g_, lights, b, pool_, buffer);
-    return rms_shifted(buffer, phong_spec);
+    light_layer(plan_, g_, lights, b, pool_, buffer, stride);
+    return rms_shifted(buffer, phong_spec, stride);
   };
   // log2 of the multiplier on a grid from 1/4 to 32 in half steps, then golden-section refinement.
-  const auto [best_x, best_r] = minimise(eval, -2, 5, 14);
+  const double best_x = minimise([&](double x) { return eval(x, fit_stride()); }, -2, 5, 14).first;
+  const double best_r = eval(best_x, 1);
   const double mult = std::exp2(best_x);
   const double exponent = n_main * mult;
   consider({"blinn_phong",
@@ -781,12 +815,14 @@ void Diagnoser::attenuation_model() {
     LightOpts o;
     o.falloff = Falloff::window;
     Layer buffer;
-    const auto eval = [&](double log_r) {
+    const auto eval = [&](double log_r, std::size_t stride) {
       o.window_radius = std::exp(log_r);
-      light_layer(plan_, g_, {i}, o, pool_, buffer);
-      return rms_shifted(buffer, light_[i]);
+      light_layer(plan_, g_, {i}, o, pool_, buffer, stride);
+      return rms_shifted(buffer, light_[i], stride);
     };
-    const auto [log_r, residual] = minimise(eval, std::log(d_lo), std::log(4 * d_hi), 16);
+    const double log_r =
+        minimise([&](double x) { return eval(x, fit_stride()); }, std::log(d_lo), std::log(4 * d_hi), 16).first;
+    const double residual = eval(log_r, 1);
     const double r = std::exp(log_r);
     consider({"attenuation_model",
               light_name(i) + " falls off as a window max(1 − (d/r)², 0) with r ≈ " + fmt("%.4g", r) + " instead of by its " +
@@ -842,10 +878,11 @@ void Diagnoser::camera_hypotheses() {
   // phong's own shading of the variant camera rays, summed over the samples as render() does.
   const std::size_t W = static_cast<std::size_t>(image_.width);
   Layer buffer(mask_.size() * 3);
-  const auto rms_with = [&](const CameraFrame& frame, double ox, double oy) {
+  const auto rms_with = [&](const CameraFrame& frame, double ox, double oy, std::size_t stride) {
     const int n = plan_.samples;
     const double nw = static_cast<double>(n) * plan_.width, nh = static_cast<double>(n) * plan_.height;
-    parallel_for(pool_, mask_.size(), [&](std::size_t q) {
+    parallel_for(pool_, (mask_.size() + stride - 1) / stride, [&](std::size_t p) {
+      const std::size_t q = p * stride;
       const double i = static_cast<double>(mask_[q] % W), j = static_cast<double>(mask_[q] / W);
       Color sum(0);
       for (int l = 0; l < n; ++l)
@@ -862,18 +899,23 @@ void Diagnoser::camera_hypotheses() {
       const Color c = sum * (1.0 / (static_cast<double>(n) * n));
       for (std::size_t ch = 0; ch < 3; ++ch) buffer[q * 3 + ch] = c[static_cast<int>(ch)];
     });
-    return rms(buffer);
+    return rms_of([&](std::size_t k) { return buffer[k]; }, stride);
   };
-  // Pixel corners (the sample grid shifted by half a sample cell), then the rows flipped.
+  // Pixel corners (the sample grid shifted by half a sample cell): each tried on a fit's share of
+  // the pixels, the one that explains most of it then on all of them.
   const std::array<std::array<double, 2>, 4> corners{{{0, 0}, {1, 1}, {1, 0}, {0, 1}}};
-  for (const auto& c : corners) {
-    const std::string where = "(i + " + fmt("%g", c[0]) + ", j + " + fmt("%g", c[1]) + ")";
-    consider({"pixel_offset",
-              "the camera rays go through the pixel corner " + where +
-                  " instead of the centre (i + 0.5, j + 0.5): add half a pixel (half a sample cell with several "
-                  "samples) before mapping to the image plane",
-              -1, rms_with(plan_.camera, c[0], c[1]), "rays through " + where, 0});
-  }
+  std::size_t best = 0;
+  double best_trial = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < corners.size(); ++k)
+    if (const double r = rms_with(plan_.camera, corners[k][0], corners[k][1], fit_stride()); r < best_trial)
+      best = k, best_trial = r;
+  const auto& c = corners[best];
+  const std::string where = "(i + " + fmt("%g", c[0]) + ", j + " + fmt("%g", c[1]) + ")";
+  consider({"pixel_offset",
+            "the camera rays go through the pixel corner " + where +
+                " instead of the centre (i + 0.5, j + 0.5): add half a pixel (half a sample cell with several "
+                "samples) before mapping to the image plane",
+            -1, rms_with(plan_.camera, c[0], c[1], 1), "rays through " + where, 0});
   // The reference image read with its rows, its columns or both in reverse order. Exact for
   // every sample count: the sample grid is symmetric about the pixel centres, so reversing the
   // pixels is what turning U, R or both round does to the camera rays.
@@ -908,7 +950,7 @@ void Diagnoser::camera_hypotheses() {
               std::string("the ") + (cam.type == CameraType::perspective ? "field of view" : "orthographic height") +
                   " was taken across the image's width instead of its height: in phong it spans the vertical "
                   "direction (|U| = 1, |D| = 1/(2·tan(fov/2)), |R| = W/H)",
-              -1, rms_with(frame, 0.5, 0.5), "horizontal", 0});
+              -1, rms_with(frame, 0.5, 0.5, 1), "horizontal", 0});
   }
 }
 
