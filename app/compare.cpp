@@ -72,7 +72,8 @@ int run_compare(const CompareCommand& c) {
   o.samples = c.samples;
   o.threads = c.threads;
   o.report_dir = c.report;
-  // Progress: the tiles of phong's reference render, the one long step.
+  // Progress: the tiles of phong's reference render, then, for an image that warns or fails,
+  // the steps of its diagnosis (a few renders' worth), as an item of its own.
   Progress progress(c.progress, "compare");
   progress.begin(c.image);
   std::atomic<int> tiles{0};  // set by the render threads
@@ -80,8 +81,20 @@ int run_compare(const CompareCommand& c) {
     tiles = total;
     progress.update({{"tiles", done, total}});
   };
+  int steps = 0;  // of the diagnosis, once it has begun
+  o.diagnosis_step_done = [&](int done, int total) {
+    if (steps == 0) {
+      progress.finish({{"tiles", tiles, tiles}});
+      progress.begin(c.image + " (diagnosis)");
+      steps = total;
+    }
+    progress.update({{"steps", done, total}});
+  };
   const CompareReport r = compare_image(c.scene, c.image, o);
-  progress.finish({{"tiles", tiles, tiles}});
+  if (steps > 0)
+    progress.finish({{"steps", steps, steps}});
+  else
+    progress.finish({{"tiles", tiles, tiles}});
   if (r.status == CompareStatus::unreadable || r.status == CompareStatus::sizes_differ) {
     std::fputs(format(r.errors).c_str(), stderr);
     std::printf("%s\n", to_string(r.status));

@@ -33,6 +33,7 @@ struct CompareOptions {
   std::filesystem::path report_dir;  // empty: no report files
   bool diagnose = true;        // run diagnose() when the image warns or fails
   std::function<void(int done, int total)> tile_done = {};  // the reference render's progress (RenderSettings)
+  std::function<void(int done, int total)> diagnosis_step_done = {};  // the diagnosis' progress (diagnose())
 };
 
 // idiff's exit status.

@@ -374,8 +374,8 @@ std::pair<double, double> minimise(F&& f, double lo, double hi, int steps) {
 
 class Diagnoser {
  public:
-  Diagnoser(const Scene& scene, const ImageUnderTest& image, int threads)
-      : scene_(scene), image_(image), pool_(threads) {}
+  Diagnoser(const Scene& scene, const ImageUnderTest& image, int threads, std::function<void(int, int)> step_done)
+      : scene_(scene), image_(image), pool_(threads), step_done_(std::move(step_done)) {}
 
   std::vector<DiagnosisFinding> run();
 
@@ -432,6 +432,11 @@ class Diagnoser {
     return "light " + std::to_string(i) + (name.empty() ? "" : " (\"" + name + "\")");
   }
 
+  // Progress (step_done_): the reference render, the geometry and the recomputed terms as one
+  // step, then each hypothesis of run()'s list.
+  using Step = void (Diagnoser::*)();
+  static constexpr int kStepsTotal = 13;
+
   void encoding();
   void term_gain();
   void object_color();
@@ -448,6 +453,7 @@ class Diagnoser {
   const Scene& scene_;
   const ImageUnderTest& image_;
   WorkerPool pool_;
+  std::function<void(int done, int total)> step_done_;  // diagnose()'s progress, may be empty
   Output output_;  // the scene's output at the image's size
   RenderPlan plan_;
   std::vector<std::size_t> mask_;    // the interior pixels; every Layer is over this list
@@ -964,6 +970,7 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
   for (std::size_t p = 0; p < pixels; ++p)
     if (image_.interior[p]) mask_.push_back(p);
   if (mask_.empty()) return {};
+  if (step_done_) step_done_(0, kStepsTotal);
   plan_ = compile(scene_, output_);
   RenderSettings settings;
   settings.pool = &pool_;
@@ -1009,18 +1016,18 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
     for (std::size_t k = 0; k < lights_.size(); ++k) lights_[k] += light_.back()[k];
   }
 
-  encoding();
-  term_gain();
-  object_color();
-  missing_shadows();
-  shadow_acne();
-  blinn_phong();
-  specular_without_light();
-  no_face_forward();
-  attenuation_model();
-  light_direction();
-  normal_transform();
-  camera_hypotheses();
+  static constexpr Step kSteps[] = {&Diagnoser::encoding,          &Diagnoser::term_gain,
+                                    &Diagnoser::object_color,      &Diagnoser::missing_shadows,
+                                    &Diagnoser::shadow_acne,       &Diagnoser::blinn_phong,
+                                    &Diagnoser::specular_without_light, &Diagnoser::no_face_forward,
+                                    &Diagnoser::attenuation_model, &Diagnoser::light_direction,
+                                    &Diagnoser::normal_transform,  &Diagnoser::camera_hypotheses};
+  if (step_done_) step_done_(1, kStepsTotal);
+  static_assert(kStepsTotal == 1 + std::size(kSteps));
+  for (std::size_t k = 0; k < std::size(kSteps); ++k) {
+    (this->*kSteps[k])();
+    if (step_done_) step_done_(static_cast<int>(k) + 2, kStepsTotal);
+  }
 
   std::vector<Hypothesis> accepted;
   for (auto& [code, h] : best_)
@@ -1037,8 +1044,9 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
 
 }  // namespace
 
-std::vector<DiagnosisFinding> diagnose(const Scene& scene, const ImageUnderTest& image, int threads) {
-  return Diagnoser(scene, image, threads).run();
+std::vector<DiagnosisFinding> diagnose(const Scene& scene, const ImageUnderTest& image, int threads,
+                                       const std::function<void(int done, int total)>& step_done) {
+  return Diagnoser(scene, image, threads, step_done).run();
 }
 
 }  // namespace phong

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,9 @@ struct ImageUnderTest {
 };
 
 // Findings, the most explaining first (largest drop in residual). Renders phong variants of
-// `scene` with `threads` threads.
-std::vector<DiagnosisFinding> diagnose(const Scene& scene, const ImageUnderTest& image, int threads = 0);
+// `scene` with `threads` threads. step_done, if set, is called on the calling thread after each
+// of its steps (the geometry, then each hypothesis: `total` in all), for a progress display.
+std::vector<DiagnosisFinding> diagnose(const Scene& scene, const ImageUnderTest& image, int threads = 0,
+                                       const std::function<void(int done, int total)>& step_done = {});
 
 }  // namespace phong

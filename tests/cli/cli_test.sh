@@ -647,6 +647,21 @@ PY
     "$phong" compare "$scene" "$work/a.png" --progress json > /dev/null 2> "$work/json" || fail "compare: exit $?"
     tail -n 1 "$work/json" | grep -q '"progress": "compare", "item": ".*a.png", "tiles": 12, "tiles_total": 12' ||
       fail "last JSON line: $(cat "$work/json")"
+    # An image that fails (mirrored) is diagnosed after the tiles: its steps as an item of their
+    # own, counted up to their total.
+    oiiotool "$work/a.png" --flop -o "$work/m.png" || fail "oiiotool --flop"
+    "$phong" compare "$scene" "$work/m.png" --progress json > "$work/out" 2> "$work/json" && fail "mirrored: passed"
+    grep -q "diagnosis: mirrored" "$work/out" || fail "mirrored: $(cat "$work/out")"
+    python3 - "$work/json" <<'PY' || fail "diagnosis progress: $(cat "$work/json")"
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+tiles = [l for l in lines if not l["item"].endswith("(diagnosis)")]
+steps = [l for l in lines if l["item"].endswith("m.png (diagnosis)")]
+assert tiles and tiles[-1]["tiles"] == tiles[-1]["tiles_total"] == 12, tiles
+assert lines.index(steps[0]) > lines.index(tiles[-1]), lines
+done = [l["steps"] for l in steps]
+assert done == sorted(done) and done[-1] == steps[-1]["steps_total"] > 1 and steps[-1]["remaining_s"] == 0, done
+PY
     ;;
   crop_tiles_merge_into_the_whole_image)
     # Tiles not aligned to the renderer's 16-pixel tiles, of uneven sizes, merged in any order:
