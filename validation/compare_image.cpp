@@ -434,6 +434,7 @@ CompareReport compare_image(Scene scene, const fs::path& image_file, const Compa
     under_test.rgb = linear;
     under_test.interior.resize(pixels);
     for (std::size_t p = 0; p < pixels; ++p) under_test.interior[p] = r.edge[p] ? 0 : 1;
+    under_test.reference.assign(reference.color.begin(), reference.color.end());
     r.diagnosis = diagnose(scene, under_test, options.threads, options.diagnosis_step_done);
     r.diagnose_seconds = seconds_since(t1);
   }

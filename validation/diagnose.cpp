@@ -965,17 +965,22 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
   output_.width = image_.width;
   output_.height = image_.height;
   const std::size_t pixels = static_cast<std::size_t>(image_.width) * static_cast<std::size_t>(image_.height);
-  if (image_.width <= 0 || image_.height <= 0 || image_.rgb.size() != pixels * 3 || image_.interior.size() != pixels)
-    throw std::invalid_argument("diagnose: the image's size, rgb and interior arrays do not agree");
+  if (image_.width <= 0 || image_.height <= 0 || image_.rgb.size() != pixels * 3 || image_.interior.size() != pixels ||
+      !(image_.reference.empty() || image_.reference.size() == pixels * 3))
+    throw std::invalid_argument("diagnose: the image's size, rgb, interior and reference arrays do not agree");
   for (std::size_t p = 0; p < pixels; ++p)
     if (image_.interior[p]) mask_.push_back(p);
   if (mask_.empty()) return {};
   if (step_done_) step_done_(0, kStepsTotal);
   plan_ = compile(scene_, output_);
-  RenderSettings settings;
-  settings.pool = &pool_;
-  const ImageLayers reference = render(plan_, settings);
-  ref_full_.assign(reference.color.begin(), reference.color.end());
+  if (image_.reference.size() == pixels * 3) {
+    ref_full_ = image_.reference;
+  } else {
+    RenderSettings settings;
+    settings.pool = &pool_;
+    const ImageLayers reference = render(plan_, settings);
+    ref_full_.assign(reference.color.begin(), reference.color.end());
+  }
   img_.resize(mask_.size() * 3);
   ref_.resize(mask_.size() * 3);
   double top = 0;

@@ -34,6 +34,9 @@ struct ImageUnderTest {
   int width = 0, height = 0;
   std::vector<float> rgb;
   std::vector<std::uint8_t> interior;
+  // phong's own image of the scene at this size (its colour layer, as render() makes it), where
+  // the caller has rendered it already; empty: diagnose() renders it.
+  std::vector<float> reference;
 };
 
 // Findings, the most explaining first (largest drop in residual). Renders phong variants of

@@ -484,6 +484,24 @@ TEST(Diagnose, NormalsMappedByTheTransform) {
   EXPECT_TRUE(correct.empty()) << describe(correct);
 }
 
+// The caller's reference render stands for diagnose()'s own: phong's gives the same findings;
+// the image itself as the reference leaves nothing to explain.
+TEST(Diagnose, UsesTheCallersReference) {
+  const Scene s = spheres_on_floor();
+  Mistakes m;
+  m.right_reversed = true;
+  ImageUnderTest image = under_test(s, test_shader(s, m));
+  const auto own = diagnose(s, image, 2);
+  const ImageLayers phong = phong_render(s);
+  image.reference.assign(phong.color.begin(), phong.color.end());
+  const auto given = diagnose(s, image, 2);
+  ASSERT_NO_FATAL_FAILURE(expect_top(given, "mirrored"));
+  ASSERT_EQ(given.size(), own.size());
+  EXPECT_EQ(given.front().residual_after, own.front().residual_after);
+  image.reference = image.rgb;
+  EXPECT_TRUE(diagnose(s, image, 2).empty());
+}
+
 // A specular term whose R is turned round lights almost nothing: it is named as missing, not as
 // scaled by a factor of 1e-9.
 TEST(Diagnose, AMissingTermIsSaidToBeMissing) {
