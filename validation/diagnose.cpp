@@ -50,6 +50,8 @@ constexpr double kSignificant = 2e-5;
 constexpr double kExplains = 0.25;
 // A fit's trial evaluations use about this many interior pixels (Diagnoser::fit_stride).
 constexpr std::size_t kFitPixels = 40000;
+// The side of the blocks of pixels a diagnosis of more than max_samples samples keeps.
+constexpr std::size_t kBlock = 16;
 
 using Layer = std::vector<double>;  // 3 values per pixel of the interior list, linear
 
@@ -374,8 +376,9 @@ std::pair<double, double> minimise(F&& f, double lo, double hi, int steps) {
 
 class Diagnoser {
  public:
-  Diagnoser(const Scene& scene, const ImageUnderTest& image, int threads, std::function<void(int, int)> step_done)
-      : scene_(scene), image_(image), pool_(threads), step_done_(std::move(step_done)) {}
+  Diagnoser(const Scene& scene, const ImageUnderTest& image, int threads, std::function<void(int, int)> step_done,
+            std::size_t max_samples)
+      : scene_(scene), image_(image), pool_(threads), step_done_(std::move(step_done)), max_samples_(max_samples) {}
 
   std::vector<DiagnosisFinding> run();
 
@@ -454,9 +457,10 @@ class Diagnoser {
   const ImageUnderTest& image_;
   WorkerPool pool_;
   std::function<void(int done, int total)> step_done_;  // diagnose()'s progress, may be empty
+  std::size_t max_samples_;                             // diagnose()'s
   Output output_;  // the scene's output at the image's size
   RenderPlan plan_;
-  std::vector<std::size_t> mask_;    // the interior pixels; every Layer is over this list
+  std::vector<std::size_t> mask_;    // the interior pixels (max_samples_); every Layer is over this list
   Layer img_, ref_;
   std::vector<float> ref_full_;      // phong's whole image
   bool clip_ = false;
@@ -636,7 +640,9 @@ void Diagnoser::shadow_acne() {
     if (plan_.lights[i].shadows) shadowing.push_back(i);
   if (shadowing.empty()) return;
   const std::size_t W = static_cast<std::size_t>(image_.width), H = static_cast<std::size_t>(image_.height);
-  // Interior list entry of each pixel, or −1.
+  // Interior list entry of each pixel, or −1: an edge pixel, or one a large image's list left
+  // out (max_samples_), whose state is not known and is taken as not in shadow, as the image's
+  // border is.
   std::vector<std::ptrdiff_t> entry(W * H, -1);
   for (std::size_t q = 0; q < mask_.size(); ++q) entry[mask_[q]] = static_cast<std::ptrdiff_t>(q);
   // Eligible: the pixel fully lit by the light in phong, and none of its 4 neighbours in phong's
@@ -968,8 +974,22 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
   if (image_.width <= 0 || image_.height <= 0 || image_.rgb.size() != pixels * 3 || image_.interior.size() != pixels ||
       !(image_.reference.empty() || image_.reference.size() == pixels * 3))
     throw std::invalid_argument("diagnose: the image's size, rgb, interior and reference arrays do not agree");
-  for (std::size_t p = 0; p < pixels; ++p)
-    if (image_.interior[p]) mask_.push_back(p);
+  // The interior pixels; past max_samples samples, those of an even spread of 16×16 blocks (block b
+  // kept when the fractional part of b·(√5 − 1)/2 is below 1/k, for a k-th of them), so that
+  // memory and time stay bounded (~280 bytes a sample: 2.6 GB for 1920×1200 at 2×2 samples)
+  // and most kept pixels keep their neighbours.
+  const std::size_t W = static_cast<std::size_t>(image_.width);
+  const std::size_t spp = static_cast<std::size_t>(output_.samples) * static_cast<std::size_t>(output_.samples);
+  std::size_t interior = 0;
+  for (std::size_t p = 0; p < pixels; ++p) interior += image_.interior[p] ? 1 : 0;
+  const std::size_t every = (interior * spp + max_samples_ - 1) / std::max<std::size_t>(max_samples_, 1);
+  const std::size_t blocks_across = (W + kBlock - 1) / kBlock;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    if (!image_.interior[p]) continue;
+    const std::size_t block = (p / W / kBlock) * blocks_across + (p % W) / kBlock;
+    if (every <= 1 || std::fmod(static_cast<double>(block) * 0.6180339887498949, 1.0) < 1.0 / static_cast<double>(every))
+      mask_.push_back(p);
+  }
   if (mask_.empty()) return {};
   if (step_done_) step_done_(0, kStepsTotal);
   plan_ = compile(scene_, output_);
@@ -1050,8 +1070,9 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
 }  // namespace
 
 std::vector<DiagnosisFinding> diagnose(const Scene& scene, const ImageUnderTest& image, int threads,
-                                       const std::function<void(int done, int total)>& step_done) {
-  return Diagnoser(scene, image, threads, step_done).run();
+                                       const std::function<void(int done, int total)>& step_done,
+                                       std::size_t max_samples) {
+  return Diagnoser(scene, image, threads, step_done, max_samples).run();
 }
 
 }  // namespace phong

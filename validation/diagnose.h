@@ -6,6 +6,7 @@
 // (docs/testing-your-renderer.md lists them). A correct image gives no finding.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -39,10 +40,16 @@ struct ImageUnderTest {
   std::vector<float> reference;
 };
 
+// The most samples (interior pixels × samples per pixel) a diagnosis traces: ~1.1 GB of
+// geometry and layers. A larger image is diagnosed on an even spread of 16×16 blocks of its
+// interior pixels, as many as that allows.
+inline constexpr std::size_t kDiagnosisSamples = std::size_t{1} << 22;
+
 // Findings, the most explaining first (largest drop in residual). Renders phong variants of
 // `scene` with `threads` threads. step_done, if set, is called on the calling thread after each
 // of its steps (the geometry, then each hypothesis: `total` in all), for a progress display.
 std::vector<DiagnosisFinding> diagnose(const Scene& scene, const ImageUnderTest& image, int threads = 0,
-                                       const std::function<void(int done, int total)>& step_done = {});
+                                       const std::function<void(int done, int total)>& step_done = {},
+                                       std::size_t max_samples = kDiagnosisSamples);
 
 }  // namespace phong

@@ -269,7 +269,7 @@ std::vector<std::uint8_t> interior_of(const ImageLayers& layers) {
 
 ImageUnderTest under_test(const Scene& s, std::vector<float> rgb) {
   const ImageLayers layers = phong_render(s);
-  return {s.output.width, s.output.height, std::move(rgb), interior_of(layers)};
+  return {s.output.width, s.output.height, std::move(rgb), interior_of(layers), {}};
 }
 
 std::string describe(const std::vector<DiagnosisFinding>& f) {
@@ -314,9 +314,9 @@ TEST(Diagnose, CorrectImagesGiveNoFinding) {
     EXPECT_LT(worst, 1e-6) << "the test shader does not match phong";
 
     const std::vector<float> ref(phong.color.begin(), phong.color.end());
-    const auto f_ref = diagnose(s, {W, H, ref, mask}, 2);
+    const auto f_ref = diagnose(s, {W, H, ref, mask, {}}, 2);
     EXPECT_TRUE(f_ref.empty()) << describe(f_ref);
-    const auto f_mine = diagnose(s, {W, H, mine, mask}, 2);
+    const auto f_mine = diagnose(s, {W, H, mine, mask, {}}, 2);
     EXPECT_TRUE(f_mine.empty()) << describe(f_mine);
     std::vector<float> q16 = ref, q8 = ref;
     for (float& v : q16) v = static_cast<float>(std::round(std::clamp(v, 0.0f, 1.0f) * 65535.0) / 65535.0);
@@ -324,9 +324,9 @@ TEST(Diagnose, CorrectImagesGiveNoFinding) {
       const double e = std::round(encode(v) * 255.0) / 255.0;
       v = static_cast<float>(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
     }
-    const auto f16 = diagnose(s, {W, H, q16, mask}, 2);
+    const auto f16 = diagnose(s, {W, H, q16, mask, {}}, 2);
     EXPECT_TRUE(f16.empty()) << describe(f16);
-    const auto f8 = diagnose(s, {W, H, q8, mask}, 2);
+    const auto f8 = diagnose(s, {W, H, q8, mask, {}}, 2);
     EXPECT_TRUE(f8.empty()) << describe(f8);
   }
 }
@@ -601,6 +601,35 @@ TEST(Diagnose, FindsBlinnPhongAt640x480) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("640x480 diagnosis: %.2f s\n", seconds);
   expect_top(f, "blinn_phong");
+}
+
+// Past max_samples the diagnosis keeps an even spread of 16×16 blocks (here about a tenth of
+// the interior): the same mistakes are still named, shadow acne included
+// (its test needs a pixel's neighbours), and a correct image still gives nothing.
+TEST(Diagnose, ALargeImageIsDiagnosedOnBlocksOfItsPixels) {
+  Scene s = spheres_on_floor(320, 240);
+  const std::size_t limit = 320 * 240 / 10;
+  const auto diagnosed = [&](const Mistakes& m) {
+    const auto f = diagnose(s, under_test(s, test_shader(s, m)), 2, {}, limit);
+    std::printf("%s", describe(f).c_str());
+    return f;
+  };
+  Mistakes blinn, acne, mirror;
+  blinn.blinn_exponent = 160;
+  acne.acne = true;
+  mirror.right_reversed = true;
+  auto f = diagnosed(blinn);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "blinn_phong"));
+  EXPECT_NEAR(f.front().value, 160, 16);
+  // Measured on the blocks, not on every pixel (the whole image's RMS differs).
+  const auto whole = diagnose(s, under_test(s, test_shader(s, blinn)), 2);
+  ASSERT_FALSE(whole.empty());
+  EXPECT_NE(f.front().residual_before, whole.front().residual_before);
+  EXPECT_NO_FATAL_FAILURE(expect_top(diagnosed(acne), "shadow_acne"));
+  EXPECT_NO_FATAL_FAILURE(expect_top(diagnosed(mirror), "mirrored"));
+  const ImageLayers phong = phong_render(s);
+  const std::vector<float> correct(phong.color.begin(), phong.color.end());
+  EXPECT_TRUE(diagnose(s, {s.output.width, s.output.height, correct, interior_of(phong), {}}, 2, {}, limit).empty());
 }
 
 }  // namespace
