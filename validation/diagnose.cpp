@@ -74,7 +74,11 @@ struct Geometry {
   std::vector<int> material;              // −1: the ray hit nothing
   std::vector<int> object;                // the scene's object hit (where material ≥ 0)
   std::vector<unsigned char> flipped;     // 1: face-forwarding turned the normal
-  std::vector<unsigned char> lit;         // [s·lights + i]: 1 unless an occluder blocks light i
+  // [s·lights + i]: bit 0 set unless an occluder blocks light i (phong's verdict); bit 1 set if,
+  // besides, nothing beyond a point light blocks the ray's line either (shadow rays not stopped
+  // at the light).
+  std::vector<unsigned char> lit;
+  static constexpr unsigned char kLit = 1, kLitBeyond = 2;
   std::size_t lights = 0;
   std::size_t samples_per_pixel() const { return static_cast<std::size_t>(n) * static_cast<std::size_t>(n); }
 };
@@ -114,7 +118,7 @@ Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, doubl
         g.flipped[s] = glm::dot(surface.normal, surface.outward) < 0 ? 1 : 0;
         for (std::size_t li = 0; li < g.lights; ++li) {
           const LightPlan& light = plan.lights[li];
-          unsigned char lit = 1;
+          unsigned char lit = 0;
           if (light.shadows) {
             Vec3 L;
             double t_max;
@@ -131,7 +135,13 @@ Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, doubl
               L = light.to_light;
               t_max = std::numeric_limits<double>::infinity();
             }
-            lit = occluded(plan, {surface.point, L}, plan.epsilon, t_max, shadow_origin(hit, surface, L)) ? 0 : 1;
+            const ShadowOrigin origin = shadow_origin(hit, surface, L);
+            lit = occluded(plan, {surface.point, L}, plan.epsilon, t_max, origin) ? 0 : Geometry::kLit;
+            if (lit && light.type == LightType::point &&
+                !occluded(plan, {surface.point, L}, t_max, std::numeric_limits<double>::infinity(), origin))
+              lit |= Geometry::kLitBeyond;
+          } else {
+            lit = Geometry::kLit | Geometry::kLitBeyond;
           }
           g.lit[s * g.lights + li] = lit;
         }
@@ -153,6 +163,7 @@ struct LightOpts {
   double blinn_mult = 1;
   bool spec_without_light = false;  // the specular term also where L·N ≤ 0
   bool shadow_unlit = true;         // … and then shadowed by the verdict there too
+  bool shadows_beyond = false;      // occluders beyond a point light shadow it too (Geometry::kLitBeyond)
   bool no_ff = false;               // the normal as the surface gives it, never turned
   bool diffuse_by_color = true;     // false: Ip·Kd·max(N·L, 0), the object's colour left out
   bool specular_by_color = false;   // true: Ip·Ks·O·max(V·R, 0)^n, tinted by the object's colour
@@ -212,7 +223,8 @@ Color light_sample(const RenderPlan& plan, const Geometry& g, std::size_t s, std
     }
   }
   if (f == 0) return Color(0);
-  if (o.shadows && (active || o.shadow_unlit) && !g.lit[s * g.lights + li]) return Color(0);
+  const unsigned char verdict = o.shadows_beyond ? Geometry::kLitBeyond : Geometry::kLit;
+  if (o.shadows && (active || o.shadow_unlit) && !(g.lit[s * g.lights + li] & verdict)) return Color(0);
   const Color Ip = attenuated ? light.intensity * f : light.intensity;
   Color c(0);
   if (active && o.diffuse) c += o.diffuse_by_color ? Ip * (m.kd * NdotL) * m.color : Ip * (m.kd * NdotL);
@@ -292,7 +304,7 @@ std::vector<unsigned char> light_state(const RenderPlan& plan, const Geometry& g
       const Color c = light_sample(plan, g, s, li, unshadowed);
       const bool active = c.x > 0 || c.y > 0 || c.z > 0;
       if (!active) all = false;
-      if (active && !g.lit[s * g.lights + li]) shadowed = true;
+      if (active && !(g.lit[s * g.lights + li] & Geometry::kLit)) shadowed = true;
     }
     out[q] = shadowed ? 2 : all ? 1 : 0;
   }
@@ -438,12 +450,13 @@ class Diagnoser {
   // Progress (step_done_): the reference render, the geometry and the recomputed terms as one
   // step, then each hypothesis of run()'s list.
   using Step = void (Diagnoser::*)();
-  static constexpr int kStepsTotal = 13;
+  static constexpr int kStepsTotal = 14;
 
   void encoding();
   void term_gain();
   void object_color();
   void missing_shadows();
+  void shadows_beyond_lights();
   void shadow_acne();
   void blinn_phong();
   void specular_without_light();
@@ -511,11 +524,12 @@ void Diagnoser::term_gain() {
     Layer term;
     std::string what;
     int light;
+    bool is_ambient = false;
   };
   std::vector<Candidate> cands;
   const std::size_t nl = plan_.lights.size();
   for (std::size_t i = 0; i < nl; ++i) cands.push_back({light_[i], light_name(i), static_cast<int>(i)});
-  cands.push_back({ambient_layer(plan_, g_, false), "the ambient term", -1});
+  cands.push_back({ambient_layer(plan_, g_, false), "the ambient term", -1, true});
   Layer alld(ref_.size(), 0.0), alls(ref_.size(), 0.0);
   for (std::size_t i = 0; i < nl; ++i)
     for (std::size_t k = 0; k < alld.size(); ++k) {
@@ -549,14 +563,20 @@ void Diagnoser::term_gain() {
       // A factor within 1 % of 0 is a term left out, not a coefficient (a specular term whose
       // R points away from the mirror direction fits as "× −4.5e-09").
       const bool missing = std::abs(gain) < 0.01;
-      best = {"term_gain",
-              missing ? c.what + " is missing from the image (it fits as " + fmt("%.2g", gain) +
-                            " times phong's): check that the renderer adds it, and for a specular term that "
-                            "R = 2(N·L)N − L points along the mirror direction"
-                      : c.what + " is scaled by " + fmt("%.4g", gain) +
-                            " relative to phong: check that term's coefficient, the light's intensity and any extra "
-                            "factor (π, 2, a normalisation) applied to it",
-              c.light, after, c.what + (missing ? " missing" : " × " + fmt("%.4g", gain)), gain};
+      // The ambient term as many times as there are lights: added inside the loop over lights.
+      const bool per_light = c.is_ambient && nl > 1 && std::abs(gain - static_cast<double>(nl)) < 0.01 * static_cast<double>(nl);
+      std::string message =
+          missing ? c.what + " is missing from the image (it fits as " + fmt("%.2g", gain) +
+                        " times phong's): check that the renderer adds it, and for a specular term that "
+                        "R = 2(N·L)N − L points along the mirror direction"
+                  : c.what + " is scaled by " + fmt("%.4g", gain) +
+                        " relative to phong: check that term's coefficient, the light's intensity and any extra "
+                        "factor (π, 2, a normalisation) applied to it";
+      if (per_light)
+        message = c.what + " is added once for each of the " + std::to_string(nl) +
+                  " lights (it fits as " + fmt("%.4g", gain) +
+                  " times phong's): Ia·Ka·O is added once per point, outside the loop over the lights";
+      best = {"term_gain", message, c.light, after, c.what + (missing ? " missing" : " × " + fmt("%.4g", gain)), gain};
     }
   }
   if (best.after < std::numeric_limits<double>::infinity()) consider(best);
@@ -631,6 +651,20 @@ void Diagnoser::missing_shadows() {
                   "point and the light zeroes its diffuse and specular terms",
               sub.size() == 1 ? static_cast<int>(sub[0]) : -1, after, "no shadows from " + which, 0});
   }
+}
+
+void Diagnoser::shadows_beyond_lights() {
+  // Tried where some sample has an occluder beyond a point light (and none before it).
+  bool any = false;
+  for (unsigned char v : g_.lit) any = any || ((v & Geometry::kLit) && !(v & Geometry::kLitBeyond));
+  if (!any) return;
+  LightOpts o;
+  o.shadows_beyond = true;
+  consider({"shadows_beyond_light",
+            "objects beyond a point light shadow it: the shadow ray toward a light at distance d must count "
+            "occluders at t < d only (t_max = d, less the self-intersection tolerance), not along the whole line",
+            -1, rms_shifted(light_layer(plan_, g_, all_lights(), o, pool_), lights_), "occluders beyond the light",
+            0});
 }
 
 void Diagnoser::shadow_acne() {
@@ -1041,12 +1075,12 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
     for (std::size_t k = 0; k < lights_.size(); ++k) lights_[k] += light_.back()[k];
   }
 
-  static constexpr Step kSteps[] = {&Diagnoser::encoding,          &Diagnoser::term_gain,
-                                    &Diagnoser::object_color,      &Diagnoser::missing_shadows,
-                                    &Diagnoser::shadow_acne,       &Diagnoser::blinn_phong,
-                                    &Diagnoser::specular_without_light, &Diagnoser::no_face_forward,
-                                    &Diagnoser::attenuation_model, &Diagnoser::light_direction,
-                                    &Diagnoser::normal_transform,  &Diagnoser::camera_hypotheses};
+  static constexpr Step kSteps[] = {
+      &Diagnoser::encoding,          &Diagnoser::term_gain,           &Diagnoser::object_color,
+      &Diagnoser::missing_shadows,   &Diagnoser::shadows_beyond_lights, &Diagnoser::shadow_acne,
+      &Diagnoser::blinn_phong,       &Diagnoser::specular_without_light, &Diagnoser::no_face_forward,
+      &Diagnoser::attenuation_model, &Diagnoser::light_direction,     &Diagnoser::normal_transform,
+      &Diagnoser::camera_hypotheses};
   if (step_done_) step_done_(1, kStepsTotal);
   static_assert(kStepsTotal == 1 + std::size(kSteps));
   for (std::size_t k = 0; k < std::size(kSteps); ++k) {

@@ -20,7 +20,7 @@ struct DiagnosisFinding {
   std::string code;         // "encoding", "blinn_phong", "missing_shadows", "specular_without_light",
                             // "no_face_forward", "pixel_offset", "mirrored", "fov_axis", "attenuation_model",
                             // "term_gain", "object_color", "light_direction", "normal_transform",
-                            // "shadow_acne"
+                            // "shadows_beyond_light", "shadow_acne"
   std::string message;      // one sentence: what the image shows and what to check in the renderer
   int light = -1;           // the light concerned, or -1
   double residual_before = 0;  // RMS difference over the interior pixels, linear, before the hypothesis

@@ -50,6 +50,8 @@ struct Mistakes {
   bool reflect_reversed = false;      // R = L − 2(N·L)N: the mirror direction turned round
   bool directional_reversed = false;  // a directional light's L = direction, not −direction
   bool normals_by_transform = false;  // a transformed sphere's normal mapped by M, not M⁻ᵀ
+  bool shadows_beyond = false;        // shadow rays to a point light not stopped at the light
+  bool ambient_per_light = false;     // Ia·Ka·O added once for each light
   int falloff_light = -1;             // this light falls off by `falloff` instead of its model
   Falloff falloff = Falloff::scene;
   double window_radius = 1;           // Falloff::window: max(1 − (d/r)², 0)
@@ -142,6 +144,7 @@ std::vector<float> test_shader(const Scene& s, const Mistakes& m = {}) {
         if (!m.no_face_forward && glm::dot(N, dir) > 0) N = -N;  // face-forwarding
         const Vec3 V = -dir;
         c = m.ambient_untinted ? s.ambient * mat.ka : s.ambient * mat.ka * mat.color;
+        if (m.ambient_per_light) c *= static_cast<double>(s.lights.size());
         for (std::size_t li = 0; li < s.lights.size(); ++li) {
           const Light& light = s.lights[li];
           Vec3 L;
@@ -174,7 +177,9 @@ std::vector<float> test_shader(const Scene& s, const Mistakes& m = {}) {
             int skip = -1;
             if (!m.acne && (std::holds_alternative<Plane>(obj.shape) || glm::dot(outward, L) > 0)) skip = hit.object;
             const double t_min = m.acne ? 0.0 : eps;
-            const double t_max = light.type == LightType::point ? d - eps : std::numeric_limits<double>::infinity();
+            const double t_max = light.type == LightType::point && !m.shadows_beyond
+                                     ? d - eps
+                                     : std::numeric_limits<double>::infinity();
             if (intersect(s, P, L, t_min, t_max, skip).object >= 0) continue;
           }
           const double g = static_cast<int>(li) == m.gain_light ? m.gain : 1.0;
@@ -500,6 +505,32 @@ TEST(Diagnose, UsesTheCallersReference) {
   EXPECT_EQ(given.front().residual_after, own.front().residual_after);
   image.reference = image.rgb;
   EXPECT_TRUE(diagnose(s, image, 2).empty());
+}
+
+// Shadow rays not stopped at the light: a sphere beyond the scene's second light, as seen from the
+// floor under the spheres, then shadows what that light lights there. Named; the correct image
+// is not.
+TEST(Diagnose, ShadowsBeyondTheLight) {
+  Scene s = spheres_on_floor();
+  const int grey = add_material(s, Color(0.5), 0.1, 0.6, 0.0, 10);
+  add_sphere(s, {-7.5, 6, 4.5}, 2, grey);  // beyond light 1 at (−5, 4, 3) seen from the origin, out of view
+  Mistakes m;
+  m.shadows_beyond = true;
+  const auto f = run(s, m);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "shadows_beyond_light"));
+  const auto correct = run(s, Mistakes{});
+  EXPECT_TRUE(correct.empty()) << describe(correct);
+}
+
+// The ambient term added in the loop over the lights (twice, with two): said so, not only as a
+// factor of 2.
+TEST(Diagnose, AmbientAddedOncePerLight) {
+  Mistakes m;
+  m.ambient_per_light = true;
+  const auto f = run(spheres_on_floor(), m);
+  ASSERT_NO_FATAL_FAILURE(expect_top(f, "term_gain"));
+  EXPECT_NEAR(f.front().value, 2, 1e-3);
+  EXPECT_NE(f.front().message.find("once for each of the 2 lights"), std::string::npos) << f.front().message;
 }
 
 // A specular term whose R is turned round lights almost nothing: it is named as missing, not as
