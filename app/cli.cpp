@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -91,12 +92,35 @@ std::string OutputOverrides::size_options() const {
   return s;
 }
 
+namespace {
+
+// Why `value` is not a whole number in decimal, or "". CLI11 reads "010" as octal 8 and "0x10"
+// as 16 (`phong explain s.json 010 5` explained pixel 8), so a leading 0 and other bases are
+// refused rather than read otherwise than they look.
+std::string whole_number_problem(const std::string& value) {
+  std::size_t digits = value.size() > 0 && (value[0] == '+' || value[0] == '-') ? 1 : 0;
+  const bool decimal = digits < value.size() &&
+                       value.find_first_not_of("0123456789", digits) == std::string::npos;
+  if (!decimal) return "must be a whole number, got " + value;
+  if (value[digits] == '0' && value.size() > digits + 1)
+    return "must be a whole number without leading zeros (which would read it as octal), got " + value;
+  long long n = 0;
+  if (!CLI::detail::lexical_cast(value, n) || n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max())
+    return "must be a whole number of at most " + std::to_string(std::numeric_limits<int>::max()) + ", got " + value;
+  return "";
+}
+
+}  // namespace
+
+CLI::Validator whole_number() {
+  return CLI::Validator([](std::string& value) { return whole_number_problem(value); }, "");
+}
+
 CLI::Validator whole_number_in(int min, int max) {
   const CLI::Range range(min, max);
   return CLI::Validator(
       [range](std::string& value) {
-        long long n = 0;
-        if (!CLI::detail::lexical_cast(value, n)) return "must be a whole number, got " + value;
+        if (std::string problem = whole_number_problem(value); !problem.empty()) return problem;
         return range(value);
       },
       range.get_description());
@@ -177,11 +201,14 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const
     std::string message = e.what();
     if (&command == &app && e.get_name() == "RequiredError")  // CLI11: "A subcommand is required"
       message = "a command is required: " + plain_list(command_names(app));
-    // CLI11 names a missing argument by its own name ("scenes is required"): name it as the
-    // usage line shows it ("SCENES is required").
-    for (const CLI::Option* o : command.get_options())
-      if (o->get_positional() && message == o->get_name(true) + " is required")
-        message = upper(o->get_name(true)) + " is required";
+    // CLI11 names an argument by its own name ("scenes is required", "x: must be a whole
+    // number, …"): name it as the usage line shows it ("SCENES is required", "X: …").
+    for (const CLI::Option* o : command.get_options()) {
+      if (!o->get_positional()) continue;
+      const std::string name = o->get_name(true);
+      if (message == name + " is required") message = upper(name) + " is required";
+      if (message.rfind(name + ": ", 0) == 0) message = upper(name) + message.substr(name.size());
+    }
     return misuse(command, message);
   }
 }

@@ -31,6 +31,11 @@ struct OutputOverrides {
 // said "Value 2.5 not in range 1 to 64". Its help is Range's ("INT in [1 - 64]").
 CLI::Validator whole_number_in(int min, int max);
 
+// A whole number in decimal, as written (no leading 0, which CLI11 would read as octal, no 0x):
+// for an int argument whose range is checked later with a message of its own (explain's X, Y).
+// whole_number_in checks the same first.
+CLI::Validator whole_number();
+
 // The check of an option whose value has a form of its own ("--crop X0,Y0,X1,Y1"): a value
 // `parses` refuses is command-line misuse, "--crop: 1,2,3 is not X0,Y0,X1,Y1: …" with the
 // usage line, refused before any work. `form` says what is expected, with an example.

@@ -231,9 +231,9 @@ int report(const Diagnostics& errors) {
 ExplainCommand::ExplainCommand(CLI::App& app) {
   cmd_ = app.add_subcommand("explain", "everything phong computed for one pixel: samples, rays, hits, lights, terms");
   cmd_->add_option("scene", scene_, "scene file (JSON)")->required();
-  cmd_->add_option("x", x_, "pixel column, 0 at the left")->required();
-  cmd_->add_option("y", y_, "pixel row, 0 at the top")->required();
-  cmd_->add_option("--sample", sample_, "only sample K (0-based, row-major in the N×N grid)");
+  cmd_->add_option("x", x_, "pixel column, 0 at the left")->required()->check(whole_number());
+  cmd_->add_option("y", y_, "pixel row, 0 at the top")->required()->check(whole_number());
+  cmd_->add_option("--sample", sample_, "only sample K (0-based, row-major in the N×N grid)")->check(whole_number());
   cmd_->add_flag("--json", json_, "write JSON (numbers round-trip exactly)");
   overrides_.add_to(cmd_);
 }

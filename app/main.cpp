@@ -459,6 +459,7 @@ int main(int argc, char** argv) {
                                        ")"));
   cmd->add_option("--threads", render.threads, "render threads (0: all hardware threads)")->check(phong::whole_number_in(0, 1024));
   cmd->add_option("--bits", render.bits, "bits per channel: 8 (sRGB), 16 (linear; half in EXR), 32 (float)")
+      ->check(phong::whole_number())
       ->check(CLI::IsMember({8, 16, 32}));
   cmd->add_flag("--layers", render.layers, "EXR: also write ambient, diffuse, specular, normal, depth and id layers");
   cmd->add_flag("--stats", render.stats,

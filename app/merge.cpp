@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli.h"
 #include "image/image_io.h"
 #include "image/image_library.h"
 #include "scene/file_io.h"
@@ -27,6 +28,7 @@ std::shared_ptr<MergeCommand> add_merge_command(CLI::App& app) {
   c->cmd->add_option("tiles", c->tiles, "the tiles (OpenEXR files written by phong render --crop)")->required();
   c->cmd->add_option("-o,--output", c->output, "the whole image (format from its extension)")->required();
   c->cmd->add_option("--bits", c->bits, "bits per channel of OUT (default: the tiles' for EXR, else the format's)")
+      ->check(whole_number())
       ->check(CLI::IsMember({8, 16, 32}));
   std::vector<std::string> compressions(kExrCompressions.begin(), kExrCompressions.end());
   c->cmd->add_option("--compression", c->compression, "EXR compression of OUT (default: the tiles')")

@@ -1028,6 +1028,19 @@ print(next(walk(json.load(open(sys.argv[1])))))' "$(find "$work/r" -name report.
     expect_misuse "phong validate: error: --jobs: must be a whole number, got 0.5" "phong validate " validate "$scene" --jobs 0.5
     expect_misuse "phong explain: error: --height: must be a whole number, got 2.5" "phong explain " explain "$scene" 0 0 --height 2.5
     expect_misuse "phong explain: error: The following argument was not expected: 3" "phong explain SCENE X Y" explain "$scene" 1 2 3
+    # Whole numbers as written, in decimal: CLI11 alone read 010 as octal 8 (explaining pixel 8)
+    # and 0x10 as 16; the argument is named as the usage line shows it.
+    expect_misuse "phong explain: error: X: must be a whole number without leading zeros (which would read it as octal), got 010" \
+      "phong explain SCENE X Y" explain "$scene" 010 5
+    expect_misuse "phong explain: error: Y: must be a whole number, got 0x10" "phong explain SCENE X Y" explain "$scene" 5 0x10
+    expect_misuse "phong explain: error: X: must be a whole number, got 1e3" "phong explain SCENE X Y" explain "$scene" 1e3 5
+    expect_misuse "phong explain: error: --sample: must be a whole number without leading zeros (which would read it as octal), got 01" \
+      "phong explain " explain "$scene" 0 0 --sample 01
+    expect_misuse "phong render: error: --bits: must be a whole number without leading zeros (which would read it as octal), got 010" \
+      "phong render " render "$scene" -o "$work/x.png" --bits 010
+    expect_misuse "phong render: error: --width: must be a whole number without leading zeros (which would read it as octal), got 0640" \
+      "phong render " render "$scene" -o "$work/x.png" --width 0640
+    expect_misuse "phong merge: error: --bits: must be a whole number, got 0x10" "phong merge " merge "$work/a.exr" -o "$work/b.exr" --bits 0x10
     expect_misuse "phong compare: error: SCENE is required" "phong compare SCENE IMAGE" compare
     # A missing argument is named as the usage line shows it (CLI11 said "scenes is required").
     expect_misuse "phong render: error: SCENES is required" "phong render SCENES..." render -o "$work/x.png"
