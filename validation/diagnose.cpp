@@ -488,10 +488,15 @@ class Diagnoser {
 };
 
 void Diagnoser::encoding() {
-  Layer enc(ref_.size()), dec(ref_.size());
+  // The sRGB curve once too often or once too few, and the power 1/2.2 for it (a common
+  // stand-in, up to 4 LSB of 8-bit away from it, in the darks), stored in a file read as sRGB
+  // (the image as compare decodes it) or in a linear one.
+  Layer enc(ref_.size()), dec(ref_.size()), power(ref_.size()), power_as_srgb(ref_.size());
   for (std::size_t k = 0; k < ref_.size(); ++k) {
     enc[k] = srgb_encode(ref_[k]);
     dec[k] = srgb_decode(ref_[k]);
+    power[k] = std::pow(std::clamp(ref_[k], 0.0, 1.0), 1.0 / 2.2);
+    power_as_srgb[k] = srgb_decode(power[k]);
   }
   consider({"encoding",
             "the image is phong's with the sRGB curve applied once more: it was sRGB-encoded twice, or sRGB values "
@@ -501,14 +506,6 @@ void Diagnoser::encoding() {
             "the image is phong's with the inverse sRGB curve applied: linear values were stored or read as sRGB and "
             "decoded; write linear data to linear formats and encode before writing an sRGB file",
             -1, rms(dec), "sRGB decoded once too often", 0});
-  // The power 1/2.2 for the sRGB curve, a common stand-in: up to 4 LSB of 8-bit away from it,
-  // in the darks. Stored in a file read as sRGB (the image as compare decodes it), or applied to
-  // values stored as linear.
-  Layer power_as_srgb(ref_.size()), power(ref_.size());
-  for (std::size_t k = 0; k < ref_.size(); ++k) {
-    power[k] = std::pow(std::clamp(ref_[k], 0.0, 1.0), 1.0 / 2.2);
-    power_as_srgb[k] = srgb_decode(power[k]);
-  }
   consider({"encoding",
             "the image was encoded with the power 1/2.2 instead of the sRGB curve (linear up to 0.0031308, then "
             "1.055·v^(1/2.4) − 0.055): they differ by up to 4 LSB of 8-bit, most in the darks; use the sRGB curve",

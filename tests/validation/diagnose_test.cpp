@@ -303,6 +303,16 @@ void expect_top(const std::vector<DiagnosisFinding>& f, const std::string& code)
   EXPECT_LT(f.front().residual_after, 0.25 * f.front().residual_before);
 }
 
+// The image with mistakes `m` is diagnosed as `code` first, and the scene's correct image gives
+// no finding (so the code is the mistake's, not the scene's). Returns the findings.
+std::vector<DiagnosisFinding> expect_named(const Scene& s, const Mistakes& m, const std::string& code) {
+  const auto f = run(s, m);
+  expect_top(f, code);
+  const auto correct = run(s, Mistakes{});
+  EXPECT_TRUE(correct.empty()) << describe(correct);
+  return f;
+}
+
 // ---- the tests -----------------------------------------------------------------------------
 
 TEST(Diagnose, CorrectImagesGiveNoFinding) {
@@ -468,11 +478,9 @@ TEST(Diagnose, DirectionalLightReversed) {
   add_directional_light(s, glm::normalize(Vec3(1, 0, 0.3)), Color(0.6));
   Mistakes m;
   m.directional_reversed = true;
-  const auto f = run(s, m);
-  ASSERT_NO_FATAL_FAILURE(expect_top(f, "light_direction"));
+  const auto f = expect_named(s, m, "light_direction");
+  ASSERT_FALSE(f.empty());
   EXPECT_EQ(f.front().light, 1);
-  const auto correct = run(s, Mistakes{});
-  EXPECT_TRUE(correct.empty()) << describe(correct);
 }
 
 // A sphere stretched along x (an ellipsoid) whose normals are mapped by M instead of M⁻ᵀ: named.
@@ -483,10 +491,7 @@ TEST(Diagnose, NormalsMappedByTheTransform) {
                            glm::translate(Mat4(1.0), Vec3(0, -1, 0));
   Mistakes m;
   m.normals_by_transform = true;
-  const auto f = run(s, m);
-  ASSERT_NO_FATAL_FAILURE(expect_top(f, "normal_transform"));
-  const auto correct = run(s, Mistakes{});
-  EXPECT_TRUE(correct.empty()) << describe(correct);
+  expect_named(s, m, "normal_transform");
 }
 
 // The caller's reference render stands for diagnose()'s own: phong's gives the same findings;
@@ -516,10 +521,7 @@ TEST(Diagnose, ShadowsBeyondTheLight) {
   add_sphere(s, {-7.5, 6, 4.5}, 2, grey);  // beyond light 1 at (−5, 4, 3) seen from the origin, out of view
   Mistakes m;
   m.shadows_beyond = true;
-  const auto f = run(s, m);
-  ASSERT_NO_FATAL_FAILURE(expect_top(f, "shadows_beyond_light"));
-  const auto correct = run(s, Mistakes{});
-  EXPECT_TRUE(correct.empty()) << describe(correct);
+  expect_named(s, m, "shadows_beyond_light");
 }
 
 // The ambient term added in the loop over the lights (twice, with two): said so, not only as a
