@@ -317,8 +317,22 @@ std::string describe(const Json& v) {
       return v.dump();
     case Json::value_t::number_float:
       return format_number(v.get<double>());
-    case Json::value_t::string:
-      return "a string";
+    case Json::value_t::string: {
+      // The string itself, cut short if long; a number or a boolean in quotes says how to write
+      // it ("radius": "1" is a string, and so an error, where 1 is meant).
+      const auto& text = v.get_ref<const std::string&>();
+      constexpr std::size_t kShown = 40;  // bytes, cut back to a UTF-8 character's start
+      std::size_t cut = text.size();
+      if (cut > kShown)
+        for (cut = kShown; cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80;) --cut;
+      std::string shown = quote(std::string_view(text).substr(0, cut));
+      if (cut < text.size()) shown.insert(shown.size() - 1, "…");
+      if (text == "true" || text == "false") return "the string " + shown + " (write " + text + " without quotes)";
+      const Json parsed = Json::parse(text, nullptr, false);
+      if (!parsed.is_discarded() && parsed.is_number())
+        return "the string " + shown + " (a number in quotes: write " + text + " without them)";
+      return "the string " + shown;
+    }
     case Json::value_t::array:
       if (v.empty()) return "an empty array";
       return "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " element" : " elements");

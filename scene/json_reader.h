@@ -35,7 +35,8 @@ using Keys = std::vector<std::string_view>;
 // A JSON string literal, escaped, for quoting keys and values in messages.
 std::string quote(std::string_view s);
 
-// "a string", "-1", "an array of 2 elements", … for "expected …, got X".
+// "-1", "an array of 2 elements", "the string \"white\"", "the string \"1\" (a number in
+// quotes: write 1 without them)", … for "expected …, got X".
 std::string describe(const Json& v);
 
 // Like describe, but shows a string's value: for enumerations and constants.

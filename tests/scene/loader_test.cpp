@@ -630,10 +630,24 @@ TEST(Loader, ErrorsAreInDocumentOrderNotCheckOrder) {
   EXPECT_EQ(errors_of(R"(, "objects": [{"type": "sphere", "radius": -2, "center": "c",
       "material": "nope"}], "ambient": [-1, 0, 0])"),
             "test.json#/objects/0/radius: error: expected a number > 0, got -2\n"
-            "test.json#/objects/0/center: error: expected an array of 3 numbers, got a string\n"
+            "test.json#/objects/0/center: error: expected an array of 3 numbers, got the string \"c\"\n"
             "test.json#/objects/0/material: error: unknown material \"nope\" (\"materials\" "
             "defines none)\n"
             "test.json#/ambient/0: error: expected a number >= 0, got -1\n");
+}
+
+// A string where another type is expected is quoted, so the author sees which; a number or a
+// boolean in quotes says how to write it; a long one is cut at a character's start.
+TEST(Loader, AStringOfTheWrongTypeIsQuotedWithTheFix) {
+  const std::string long_text(30, 'a');  // then 'é's (2 bytes each) across the 40-byte cut
+  EXPECT_EQ(errors_of(R"(, "materials": {"m": {"color": [1, 1, 1]}}, "objects": [{"type": "cylinder",
+      "radius": "1.5", "open": "true", "base": [0, 0, 0], "cap": ")" + long_text + R"(ééééééééé", "material": "m"}])"),
+            "test.json#/objects/0/radius: error: expected a number > 0, got the string \"1.5\" (a number in "
+            "quotes: write 1.5 without them)\n"
+            "test.json#/objects/0/open: error: expected true or false, got the string \"true\" (write true without "
+            "quotes)\n"
+            "test.json#/objects/0/cap: error: expected an array of 3 numbers, got the string \"" + long_text +
+                "ééééé…\"\n");
 }
 
 TEST(Loader, ErrorsStopAfterTwentyWithOneLine) {
