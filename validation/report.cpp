@@ -1039,6 +1039,20 @@ std::string compare_markdown(const json& j, const fs::path& dir) {
      << "Scene `" << text(j, "scene") << "` rendered by phong at the image's size, " << integer(j, "width") << "×"
      << integer(j, "height") << " pixels, " << integer(j, "samples") << "×" << integer(j, "samples")
      << " samples per pixel. " << compare_verdict(j) << ".\n\n";
+  // Why, first: the diagnosis is what a failing report is read for.
+  const json& diagnosis = array(j, "diagnosis");
+  if (!diagnosis.empty()) {
+    md << "## Diagnosis\n\nHypotheses that explain the difference, the most explaining first (RMS over the "
+          "interior, linear, before and after applying each).\n\n"
+       << "| code | finding | light | parameter | residual before | after |\n|---|---|---|---|---|---|\n";
+    for (const json& d : diagnosis)
+      md << "| `" << text(d, "code") << "` | " << cell(text(d, "message")) << " | " << cell(light_label(d)) << " | "
+         << cell(text(d, "parameter")) << " | " << value_text(number(d, "residual_before")) << " | "
+         << value_text(number(d, "residual_after")) << " |\n";
+    md << "\n";
+  } else if (text(j, "status") != "PASS") {
+    md << "## Diagnosis\n\nNo hypothesis explains the difference.\n\n";
+  }
   md << md_image_row(j, kCompareImages);
   if (listed(j, "heatmap.png"))
     md << "Heatmap: " << text(j["heatmap"], "value") << ", black (0) to yellow (≥ "
@@ -1074,18 +1088,6 @@ std::string compare_markdown(const json& j, const fs::path& dir) {
          << fixed(number(w, "error_lsb"), 3) << " | " << (flag(w, "over_fail") ? "yes" : "no") << " | "
          << cell(joined(array(w, "objects"), ", ")) << " | `" << text(w, "explain") << "` |\n";
   }
-  const json& diagnosis = array(j, "diagnosis");
-  if (!diagnosis.empty()) {
-    md << "\n## Diagnosis\n\nHypotheses that explain the difference, the most explaining first (RMS over the "
-          "interior, linear, before and after applying each).\n\n"
-       << "| code | finding | light | parameter | residual before | after |\n|---|---|---|---|---|---|\n";
-    for (const json& d : diagnosis)
-      md << "| `" << text(d, "code") << "` | " << cell(text(d, "message")) << " | " << cell(light_label(d)) << " | "
-         << cell(text(d, "parameter")) << " | " << value_text(number(d, "residual_before")) << " | "
-         << value_text(number(d, "residual_after")) << " |\n";
-  } else if (text(j, "status") != "PASS") {
-    md << "\n## Diagnosis\n\nNo hypothesis explains the difference.\n";
-  }
   md << "\n## Files\n\n";
   for (const json& file : array(j, "files")) {
     if (!file.is_string()) continue;
@@ -1112,6 +1114,20 @@ std::string compare_html(const json& j, const fs::path& dir) {
     << "</span></h1>\n<p class=\"note\">Scene <code>" << esc(text(j, "scene")) << "</code> rendered by phong at "
     << integer(j, "width") << "×" << integer(j, "height") << " pixels, " << integer(j, "samples") << "×"
     << integer(j, "samples") << " samples per pixel.</p>\n<p class=\"totals\">" << esc(compare_verdict(j)) << "</p>\n";
+  // Why, first: the diagnosis is what a failing report is read for.
+  const json& diagnosis = array(j, "diagnosis");
+  if (!diagnosis.empty()) {
+    h << "<h3>Diagnosis</h3><div class=\"scroll\"><table><tr><th>code</th><th>finding</th><th>light</th>"
+      << "<th>parameter</th><th>residual before</th><th>after</th></tr>\n";
+    for (const json& d : diagnosis)
+      h << "<tr><td class=\"nw\"><code>" << esc(text(d, "code")) << "</code></td>" << td(esc(text(d, "message")))
+        << "<td class=\"nw\">" << esc(light_label(d)) << "</td>" << td(esc(text(d, "parameter")))
+        << td(value_text(number(d, "residual_before")), true) << td(value_text(number(d, "residual_after")), true)
+        << "</tr>\n";
+    h << "</table></div>\n";
+  } else if (status != "PASS") {
+    h << "<h3>Diagnosis</h3><p>No hypothesis explains the difference.</p>\n";
+  }
   const long long w = integer(j, "width");
   const long long zoom = w > 0 ? std::clamp<long long>(360 / w, 1, 16) : 1;
   h << "<div class=\"images\">";
@@ -1159,19 +1175,6 @@ std::string compare_html(const json& j, const fs::path& dir) {
         << td(flag(p, "over_fail") ? "yes" : "no") << td(esc(joined(array(p, "objects"), ", ")))
         << "<td class=\"cmd\"><code>" << esc(text(p, "explain")) << "</code></td></tr>\n";
     h << "</table></div>\n";
-  }
-  const json& diagnosis = array(j, "diagnosis");
-  if (!diagnosis.empty()) {
-    h << "<h3>Diagnosis</h3><div class=\"scroll\"><table><tr><th>code</th><th>finding</th><th>light</th>"
-      << "<th>parameter</th><th>residual before</th><th>after</th></tr>\n";
-    for (const json& d : diagnosis)
-      h << "<tr><td class=\"nw\"><code>" << esc(text(d, "code")) << "</code></td>" << td(esc(text(d, "message")))
-        << "<td class=\"nw\">" << esc(light_label(d)) << "</td>" << td(esc(text(d, "parameter")))
-        << td(value_text(number(d, "residual_before")), true) << td(value_text(number(d, "residual_after")), true)
-        << "</tr>\n";
-    h << "</table></div>\n";
-  } else if (status != "PASS") {
-    h << "<h3>Diagnosis</h3><p>No hypothesis explains the difference.</p>\n";
   }
   h << "<p class=\"note\">Files:";
   for (const json& file : array(j, "files"))

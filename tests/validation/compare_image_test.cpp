@@ -291,6 +291,13 @@ TEST(CompareImage, ReportHoldsStatusThresholdsStatsDiagnosisAndExplainHints) {
   pixel += std::to_string(f.iy);
   pixel += ")";
   EXPECT_NE(text.find(pixel), std::string::npos) << pixel;
+  // The diagnosis, the report's "why", comes first: before the thresholds (and the images).
+  ASSERT_NE(text.find("## Diagnosis"), std::string::npos);
+  EXPECT_LT(text.find("## Diagnosis"), text.find("## Thresholds"));
+  std::ifstream html_in(o.report_dir / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(html_in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(html.find("<h3>Diagnosis</h3>"), std::string::npos);
+  EXPECT_LT(html.find("<h3>Diagnosis</h3>"), html.find("<div class=\"images\">"));
 }
 
 // A report folder that cannot be written, or whose files would replace the scene or the image
