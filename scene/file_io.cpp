@@ -203,11 +203,18 @@ Diagnostics replace_files(const std::vector<FileWrite>& files) {
       undo();
       return errors;
     }
-    if (files[i].executable) {
-      std::error_code ec;
+    // The new file gets the replaced file's permission bits (one made 0640 or 0755 stays so),
+    // set on the temporary so that it never appears under the target's name with others; a new
+    // target keeps the default, 0666 less the umask. Not the set-user-ID, set-group-ID or sticky
+    // bits: a file rewritten by another program should not keep privileges granted to its old
+    // content, as cp does not. A file system that refuses modes (FAT) leaves the default, as
+    // before: the content matters more than its mode.
+    std::error_code ec;
+    if (const fs::file_status old = fs::status(s.target, ec); fs::exists(old))
+      fs::permissions(s.tmp, old.permissions() & fs::perms::all, fs::perm_options::replace, ec);
+    if (files[i].executable)
       fs::permissions(s.tmp, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                       fs::perm_options::add, ec);
-    }
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
     Slot& s = slots[i];

@@ -26,7 +26,13 @@ struct FileWrite {
 // back. Before any is written, each target is held to folder_problem. A target that is a
 // symbolic link is written through, as writing to it would: the file at the end of its links
 // is the one replaced, in its own folder, and the links stay (a rename over the link made it
-// a file of its own).
+// a file of its own). A replaced file's permission bits (rwx for owner, group and others) carry
+// over to the new one, `executable` adding the exec bits; a new file has the default mode
+// (0666 less the umask); either is owned as any file this process makes, not by the replaced
+// file's owner. A target with other hard links is replaced under the name written only: that
+// name gets a new file, its other names keep the old content. The rename is what makes the
+// replacement atomic (a reader sees the old file or the new, never a half-written one);
+// writing into the shared file in place would reach every name but lose that.
 Diagnostics replace_files(const std::vector<FileWrite>& files);
 
 // One file whose content is `text`, which must outlive the replace_files call.

@@ -131,7 +131,8 @@ def write(path, image, bits=0, layers=None) -> None:
     render -o` does): image is render()'s dict or an H×W×3 array of linear RGB. bits: 0 (the
     format's default: 8 for PNG and the like, 32 float for EXR), 8 (sRGB-encoded), 16 (linear;
     half in EXR) or 32 (float). layers: write every layer (EXR only, as --layers); None: when
-    the dict holds them and the path ends in .exr. The file is replaced only when complete.
+    the dict holds them and the path ends in .exr. The file is replaced only when complete,
+    keeping a replaced file's permission bits.
     Raises FileError with the writer's diagnostics."""
     path = _os.fsdecode(path)
     if bits not in (0, 8, 16, 32):

@@ -2,8 +2,10 @@
 // leftover temporary or backup (hidden names beside the targets) is seen.
 #include "scene/file_io.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -139,6 +141,53 @@ TEST(ReplaceFiles, ALinkIsWrittenThroughAndKept) {
   EXPECT_EQ(fs::read_symlink(dir / "links" / "dangling.txt"), "../real/new.txt");
   EXPECT_EQ(listing(dir / "real"), (std::set<std::string>{"a.txt", "new.txt"}));
   EXPECT_EQ(listing(dir / "links"), (std::set<std::string>{"a.txt", "chain.txt", "dangling.txt"}));
+  fs::remove_all(dir);
+}
+
+// A replaced file keeps its permission bits, set on the temporary before the rename: 0640 and
+// 0755 stay so (the default, 0666 less the umask 022 set here, is 0644, so either would show a
+// loss), through a symbolic link too (the mode of the file it leads to); `executable` adds the
+// three exec bits to the kept ones, as it adds them to the default (0600 becomes 0711). A new
+// file gets the default, 0644. A second
+// hard link of a replaced file keeps the old content and mode: the rename gives the name
+// written a new file.
+TEST(ReplaceFiles, AReplacedFileKeepsItsPermissionBitsAndANewOneGetsTheDefault) {
+  const fs::path dir = fresh_dir("modes");
+  const mode_t umask_before = ::umask(022);
+  // As `ls -l` would say it, so that a failure reads "0644", not a byte dump.
+  const auto mode = [](const fs::path& p) {
+    char octal[8];
+    std::snprintf(octal, sizeof octal, "%04o", static_cast<unsigned>(fs::status(p).permissions() & fs::perms::all));
+    return std::string(octal);
+  };
+  const auto make = [&](const std::string& name, fs::perms perms) {
+    std::ofstream(dir / name) << "old";
+    fs::permissions(dir / name, perms, fs::perm_options::replace);
+  };
+  make("group.txt", fs::perms(0640));
+  make("tool.sh", fs::perms(0755));
+  make("private.sh", fs::perms(0600));
+  make("linked.txt", fs::perms(0640));
+  fs::create_symlink("linked.txt", dir / "link.txt");
+  make("shared.txt", fs::perms(0640));
+  fs::create_hard_link(dir / "shared.txt", dir / "other-name.txt");
+  const std::string text = "new";
+  const Diagnostics errors = replace_files({text_file(dir / "group.txt", text), text_file(dir / "tool.sh", text),
+                                            text_file(dir / "private.sh", text, true), text_file(dir / "link.txt", text),
+                                            text_file(dir / "shared.txt", text), text_file(dir / "new.txt", text)});
+  ::umask(umask_before);
+  ASSERT_TRUE(errors.empty()) << format(errors);
+  EXPECT_EQ(mode(dir / "group.txt"), "0640");
+  EXPECT_EQ(mode(dir / "tool.sh"), "0755");
+  EXPECT_EQ(mode(dir / "private.sh"), "0711");
+  EXPECT_EQ(mode(dir / "linked.txt"), "0640");
+  EXPECT_EQ(mode(dir / "shared.txt"), "0640");
+  EXPECT_EQ(mode(dir / "new.txt"), "0644");
+  for (const char* name : {"group.txt", "tool.sh", "private.sh", "linked.txt", "shared.txt", "new.txt"})
+    EXPECT_EQ(read(dir / name), "new") << name;
+  EXPECT_EQ(read(dir / "other-name.txt"), "old");
+  EXPECT_EQ(mode(dir / "other-name.txt"), "0640");
+  EXPECT_FALSE(fs::equivalent(dir / "shared.txt", dir / "other-name.txt"));
   fs::remove_all(dir);
 }
 
