@@ -111,8 +111,9 @@ phong::FloatBuffer layer_of(const FloatArray& a, const char* name, py::ssize_t h
   return phong::FloatBuffer(a.data(), a.data() + a.size());
 }
 
-// (path, color H×W×3, the other layers or None, bits) → the writer's diagnostics.
-DiagnosticList write_py(const fs::path& path, const FloatArray& color, std::optional<py::dict> layers, int bits) {
+// (path, color H×W×3, the other layers or None, bits) → (the writer's errors, its warnings:
+// the +inf colour values an integer format clips, WriteOptions::warnings).
+std::pair<DiagnosticList, DiagnosticList> write_py(const fs::path& path, const FloatArray& color, std::optional<py::dict> layers, int bits) {
   if (color.ndim() != 3 || color.shape(2) != 3 || color.shape(0) < 1 || color.shape(1) < 1)
     throw py::value_error("the image must be an array of shape (height, width, 3)");
   const py::ssize_t h = color.shape(0), w = color.shape(1);
@@ -133,8 +134,13 @@ DiagnosticList write_py(const fs::path& path, const FloatArray& color, std::opti
     image.depth = get("depth", 1);
     image.id = get("id", 1);
   }
-  py::gil_scoped_release release;
-  return to_list(phong::write_image(image, path, {.bits = bits, .layers = layers.has_value()}));
+  phong::Diagnostics warnings;
+  phong::Diagnostics errors;
+  {
+    py::gil_scoped_release release;
+    errors = phong::write_image(image, path, {.bits = bits, .layers = layers.has_value(), .warnings = &warnings});
+  }
+  return {to_list(errors), to_list(warnings)};
 }
 
 // (pixels H×W×C, channel names, file format, data type, colour space) or the diagnostics.

@@ -14,6 +14,7 @@ import json as _json
 import os as _os
 import re as _re
 import tempfile as _tempfile
+import warnings as _warnings
 from collections.abc import Mapping as _Mapping
 from dataclasses import dataclass as _dataclass
 from typing import Optional as _Optional
@@ -22,7 +23,7 @@ from . import _phong
 from ._phong import Scene
 
 __all__ = [
-    "Diagnostic", "PhongError", "SceneError", "FileError", "Scene",
+    "Diagnostic", "PhongError", "SceneError", "FileError", "ImageWarning", "Scene",
     "load", "render", "write", "read", "compare", "validate", "LAYERS",
 ]
 
@@ -89,6 +90,23 @@ class FileError(PhongError, OSError):
     """An image or report that could not be read or written."""
 
 
+class ImageWarning(UserWarning):
+    """A warning of phong's image writer, which write() emits through warnings.warn and goes on:
+    +inf colour values that an integer format (8 or 16 bits: PNG, TIFF, JPEG) clips to its
+    largest sample, as every value above 1 is. location is the file, message the text; str() is
+    the line `phong render` prints: "LOCATION: warning: MESSAGE". Filter it as any warning category
+    (warnings.simplefilter("error", phong.ImageWarning) makes it an exception, raised once the
+    file is written)."""
+
+    def __init__(self, location: str, message: str):
+        super().__init__(location, message)  # args stay (location, message): it pickles
+        self.location = location
+        self.message = message
+
+    def __str__(self) -> str:
+        return f"{self.location}: warning: {self.message}"
+
+
 def load(source, base_dir=None) -> Scene:
     """Loads a scene: a path to a JSON scene file, or a dict in the same format (serialised
     to JSON and loaded as if it were a file). A dict's mesh paths ("file" of a mesh) are
@@ -133,7 +151,9 @@ def write(path, image, bits=0, layers=None) -> None:
     half in EXR) or 32 (float). layers: write every layer (EXR only, as --layers); None: when
     the dict holds them and the path ends in .exr. The file is replaced only when complete,
     keeping a replaced file's permission bits.
-    Raises FileError with the writer's diagnostics."""
+    Raises FileError with the writer's diagnostics. +inf colour values in an integer format
+    are written as its largest sample, with one ImageWarning counting them (NaN and −inf, and
+    any non-finite value in a float format such as EXR, are errors)."""
     path = _os.fsdecode(path)
     if bits not in (0, 8, 16, 32):
         raise ValueError(f"bits must be 0 (the format's default), 8, 16 or 32, got {bits!r}")
@@ -149,7 +169,11 @@ def write(path, image, bits=0, layers=None) -> None:
         if layers:
             raise ValueError("layers=True needs render()'s dict with every layer, not one array")
         extra = None
-    errors = _phong.write(path, color, extra, bits)
+    errors, warnings = _phong.write(path, color, extra, bits)
+    # Before any error, as `phong render` prints them; stacklevel 2: the warning names the
+    # caller's line, not this one.
+    for location, message in warnings:
+        _warnings.warn(ImageWarning(location, message), stacklevel=2)
     if errors:
         raise FileError(errors)
 
