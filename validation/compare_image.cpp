@@ -285,6 +285,22 @@ CompareReport compare_image(Scene scene, const fs::path& image_file, const Compa
   if (options.fail_lsb) r.threshold_reason = "--fail given; the default, 1 LSB, is " + r.threshold_reason;
   if (file.file_format == "jpeg")
     r.threshold_reason += "; JPEG is lossy, so expect its compression error beyond these (raise --fail, or use PNG)";
+  // A 16-bit file of 8-bit values widened (every sample k·257, as a converter makes them) has
+  // 8-bit precision: its values are up to 128 LSB of 16-bit from phong's, which no threshold of
+  // the format explains by itself.
+  if (!r.float_format && r.bits == 16) {
+    bool widened = true, any_between = false;
+    for (const float v : file.pixels) {
+      const long k = std::lround(static_cast<double>(v) * 65535.0);
+      widened = widened && k % 257 == 0;
+      any_between = any_between || (k != 0 && k != 65535);
+      if (!widened) break;
+    }
+    if (widened && any_between)
+      r.threshold_reason += "; every value of this 16-bit image is a multiple of 257: 8-bit values widened to 16 "
+                            "bits, so it has 8-bit precision and is up to 128 LSB from phong's (compare the 8-bit "
+                            "file, or raise --fail)";
+  }
 
   // phong's reference at the image's size, and the objects its samples see.
   const auto t0 = Clock::now();

@@ -253,6 +253,22 @@ TEST(CompareImage, UnreadableImageOrSceneIsStatusFour) {
   EXPECT_NE(missing.errors[0].location.find("no-such-scene.json"), std::string::npos);
 }
 
+// A 16-bit file holding 8-bit values widened (each sample k·257) fails at 16-bit precision, and
+// the thresholds say why; a true 16-bit image of the same scene does not get the note.
+TEST(CompareImage, SaysWhenA16BitImageHoldsWidened8BitValues) {
+  const fs::path dir = temp_dir("widened");
+  const fs::path scene = write_scene(dir);
+  ImageLayers im = render_scene(scene);
+  const fs::path full = write(im, dir / "full.png", 16);
+  for (float& v : im.color) v = static_cast<float>(std::round(std::clamp(v, 0.0f, 1.0f) * 255.0f) * 257.0 / 65535.0);
+  const fs::path widened = write(im, dir / "widened.png", 16);
+  const CompareReport r = compare_image(scene, widened, quiet());
+  EXPECT_EQ(r.status, CompareStatus::failure);
+  EXPECT_NE(r.threshold_reason.find("multiple of 257"), std::string::npos) << r.threshold_reason;
+  const CompareReport f = compare_image(scene, full, quiet());
+  EXPECT_EQ(f.threshold_reason.find("multiple of 257"), std::string::npos) << f.threshold_reason;
+}
+
 TEST(CompareImage, ReportHoldsStatusThresholdsStatsDiagnosisAndExplainHints) {
   const Fixture f = fixture("report");
   nudge16(f.png16, f.ix, f.iy, 3);
