@@ -381,8 +381,12 @@ ImageLibraryVersion image_library_version() {
 }
 
 bool read_image(const fs::path& path, ImageData& out, Diagnostics& errors) {
-  // Raw samples, converted to float by OIIO's integer scaling (x / 65535): no gamma handling.
-  OIIO::ImageBuf buf(path.string());
+  // Raw samples, converted to float by OIIO's integer scaling (x / 65535): no gamma handling,
+  // and colour as stored beside an alpha channel: OIIO would multiply a PNG's or TIFF's
+  // unassociated colour by its alpha (a renderer's transparent background then read as black).
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  OIIO::ImageBuf buf(path.string(), 0, 0, nullptr, &config);
   if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
     errors.push_back({path.string(), "cannot read image: " + buf.geterror()});
     return false;

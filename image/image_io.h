@@ -85,7 +85,8 @@ struct ImageLibraryVersion {
 ImageLibraryVersion image_library_version();
 
 // A decoded image: float values per channel, as stored (16-bit PNG 32768 → 32768/65535; the
-// file's gamma metadata is ignored, as POV-Ray's linear PNGs need). Channel names as in file.
+// file's gamma metadata is ignored, as POV-Ray's linear PNGs need; colour beside alpha is not
+// multiplied by it). Channel names as in file.
 struct ImageData {
   int width = 0, height = 0, channels = 0;
   // The data window's place in the display window (full_width × full_height), as the file

@@ -270,6 +270,9 @@ CompareReport compare_image(Scene scene, const fs::path& image_file, const Compa
     r.encoding = ImageEncoding::linear;
     r.encoding_reason = file.data_type + " " + file.file_format + ": linear (--encoding srgb if not)";
   }
+  if (file.channels < 3)
+    r.encoding_reason += file.channels == 1 ? "; one grey channel, compared as R = G = B"
+                                            : "; a grey channel and alpha, the grey compared as R = G = B";
   describe_format(r);
   const double floor_lsb = 1;  // the format's error floor, in its LSB
   r.fail_lsb = options.fail_lsb.value_or(floor_lsb);
@@ -321,14 +324,16 @@ CompareReport compare_image(Scene scene, const fs::path& image_file, const Compa
   r.phong_seconds = seconds_since(t0);
   r.edge = edge_pixels(ids, r.width, r.height, r.samples);
 
-  // The image's values as stored (first three channels; grey replicated) and decoded to linear.
+  // The image's values as stored (its first three channels; a grey image's one channel, with
+  // or without alpha, as all three) and decoded to linear.
   const auto pixels = static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height);
   r.pixels = static_cast<std::int64_t>(pixels);
   std::vector<float> stored(pixels * 3), linear(pixels * 3);
   const auto nc = static_cast<std::size_t>(file.channels);
+  const bool grey = nc < 3;
   for (std::size_t p = 0; p < pixels; ++p)
     for (std::size_t c = 0; c < 3; ++c) {
-      const float v = file.pixels[p * nc + std::min(c, nc - 1)];
+      const float v = file.pixels[p * nc + (grey ? 0 : c)];
       stored[p * 3 + c] = v;
       linear[p * 3 + c] = r.encoding == ImageEncoding::srgb ? static_cast<float>(srgb_decode(v)) : v;
     }

@@ -269,6 +269,34 @@ TEST(CompareImage, SaysWhenA16BitImageHoldsWidened8BitValues) {
   EXPECT_EQ(f.threshold_reason.find("multiple of 257"), std::string::npos) << f.threshold_reason;
 }
 
+// A grey image, with or without alpha, is compared as R = G = B (its alpha never stands for a
+// colour channel) and the encoding's reason says so; colour beside an alpha below 1 is compared
+// as stored (OpenImageIO would multiply it by the alpha): a grey scene's grey+alpha PNG passes.
+TEST(CompareImage, AGreyImageIsComparedAsItsGreyInEveryChannel) {
+  const fs::path dir = temp_dir("grey");
+  const fs::path scene = dir / "grey.json";  // write_scene's scene in greys
+  std::ofstream(scene) << R"({ "format": "phong-scene", "version": 1, "output": { "width": 40, "height": 30 },
+    "camera": { "position": [0, 1, 5], "look_at": [0, 0, 0], "fov": 40 }, "background": [0.2, 0.2, 0.2],
+    "materials": { "m": { "color": [0.7, 0.7, 0.7], "ka": 0.1, "kd": 0.7, "ks": 0.4, "n": 20 } },
+    "lights": [ { "type": "point", "position": [3, 4, 3] } ],
+    "objects": [ { "type": "sphere", "radius": 1, "material": "m" },
+                 { "type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0], "material": "m" } ] })";
+  const fs::path rgb = write(render_scene(scene), dir / "rgb.png", 8);
+  for (const char* channels : {"R", "R,A=0.25", "R,G,B,A=0.25"}) {
+    const fs::path grey = dir / (std::string(channels) + ".png");
+    // Written as stored: oiiotool would otherwise divide the colour by the alpha it adds.
+    ASSERT_EQ(std::system(("oiiotool --no-autopremult '" + rgb.string() + "' --ch " + channels +
+                           " --attrib oiio:UnassociatedAlpha 1 -o '" + grey.string() + "'")
+                              .c_str()),
+              0);
+    const CompareReport r = compare_image(scene, grey, quiet());
+    const bool one_channel = std::string(channels).find('G') == std::string::npos;
+    EXPECT_EQ(r.encoding_reason.find("compared as R = G = B") != std::string::npos, one_channel) << r.encoding_reason;
+    // The scene's object is grey (R = G = B), so its grey image is phong's.
+    EXPECT_EQ(r.status, CompareStatus::pass) << channels << ": max " << r.stats.max << " LSB";
+  }
+}
+
 TEST(CompareImage, ReportHoldsStatusThresholdsStatsDiagnosisAndExplainHints) {
   const Fixture f = fixture("report");
   nudge16(f.png16, f.ix, f.iy, 3);
