@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
@@ -384,9 +385,9 @@ class Loader : public json::Reader {
       assign(m.power, number(*f->value, f->at, Bound::non_negative));
   }
 
-  void sphere(const Json& v, const At& at, const Object&, Sphere& s) {
+  void sphere(const Json& v, const At& at, const Object& object, Sphere& s) {
     if (auto f = field(v, at, "center")) assign(s.center, vec3(*f->value, f->at));
-    if (auto f = required(v, at, "radius")) assign(s.radius, radius(*f->value, f->at, Bound::positive));
+    if (auto f = required(v, at, "radius")) assign(s.radius, radius(*f->value, f->at, Bound::positive, object));
   }
 
   void plane(const Json& v, const At& at, const Object&, Plane& p) {
@@ -417,27 +418,27 @@ class Loader : public json::Reader {
     if (auto f = required(v, at, "vertices")) triangle_vertices(*f->value, f->at, object.name, t);
   }
 
-  void cylinder(const Json& v, const At& at, const Object&, Cylinder& c) {
+  void cylinder(const Json& v, const At& at, const Object& object, Cylinder& c) {
     const auto base = required(v, at, "base");
     const auto cap = required(v, at, "cap");
     const bool ok_base = base && read(c.base, vec3(*base->value, base->at));
     const bool ok_cap = cap && read(c.cap, vec3(*cap->value, cap->at));
-    if (auto f = required(v, at, "radius")) assign(c.radius, radius(*f->value, f->at, Bound::positive));
+    if (auto f = required(v, at, "radius")) assign(c.radius, radius(*f->value, f->at, Bound::positive, object));
     if (auto f = field(v, at, "open")) assign(c.open, boolean(*f->value, f->at));
     if (ok_base && ok_cap) axis(c.base, c.cap, cap->at);
   }
 
-  void cone(const Json& v, const At& at, const Object&, Cone& c) {
+  void cone(const Json& v, const At& at, const Object& object, Cone& c) {
     const auto base = required(v, at, "base");
     const auto base_radius = required(v, at, "base_radius");
     const auto cap = required(v, at, "cap");
     const auto cap_radius = required(v, at, "cap_radius");
     const bool ok_base = base && read(c.base, vec3(*base->value, base->at));
     const bool ok_base_radius =
-        base_radius && read(c.base_radius, radius(*base_radius->value, base_radius->at, Bound::non_negative));
+        base_radius && read(c.base_radius, radius(*base_radius->value, base_radius->at, Bound::non_negative, object));
     const bool ok_cap = cap && read(c.cap, vec3(*cap->value, cap->at));
     const bool ok_cap_radius =
-        cap_radius && read(c.cap_radius, radius(*cap_radius->value, cap_radius->at, Bound::non_negative));
+        cap_radius && read(c.cap_radius, radius(*cap_radius->value, cap_radius->at, Bound::non_negative, object));
     if (auto f = field(v, at, "open")) assign(c.open, boolean(*f->value, f->at));
     if (ok_base_radius && ok_cap_radius && c.base_radius == 0 && c.cap_radius == 0)
       out_.error(cap_radius->at,
@@ -446,12 +447,12 @@ class Loader : public json::Reader {
     if (ok_base && ok_cap) axis(c.base, c.cap, cap->at);
   }
 
-  void disc(const Json& v, const At& at, const Object&, Disc& d) {
+  void disc(const Json& v, const At& at, const Object& object, Disc& d) {
     if (auto f = field(v, at, "center")) assign(d.center, vec3(*f->value, f->at));
     if (auto f = required(v, at, "normal")) assign(d.normal, direction(*f->value, f->at));
     const auto outer = required(v, at, "radius");
     const auto hole = field(v, at, "hole_radius");
-    const bool ok_radius = outer && read(d.radius, radius(*outer->value, outer->at, Bound::positive));
+    const bool ok_radius = outer && read(d.radius, radius(*outer->value, outer->at, Bound::positive, object));
     const bool ok_hole = hole && read(d.hole_radius, number(*hole->value, hole->at, Bound::non_negative));
     if (ok_radius && ok_hole && !(d.hole_radius < d.radius))
       out_.error(hole->at, "hole_radius " + format_number(d.hole_radius) + " is not below radius " +
@@ -462,13 +463,24 @@ class Loader : public json::Reader {
  private:
   // A sphere's, cylinder's, cone's or disc's radius: intersecting one squares it and the
   // distances of its size, so above kMaxRadius the object would vanish from the image (a
-  // radius of 1e300: r² is +inf, every root NaN).
-  std::optional<double> radius(const Json& v, const At& at, Bound bound) {
+  // radius of 1e300: r² is +inf, every root NaN). So also as its object's transform (already
+  // read, valid or the identity) scales it, each within its own limit: radius 1e100 under
+  // {"scale": 1e60} is 1e160 in the world, and that sphere vanished as well.
+  std::optional<double> radius(const Json& v, const At& at, Bound bound, const Object& object) {
     const std::optional<double> r = number(v, at, bound);
-    if (!r || *r <= kMaxRadius) return r;
-    out_.error(at, "radius " + describe(v) + " is too large: phong squares a radius, and the distances of its "
-                   "size, so it must be at most " + format_number(kMaxRadius) +
-                   " (a square overflows a double beyond 1.3e+154); scale the scene down");
+    if (!r) return r;
+    const std::string why = "phong squares a radius, and the distances of its size, so it must be at most " +
+                            format_number(kMaxRadius);
+    const std::string overflows = " (a square overflows a double beyond 1.3e+154); scale the scene down";
+    if (*r > kMaxRadius) {
+      out_.error(at, "radius " + describe(v) + " is too large: " + why + overflows);
+      return std::nullopt;
+    }
+    const auto [stretch, axis] = largest_scale(object.transform);
+    if (*r * stretch <= kMaxRadius * (1 + kRounding)) return r;
+    out_.error(at, "radius " + describe(v) + " is " + format_number(*r * stretch) +
+                       " under its transform (which scales the " + "xyz"[axis] + " axis by " + format_number(stretch) +
+                       "), too large: " + why + " as placed" + overflows);
     return std::nullopt;
   }
 
@@ -768,7 +780,56 @@ class Loader : public json::Reader {
                            " axis to a point (its scale factors underflow to 0)");
         return std::nullopt;
       }
+    // The renderer's inverse of the 3×3 part needs every scale factor within kMinScale and
+    // kMaxScale: beyond them an object vanished from the image ({"scale": 1e200}) or went NaN.
+    const std::string why = ": phong inverts a transform, dividing by the product of its three scale factors, so "
+                            "each must be at ";
+    if (const auto [factor, axis] = largest_scale(m); factor > kMaxScale * (1 + kRounding)) {
+      out_.error(at, std::string("the composite transform scales the ") + "xyz"[axis] + " axis by " +
+                         format_number(factor) + ", too much" + why + "most " + format_number(kMaxScale) +
+                         " (a product of three overflows a double beyond 5.6e+102 each); scale the scene down");
+      return std::nullopt;
+    }
+    if (const auto [factor, axis] = smallest_scale(m); factor < kMinScale * (1 - kRounding)) {
+      out_.error(at, std::string("the composite transform scales the ") + "xyz"[axis] + " axis by " +
+                         format_number(factor) + ", too little" + why + "least " + format_number(kMinScale) +
+                         " (a product of three underflows a double below 2.8e-103 each); scale the scene up, or "
+                         "flatten the object less");
+      return std::nullopt;
+    }
     return m;
+  }
+
+  // How far a scale factor, or a radius as scaled, may pass its limit by rounding: a rotation's
+  // unit axes come out a few ULP long or short, and 1e100 · 1e50 is 1.0000000000000002e150, so
+  // a scale of exactly 1e100 after a rotation, or a radius of 1e100 scaled by 1e50, stays in.
+  static constexpr double kRounding = 1e-12;
+
+  // The longest that m's 3×3 part makes one of the object's unit axes (the length of a column),
+  // and which axis; lengths by safe_length, which does not overflow where the renderer's would.
+  static std::pair<double, int> largest_scale(const Mat4& m) {
+    std::pair<double, int> largest{0, 0};
+    for (int col = 0; col < 3; ++col)
+      if (const double length = safe_length(Vec3(m[col])); length > largest.first) largest = {length, col};
+    return largest;
+  }
+
+  // The shortest that one of the world's unit axes comes from, 1 / the length of a column of
+  // the inverse of m's 3×3 part, and which axis (for a scale [sx, sy, sz]: the smallest |s| and
+  // its axis). Column j of the inverse is (row j+1 × row j+2) / det, det = row j · (row j+1 ×
+  // row j+2), so the factor is |row j · n|, n the unit normal of the other two rows: no
+  // determinant is formed (it is what overflows or underflows), and the rows are made unit
+  // before their cross product, so that neither can underflow. 0 where two rows are parallel.
+  static std::pair<double, int> smallest_scale(const Mat4& m) {
+    const auto row = [&](int r) { return Vec3(m[0][r % 3], m[1][r % 3], m[2][r % 3]); };
+    std::pair<double, int> smallest{std::numeric_limits<double>::infinity(), 0};
+    for (int r = 0; r < 3; ++r) {
+      const std::optional<Vec3> a = unit(row(r + 1)), b = unit(row(r + 2));
+      const std::optional<Vec3> n = a && b ? unit(glm::cross(*a, *b)) : std::nullopt;
+      const double factor = n ? std::abs(glm::dot(row(r), *n)) : 0.0;
+      if (factor < smallest.first) smallest = {factor, r};
+    }
+    return smallest;
   }
 
   std::optional<Mat4> transform_step(const Json& v, const At& at) {

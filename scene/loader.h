@@ -27,6 +27,15 @@ inline constexpr long long kMaxImagePixels = 1LL << 26;
 // distances of their size between a camera or light some radii away and the object, and a
 // square overflows a double beyond sqrt(1.8e308) = 1.3e154; this leaves 10^4 radii of room.
 inline constexpr double kMaxRadius = 1e150;
+// The largest and smallest scale factor of an object's composite transform: how long it makes
+// any of the object's unit axes, and how short any of the world's comes from (scene/loader.cpp,
+// transform()). The renderer inverts a transform's 3×3 part, dividing by its determinant, the
+// product of three scale factors, which overflows a double beyond (1.8e308)^(1/3) = 5.6e102
+// each and leaves its normal range below (2.2e-308)^(1/3) = 2.8e-103 each: in a scene scaled as
+// a whole, every kind it inverts rendered as at scale 1 up to 1e102 and down to 1e-102, and
+// vanished at 1e103 and 1e-103. These leave 10^2.7 of room; a radius is also held to kMaxRadius
+// as scaled.
+inline constexpr double kMaxScale = 1e100, kMinScale = 1e-100;
 
 // Why an image of width × height pixels (sides already within 1…kMaxImageSide) is refused,
 // or an empty string if it is not.

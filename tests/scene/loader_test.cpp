@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <glm/geometric.hpp>
@@ -546,6 +547,116 @@ TEST(Transform, MatrixRowsAreOutputCoordinates) {
 
 TEST(Transform, EmptyListIsTheIdentity) {
   EXPECT_EQ(transform_of("[]"), identity);
+}
+
+// Every kind under one transform, as the repro that found the limits rendered them: each of
+// the kinds that phong inverts vanished (or went NaN) beyond 5.6e102 or below 2.8e-103 (the
+// cube roots of the largest and smallest normal double; scene/loader.h, kMaxScale).
+const char* const kEveryKind[] = {
+    R"("type": "sphere", "radius": 1)",
+    R"("type": "cylinder", "base": [0, -1, 0], "cap": [0, 1, 0], "radius": 1)",
+    R"("type": "cone", "base": [0, -1, 0], "base_radius": 1, "cap": [0, 1, 0], "cap_radius": 0.5)",
+    R"("type": "disc", "normal": [0, 0, 1], "radius": 1, "hole_radius": 0.5)",
+    R"("type": "box", "min": [-1, -1, -1], "max": [1, 1, 1])",
+    R"("type": "plane", "normal": [0, 1, 0])",
+    R"("type": "triangle", "vertices": [[-1, -1, 0], [1, -1, 0], [0, 1, 0]])",
+    R"("type": "mesh", "positions": [[-1, -1, 0], [1, -1, 0], [0, 1, 0]], "indices": [[0, 1, 2]])",
+};
+
+std::string errors_under(const std::string& kind, const std::string& steps) {
+  return object_errors("{" + kind + R"(, "material": "m", "transform": )" + steps + "}");
+}
+
+TEST(Transform, AScaleTheInverseCannotHoldIsAnErrorAtTheTransformForEveryKind) {
+  const std::string why = ": phong inverts a transform, dividing by the product of its three scale factors, so each "
+                          "must be at ";
+  const std::string too_much = " (a product of three overflows a double beyond 5.6e+102 each); scale the scene down\n";
+  const std::string too_little =
+      " (a product of three underflows a double below 2.8e-103 each); scale the scene up, or flatten the object less\n";
+  const std::string at = "test.json#/objects/0/transform: error: the composite transform scales the ";
+  for (const char* kind : kEveryKind) {
+    // Each scale alone is a valid step; it is the composite the renderer inverts.
+    EXPECT_EQ(errors_under(kind, R"([{"scale": 1e200}])"),
+              at + "x axis by 1e+200, too much" + why + "most 1e+100" + too_much)
+        << kind;
+    EXPECT_EQ(errors_under(kind, R"([{"scale": 1e155}])"),
+              at + "x axis by 1e+155, too much" + why + "most 1e+100" + too_much)
+        << kind;
+    EXPECT_EQ(errors_under(kind, R"([{"scale": [1, 1e101, 1]}])"),
+              at + "y axis by 1e+101, too much" + why + "most 1e+100" + too_much)
+        << kind;
+    EXPECT_EQ(errors_under(kind, R"([{"scale": 1e-200}])"),
+              at + "x axis by 1e-200, too little" + why + "least 1e-100" + too_little)
+        << kind;
+    EXPECT_EQ(errors_under(kind, R"([{"scale": [1, 1, 1e-155]}])"),
+              at + "z axis by 1e-155, too little" + why + "least 1e-100" + too_little)
+        << kind;
+    // Two steps within the limits whose composite is not: 1e80 · 1e40 = 1e120.
+    EXPECT_EQ(errors_under(kind, R"([{"scale": [1, 1, 1e80]}, {"scale": [1, 1, 1e40]}])"),
+              at + "z axis by 1e+120, too much" + why + "most 1e+100" + too_much)
+        << kind;
+  }
+  // A flattening after a rotation leaves every column long (each object axis keeps a length of
+  // about 0.7 or 1) but squeezes the world's x axis: the inverse's column, not A's, says so.
+  const std::string rotated =
+      errors_under(kEveryKind[0], R"([{"rotate": {"axis": [0, 0, 1], "degrees": 45}}, {"scale": [1e-200, 1, 1]}])");
+  EXPECT_EQ(rotated.rfind(at + "x axis by ", 0), 0u) << rotated;
+  EXPECT_NE(rotated.find("e-200, too little"), std::string::npos) << rotated;
+  // A matrix step's own composite, the same rule.
+  EXPECT_EQ(errors_under(kEveryKind[4],
+                         R"([{"matrix": [[1e150, 0, 0, 0], [0, 1e-150, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}])"),
+            at + "x axis by 1e+150, too much" + why + "most 1e+100" + too_much);
+}
+
+// What stays: every factor from 1e-100 to 1e100, however composed, rotated or mixed, loads for
+// every kind (the scene scaled as a whole by either rendered as at scale 1).
+TEST(Transform, ScalesFromOneE100DownToOneEMinus100Load) {
+  for (const char* kind : kEveryKind) {
+    for (const char* steps : {
+             R"([{"scale": 1e100}])",
+             R"([{"scale": 1e-100}])",
+             R"([{"scale": [1e100, 1, 1e-100]}])",
+             R"([{"scale": 1e50}, {"scale": 1e50}])",
+             // A rotation's unit axes come out a few ULP long: 1e100 after one still loads.
+             R"([{"rotate": {"axis": [1, 2, 3], "degrees": 30}}, {"scale": 1e100}])",
+             R"([{"scale": 1e-100}, {"rotate": {"axis": [1, 2, 3], "degrees": 30}}])",
+             R"([{"matrix": [[1e100, 0, 0, 5], [0, 1e100, 0, 0], [0, 0, 1e100, 0], [0, 0, 0, 1]]}])",
+         })
+      EXPECT_EQ(errors_under(kind, steps), "") << kind << " under " << steps;
+  }
+}
+
+// A radius is held to kMaxRadius as its transform scales it, where the radius and the scale are
+// each within their own limits: radius 1e100 under {"scale": 1e60} is 1e160 in the world,
+// where a sphere vanished. 1e100 · 1e50 rounds to 1.0000000000000002e150, still in.
+TEST(Transform, ARadiusIsHeldToItsLimitAsItsTransformScalesIt) {
+  const std::string message = ", too large: phong squares a radius, and the distances of its size, so it must be at "
+                              "most 1e+150 as placed (a square overflows a double beyond 1.3e+154); scale the scene down\n";
+  EXPECT_EQ(errors_under(R"("type": "sphere", "radius": 1e100)", R"([{"scale": 1e60}])"),
+            "test.json#/objects/0/radius: error: radius 1e+100 is 1e+160 under its transform (which scales the x axis "
+            "by 1e+60)" + message);
+  EXPECT_EQ(errors_under(R"("type": "cylinder", "base": [0, 0, 0], "cap": [0, 1, 0], "radius": 1e100)",
+                         R"([{"scale": [1, 1, 1e60]}])"),
+            "test.json#/objects/0/radius: error: radius 1e+100 is 1e+160 under its transform (which scales the z axis "
+            "by 1e+60)" + message);
+  // Each of a cone's radii: 1e149 · 20 is over, 1e140 · 20 is not.
+  EXPECT_EQ(errors_under(
+                R"("type": "cone", "base": [0, 0, 0], "base_radius": 1e140, "cap": [0, 1, 0], "cap_radius": 1e149)",
+                R"([{"scale": 20}])"),
+            "test.json#/objects/0/cap_radius: error: radius 1e+149 is 2e+150 under its transform (which scales the x "
+            "axis by 20)" + message);
+  EXPECT_EQ(errors_under(R"("type": "disc", "normal": [0, 1, 0], "radius": 1e100)", R"([{"scale": 1e60}])"),
+            "test.json#/objects/0/radius: error: radius 1e+100 is 1e+160 under its transform (which scales the x axis "
+            "by 1e+60)" + message);
+  EXPECT_EQ(errors_under(R"("type": "sphere", "radius": 1e100)", R"([{"scale": 1e50}])"), "");
+  EXPECT_EQ(errors_under(R"("type": "sphere", "radius": 1e150)", R"([{"scale": 1e-100}])"), "");
+  // A transform refused itself leaves the radius unjudged: one error, the transform's.
+  const std::string refused = errors_under(R"("type": "sphere", "radius": 1e100)", R"([{"scale": 1e200}])");
+  EXPECT_EQ(refused.rfind("test.json#/objects/0/transform: error: the composite transform scales the x axis by 1e+200",
+                          0),
+            0u)
+      << refused;
+  EXPECT_EQ(std::count(refused.begin(), refused.end(), '\n'), 1) << refused;
 }
 
 // Diagnostics.

@@ -43,6 +43,9 @@ LOADER_ONLY = {
     "mesh_file_not_regular",
     "transform_overflows",              # composite of valid steps
     "transform_underflows",
+    "transform_scale_too_large",        # the composite's scale factors, which the renderer inverts
+    "transform_scale_too_small",
+    "radius_too_large_as_scaled",       # a radius within its limit, times its transform's scale
     "mesh_obj_index_out_of_range",
     "mesh_obj_no_faces",
     "mesh_obj_not_finite",

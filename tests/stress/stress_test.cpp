@@ -24,6 +24,7 @@
 #include "renderer/trace.h"
 #include "scene/loader.h"
 #include "scene/obj_loader.h"
+#include "scene/text.h"
 #include "../renderer/scene_builder.h"
 
 namespace phong {
@@ -206,6 +207,84 @@ Scene scaled_round_scene(double s) {
 
 TEST(StressScale, RoundKindsGiveTheSameImageAtEveryScaleWithinOneLsb) {
   expect_scale_invariant(scaled_round_scene, 5, "scale (round kinds)");
+}
+
+// The loader's limits on a transform's scale factors (scene/loader.h, kMaxScale, kMinScale)
+// hold where the renderer still draws right: the scene scaled as a whole, the camera and lights
+// by s and every object by a transform of a rotation and a stretch s · [2, 1, 0.5], so that each
+// kind takes its inverted path (ellipsoid, oriented box, the round kinds' frames, the plane's
+// normal), gives the image at s = 1 at the limits themselves: stretched first, the
+// columns are exactly 2s, s and 0.5s long, so s = 5e99 makes the largest factor kMaxScale;
+// rotated first, the rows are, so s = 2e-100 makes the smallest (1 / the inverse's longest
+// column) kMinScale. (Scaled uniformly, each of these kinds vanished at 1e103 and 1e-103, where
+// the determinant s³ leaves a double's range.) Compared within 1 LSB of 16 bits
+// where the pixel and its four neighbours see the same object at s = 1 (an edge pixel's answer
+// depends on the last bit), the ids there too; the colour only is held finite, as the depth
+// layer is float, which holds no distance beyond 3.4e38. Not triangles or meshes: they are
+// placed in world space, where their own limits are narrower (a face normal's length squares a
+// cross product of edges, a fourth power: a triangle 1e100 across shaded as if its normal were
+// 0; one 1e-100 across cast no shadow), whatever the transform.
+std::string transformed_scene(double s, bool stretch_first) {
+  const auto num = [](double x) { return format_number(x); };
+  const std::string rotate = R"({"rotate": {"axis": [1, 2, 3], "degrees": 30}})";
+  const std::string stretch = R"({"scale": [)" + num(2 * s) + ", " + num(s) + ", " + num(0.5 * s) + "]}";
+  const std::string steps = "[" + (stretch_first ? stretch + ", " + rotate : rotate + ", " + stretch) + "]";
+  std::string objects;
+  const char* const kinds[] = {
+      R"("type": "sphere", "center": [-1.6, 0.6, 0], "radius": 0.5)",
+      R"("type": "cylinder", "base": [-0.4, 0, 0], "cap": [-0.4, 0.9, 0.2], "radius": 0.3)",
+      R"("type": "cone", "base": [0.6, 0, 0], "base_radius": 0.4, "cap": [0.6, 0.9, 0], "cap_radius": 0.1)",
+      R"("type": "disc", "center": [1.6, 0.5, 0], "normal": [0, 0.3, 1], "radius": 0.4, "hole_radius": 0.1)",
+      R"("type": "box", "min": [-1.2, -1.1, -0.3], "max": [-0.6, -0.5, 0.3])",
+      R"("type": "plane", "point": [0, -2.5, 0], "normal": [0, 1, 0.1])",
+  };
+  for (const char* kind : kinds)
+    objects += std::string(objects.empty() ? "" : ", ") + "{" + kind + R"(, "material": "m", "transform": )" + steps + "}";
+  const auto point = [&](double x, double y, double z) { return "[" + num(x * s) + ", " + num(y * s) + ", " + num(z * s) + "]"; };
+  return R"({"format": "phong-scene", "version": 1, "output": {"width": 96, "height": 72},
+      "camera": {"position": )" + point(0.5, 1, 9) + R"(, "look_at": [0, 0, 0], "fov": 40},
+      "materials": {"m": {"color": [0.9, 0.5, 0.2], "ka": 0.2, "kd": 0.6, "ks": 0.4, "n": 20}},
+      "lights": [{"type": "point", "position": )" + point(4, 6, 8) + R"(}, {"type": "directional", "direction": [-1, -2, -1]}],
+      "objects": [)" + objects + "]}";
+}
+
+TEST(StressScale, TransformsAtTheLoadersScaleLimitsGiveTheImageAtScaleOne) {
+  const auto rendered = [](double s, bool stretch_first) {
+    const LoadResult r = load_scene_text(transformed_scene(s, stretch_first), "transformed.json");
+    EXPECT_TRUE(r.ok()) << "s=" << s << ": " << format(r.errors);
+    return r.ok() ? test::render_layers(r.scene) : ImageLayers{};
+  };
+  for (const auto& [s, stretch_first] : {std::pair{kMaxScale / 2, true}, std::pair{kMinScale / 0.5, false}}) {
+    const ImageLayers base = rendered(1, stretch_first);
+    ASSERT_FALSE(base.id.empty());
+    for (int id = 0; id < 6; ++id)
+      EXPECT_NE(std::find(base.id.begin(), base.id.end(), static_cast<float>(id)), base.id.end()) << "object " << id << " not in view";
+    const int w = base.width, h = base.height;
+    const auto id_at = [&](int i, int j) { return base.id[static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)]; };
+    const ImageLayers im = rendered(s, stretch_first);
+    ASSERT_EQ(im.id.size(), base.id.size()) << "s=" << s;
+    EXPECT_TRUE(std::all_of(im.color.begin(), im.color.end(), [](float v) { return std::isfinite(v); })) << "s=" << s;
+    long long compared = 0, edges = 0;
+    double worst = 0;
+    for (int j = 1; j + 1 < h; ++j)
+      for (int i = 1; i + 1 < w; ++i) {
+        const float id = id_at(i, j);
+        if (id != id_at(i - 1, j) || id != id_at(i + 1, j) || id != id_at(i, j - 1) || id != id_at(i, j + 1)) {
+          ++edges;
+          continue;
+        }
+        ++compared;
+        const std::size_t p = static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i);
+        EXPECT_EQ(im.id[p], id) << "s=" << s << " pixel (" << i << ", " << j << ")";
+        for (std::size_t k = 0; k < 3; ++k) {
+          const double e = std::abs(std::clamp(im.color[3 * p + k], 0.f, 1.f) - std::clamp(base.color[3 * p + k], 0.f, 1.f)) / kLsb16;
+          EXPECT_LE(e, 1.0) << "s=" << s << " pixel (" << i << ", " << j << ") channel " << k;
+          worst = std::max(worst, e);
+        }
+      }
+    record("transform at the scale limit " + format_number(s) + ": vs the image at s=1", worst, "LSB16", compared);
+    EXPECT_LT(edges, compared / 5) << "too many edge pixels for the comparison to mean anything";
+  }
 }
 
 // ---- 2. self-intersection (acne) and leaks -----------------------------------------------------
