@@ -280,7 +280,7 @@ TEST_F(GltfImport, CameraByNameOrNodeNameAndItsOrientation) {
   EXPECT_EQ(Json::parse(import(gltf, "2").text)["camera"], c);
   EXPECT_EQ(Json::parse(import(gltf, "1").text)["camera"], so["camera"]);
   // An unknown name, or a number no camera has, lists the scene's cameras.
-  for (const std::string& unknown : {"nope", "3", "-1", "1.0"}) {
+  for (const std::string unknown : {"nope", "3", "-1", "1.0"}) {
     const ImportResult none = import(gltf, unknown);
     ASSERT_EQ(none.errors.size(), 1u) << unknown;
     EXPECT_EQ(none.errors[0].location, gltf.string());
