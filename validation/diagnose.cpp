@@ -1078,11 +1078,12 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
       &Diagnoser::blinn_phong,       &Diagnoser::specular_without_light, &Diagnoser::no_face_forward,
       &Diagnoser::attenuation_model, &Diagnoser::light_direction,     &Diagnoser::normal_transform,
       &Diagnoser::camera_hypotheses};
-  if (step_done_) step_done_(1, kStepsTotal);
   static_assert(kStepsTotal == 1 + std::size(kSteps));
-  for (std::size_t k = 0; k < std::size(kSteps); ++k) {
-    (this->*kSteps[k])();
-    if (step_done_) step_done_(static_cast<int>(k) + 2, kStepsTotal);
+  int done = 1;
+  if (step_done_) step_done_(done, kStepsTotal);
+  for (const Step step : kSteps) {
+    (this->*step)();
+    if (step_done_) step_done_(++done, kStepsTotal);
   }
 
   std::vector<Hypothesis> accepted;
