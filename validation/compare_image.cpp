@@ -20,6 +20,7 @@
 
 #include "renderer/render.h"
 #include "renderer/trace.h"
+#include "validation/srgb.h"
 #include "renderer/worker_pool.h"
 #include "scene/file_io.h"
 #include "scene/loader.h"
@@ -38,12 +39,6 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 constexpr double kThresholds[] = {0.5, 1, 2, 4, 16, 256};
 constexpr std::size_t kWorstNamed = 10;
 constexpr double kFloatFloor = 1.0 / 256;  // float formats: errors relative to max(value, this)
-
-double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
-double srgb_encode(double v) {
-  v = std::max(v, 0.0);
-  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
-}
 
 // The object every sample of the N×N grid sees (−1: background), row-major on the grid: the
 // renderer's own sample positions and ray queries.

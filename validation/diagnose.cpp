@@ -39,6 +39,7 @@
 #include "renderer/worker_pool.h"
 #include "scene/camera.h"
 #include "scene/vector_math.h"
+#include "validation/srgb.h"
 
 namespace phong {
 namespace {
@@ -55,13 +56,16 @@ constexpr std::size_t kBlock = 16;
 
 using Layer = std::vector<double>;  // 3 values per pixel of the interior list, linear
 
-// Calls body(k) for k in [0, count), shared out in chunks to the pool's threads.
-void parallel_for(WorkerPool& pool, std::size_t count, const std::function<void(std::size_t)>& body) {
+// Calls body(k) for k in [0, count), or with a stride for k = 0, stride, 2·stride, … below
+// count (a fit's share of the pixels), shared out in chunks to the pool's threads.
+void parallel_for(WorkerPool& pool, std::size_t count, const std::function<void(std::size_t)>& body,
+                  std::size_t stride = 1) {
   constexpr std::size_t kChunk = 256;
+  const std::size_t calls = (count + stride - 1) / stride;
   std::atomic<std::size_t> next{0};
   pool.run([&] {
-    for (std::size_t start = next.fetch_add(kChunk); start < count; start = next.fetch_add(kChunk))
-      for (std::size_t k = start; k < std::min(count, start + kChunk); ++k) body(k);
+    for (std::size_t start = next.fetch_add(kChunk); start < calls; start = next.fetch_add(kChunk))
+      for (std::size_t j = start; j < std::min(calls, start + kChunk); ++j) body(j * stride);
   });
 }
 
@@ -76,7 +80,8 @@ struct Geometry {
   std::vector<unsigned char> flipped;     // 1: face-forwarding turned the normal
   // [s·lights + i]: bit 0 set unless an occluder blocks light i (phong's verdict); bit 1 set if,
   // besides, nothing beyond a point light blocks the ray's line either (shadow rays not stopped
-  // at the light).
+  // at the light; traced only where trace_geometry was asked for it, else clear for a shadowing
+  // light).
   std::vector<unsigned char> lit;
   static constexpr unsigned char kLit = 1, kLitBeyond = 2;
   std::size_t lights = 0;
@@ -84,8 +89,10 @@ struct Geometry {
 };
 
 // Sample (k, l) of pixel (i, j) at (i + (k + ox)/n, j + (l + oy)/n): ox = oy = 0.5 is phong's.
+// beyond_lights: also trace each lit shadow ray on past its point light (Geometry::kLitBeyond),
+// a second query per sample and light that only shadows_beyond_lights needs.
 Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, double ox, double oy,
-                        const std::vector<std::size_t>& pixels, WorkerPool& pool) {
+                        const std::vector<std::size_t>& pixels, WorkerPool& pool, bool beyond_lights) {
   Geometry g;
   g.n = plan.samples;
   g.pixels = pixels.size();
@@ -137,7 +144,7 @@ Geometry trace_geometry(const RenderPlan& plan, const CameraFrame& camera, doubl
             }
             const ShadowOrigin origin = shadow_origin(hit, surface, L);
             lit = occluded(plan, {surface.point, L}, plan.epsilon, t_max, origin) ? 0 : Geometry::kLit;
-            if (lit && light.type == LightType::point &&
+            if (lit && beyond_lights && light.type == LightType::point &&
                 !occluded(plan, {surface.point, L}, t_max, std::numeric_limits<double>::infinity(), origin))
               lit |= Geometry::kLitBeyond;
           } else {
@@ -251,13 +258,13 @@ void light_layer(const RenderPlan& plan, const Geometry& g, const std::vector<st
   out.resize(g.pixels * 3);
   const std::size_t spp = g.samples_per_pixel();
   const double w = 1.0 / static_cast<double>(spp);
-  parallel_for(pool, (g.pixels + stride - 1) / stride, [&](std::size_t j) {
-    const std::size_t q = j * stride;
+  const auto pixel = [&](std::size_t q) {
     Color sum(0);
     for (std::size_t s = q * spp; s < (q + 1) * spp; ++s)
       for (std::size_t li : lights) sum += light_sample(plan, g, s, li, o);
     for (int c = 0; c < 3; ++c) out[q * 3 + static_cast<std::size_t>(c)] = sum[c] * w;
-  });
+  };
+  parallel_for(pool, g.pixels, pixel, stride);
 }
 Layer light_layer(const RenderPlan& plan, const Geometry& g, const std::vector<std::size_t>& lights, const LightOpts& o,
                   WorkerPool& pool) {
@@ -266,21 +273,17 @@ Layer light_layer(const RenderPlan& plan, const Geometry& g, const std::vector<s
   return out;
 }
 
-// The ambient term where a sample hits (Ia·Ka·O, or Ia·Ka without by_color), plus
-// (with_background) the background where it misses.
-Layer ambient_layer(const RenderPlan& plan, const Geometry& g, bool with_background, bool by_color = true) {
+// The ambient term where a sample hits (Ia·Ka·O, or Ia·Ka without by_color); 0 where it misses.
+Layer ambient_layer(const RenderPlan& plan, const Geometry& g, bool by_color = true) {
   Layer out(g.pixels * 3, 0.0);
   const std::size_t spp = g.samples_per_pixel();
   for (std::size_t q = 0; q < g.pixels; ++q) {
     Color sum(0);
     for (std::size_t s = q * spp; s < (q + 1) * spp; ++s) {
       const int mi = g.material[s];
-      if (mi < 0) {
-        if (with_background) sum += plan.background;
-      } else {
-        const Material& m = plan.materials[static_cast<std::size_t>(mi)];
-        sum += by_color ? plan.ambient * m.ka * m.color : plan.ambient * m.ka;
-      }
+      if (mi < 0) continue;
+      const Material& m = plan.materials[static_cast<std::size_t>(mi)];
+      sum += by_color ? plan.ambient * m.ka * m.color : plan.ambient * m.ka;
     }
     for (int c = 0; c < 3; ++c) out[q * 3 + static_cast<std::size_t>(c)] = sum[c] / static_cast<double>(spp);
   }
@@ -311,16 +314,11 @@ std::vector<unsigned char> light_state(const RenderPlan& plan, const Geometry& g
   return out;
 }
 
-double srgb_encode(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-}
-double srgb_decode(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
-}
+// The sRGB curve (validation/srgb.h) on values clipped to [0, 1], as an integer file holds them.
+double clipped_srgb_encode(double x) { return srgb_encode(std::clamp(x, 0.0, 1.0)); }
+double clipped_srgb_decode(double x) { return srgb_decode(std::clamp(x, 0.0, 1.0)); }
 
-// Linear values through 8-bit sRGB and back, srgb_decode(round(srgb_encode(v)·255)/255), by a
+// Linear values through 8-bit sRGB and back, decode(round(encode(v)·255)/255) (clipped), by a
 // search of the 255 code boundaries instead of two calls to pow a value: every hypothesis's
 // residual quantises each of the image's values (1.7 M at 960×600), and the curve's pow was
 // most of the diagnosis' time. The boundary of code k is the linear value whose encoding is
@@ -328,8 +326,8 @@ double srgb_decode(double x) {
 class Srgb8Grid {
  public:
   Srgb8Grid() {
-    for (int k = 0; k < 256; ++k) decoded_[static_cast<std::size_t>(k)] = srgb_decode(k / 255.0);
-    for (int k = 1; k < 256; ++k) boundary_[static_cast<std::size_t>(k - 1)] = srgb_decode((k - 0.5) / 255.0);
+    for (int k = 0; k < 256; ++k) decoded_[static_cast<std::size_t>(k)] = clipped_srgb_decode(k / 255.0);
+    for (int k = 1; k < 256; ++k) boundary_[static_cast<std::size_t>(k - 1)] = clipped_srgb_decode((k - 0.5) / 255.0);
   }
   double quantize(double v) const {
     const auto code = std::upper_bound(boundary_.begin(), boundary_.end(), v) - boundary_.begin();
@@ -484,6 +482,7 @@ class Diagnoser {
   std::vector<Layer> light_;         // per light, recomputed
   std::vector<Layer> diffuse_;       // per light, diffuse only
   Layer lights_;                     // every light's terms, recomputed
+  Layer ambient_;                    // the ambient term, recomputed
   std::map<std::string, Hypothesis> best_;
 };
 
@@ -493,10 +492,10 @@ void Diagnoser::encoding() {
   // (the image as compare decodes it) or in a linear one.
   Layer enc(ref_.size()), dec(ref_.size()), power(ref_.size()), power_as_srgb(ref_.size());
   for (std::size_t k = 0; k < ref_.size(); ++k) {
-    enc[k] = srgb_encode(ref_[k]);
-    dec[k] = srgb_decode(ref_[k]);
+    enc[k] = clipped_srgb_encode(ref_[k]);
+    dec[k] = clipped_srgb_decode(ref_[k]);
     power[k] = std::pow(std::clamp(ref_[k], 0.0, 1.0), 1.0 / 2.2);
-    power_as_srgb[k] = srgb_decode(power[k]);
+    power_as_srgb[k] = clipped_srgb_decode(power[k]);
   }
   consider({"encoding",
             "the image is phong's with the sRGB curve applied once more: it was sRGB-encoded twice, or sRGB values "
@@ -526,7 +525,7 @@ void Diagnoser::term_gain() {
   std::vector<Candidate> cands;
   const std::size_t nl = plan_.lights.size();
   for (std::size_t i = 0; i < nl; ++i) cands.push_back({light_[i], light_name(i), static_cast<int>(i)});
-  cands.push_back({ambient_layer(plan_, g_, false), "the ambient term", -1, true});
+  cands.push_back({ambient_, "the ambient term", -1, true});
   Layer alld(ref_.size(), 0.0), alls(ref_.size(), 0.0);
   for (std::size_t i = 0; i < nl; ++i)
     for (std::size_t k = 0; k < alld.size(); ++k) {
@@ -562,17 +561,16 @@ void Diagnoser::term_gain() {
       const bool missing = std::abs(gain) < 0.01;
       // The ambient term as many times as there are lights: added inside the loop over lights.
       const bool per_light = c.is_ambient && nl > 1 && std::abs(gain - static_cast<double>(nl)) < 0.01 * static_cast<double>(nl);
-      std::string message =
-          missing ? c.what + " is missing from the image (it fits as " + fmt("%.2g", gain) +
-                        " times phong's): check that the renderer adds it, and for a specular term that "
-                        "R = 2(N·L)N − L points along the mirror direction"
-                  : c.what + " is scaled by " + fmt("%.4g", gain) +
-                        " relative to phong: check that term's coefficient, the light's intensity and any extra "
-                        "factor (π, 2, a normalisation) applied to it";
-      if (per_light)
-        message = c.what + " is added once for each of the " + std::to_string(nl) +
-                  " lights (it fits as " + fmt("%.4g", gain) +
-                  " times phong's): Ia·Ka·O is added once per point, outside the loop over the lights";
+      const std::string message =
+          per_light ? c.what + " is added once for each of the " + std::to_string(nl) + " lights (it fits as " +
+                          fmt("%.4g", gain) +
+                          " times phong's): Ia·Ka·O is added once per point, outside the loop over the lights"
+          : missing ? c.what + " is missing from the image (it fits as " + fmt("%.2g", gain) +
+                          " times phong's): check that the renderer adds it, and for a specular term that "
+                          "R = 2(N·L)N − L points along the mirror direction"
+                    : c.what + " is scaled by " + fmt("%.4g", gain) +
+                          " relative to phong: check that term's coefficient, the light's intensity and any extra "
+                          "factor (π, 2, a normalisation) applied to it";
       best = {"term_gain", message, c.light, after, c.what + (missing ? " missing" : " × " + fmt("%.4g", gain)), gain};
     }
   }
@@ -598,7 +596,7 @@ void Diagnoser::object_color() {
               0});
   }
   consider({"object_color", "the ambient term lacks the object's colour: it is Ia·Ka·O, O the material's colour", -1,
-            rms_shifted(ambient_layer(plan_, g_, false, false), ambient_layer(plan_, g_, false)), "ambient without O",
+            rms_shifted(ambient_layer(plan_, g_, false), ambient_), "ambient without O",
             0});
 }
 
@@ -883,7 +881,7 @@ void Diagnoser::light_direction() {
     Scene reversed = scene_;
     reversed.lights[i].direction = -reversed.lights[i].direction;
     const RenderPlan plan = compile(reversed, output_);
-    const Geometry g = trace_geometry(plan, plan.camera, 0.5, 0.5, mask_, pool_);
+    const Geometry g = trace_geometry(plan, plan.camera, 0.5, 0.5, mask_, pool_, false);
     consider({"light_direction",
               light_name(i) + " shines the wrong way: a directional light's direction is the way its light "
                               "travels, from the light into the scene, so L = −direction at every point",
@@ -924,8 +922,7 @@ void Diagnoser::camera_hypotheses() {
   const auto rms_with = [&](const CameraFrame& frame, double ox, double oy, std::size_t stride) {
     const int n = plan_.samples;
     const double nw = static_cast<double>(n) * plan_.width, nh = static_cast<double>(n) * plan_.height;
-    parallel_for(pool_, (mask_.size() + stride - 1) / stride, [&](std::size_t p) {
-      const std::size_t q = p * stride;
+    const auto pixel = [&](std::size_t q) {
       const double i = static_cast<double>(mask_[q] % W), j = static_cast<double>(mask_[q] / W);
       Color sum(0);
       for (int l = 0; l < n; ++l)
@@ -941,7 +938,8 @@ void Diagnoser::camera_hypotheses() {
         }
       const Color c = sum * (1.0 / (static_cast<double>(n) * n));
       for (std::size_t ch = 0; ch < 3; ++ch) buffer[q * 3 + ch] = c[static_cast<int>(ch)];
-    });
+    };
+    parallel_for(pool_, mask_.size(), pixel, stride);
     return rms_of([&](std::size_t k) { return buffer[k]; }, stride);
   };
   // Pixel corners (the sample grid shifted by half a sample cell): each tried on a fit's share of
@@ -1053,7 +1051,7 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
     };
     if (on_grid([](double v) { return v * 255.0; })) {
       grid_ = Grid::linear8;
-    } else if (on_grid([](double v) { return srgb_encode(v) * 255.0; })) {
+    } else if (on_grid([](double v) { return clipped_srgb_encode(v) * 255.0; })) {
       grid_ = Grid::srgb8;
     } else if (on_grid([](double v) { return v * 65535.0; })) {
       grid_ = Grid::linear16;
@@ -1062,9 +1060,10 @@ std::vector<DiagnosisFinding> Diagnoser::run() {
   before_ = rms(ref_);
   if (!(before_ > kSignificant)) return {};
 
-  g_ = trace_geometry(plan_, plan_.camera, 0.5, 0.5, mask_, pool_);
+  g_ = trace_geometry(plan_, plan_.camera, 0.5, 0.5, mask_, pool_, true);
   LightOpts diffuse_only;
   diffuse_only.specular = false;
+  ambient_ = ambient_layer(plan_, g_);
   lights_.assign(ref_.size(), 0.0);
   for (std::size_t i = 0; i < plan_.lights.size(); ++i) {
     light_.push_back(light_layer(plan_, g_, {i}, LightOpts{}, pool_));
